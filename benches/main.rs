@@ -1,0 +1,18 @@
+//! One criterion binary, a module per stage; sizes are `BenchmarkId`s, setup stays outside the
+//! timed closures. `cargo bench` runs them all, `cargo bench -- thinning` one stage.
+
+use criterion::{criterion_group, criterion_main};
+
+mod grid;
+mod sim;
+mod thinning;
+mod topology;
+
+criterion_group!(
+    benches,
+    thinning::benches,
+    topology::benches,
+    sim::benches,
+    grid::benches
+);
+criterion_main!(benches);

@@ -1,0 +1,39 @@
+//! Subcommands, one file each.
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod graph;
+mod run;
+mod sim;
+mod thin;
+
+/// A test bench for thinning-based topological robot maps.
+#[derive(Debug, Parser)]
+#[command(name = "thinmap", version, about)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Simulate a scenario and map it.
+    Run(run::RunArgs),
+    /// Simulate a scenario and write its sensor stream as a CARMEN log.
+    Sim(sim::SimArgs),
+    /// Thin the free space of a PGM image with Zhang-Suen.
+    Thin(thin::ThinArgs),
+    /// Turn a map's skeleton into a topological graph (JSON, SVG).
+    Graph(graph::GraphArgs),
+}
+
+pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
+    match cli.command {
+        Command::Run(args) => run::run(args),
+        Command::Sim(args) => sim::run(args),
+        Command::Thin(args) => thin::run(args),
+        Command::Graph(args) => graph::run(args),
+    }
+}

@@ -1,0 +1,41 @@
+//! The sensor stream: what the mapping stack consumes, from the simulator or from a log alike.
+
+use crate::geom::Pose2;
+
+/// One planar laser scan: ranges in metres, beam `i` at `start_angle_rad + i · angle_step_rad`
+/// in the laser's frame (counter-clockwise, so for an LMS200 from −90° on the right to +90°).
+///
+/// A reading that is not finite or is at or above `max_range_m` is a no-return: it says the beam
+/// met nothing up to the maximum, and marks nothing.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LaserScan {
+    pub start_angle_rad: f64,
+    pub angle_step_rad: f64,
+    pub max_range_m: f64,
+    pub ranges_m: Vec<f64>,
+    /// Where the laser sits on the robot.
+    pub robot_from_laser: Pose2,
+}
+
+impl LaserScan {
+    pub fn beam_angle_rad(&self, i: usize) -> f64 {
+        self.start_angle_rad + i as f64 * self.angle_step_rad
+    }
+
+    pub fn is_return(&self, range_m: f64) -> bool {
+        range_m.is_finite() && range_m >= 0.0 && range_m < self.max_range_m
+    }
+}
+
+/// One timestamped scan with the poses that go with it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SensorFrame {
+    pub time_s: f64,
+    pub scan: LaserScan,
+    /// The robot's pose by odometry (drifts).
+    pub odom: Pose2,
+    /// The true pose, where the simulator knows it.
+    pub truth: Option<Pose2>,
+    /// A corrected pose, where a log carries one (SLAM-corrected logs).
+    pub corrected: Option<Pose2>,
+}

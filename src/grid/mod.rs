@@ -1,0 +1,1 @@
+//! The occupancy grid: log-odds cells in hashed windows, ray traversal and scan insertion.

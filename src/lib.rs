@@ -1,0 +1,25 @@
+//! thinmap: a test bench for thinning-based topological robot maps.
+//!
+//! The pipeline, as data flowing through it:
+//!
+//! ```text
+//! worlds/*.ron ─► world (geometry, the truth) ─────────────────────────► checks
+//!                    │
+//!                    ▼
+//! sim (rapier2d: Pioneer 2 DX, LMS200, odometry) ─► SensorFrame stream ─► grid ─► thinning ─► topology
+//! CARMEN logs (real robots) ──────────────────────►
+//! ```
+//!
+//! A [`frame::SensorFrame`] is one timestamped scan with its poses; the mapping stack consumes frames
+//! and never knows whether they came from the simulator or a log. `grid`, `thinning` and `topology`
+//! need no physics: they are tested from ASCII grids and plain scans.
+
+pub mod frame;
+pub mod geom;
+pub mod grid;
+pub mod io;
+pub mod scenario;
+pub mod sim;
+pub mod thinning;
+pub mod topology;
+pub mod world;

@@ -1,0 +1,1 @@
+//! Scenario files: which world, how the robot drives, sensor and mapping settings, checks.

@@ -1,0 +1,1 @@
+//! The simulator, the only place that imports rapier2d: robot, laser, odometry, drive scripts.

@@ -1,0 +1,5 @@
+//! Zhang-Suen thinning of free space.
+
+mod bitgrid;
+
+pub use bitgrid::BitGrid;

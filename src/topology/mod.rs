@@ -1,0 +1,1 @@
+//! The skeleton as a topological graph: nodes, edges, clearance.

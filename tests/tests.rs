@@ -1,0 +1,6 @@
+//! One integration test binary, a module per capability (as ripgrep does): one link, one run.
+
+mod grid;
+mod sim;
+mod thinning;
+mod topology;
