@@ -33,8 +33,8 @@ pub(crate) struct NormalForm {
 
 impl NormalForm {
     /// Orthogonal regression in closed form: the line passes through the centroid, along the
-    /// principal axis of the scatter matrix; the smallest eigenvalue is the sum of squared
-    /// orthogonal residuals. None for fewer than two distinct points or non-finite input.
+    /// principal axis of the scatter matrix. None for fewer than two distinct points or
+    /// non-finite input.
     pub fn fit(points: &[[f64; 2]]) -> Option<NormalForm> {
         if points.len() < 2 {
             return None;
@@ -63,8 +63,11 @@ impl NormalForm {
             normal = [-normal[0], -normal[1]];
             distance_m = -distance_m;
         }
-        let eigen_gap = ((sxx - syy).powi(2) + 4.0 * sxy * sxy).sqrt();
-        let sum_sq_residual_m2 = (0.5 * (spread - eigen_gap)).max(0.0);
+        // Summed directly rather than as the smallest eigenvalue, whose closed form cancels.
+        let sum_sq_residual_m2 = points
+            .iter()
+            .map(|p| (normal[0] * (p[0] - mx) + normal[1] * (p[1] - my)).powi(2))
+            .sum();
         Some(NormalForm {
             normal,
             distance_m,

@@ -12,7 +12,7 @@ pub struct FeatureSettings {
     /// of its segment; at least 2, at most 64 (default: 5).
     pub slope_window: usize,
     /// ε_s of eq. (3), degrees: a point starts a new segment when its slope differs from the running
-    /// mean by more than this; in (0, 180) (default: 30).
+    /// mean by more than this; in (0, 180) (default: 45).
     pub slope_tolerance_deg: f64,
     /// ε_d of eq. (4), metres: consecutive points farther apart than this are in different
     /// segments, for both extractors; positive (default: 0.25).
@@ -52,7 +52,7 @@ impl Default for FeatureSettings {
     fn default() -> Self {
         Self {
             slope_window: 5,
-            slope_tolerance_deg: 30.0,
+            slope_tolerance_deg: 45.0,
             point_gap_m: 0.25,
             corner_gap_m: 0.2,
             corner_angle_tolerance_deg: 10.0,
@@ -231,9 +231,9 @@ mod tests {
     #[test]
     fn reads_degrees_from_ron_and_rejects_unknown_fields() {
         let s: FeatureSettings =
-            ron::from_str("(slope_tolerance_deg: 45.0, corner_point: intersection)").unwrap();
+            ron::from_str("(slope_tolerance_deg: 60.0, corner_point: intersection)").unwrap();
         let p = FeatureParams::try_from(s).unwrap();
-        assert!((p.slope_tolerance_rad - std::f64::consts::FRAC_PI_4).abs() < 1e-12);
+        assert!((p.slope_tolerance_rad - std::f64::consts::FRAC_PI_3).abs() < 1e-12);
         assert_eq!(p.corner_point, CornerPoint::Intersection);
         assert_eq!(p.min_line_points, 6);
         assert!(ron::from_str::<FeatureSettings>("(epsilon_s: 3.0)").is_err());

@@ -1,0 +1,467 @@
+//! Integration tests: scan segmentation, lines and corners, on scans ray-cast from hand-made rooms.
+
+use std::f64::consts::{FRAC_PI_2, PI};
+
+use proptest::prelude::*;
+use thinmap::features::{
+    CornerKind, CornerPoint, Extractor, FeatureParams, ScanFeatures, ScanPoints,
+};
+use thinmap::frame::LaserScan;
+use thinmap::geom::{wrap_angle, Pose2};
+
+const BOTH: [Extractor; 2] = [Extractor::Paper, Extractor::SplitMerge];
+
+/// Walls as segments in the world.
+type Walls = Vec<[[f64; 2]; 2]>;
+
+/// A closed polygon's edges.
+fn polygon(vertices: &[[f64; 2]]) -> Walls {
+    (0..vertices.len())
+        .map(|i| [vertices[i], vertices[(i + 1) % vertices.len()]])
+        .collect()
+}
+
+/// A ray-cast LMS200 scan: 361 beams at 0.5° from −90°, 8.192 m maximum, the laser at
+/// `world_from_laser`.
+fn lms200(walls: &Walls, world_from_laser: Pose2) -> LaserScan {
+    cast(
+        walls,
+        world_from_laser,
+        -FRAC_PI_2,
+        0.5_f64.to_radians(),
+        361,
+    )
+}
+
+fn cast(walls: &Walls, world_from_laser: Pose2, start: f64, step: f64, beams: usize) -> LaserScan {
+    let max_range_m = 8.192;
+    let o = world_from_laser.translation();
+    let ranges_m = (0..beams)
+        .map(|i| {
+            let (sin, cos) = (world_from_laser.theta + start + i as f64 * step).sin_cos();
+            let d = [cos, sin];
+            let hit = walls
+                .iter()
+                .filter_map(|[p, q]| {
+                    let e = [q[0] - p[0], q[1] - p[1]];
+                    let po = [p[0] - o[0], p[1] - o[1]];
+                    let denom = cross(d, e);
+                    if denom.abs() < 1e-12 {
+                        return None;
+                    }
+                    let (t, s) = (cross(po, e) / denom, cross(po, d) / denom);
+                    (t > 0.0 && (0.0..=1.0).contains(&s)).then_some(t)
+                })
+                .fold(f64::INFINITY, f64::min);
+            if hit < max_range_m {
+                hit
+            } else {
+                f64::INFINITY
+            }
+        })
+        .collect();
+    LaserScan {
+        start_angle_rad: start,
+        angle_step_rad: step,
+        max_range_m,
+        ranges_m,
+        robot_from_laser: Pose2::IDENTITY,
+    }
+}
+
+fn cross(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[1] - a[1] * b[0]
+}
+
+fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - b[0]).hypot(a[1] - b[1])
+}
+
+fn intersection_params() -> FeatureParams {
+    FeatureParams {
+        corner_point: CornerPoint::Intersection,
+        ..Default::default()
+    }
+}
+
+/// The corners of a counter-clockwise room polygon as the extractor should report them:
+/// position, free-space bisector and kind.
+fn true_corners(vertices: &[[f64; 2]]) -> Vec<([f64; 2], f64, CornerKind)> {
+    let n = vertices.len();
+    (0..n)
+        .map(|i| {
+            let (a, v, b) = (
+                vertices[(i + n - 1) % n],
+                vertices[i],
+                vertices[(i + 1) % n],
+            );
+            let unit = |p: [f64; 2]| {
+                let d = [p[0] - v[0], p[1] - v[1]];
+                let l = d[0].hypot(d[1]);
+                [d[0] / l, d[1] / l]
+            };
+            let (u1, u2) = (unit(a), unit(b));
+            let arms = [u1[0] + u2[0], u1[1] + u2[1]];
+            // A left turn of a counter-clockwise room is one of its inner (concave) corners.
+            if cross([v[0] - a[0], v[1] - a[1]], [b[0] - v[0], b[1] - v[1]]) > 0.0 {
+                (v, arms[1].atan2(arms[0]), CornerKind::Concave)
+            } else {
+                (v, (-arms[1]).atan2(-arms[0]), CornerKind::Convex)
+            }
+        })
+        .collect()
+}
+
+/// An L-shaped room, counter-clockwise: five concave corners, and the convex vertex (2, 1) that
+/// pokes into it.
+const L_VERTICES: [[f64; 2]; 6] = [
+    [-2.0, -2.0],
+    [6.0, -2.0],
+    [6.0, 1.0],
+    [2.0, 1.0],
+    [2.0, 4.0],
+    [-2.0, 4.0],
+];
+
+#[test]
+fn an_l_corner_at_a_known_pose_and_angle() {
+    let walls: Walls = vec![[[4.0, -3.0], [4.0, 2.0]], [[4.0, 2.0], [-1.0, 2.0]]];
+    let world_from_laser = Pose2::new(1.0, 0.0, 0.5);
+    let scan = lms200(&walls, world_from_laser);
+    for extractor in BOTH {
+        let exact = extractor.extract(&scan, &intersection_params());
+        assert_eq!(exact.lines.len(), 2, "{extractor:?}");
+        // From this pose no point lies across the corner in either line (both are exact), so the
+        // corner is exact too; `every_corner_is_a_true_vertex` bounds the other case.
+        assert!(exact.lines.iter().all(|l| l.rms_residual_m < 1e-9));
+        let x_eq_4 = exact.lines[0].transformed(&world_from_laser);
+        assert!(x_eq_4.normal_rad.abs() < 1e-9 && (x_eq_4.distance_m - 4.0).abs() < 1e-9);
+        assert_eq!(exact.corners.len(), 1, "{extractor:?}");
+        let c = exact.corners[0].transformed(&world_from_laser);
+        assert!(dist(c.point_m(), [4.0, 2.0]) < 1e-9, "{extractor:?} {c:?}");
+        assert!(
+            wrap_angle(c.alpha_rad + 0.75 * PI).abs() < 1e-9,
+            "{extractor:?} {c:?}"
+        );
+        assert_eq!((c.kind, c.lines), (CornerKind::Concave, [0, 1]));
+
+        // The paper's eq. (7): the midpoint of the facing endpoints, inside the corner by about
+        // a beam spacing (here about 4 cm), with the same α.
+        let mid = extractor.extract(&scan, &FeatureParams::default());
+        let m = mid.corners[0].transformed(&world_from_laser);
+        assert!(
+            m.x_m < 4.0 && m.y_m < 2.0 && dist(m.point_m(), [4.0, 2.0]) < 0.05,
+            "{m:?}"
+        );
+        assert!(wrap_angle(m.alpha_rad - c.alpha_rad).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn a_pillar_corner_is_convex_with_alpha_away_from_the_solid() {
+    let walls = polygon(&[[3.0, -0.5], [4.0, -0.5], [4.0, 0.5], [3.0, 0.5]]);
+    let world_from_laser = Pose2::new(0.0, -1.5, 0.4);
+    let scan = lms200(&walls, world_from_laser);
+    for extractor in BOTH {
+        let f = extractor.extract(&scan, &intersection_params());
+        assert_eq!(f.corners.len(), 1, "{extractor:?} {f:?}");
+        let c = f.corners[0].transformed(&world_from_laser);
+        assert_eq!(c.kind, CornerKind::Convex);
+        assert!(dist(c.point_m(), [3.0, -0.5]) < 1e-9);
+        assert!(wrap_angle(c.alpha_rad + 0.75 * PI).abs() < 1e-9, "{c:?}");
+    }
+}
+
+#[test]
+fn a_wall_at_a_grazing_angle_is_one_line_until_its_spacing_passes_eps_d() {
+    // The wall y = 1 seen from the origin: at x = 5 its points are 0.23 m apart, under ε_d.
+    let short: Walls = vec![[[-1.0, 1.0], [5.0, 1.0]]];
+    for extractor in BOTH {
+        let f = extractor.extract(&lms200(&short, Pose2::IDENTITY), &FeatureParams::default());
+        assert_eq!(f.lines.len(), 1, "{extractor:?}");
+        let line = f.lines[0];
+        assert!((line.normal_rad - FRAC_PI_2).abs() < 1e-9 && (line.distance_m - 1.0).abs() < 1e-9);
+        assert!(
+            line.start_m[0] > 4.7 && line.end_m[0].abs() < 1e-9,
+            "{line:?}"
+        );
+    }
+    // Out to x = 8 the spacing reaches 0.56 m. ε_d applies raw, as in the paper: the far points,
+    // each farther than ε_d from its neighbours, are left out, and the line stops where the
+    // spacing first drops to ε_d.
+    let long: Walls = vec![[[-1.0, 1.0], [8.0, 1.0]]];
+    let scan = lms200(&long, Pose2::IDENTITY);
+    let points = ScanPoints::from_scan(&scan);
+    let params = FeatureParams::default();
+    let first_joined = (1..points.len())
+        .find(|&i| dist(points.points_m[i - 1], points.points_m[i]) <= params.point_gap_m)
+        .unwrap();
+    let expected_start_x = points.points_m[first_joined - 1][0];
+    assert!((5.0..6.0).contains(&expected_start_x));
+    for extractor in BOTH {
+        let f = extractor.extract(&scan, &params);
+        assert_eq!(f.lines.len(), 1, "{extractor:?}");
+        assert!((f.lines[0].start_m[0] - expected_start_x).abs() < 1e-9);
+        let loose = FeatureParams {
+            point_gap_m: 0.6,
+            ..params
+        };
+        assert!(extractor.extract(&scan, &loose).lines[0].start_m[0] > 7.5);
+    }
+}
+
+#[test]
+fn a_gap_between_collinear_walls_gives_two_lines() {
+    let world_from_laser = Pose2::new(0.0, 0.0, FRAC_PI_2);
+    let gap: Walls = vec![[[-3.0, 2.0], [-0.3, 2.0]], [[0.3, 2.0], [3.0, 2.0]]];
+    let mut behind = gap.clone();
+    behind.push([[-1.0, 5.0], [1.0, 5.0]]);
+    for (walls, expected_lines) in [(gap, 2), (behind, 3)] {
+        for extractor in BOTH {
+            let f = extractor.extract(&lms200(&walls, world_from_laser), &FeatureParams::default());
+            let world: Vec<_> = f
+                .lines
+                .iter()
+                .map(|l| l.transformed(&world_from_laser))
+                .collect();
+            assert_eq!(world.len(), expected_lines, "{extractor:?} {world:?}");
+            let (right, left) = (world[0], world[expected_lines - 1]);
+            for wall in [right, left] {
+                assert!((wall.normal_rad - FRAC_PI_2).abs() < 1e-9);
+                assert!((wall.distance_m - 2.0).abs() < 1e-9);
+            }
+            // The facing ends are the returns nearest the gap, within a beam spacing (2 cm) of it.
+            assert!((0.3..0.32).contains(&right.end_m[0]), "{right:?}");
+            assert!((-0.32..=-0.3).contains(&left.start_m[0]), "{left:?}");
+            assert!(f.corners.is_empty());
+        }
+    }
+}
+
+#[test]
+fn a_wall_whose_slopes_straddle_the_seam_stays_one_segment() {
+    // Beams from 0° to 180° over the wall y = 2, run in −x: every slope is near ±180°. A zig-zag
+    // of ±0.5 mm in range makes consecutive slopes alternate between the two sides of the seam.
+    let walls: Walls = vec![[[-3.0, 2.0], [3.0, 2.0]]];
+    let mut scan = cast(&walls, Pose2::IDENTITY, 0.0, 0.5_f64.to_radians(), 361);
+    for (i, r) in scan.ranges_m.iter_mut().enumerate() {
+        *r += if i % 2 == 0 { 5e-4 } else { -5e-4 };
+    }
+    let points = ScanPoints::from_scan(&scan);
+    let slopes: Vec<f64> = points
+        .points_m
+        .windows(2)
+        .map(|w| (w[1][1] - w[0][1]).atan2(w[1][0] - w[0][0]))
+        .collect();
+    let flips = slopes
+        .windows(2)
+        .filter(|s| s[0] * s[1] < 0.0 && s[0].abs() > 3.0 && s[1].abs() > 3.0)
+        .count();
+    assert!(
+        flips > 50,
+        "the test must cross the seam, crossed it {flips} times"
+    );
+    let tight = FeatureParams {
+        slope_tolerance_rad: 10_f64.to_radians(),
+        ..Default::default()
+    };
+    for extractor in BOTH {
+        let f = extractor.extract(&scan, &tight);
+        assert_eq!(f.lines.len(), 1, "{extractor:?}");
+        assert_eq!(f.lines[0].point_count, points.len());
+    }
+}
+
+#[test]
+fn degenerate_scans_give_no_corners_and_no_panic() {
+    let room = polygon(&L_VERTICES);
+    let good = lms200(&room, Pose2::new(0.0, -1.0, 0.2));
+    let with = |f: &dyn Fn(&mut LaserScan)| {
+        let mut scan = good.clone();
+        f(&mut scan);
+        scan
+    };
+    let nothing = [
+        with(&|s| s.ranges_m.clear()),
+        with(&|s| s.ranges_m.iter_mut().for_each(|r| *r = f64::NAN)),
+        with(&|s| s.ranges_m.iter_mut().for_each(|r| *r = f64::INFINITY)),
+        with(&|s| s.ranges_m.iter_mut().for_each(|r| *r = s.max_range_m)),
+        with(&|s| s.ranges_m.iter_mut().for_each(|r| *r = -*r)),
+        with(&|s| s.ranges_m.truncate(1)),
+        with(&|s| s.angle_step_rad = f64::NAN),
+        // Every third reading NaN: no run is long enough for a line.
+        with(&|s| s.ranges_m.iter_mut().step_by(3).for_each(|r| *r = f64::NAN)),
+    ];
+    let no_corners = [
+        // All the points on one ray: radial and collinear.
+        with(&|s| s.angle_step_rad = 0.0),
+        // One straight wall.
+        lms200(&vec![[[3.0, -5.0], [3.0, 5.0]]], Pose2::IDENTITY),
+        // Ranges beyond any float's square, with an unlimited maximum.
+        with(&|s| {
+            s.max_range_m = f64::INFINITY;
+            s.ranges_m.iter_mut().for_each(|r| *r *= 1e300);
+        }),
+    ];
+    for extractor in BOTH {
+        for scan in &nothing {
+            assert_eq!(
+                extractor.extract(scan, &FeatureParams::default()),
+                ScanFeatures::default(),
+                "{extractor:?}"
+            );
+        }
+        for scan in &no_corners {
+            let f = extractor.extract(scan, &FeatureParams::default());
+            assert!(f.corners.is_empty(), "{extractor:?} {f:?}");
+        }
+    }
+}
+
+#[test]
+fn split_and_merge_finds_the_papers_lines_on_a_clean_room() {
+    let room = polygon(&L_VERTICES);
+    for pose in [
+        Pose2::new(0.0, -1.0, 0.2),
+        Pose2::new(-1.0, 2.5, -0.7),
+        Pose2::new(1.0, 0.0, 2.8),
+    ] {
+        let scan = lms200(&room, pose);
+        let paper = Extractor::Paper.extract(&scan, &intersection_params());
+        let baseline = Extractor::SplitMerge.extract(&scan, &intersection_params());
+        assert!(paper.lines.len() >= 3);
+        assert_eq!(paper.lines.len(), baseline.lines.len(), "{pose:?}");
+        for (a, b) in paper.lines.iter().zip(&baseline.lines) {
+            // The paper's eq. (3) keeps the first point past a corner in a line when the slope
+            // across the corner is within ε_s: one point, at most ε_d from the true end, which
+            // tilts the paper's line a little.
+            assert!(
+                wrap_angle(a.normal_rad - b.normal_rad).abs() < 2_f64.to_radians(),
+                "{a:?} {b:?}"
+            );
+            assert!((a.distance_m - b.distance_m).abs() < 0.02);
+            assert!(a.point_count.abs_diff(b.point_count) <= 2);
+            let tolerance_m = FeatureParams::default().point_gap_m;
+            assert!(
+                dist(a.start_m, b.start_m) < tolerance_m && dist(a.end_m, b.end_m) < tolerance_m
+            );
+        }
+        assert_eq!(paper.corners.len(), baseline.corners.len());
+    }
+}
+
+#[test]
+fn with_lms200_noise_corners_stay_true_and_close() {
+    use rand::SeedableRng;
+    use rand_distr::Distribution;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+    let Ok(noise) = rand_distr::Normal::new(0.0, 0.005) else {
+        unreachable!("a valid deviation")
+    };
+    let room = polygon(&L_VERTICES);
+    let truth = true_corners(&L_VERTICES);
+    for extractor in BOTH {
+        let (mut clean, mut found, mut matched, mut error_m) = (0, 0, 0, 0.0);
+        for k in 0..40 {
+            let pose = Pose2::new(
+                -1.0 + 0.1 * k as f64,
+                -1.0 + 0.05 * k as f64,
+                0.3 + 0.05 * k as f64,
+            );
+            let mut scan = lms200(&room, pose);
+            clean += extractor
+                .extract(&scan, &intersection_params())
+                .corners
+                .len();
+            scan.ranges_m
+                .iter_mut()
+                .for_each(|r| *r += noise.sample(&mut rng));
+            for c in extractor.extract(&scan, &intersection_params()).corners {
+                let c = c.transformed(&pose);
+                found += 1;
+                if let Some((p, _, _)) = truth.iter().find(|(p, alpha, kind)| {
+                    dist(*p, c.point_m()) < 0.1
+                        && wrap_angle(alpha - c.alpha_rad).abs() < 5_f64.to_radians()
+                        && *kind == c.kind
+                }) {
+                    matched += 1;
+                    error_m += dist(*p, c.point_m());
+                }
+            }
+        }
+        assert!(
+            matched as f64 >= 0.98 * found as f64,
+            "{extractor:?}: {matched}/{found}"
+        );
+        assert!(
+            found as f64 >= 0.85 * clean as f64,
+            "{extractor:?}: {found}/{clean}"
+        );
+        assert!(
+            error_m / (matched as f64) < 0.005,
+            "{extractor:?}: {error_m}"
+        );
+    }
+}
+
+/// Poses inside the L room's lower part, any heading.
+fn room_pose() -> impl Strategy<Value = Pose2> {
+    (-1.5..5.5_f64, -1.5..0.5_f64, -PI..PI).prop_map(|(x, y, theta)| Pose2::new(x, y, theta))
+}
+
+fn any_pose() -> impl Strategy<Value = Pose2> {
+    (-50.0..50.0_f64, -50.0..50.0_f64, -PI..PI).prop_map(|(x, y, theta)| Pose2::new(x, y, theta))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    /// Extraction commutes with rigid motions: the features of moved points are the moved
+    /// features. Rotations carry the slopes across ±π and flip every sign the kind test uses.
+    #[test]
+    fn features_of_moved_points_are_moved_features(pose in room_pose(), moved_from_laser in any_pose()) {
+        let points = ScanPoints::from_scan(&lms200(&polygon(&L_VERTICES), pose));
+        for extractor in BOTH {
+            let here = extractor.extract_points(&points, &intersection_params());
+            let there = extractor.extract_points(&points.transformed(&moved_from_laser), &intersection_params());
+            prop_assert_eq!(here.lines.len(), there.lines.len());
+            prop_assert_eq!(here.corners.len(), there.corners.len());
+            for (a, b) in here.lines.iter().zip(&there.lines) {
+                let a = a.transformed(&moved_from_laser);
+                prop_assert!(dist(a.start_m, b.start_m) < 1e-6 && dist(a.end_m, b.end_m) < 1e-6);
+                prop_assert!(wrap_angle(a.normal_rad - b.normal_rad).abs() < 1e-6);
+                prop_assert!((a.distance_m - b.distance_m).abs() < 1e-6);
+            }
+            for (a, b) in here.corners.iter().zip(&there.corners) {
+                let a = a.transformed(&moved_from_laser);
+                prop_assert!(dist(a.point_m(), b.point_m()) < 1e-6, "{:?} {:?}", a, b);
+                prop_assert!(wrap_angle(a.alpha_rad - b.alpha_rad).abs() < 1e-6);
+                prop_assert_eq!((a.kind, a.lines), (b.kind, b.lines));
+            }
+        }
+    }
+
+    /// On clean scans from anywhere in the room, every corner is a true vertex, with its
+    /// free-space bisector and its kind.
+    #[test]
+    fn every_corner_is_a_true_vertex(pose in room_pose()) {
+        let truth = true_corners(&L_VERTICES);
+        let scan = lms200(&polygon(&L_VERTICES), pose);
+        // The paper's eq. (3) may keep the first point past a corner in a line, which tilts it:
+        // on clean scans, up to about 2 cm and 1.7° at the corner. Split-and-merge's lines stay
+        // within 2 mm and 0.05°.
+        for (extractor, tolerance_m, tolerance_deg) in
+            [(Extractor::Paper, 0.025, 2.0), (Extractor::SplitMerge, 0.0025, 0.1)]
+        {
+            for c in extractor.extract(&scan, &intersection_params()).corners {
+                let c = c.transformed(&pose);
+                let matched = truth.iter().any(|(p, alpha, kind)| {
+                    dist(*p, c.point_m()) < tolerance_m
+                        && wrap_angle(alpha - c.alpha_rad).abs() < f64::to_radians(tolerance_deg)
+                        && *kind == c.kind
+                });
+                prop_assert!(matched, "{:?}: {:?} from {:?}", extractor, c, pose);
+            }
+        }
+    }
+}
