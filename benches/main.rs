@@ -3,6 +3,7 @@
 
 use criterion::{criterion_group, criterion_main};
 
+mod features;
 mod grid;
 mod sim;
 mod thinning;
@@ -13,6 +14,7 @@ criterion_group!(
     thinning::benches,
     topology::benches,
     sim::benches,
-    grid::benches
+    grid::benches,
+    features::benches
 );
 criterion_main!(benches);

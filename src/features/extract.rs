@@ -28,8 +28,8 @@ pub struct ScanFeatures {
 }
 
 impl Extractor {
-    /// Lines and corners of `scan`, in the laser frame. Degenerate scans (no returns, one point,
-    /// non-finite readings) give no lines and no corners.
+    /// Lines and corners of `scan`, in the laser frame. Never panics: no-returns, NaN and negative
+    /// readings are skipped, and a scan with too few points left gives nothing.
     pub fn extract(self, scan: &LaserScan, params: &FeatureParams) -> ScanFeatures {
         self.extract_points(&ScanPoints::from_scan(scan), params)
     }

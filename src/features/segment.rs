@@ -22,6 +22,12 @@ const MAX_WINDOW: usize = 63;
 ///
 /// A point that coincides with its predecessor has no slope; it stays in the segment and adds
 /// nothing to the mean.
+///
+/// Taken literally, eq. (3) judges a point by its incoming slope only: the first point past a
+/// corner joins the line before it when the slope across the corner is within ε_s (typically when
+/// the next wall is seen at a grazing angle and its first point lies far from the vertex). That
+/// point tilts the line; on clean ray-cast rooms corners move by up to about 2 cm and 1.7°, where
+/// split-and-merge stays within 2 mm (see `tests/features.rs`). This is kept as the paper's method.
 pub fn segment_by_slope(points: &ScanPoints, params: &FeatureParams) -> Vec<Range<usize>> {
     let mut segments = Vec::new();
     if points.is_empty() {
