@@ -51,6 +51,10 @@ impl Corner {
 /// The corners formed by lines consecutive in `lines` (which is in scan order), seen from
 /// `viewpoint_m` (the laser, at the origin of the laser frame).
 ///
+/// Consecutive means consecutive among the kept lines: a segment rejected between two lines (too
+/// few points, too short) or no-returns between them do not keep them from forming a corner; the
+/// ε_cd gate does. The last and first lines of a full-circle scan are not paired.
+///
 /// With line 1 from P1 to P2 and line 2 from P3 to P4 (P2 and P3 facing each other):
 /// - Eq. (5): `|P2 − P3| < ε_cd`.
 /// - Eq. (6): the two directions are 90° apart within ε_cs. Line directions only count modulo π

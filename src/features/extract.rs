@@ -64,3 +64,28 @@ pub fn fit_lines(
         .filter(|line| line.length_m() >= params.min_line_length_m)
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lines_below_the_minimum_points_or_length_are_dropped() {
+        // Three runs on the wall x = 2: 6 points over 0.5 m, 5 points over 0.4 m, 6 over 0.25 m.
+        let ys = (0..6).map(|i| 0.1 * i as f64);
+        let ys = ys.chain((0..5).map(|i| 1.0 + 0.1 * i as f64));
+        let ys = ys.chain((0..6).map(|i| 2.0 + 0.05 * i as f64));
+        let points_m: Vec<[f64; 2]> = ys.map(|y| [2.0, y]).collect();
+        let points = ScanPoints {
+            beams: (0..points_m.len()).collect(),
+            points_m,
+            viewpoint_m: [0.0, 0.0],
+        };
+        let params = FeatureParams::default();
+        let lines = fit_lines(&points, &[0..6, 6..11, 11..17], &params);
+        assert_eq!(lines.len(), 1);
+        assert_eq!((lines[0].first_beam, lines[0].last_beam), (0, 5));
+        let papers = Extractor::Paper.extract_points(&points, &params);
+        assert_eq!(papers.lines, lines);
+    }
+}
