@@ -1,1 +1,28 @@
 //! The occupancy grid: log-odds cells in hashed windows, ray traversal and scan insertion.
+//!
+//! Split as cartographer splits `mapping/2d/`: cell and window geometry ([`index`]), cell values
+//! ([`log_odds`]), the hash of windows ([`OccupancyGrid`]), exact ray traversal ([`CellRay`]) and
+//! scan insertion ([`OccupancyGrid::insert_scan`]); [`OccupancyGrid::region`] hands a rectangle to
+//! thinning.
+
+mod error;
+mod grid;
+pub mod index;
+mod insert;
+pub mod log_odds;
+mod ray;
+mod region;
+mod settings;
+mod window;
+
+pub use error::{GridError, GridSettingsError};
+pub use grid::{GridMemory, OccupancyGrid};
+pub use index::{CellIndex, CellRect, WindowGeometry, WindowKey};
+pub use insert::InsertStats;
+pub use log_odds::{LogOddsModel, UNOBSERVED};
+pub use ray::CellRay;
+pub use region::LocalRaster;
+pub use settings::{GridConfig, GridSettings};
+pub use window::WindowInfo;
+
+pub(crate) use insert::ScanScratch;

@@ -1,0 +1,105 @@
+use std::collections::HashMap;
+
+use crate::geom::CellState;
+
+use super::window::Window;
+use super::{
+    CellIndex, GridConfig, ScanScratch, WindowGeometry, WindowInfo, WindowKey, UNOBSERVED,
+};
+
+/// The occupancy grid: log-odds cells in square windows, created on first touch in a hash map
+/// keyed by the window's integer coordinates, so the map grows wherever the robot goes and
+/// windows far from it can drop their cells.
+#[derive(Clone, Debug)]
+pub struct OccupancyGrid {
+    pub(super) config: GridConfig,
+    pub(super) windows: HashMap<WindowKey, Window>,
+    /// Reused by every insertion so that steady-state insertion does not allocate.
+    pub(super) scratch: ScanScratch,
+}
+
+/// How much memory the grid's cells take.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct GridMemory {
+    /// Windows ever touched, with or without cells now.
+    pub windows_total: usize,
+    /// Windows holding their cells now.
+    pub windows_with_grid: usize,
+    /// Bytes of cells held now (cell storage only, not the hash map's own overhead).
+    pub grid_bytes: usize,
+    /// Bytes the cells of every window touched would take if none were dropped.
+    pub grid_bytes_full: usize,
+}
+
+impl OccupancyGrid {
+    pub fn new(config: GridConfig) -> Self {
+        Self {
+            config,
+            windows: HashMap::new(),
+            scratch: ScanScratch::default(),
+        }
+    }
+
+    pub fn config(&self) -> &GridConfig {
+        &self.config
+    }
+
+    pub fn geometry(&self) -> &WindowGeometry {
+        &self.config.geometry
+    }
+
+    /// A cell's quantized log-odds; [`UNOBSERVED`] where never observed or dropped.
+    pub fn log_odds(&self, cell: CellIndex) -> i16 {
+        let geometry = &self.config.geometry;
+        self.windows
+            .get(&geometry.window_of(cell))
+            .and_then(Window::cells)
+            .and_then(|cells| cells.get(geometry.offset_in_window(cell)).copied())
+            .unwrap_or(UNOBSERVED)
+    }
+
+    /// A cell's state for thinning.
+    pub fn state(&self, cell: CellIndex) -> CellState {
+        self.config.model.state(self.log_odds(cell))
+    }
+
+    /// A cell's occupancy probability, or `None` where never observed or dropped.
+    pub fn probability(&self, cell: CellIndex) -> Option<f64> {
+        self.config.model.probability(self.log_odds(cell))
+    }
+
+    /// Drops the cells of every window farther than `keep_radius_m` from `point_in_world`
+    /// (distance to the nearest point of the window); returns how many windows dropped them.
+    pub fn evict_far_from(&mut self, point_in_world: [f64; 2], keep_radius_m: f64) -> usize {
+        let geometry = self.config.geometry;
+        // Counting only: the order of this walk reaches no output.
+        self.windows
+            .iter_mut()
+            .filter(|(key, _)| geometry.distance_to_window(point_in_world, **key) > keep_radius_m)
+            .map(|(_, window)| usize::from(window.drop_cells()))
+            .sum()
+    }
+
+    pub fn memory(&self) -> GridMemory {
+        let windows_total = self.windows.len();
+        let windows_with_grid = self
+            .windows
+            .values()
+            .filter(|w| w.cells().is_some())
+            .count();
+        let window_bytes = self.config.geometry.cells_per_window() * std::mem::size_of::<i16>();
+        GridMemory {
+            windows_total,
+            windows_with_grid,
+            grid_bytes: windows_with_grid * window_bytes,
+            grid_bytes_full: windows_total * window_bytes,
+        }
+    }
+
+    /// Every window touched, sorted by key.
+    pub fn windows(&self) -> Vec<WindowInfo> {
+        let mut infos: Vec<WindowInfo> = self.windows.iter().map(|(k, w)| w.info(*k)).collect();
+        infos.sort_unstable_by_key(|info| info.key);
+        infos
+    }
+}

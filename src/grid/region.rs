@@ -1,0 +1,150 @@
+//! Extraction of a rectangle of cells as bit rasters, the input of thinning.
+
+use crate::geom::{CellState, RasterFrame};
+use crate::io::MAX_RASTER_CELLS;
+use crate::thinning::BitGrid;
+
+use super::{CellIndex, CellRect, GridError, OccupancyGrid};
+
+/// A rectangle of the grid as three bit rasters in image order (row 0 = top = largest y).
+/// Every cell is set in exactly one of `free`, `occupied` and `unknown`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LocalRaster {
+    /// Where the raster lies in the world.
+    pub frame: RasterFrame,
+    /// The grid cells it covers: column 0 is `cells.min.x`, row 0 is `cells.max.y`.
+    pub cells: CellRect,
+    pub free: BitGrid,
+    pub occupied: BitGrid,
+    /// Cells never observed, dropped, or between the thresholds.
+    pub unknown: BitGrid,
+}
+
+impl LocalRaster {
+    /// The grid cell at (`col`, `row`) of the raster.
+    pub fn cell_at(&self, col: usize, row: usize) -> CellIndex {
+        CellIndex::new(self.cells.min.x + col as i64, self.cells.max.y - row as i64)
+    }
+
+    /// The state at (`col`, `row`), `None` outside the raster.
+    pub fn state(&self, col: usize, row: usize) -> Option<CellState> {
+        if self.free.get(col, row) {
+            Some(CellState::Free)
+        } else if self.occupied.get(col, row) {
+            Some(CellState::Occupied)
+        } else if self.unknown.get(col, row) {
+            Some(CellState::Unknown)
+        } else {
+            None
+        }
+    }
+
+    /// The raster as ASCII art: `#` occupied, `.` free, `?` unknown, one line a row.
+    pub fn to_ascii(&self) -> String {
+        let mut out = String::with_capacity((self.frame.width + 1) * self.frame.height);
+        for row in 0..self.frame.height {
+            for col in 0..self.frame.width {
+                out.push(match self.state(col, row) {
+                    Some(CellState::Free) => '.',
+                    Some(CellState::Occupied) => '#',
+                    _ => '?',
+                });
+            }
+            out.push('\n');
+        }
+        out
+    }
+}
+
+impl OccupancyGrid {
+    /// The cells from `min` to `max` (both included) as free, occupied and unknown rasters.
+    /// Window seams are invisible here: the raster is filled one window span of a row at a time.
+    pub fn region(&self, min: CellIndex, max: CellIndex) -> Result<LocalRaster, GridError> {
+        if min.x > max.x || min.y > max.y {
+            return Err(GridError::EmptyRegion { min, max });
+        }
+        let cells = CellRect { min, max };
+        let count = u128::from(cells.width()) * u128::from(cells.height());
+        if count > MAX_RASTER_CELLS as u128 {
+            return Err(GridError::RegionTooLarge {
+                min,
+                max,
+                cells: count,
+                limit: MAX_RASTER_CELLS,
+            });
+        }
+        let (width, height) = (cells.width() as usize, cells.height() as usize);
+        let mut free = BitGrid::new(width, height);
+        let mut occupied = BitGrid::new(width, height);
+        let mut unknown = BitGrid::new(width, height);
+        let geometry = &self.config.geometry;
+        let model = &self.config.model;
+        let window_cells = geometry.window_cells() as i64;
+        for row in 0..height {
+            let y = max.y - row as i64;
+            let mut col = 0;
+            while col < width {
+                let first = CellIndex::new(min.x + col as i64, y);
+                let span =
+                    ((window_cells - first.x.rem_euclid(window_cells)) as usize).min(width - col);
+                let offset = geometry.offset_in_window(first);
+                let values = self
+                    .windows
+                    .get(&geometry.window_of(first))
+                    .and_then(|w| w.cells())
+                    .and_then(|c| c.get(offset..offset + span));
+                match values {
+                    Some(values) => {
+                        let (free_row, occupied_row, unknown_row) = (
+                            free.row_words_mut(row),
+                            occupied.row_words_mut(row),
+                            unknown.row_words_mut(row),
+                        );
+                        for (i, &value) in values.iter().enumerate() {
+                            let c = col + i;
+                            let target = match model.state(value) {
+                                CellState::Free => &mut *free_row,
+                                CellState::Occupied => &mut *occupied_row,
+                                CellState::Unknown => &mut *unknown_row,
+                            };
+                            target[c / 64] |= 1 << (c % 64);
+                        }
+                    }
+                    None => {
+                        for c in col..col + span {
+                            unknown.row_words_mut(row)[c / 64] |= 1 << (c % 64);
+                        }
+                    }
+                }
+                col += span;
+            }
+        }
+        Ok(LocalRaster {
+            frame: RasterFrame {
+                width,
+                height,
+                resolution_m: geometry.cell_m(),
+                origin_m: [
+                    min.x as f64 * geometry.cell_m(),
+                    min.y as f64 * geometry.cell_m(),
+                ],
+            },
+            cells,
+            free,
+            occupied,
+            unknown,
+        })
+    }
+
+    /// The square of cells within `radius_m` of a world point (on each axis), for the local
+    /// region around the robot.
+    pub fn cells_around(&self, point_in_world: [f64; 2], radius_m: f64) -> CellRect {
+        let geometry = &self.config.geometry;
+        CellRect {
+            min: geometry
+                .cell_of_point([point_in_world[0] - radius_m, point_in_world[1] - radius_m]),
+            max: geometry
+                .cell_of_point([point_in_world[0] + radius_m, point_in_world[1] + radius_m]),
+        }
+    }
+}

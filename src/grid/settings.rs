@@ -1,0 +1,207 @@
+use serde::{Deserialize, Serialize};
+
+use super::{GridSettingsError, LogOddsModel, WindowGeometry};
+
+/// The occupancy grid's settings as written in scenario files; [`GridConfig::try_from`] checks them.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GridSettings {
+    /// Side of a square cell, metres (default: 0.1).
+    pub cell_m: f64,
+    /// Side of a square window, cells (default: 100, so 10 m windows at 0.1 m cells).
+    pub window_cells: u32,
+    /// Occupancy probability a hit moves a cell towards, per hit (default: 0.7, OctoMap's).
+    pub hit_probability: f64,
+    /// Occupancy probability a miss moves a cell towards, per miss (default: 0.4, OctoMap's).
+    pub miss_probability: f64,
+    /// Lowest occupancy probability a cell can hold, so that a wall can reappear quickly
+    /// (default: 0.12, OctoMap's).
+    pub clamp_min_probability: f64,
+    /// Highest occupancy probability a cell can hold, so that a moved obstacle can clear quickly
+    /// (default: 0.97, OctoMap's).
+    pub clamp_max_probability: f64,
+    /// A cell is free when its probability is below this (default: 0.45: one miss of 0.4 from the
+    /// unknown prior makes a cell free, so thinning sees free space from the first scan on).
+    pub free_below: f64,
+    /// A cell is occupied when its probability is above this (default: 0.55: one hit makes a cell
+    /// occupied). Cells in between, and cells never observed, are unknown.
+    pub occupied_above: f64,
+    /// How far a no-return beam clears free space, metres; it marks nothing (default: 4.0).
+    pub no_return_clear_m: f64,
+    /// Returns at or beyond this range are treated as no-returns, metres; the scan's own maximum
+    /// applies too, whichever is shorter (default: 8.0, just under the LMS200's 8.192 m).
+    pub max_range_m: f64,
+    /// Whether scan insertion drops the cells of windows far from the robot (default: true).
+    pub evict_far_windows: bool,
+    /// Windows farther than this from the robot drop their cells, metres; must cover the laser's
+    /// reach and the local region the caller thins (default: 20.0).
+    pub keep_radius_m: f64,
+}
+
+impl Default for GridSettings {
+    fn default() -> Self {
+        Self {
+            cell_m: 0.1,
+            window_cells: 100,
+            hit_probability: 0.7,
+            miss_probability: 0.4,
+            clamp_min_probability: 0.12,
+            clamp_max_probability: 0.97,
+            free_below: 0.45,
+            occupied_above: 0.55,
+            no_return_clear_m: 4.0,
+            max_range_m: 8.0,
+            evict_far_windows: true,
+            keep_radius_m: 20.0,
+        }
+    }
+}
+
+/// Checked grid settings: geometry, the quantized sensor model, and the range limits.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GridConfig {
+    pub geometry: WindowGeometry,
+    pub model: LogOddsModel,
+    pub no_return_clear_m: f64,
+    pub max_range_m: f64,
+    pub evict_far_windows: bool,
+    pub keep_radius_m: f64,
+    /// The settings these were checked from, for reports.
+    pub settings: GridSettings,
+}
+
+/// The longest beam, in cells, insertion accepts: it bounds the per-scan scratch raster
+/// ((2 · 2048 + 1)² bytes, 16 MB) whatever the settings say.
+const MAX_RANGE_CELLS: f64 = 2048.0;
+
+/// The largest window side, cells: 1024² cells of 2 bytes are 2 MB a window.
+const MAX_WINDOW_CELLS: u32 = 1024;
+
+fn check(
+    field: &'static str,
+    value: f64,
+    ok: bool,
+    bound: impl FnOnce() -> String,
+) -> Result<(), GridSettingsError> {
+    if ok && value.is_finite() {
+        Ok(())
+    } else {
+        Err(GridSettingsError {
+            field,
+            value,
+            bound: bound(),
+        })
+    }
+}
+
+impl TryFrom<GridSettings> for GridConfig {
+    type Error = GridSettingsError;
+
+    fn try_from(s: GridSettings) -> Result<Self, Self::Error> {
+        check(
+            "cell_m",
+            s.cell_m,
+            s.cell_m > 0.0 && s.cell_m <= 10.0,
+            || "a number in (0, 10] metres".into(),
+        )?;
+        let window_cells = f64::from(s.window_cells);
+        check(
+            "window_cells",
+            window_cells,
+            (1..=MAX_WINDOW_CELLS).contains(&s.window_cells),
+            || format!("an integer in [1, {MAX_WINDOW_CELLS}]"),
+        )?;
+        let p = s.hit_probability;
+        check("hit_probability", p, p > 0.5 && p < 1.0, || {
+            "a probability in (0.5, 1)".into()
+        })?;
+        let p = s.miss_probability;
+        check("miss_probability", p, p > 0.0 && p < 0.5, || {
+            "a probability in (0, 0.5)".into()
+        })?;
+        let p = s.clamp_min_probability;
+        check("clamp_min_probability", p, p > 0.0 && p < 0.5, || {
+            "a probability in (0, 0.5)".into()
+        })?;
+        let p = s.clamp_max_probability;
+        check("clamp_max_probability", p, p > 0.5 && p < 1.0, || {
+            "a probability in (0.5, 1)".into()
+        })?;
+        let p = s.free_below;
+        let lo = s.clamp_min_probability;
+        check("free_below", p, p > lo && p <= 0.5, || {
+            format!("a probability in (clamp_min_probability = {lo}, 0.5]")
+        })?;
+        let p = s.occupied_above;
+        let hi = s.clamp_max_probability;
+        check("occupied_above", p, p >= 0.5 && p < hi, || {
+            format!("a probability in [0.5, clamp_max_probability = {hi})")
+        })?;
+        let max_m = MAX_RANGE_CELLS * s.cell_m;
+        check(
+            "max_range_m",
+            s.max_range_m,
+            s.max_range_m > 0.0 && s.max_range_m <= max_m,
+            || format!("a range in (0, {max_m}] metres ({MAX_RANGE_CELLS} cells)"),
+        )?;
+        check(
+            "no_return_clear_m",
+            s.no_return_clear_m,
+            s.no_return_clear_m >= 0.0 && s.no_return_clear_m <= s.max_range_m,
+            || format!("a length in [0, max_range_m = {}] metres", s.max_range_m),
+        )?;
+        check(
+            "keep_radius_m",
+            s.keep_radius_m,
+            s.keep_radius_m >= s.max_range_m,
+            || format!("a radius ≥ max_range_m = {} metres", s.max_range_m),
+        )?;
+        Ok(Self {
+            geometry: WindowGeometry::new(s.cell_m, s.window_cells),
+            model: LogOddsModel::new(&s),
+            no_return_clear_m: s.no_return_clear_m,
+            max_range_m: s.max_range_m,
+            evict_far_windows: s.evict_far_windows,
+            keep_radius_m: s.keep_radius_m,
+            settings: s,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid() {
+        assert!(GridConfig::try_from(GridSettings::default()).is_ok());
+    }
+
+    #[test]
+    fn errors_name_field_and_bound() {
+        let bad = GridSettings {
+            keep_radius_m: 5.0,
+            ..GridSettings::default()
+        };
+        let err = GridConfig::try_from(bad).unwrap_err();
+        assert_eq!(err.field, "keep_radius_m");
+        assert_eq!(
+            err.to_string(),
+            "grid setting `keep_radius_m` = 5: expected a radius ≥ max_range_m = 8 metres"
+        );
+        let nan = GridSettings {
+            cell_m: f64::NAN,
+            ..GridSettings::default()
+        };
+        assert_eq!(GridConfig::try_from(nan).unwrap_err().field, "cell_m");
+    }
+
+    #[test]
+    fn unknown_fields_are_rejected() {
+        let parsed: Result<GridSettings, _> = ron::from_str("(cell_m: 0.05, cell_size: 1.0)");
+        assert!(parsed.is_err());
+        let parsed: GridSettings = ron::from_str("(cell_m: 0.05)").unwrap();
+        assert_eq!(parsed.cell_m, 0.05);
+        assert_eq!(parsed.window_cells, 100);
+    }
+}
