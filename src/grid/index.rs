@@ -48,12 +48,14 @@ impl CellRect {
         (self.min.x..=self.max.x).contains(&cell.x) && (self.min.y..=self.max.y).contains(&cell.y)
     }
 
+    /// Columns; saturates for rectangles spanning the whole i64 range.
     pub fn width(&self) -> u64 {
-        self.max.x.abs_diff(self.min.x) + 1
+        self.max.x.abs_diff(self.min.x).saturating_add(1)
     }
 
+    /// Rows; saturates for rectangles spanning the whole i64 range.
     pub fn height(&self) -> u64 {
-        self.max.y.abs_diff(self.min.y) + 1
+        self.max.y.abs_diff(self.min.y).saturating_add(1)
     }
 }
 

@@ -6,20 +6,20 @@
 //! thinning.
 
 mod error;
-mod grid;
 pub mod index;
 mod insert;
 pub mod log_odds;
+mod occupancy_grid;
 mod ray;
 mod region;
 mod settings;
 mod window;
 
 pub use error::{GridError, GridSettingsError};
-pub use grid::{GridMemory, OccupancyGrid};
 pub use index::{CellIndex, CellRect, WindowGeometry, WindowKey};
 pub use insert::InsertStats;
 pub use log_odds::{LogOddsModel, UNOBSERVED};
+pub use occupancy_grid::{GridMemory, OccupancyGrid};
 pub use ray::CellRay;
 pub use region::LocalRaster;
 pub use settings::{GridConfig, GridSettings};
