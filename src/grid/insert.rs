@@ -156,20 +156,19 @@ fn mark(scratch: &mut ScanScratch, start: [f64; 2], local: CellRect) {
     let cells = width * local.height() as usize;
     scratch.flags.clear();
     scratch.flags.resize(cells, 0);
-    let index = |c: CellIndex| (c.y - local.min.y) as usize * width + (c.x - local.min.x) as usize;
+    // The laser's cell, (0, 0) in `local`'s frame; every walk starts there.
+    let first = (-local.min.y) as usize * width + (-local.min.x) as usize;
+    let strides = [1, width as isize];
+    let flags = &mut scratch.flags;
     for &(end, hit) in &scratch.ends {
-        let mut last = None;
-        for cell in CellRay::new(start, end) {
-            // In bounds: a beam's cells lie between its first and last cell, both in `local`.
-            if let Some(flag) = scratch.flags.get_mut(index(cell)) {
+        // In bounds: a beam's cells lie between its first and last cell, both in `local`.
+        let last = CellRay::new(start, end).walk_offsets(first, strides, |offset| {
+            if let Some(flag) = flags.get_mut(offset) {
                 *flag |= MISS;
             }
-            last = Some(cell);
-        }
-        if let (true, Some(cell)) = (hit, last) {
-            if let Some(flag) = scratch.flags.get_mut(index(cell)) {
-                *flag |= HIT;
-            }
+        });
+        if let (true, Some(flag)) = (hit, flags.get_mut(last)) {
+            *flag |= HIT;
         }
     }
 }

@@ -4,7 +4,7 @@ use crate::geom::{CellState, RasterFrame};
 use crate::io::MAX_RASTER_CELLS;
 use crate::thinning::BitGrid;
 
-use super::{CellIndex, CellRect, GridError, OccupancyGrid};
+use super::{CellIndex, CellRect, GridError, LogOddsModel, OccupancyGrid, UNOBSERVED};
 
 /// A rectangle of the grid as three bit rasters in image order (row 0 = top = largest y).
 /// Every cell is set in exactly one of `free`, `occupied` and `unknown`.
@@ -56,6 +56,39 @@ impl LocalRaster {
     }
 }
 
+/// Sets the bits of `values` (cells from column `col` on) in the free, occupied and unknown rows,
+/// one destination word at a time and without a branch per cell.
+fn classify_span(model: &LogOddsModel, values: &[i16], col: usize, rows: [&mut [u64]; 3]) {
+    let [free_row, occupied_row, unknown_row] = rows;
+    // Free is `UNOBSERVED < value < free_below`: one unsigned comparison after moving the
+    // sentinel to zero.
+    let free_span = model.free_below.wrapping_sub(UNOBSERVED + 1) as u16;
+    let mut c = col;
+    let mut rest = values;
+    while !rest.is_empty() {
+        let shift = c % 64;
+        let (chunk, tail) = rest.split_at((64 - shift).min(rest.len()));
+        let (mut free, mut occupied) = (0u64, 0u64);
+        for (i, &value) in chunk.iter().enumerate() {
+            let is_free = (value.wrapping_sub(UNOBSERVED + 1) as u16) < free_span;
+            free |= u64::from(is_free) << i;
+            occupied |= u64::from(value > model.occupied_above) << i;
+        }
+        let span_mask = u64::MAX >> (64 - chunk.len());
+        if let (Some(f), Some(o), Some(u)) = (
+            free_row.get_mut(c / 64),
+            occupied_row.get_mut(c / 64),
+            unknown_row.get_mut(c / 64),
+        ) {
+            *f |= free << shift;
+            *o |= occupied << shift;
+            *u |= (!(free | occupied) & span_mask) << shift;
+        }
+        c += chunk.len();
+        rest = tail;
+    }
+}
+
 impl OccupancyGrid {
     /// The cells from `min` to `max` (both included) as free, occupied and unknown rasters.
     /// Window seams are invisible here: the raster is filled one window span of a row at a time.
@@ -93,26 +126,16 @@ impl OccupancyGrid {
                     .get(&geometry.window_of(first))
                     .and_then(|w| w.cells())
                     .and_then(|c| c.get(offset..offset + span));
+                let rows = [
+                    free.row_words_mut(row),
+                    occupied.row_words_mut(row),
+                    unknown.row_words_mut(row),
+                ];
                 match values {
-                    Some(values) => {
-                        let (free_row, occupied_row, unknown_row) = (
-                            free.row_words_mut(row),
-                            occupied.row_words_mut(row),
-                            unknown.row_words_mut(row),
-                        );
-                        for (i, &value) in values.iter().enumerate() {
-                            let c = col + i;
-                            let target = match model.state(value) {
-                                CellState::Free => &mut *free_row,
-                                CellState::Occupied => &mut *occupied_row,
-                                CellState::Unknown => &mut *unknown_row,
-                            };
-                            target[c / 64] |= 1 << (c % 64);
-                        }
-                    }
+                    Some(values) => classify_span(model, values, col, rows),
                     None => {
                         for c in col..col + span {
-                            unknown.row_words_mut(row)[c / 64] |= 1 << (c % 64);
+                            rows[2][c / 64] |= 1 << (c % 64);
                         }
                     }
                 }
