@@ -231,6 +231,21 @@ fn region_errors_name_the_region() {
     assert_eq!(unknown.unknown.count_ones(), 66 * 10);
     assert_eq!(unknown.frame.origin_m, [0.5, 0.0]);
     assert_eq!(unknown.cell_at(0, 0), CellIndex::new(5, 9));
+    let around = grid.cells_around([0.05, -0.05], 1.0);
+    assert_eq!(
+        (around.min, around.max),
+        (CellIndex::new(-10, -11), CellIndex::new(10, 9))
+    );
+}
+
+#[test]
+fn no_return_never_clears_beyond_the_scan_maximum() {
+    let mut grid = grid_with(0.1, 100, |s| s.no_return_clear_m = 4.0);
+    let mut short = scan(0.0, 0.0, vec![f64::INFINITY]);
+    short.max_range_m = 2.0;
+    grid.insert_scan(&Pose2::new(0.05, 0.05, 0.0), &short);
+    assert_eq!(grid.state(CellIndex::new(20, 0)), CellState::Free);
+    assert_eq!(grid.state(CellIndex::new(21, 0)), CellState::Unknown);
 }
 
 /// States of a rectangle of cells, drawn, with the layout in the message when they differ.
@@ -447,8 +462,8 @@ fn range_reading() -> impl Strategy<Value = f64> {
 }
 
 fn scan_at() -> impl Strategy<Value = (Pose2, LaserScan)> {
-    // Positions on a 1/64 m lattice: shifting them by whole dyadic cells is exact in f64, so the
-    // law can demand identical cells rather than identical up to rounding.
+    // Positions on a 1/64 m lattice, dyadic cells and the laser at the robot's origin: shifting
+    // is then exact in f64, so the law can demand identical cells, not identical up to rounding.
     (
         (-640i32..640, -640i32..640, -3.2f64..3.2),
         prop::collection::vec(range_reading(), 1..60),

@@ -51,8 +51,8 @@ impl OccupancyGrid {
     /// the end cell of a return takes a hit. Within one scan every cell is updated at most once,
     /// and a hit wins: a cell hit by any beam takes no miss from another. A range at or beyond the
     /// maximum (the scan's or `max_range_m`, whichever is shorter, infinity included) is a
-    /// no-return: it clears `no_return_clear_m` and marks nothing. NaN and negative ranges are
-    /// ignored: they are read errors, not evidence of free space.
+    /// no-return: it clears `no_return_clear_m` (at most that maximum) and marks nothing. NaN and
+    /// negative ranges are ignored: they are read errors, not evidence of free space.
     ///
     /// Beams are walked relative to the laser's cell, so the cells a scan touches shift exactly
     /// with the world, wherever the robot is. With `evict_far_windows` the windows beyond
@@ -82,23 +82,22 @@ impl OccupancyGrid {
             &mut self.scratch,
             &mut stats,
         );
-        let Some(local) = bounds else {
-            return stats;
-        };
-        mark(&mut self.scratch, start, local);
-        let (hits, misses) = apply(
-            &self.config,
-            &mut self.windows,
-            &self.scratch.flags,
-            base,
-            local,
-        );
-        stats.cells_hit = hits;
-        stats.cells_missed = misses;
-        stats.touched = Some(CellRect {
-            min: CellIndex::new(base.x + local.min.x, base.y + local.min.y),
-            max: CellIndex::new(base.x + local.max.x, base.y + local.max.y),
-        });
+        if let Some(local) = bounds {
+            mark(&mut self.scratch, start, local);
+            let (hits, misses) = apply(
+                &self.config,
+                &mut self.windows,
+                &self.scratch.flags,
+                base,
+                local,
+            );
+            stats.cells_hit = hits;
+            stats.cells_missed = misses;
+            stats.touched = Some(CellRect {
+                min: CellIndex::new(base.x + local.min.x, base.y + local.min.y),
+                max: CellIndex::new(base.x + local.max.x, base.y + local.max.y),
+            });
+        }
         if self.config.evict_far_windows {
             let keep_radius_m = self.config.keep_radius_m;
             stats.windows_dropped =
@@ -133,7 +132,8 @@ fn collect_ends(
             (range_m, true)
         } else {
             stats.beams_no_return += 1;
-            (config.no_return_clear_m, false)
+            // Never clear farther than the sensor could have seen.
+            (config.no_return_clear_m.min(max_range_m), false)
         };
         if !hit && length_m == 0.0 {
             continue;

@@ -26,7 +26,8 @@ pub struct GridSettings {
     /// A cell is occupied when its probability is above this (default: 0.55: one hit makes a cell
     /// occupied). Cells in between, and cells never observed, are unknown.
     pub occupied_above: f64,
-    /// How far a no-return beam clears free space, metres; it marks nothing (default: 4.0).
+    /// How far a no-return beam clears free space, metres, at most the scan's maximum range; it
+    /// marks nothing (default: 4.0).
     pub no_return_clear_m: f64,
     /// Returns at or beyond this range are treated as no-returns, metres; the scan's own maximum
     /// applies too, whichever is shorter (default: 8.0, just under the LMS200's 8.192 m).
