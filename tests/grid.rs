@@ -512,3 +512,37 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+
+    /// The region rasters agree with `state` cell by cell, across seams, and partition the cells.
+    #[test]
+    fn region_agrees_with_cell_states(
+        scans in prop::collection::vec(scan_at(), 1..4),
+        window_cells in 1u32..70,
+        corner in (-120i64..40, -120i64..40),
+        size in (1i64..140, 1i64..140),
+    ) {
+        let mut grid = grid_with(0.125, window_cells, |s| s.free_below = 0.35);
+        for (pose, laser) in &scans {
+            grid.insert_scan(pose, laser);
+        }
+        let min = CellIndex::new(corner.0, corner.1);
+        let max = CellIndex::new(corner.0 + size.0 - 1, corner.1 + size.1 - 1);
+        let raster = grid.region(min, max).expect("valid region");
+        let cells = (size.0 * size.1) as usize;
+        prop_assert_eq!(
+            raster.free.count_ones() + raster.occupied.count_ones() + raster.unknown.count_ones(),
+            cells
+        );
+        for row in 0..raster.frame.height {
+            for col in 0..raster.frame.width {
+                let cell = raster.cell_at(col, row);
+                prop_assert_eq!(raster.state(col, row), Some(grid.state(cell)));
+                let centre = raster.frame.cell_center_in_world(col, row);
+                prop_assert_eq!(grid.geometry().cell_of_point(centre), cell);
+            }
+        }
+    }
+}
