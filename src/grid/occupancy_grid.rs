@@ -10,7 +10,7 @@ use super::{
 /// The occupancy grid: log-odds cells in square windows, created on first touch in a hash map
 /// keyed by the window's integer coordinates, so the map grows wherever the robot goes and
 /// windows far from it can drop their cells.
-#[derive(Clone, Debug)]
+#[derive(Clone)]
 pub struct OccupancyGrid {
     pub(super) config: GridConfig,
     pub(super) windows: HashMap<WindowKey, Window>,
@@ -101,5 +101,15 @@ impl OccupancyGrid {
         let mut infos: Vec<WindowInfo> = self.windows.iter().map(|(k, w)| w.info(*k)).collect();
         infos.sort_unstable_by_key(|info| info.key);
         infos
+    }
+}
+
+/// A summary: the cells themselves would be megabytes, and the hash's order is not stable.
+impl std::fmt::Debug for OccupancyGrid {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("OccupancyGrid")
+            .field("settings", &self.config.settings)
+            .field("memory", &self.memory())
+            .finish_non_exhaustive()
     }
 }
