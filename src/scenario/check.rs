@@ -1,0 +1,337 @@
+//! Declarative checks: a metric, the graph it is measured on, and a bound.
+
+use std::fmt;
+
+use serde::{Deserialize, Serialize};
+
+/// The graphs a run measures, side by side.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GraphKind {
+    /// The incremental thinning graph, raw: the paper's method.
+    Thinning,
+    /// The thinning graph after the optional pruning stage.
+    Pruned,
+    /// The generalized Voronoi graph of the world's true geometry.
+    Gvg,
+    /// A brushfire GVD on the final occupancy grid.
+    GridGvd,
+}
+
+impl GraphKind {
+    pub const ALL: [GraphKind; 4] = [Self::Thinning, Self::Pruned, Self::Gvg, Self::GridGvd];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Thinning => "thinning",
+            Self::Pruned => "pruned",
+            Self::Gvg => "gvg",
+            Self::GridGvd => "grid_gvd",
+        }
+    }
+}
+
+/// What a check measures. Graph metrics take a [`GraphKind`]; run metrics do not.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Metric {
+    BoundaryEdges,
+    WeakMeetPoints,
+    IndentMeetPoints,
+    FrontierEndPoints,
+    Junctions,
+    EndPoints,
+    Cycles,
+    CycleRank,
+    /// 1 when a cycle of the graph winds around the named object, else 0.
+    LoopAround,
+    /// Hausdorff distance between the incremental graph and the batch thinning of the final grid, m.
+    HausdorffToBatchM,
+    CornerPrecision,
+    CornerRecall,
+    LandmarkDuplicates,
+    FeatureNodes,
+    PerScanMsP50,
+    PerScanMsP99,
+    /// The global topology's bytes over a full grid's bytes.
+    TopologyToGridRatio,
+    /// Node appearances and disappearances in areas already seen.
+    Flicker,
+    /// Scans after an environment change until the graph shows it (the dynamic scenarios).
+    ScansToFollowChange,
+}
+
+impl Metric {
+    /// Whether the metric is measured on one of the graphs.
+    pub fn is_graph_metric(self) -> bool {
+        matches!(
+            self,
+            Self::BoundaryEdges
+                | Self::WeakMeetPoints
+                | Self::IndentMeetPoints
+                | Self::FrontierEndPoints
+                | Self::Junctions
+                | Self::EndPoints
+                | Self::Cycles
+                | Self::CycleRank
+                | Self::LoopAround
+        )
+    }
+
+    /// The snake_case name used in files and reports.
+    pub fn name(self) -> String {
+        ron::to_string(&self).unwrap_or_default()
+    }
+}
+
+/// A bound on a measured value, inclusive.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Bound {
+    Equal(f64),
+    AtMost(f64),
+    AtLeast(f64),
+    Between(f64, f64),
+}
+
+impl Bound {
+    pub fn holds(self, measured: f64) -> bool {
+        match self {
+            Self::Equal(v) => measured == v,
+            Self::AtMost(v) => measured <= v,
+            Self::AtLeast(v) => measured >= v,
+            Self::Between(lo, hi) => (lo..=hi).contains(&measured),
+        }
+    }
+
+    fn values(self) -> Vec<f64> {
+        match self {
+            Self::Equal(v) | Self::AtMost(v) | Self::AtLeast(v) => vec![v],
+            Self::Between(lo, hi) => vec![lo, hi],
+        }
+    }
+}
+
+impl fmt::Display for Bound {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Equal(v) => write!(f, "= {v}"),
+            Self::AtMost(v) => write!(f, "<= {v}"),
+            Self::AtLeast(v) => write!(f, ">= {v}"),
+            Self::Between(lo, hi) => write!(f, "in [{lo}, {hi}]"),
+        }
+    }
+}
+
+/// One check as written in a scenario file, e.g.
+/// `(metric: boundary_edges, graph: gvg, bound: AtLeast(4))` or
+/// `(metric: loop_around, object: "O", bound: Equal(1))`.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CheckSpec {
+    pub metric: Metric,
+    /// The graph a graph metric is measured on (default: thinning); run metrics take none.
+    #[serde(default)]
+    pub graph: Option<GraphKind>,
+    /// The named world object, for `loop_around` (default: none).
+    #[serde(default)]
+    pub object: Option<String>,
+    pub bound: Bound,
+}
+
+/// A check that has been validated: the graph is set exactly for graph metrics.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Check {
+    pub metric: Metric,
+    pub graph: Option<GraphKind>,
+    pub object: Option<String>,
+    pub bound: Bound,
+}
+
+#[derive(Debug, PartialEq, thiserror::Error)]
+pub enum CheckError {
+    #[error("check {index} (`{metric}`): `graph` does not apply to a run metric")]
+    GraphOnRunMetric { index: usize, metric: String },
+    #[error("check {index} (`loop_around`): `object` is required, the name of a world object")]
+    MissingObject { index: usize },
+    #[error("check {index} (`{metric}`): `object` applies only to `loop_around`")]
+    ObjectOnOtherMetric { index: usize, metric: String },
+    #[error(
+        "check {index} (`{metric}`): bound values must be finite, with Between(lo, hi) lo <= hi"
+    )]
+    BadBound { index: usize, metric: String },
+}
+
+impl Check {
+    pub fn validate(index: usize, spec: &CheckSpec) -> Result<Check, CheckError> {
+        let metric = spec.metric.name();
+        let graph = match (spec.metric.is_graph_metric(), spec.graph) {
+            (true, graph) => Some(graph.unwrap_or(GraphKind::Thinning)),
+            (false, None) => None,
+            (false, Some(_)) => return Err(CheckError::GraphOnRunMetric { index, metric }),
+        };
+        match (spec.metric, &spec.object) {
+            (Metric::LoopAround, None) => return Err(CheckError::MissingObject { index }),
+            (Metric::LoopAround, Some(_)) | (_, None) => {}
+            (_, Some(_)) => return Err(CheckError::ObjectOnOtherMetric { index, metric }),
+        }
+        let values = spec.bound.values();
+        let ordered = !matches!(spec.bound, Bound::Between(lo, hi) if lo > hi);
+        if !values.iter().all(|v| v.is_finite()) || !ordered {
+            return Err(CheckError::BadBound { index, metric });
+        }
+        Ok(Check {
+            metric: spec.metric,
+            graph,
+            object: spec.object.clone(),
+            bound: spec.bound,
+        })
+    }
+
+    /// A name for tables: the metric, with the object for `loop_around`.
+    pub fn name(&self) -> String {
+        match &self.object {
+            Some(object) => format!("{}({object})", self.metric.name()),
+            None => self.metric.name(),
+        }
+    }
+
+    /// Judges a measurement; a metric the run could not measure fails.
+    pub fn judge(&self, measured: Option<f64>) -> CheckOutcome {
+        CheckOutcome {
+            name: self.name(),
+            graph: self.graph.map(GraphKind::name),
+            measured,
+            bound: self.bound.to_string(),
+            passed: measured.is_some_and(|m| self.bound.holds(m)),
+        }
+    }
+}
+
+/// One line of the report's `checks`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CheckOutcome {
+    pub name: String,
+    pub graph: Option<&'static str>,
+    /// None when the run could not measure it (which fails the check).
+    pub measured: Option<f64>,
+    pub bound: String,
+    pub passed: bool,
+}
+
+/// The check table `thinmap run` prints.
+pub fn format_table(outcomes: &[CheckOutcome]) -> String {
+    let rows: Vec<[String; 5]> = outcomes
+        .iter()
+        .map(|o| {
+            [
+                o.name.clone(),
+                o.graph.unwrap_or("-").to_owned(),
+                o.measured.map_or("not measured".into(), |m| {
+                    format!("{m:.4}")
+                        .trim_end_matches('0')
+                        .trim_end_matches('.')
+                        .to_owned()
+                }),
+                o.bound.clone(),
+                if o.passed { "pass" } else { "FAIL" }.to_owned(),
+            ]
+        })
+        .collect();
+    let header = ["check", "graph", "measured", "bound", "result"].map(String::from);
+    let mut widths = header.clone().map(|h| h.len());
+    for row in &rows {
+        for (w, cell) in widths.iter_mut().zip(row) {
+            *w = (*w).max(cell.chars().count());
+        }
+    }
+    let mut out = String::new();
+    for row in std::iter::once(&header).chain(&rows) {
+        let line: Vec<String> = row
+            .iter()
+            .zip(widths)
+            .map(|(cell, w)| format!("{cell:<w$}"))
+            .collect();
+        out.push_str(line.join("  ").trim_end());
+        out.push('\n');
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec(text: &str) -> CheckSpec {
+        // Scenario files are read with `implicit_some`, so `graph: gvg` needs no `Some(..)`.
+        ron::Options::default()
+            .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
+            .from_str(text)
+            .expect("test check parses")
+    }
+
+    #[test]
+    fn every_bound_can_fail() {
+        for (bound, pass, fail) in [
+            (Bound::Equal(0.0), 0.0, 1.0),
+            (Bound::AtMost(1.0), 1.0, 1.5),
+            (Bound::AtLeast(4.0), 4.0, 3.0),
+            (Bound::Between(1.0, 2.0), 2.0, 2.5),
+        ] {
+            assert!(bound.holds(pass), "{bound} should hold for {pass}");
+            assert!(!bound.holds(fail), "{bound} should fail for {fail}");
+        }
+    }
+
+    #[test]
+    fn graph_metrics_default_to_thinning_and_run_metrics_take_none() {
+        let c = Check::validate(0, &spec("(metric: boundary_edges, bound: Equal(0))")).unwrap();
+        assert_eq!(c.graph, Some(GraphKind::Thinning));
+        let c = Check::validate(0, &spec("(metric: per_scan_ms_p50, bound: AtMost(1))")).unwrap();
+        assert_eq!(c.graph, None);
+        let err = Check::validate(
+            2,
+            &spec("(metric: corner_recall, graph: gvg, bound: AtLeast(0.85))"),
+        );
+        assert!(matches!(
+            err,
+            Err(CheckError::GraphOnRunMetric { index: 2, .. })
+        ));
+    }
+
+    #[test]
+    fn loop_around_needs_an_object_and_bounds_must_be_sane() {
+        let err = Check::validate(0, &spec("(metric: loop_around, bound: Equal(1))"));
+        assert_eq!(err, Err(CheckError::MissingObject { index: 0 }));
+        let err = Check::validate(
+            0,
+            &spec("(metric: junctions, object: \"O\", bound: Equal(1))"),
+        );
+        assert!(matches!(err, Err(CheckError::ObjectOnOtherMetric { .. })));
+        let err = Check::validate(0, &spec("(metric: junctions, bound: Between(2, 1))"));
+        assert!(matches!(err, Err(CheckError::BadBound { .. })));
+    }
+
+    #[test]
+    fn unmeasured_fails_and_the_table_says_so() {
+        let c = Check::validate(
+            0,
+            &spec("(metric: loop_around, object: \"O\", bound: Equal(1))"),
+        )
+        .unwrap();
+        let outcomes = [c.judge(None), c.judge(Some(1.0))];
+        assert!(!outcomes[0].passed && outcomes[1].passed);
+        let table = format_table(&outcomes);
+        assert!(
+            table.contains("loop_around(O)  thinning  not measured  = 1    FAIL"),
+            "{table}"
+        );
+        assert!(table.lines().nth(2).unwrap().ends_with("pass"));
+    }
+
+    #[test]
+    fn unknown_metric_is_rejected_by_name() {
+        let err =
+            ron::from_str::<CheckSpec>("(metric: boundry_edges, bound: Equal(0))").unwrap_err();
+        assert!(err.to_string().contains("boundry_edges"), "{err}");
+    }
+}
