@@ -1,8 +1,50 @@
+//! `thinmap thin IN.pgm OUT.pgm [--bench N]`: the free space of an image thinned to its skeleton.
+
+use std::path::PathBuf;
 use std::process::ExitCode;
+use std::time::Instant;
+
+use anyhow::Context;
+use thinmap::io::{pgm, write_atomically};
+use thinmap::thinning::Thinner;
+
+/// Cells at or above this grey level (0-255 scale) are free, the foreground that is thinned.
+const FREE_THRESHOLD: u8 = 128;
 
 #[derive(Debug, clap::Args)]
-pub struct ThinArgs {}
+pub struct ThinArgs {
+    /// Input image, PGM (P5 or P2); cells ≥ 128 are free.
+    input: PathBuf,
+    /// Output image, P5: 255 for skeleton cells, 0 else.
+    output: PathBuf,
+    /// Also thin N times in-process and print `thinning_median_ms=X`, the median time of the
+    /// thinning alone (no file I/O).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    bench: Option<u32>,
+}
 
-pub fn run(_args: ThinArgs) -> anyhow::Result<ExitCode> {
-    anyhow::bail!("`thinmap thin` is not built yet")
+pub fn run(args: ThinArgs) -> anyhow::Result<ExitCode> {
+    let free = pgm::read_pgm(&args.input)?.threshold(FREE_THRESHOLD);
+    let mut thinner = Thinner::new();
+    let mut skeleton = free.clone();
+    thinner.thin_in_place(&mut skeleton);
+
+    if let Some(runs) = args.bench {
+        let mut grid = free.clone();
+        let mut times_ms: Vec<f64> = (0..runs)
+            .map(|_| {
+                grid.clone_from(&free);
+                let start = Instant::now();
+                thinner.thin_in_place(&mut grid);
+                start.elapsed().as_secs_f64() * 1e3
+            })
+            .collect();
+        times_ms.sort_by(f64::total_cmp);
+        let median_ms = times_ms[times_ms.len() / 2];
+        println!("thinning_median_ms={median_ms:.3}");
+    }
+
+    write_atomically(&args.output, &pgm::encode_bitgrid(&skeleton))
+        .with_context(|| format!("{}: cannot write the skeleton", args.output.display()))?;
+    Ok(ExitCode::SUCCESS)
 }
