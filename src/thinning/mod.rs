@@ -3,8 +3,8 @@
 
 mod bitgrid;
 mod reference;
+mod row_spans;
 mod thinner;
-mod word_mask;
 mod word_rule;
 
 pub use bitgrid::BitGrid;

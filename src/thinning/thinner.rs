@@ -1,6 +1,6 @@
 //! Fast Zhang-Suen: whole words at a time, revisiting only the words that can still change.
 
-use super::word_mask::WordMask;
+use super::row_spans::RowSpans;
 use super::word_rule::removable;
 use super::BitGrid;
 
@@ -19,7 +19,7 @@ pub fn thin(grid: &BitGrid) -> BitGrid {
 /// whole step is evaluated, as the paper's steps require. A cell's verdict in a step depends only
 /// on its 3 × 3 neighbourhood, so a word needs evaluating again only if cells were removed in or
 /// next to it since the last step of the same kind, that is in the previous two steps. Those
-/// words are tracked as [`WordMask`]s; thinning ends when two steps in a row remove nothing (the
+/// words are tracked as [`RowSpans`]s; thinning ends when two steps in a row remove nothing (the
 /// grid is then stable under both steps, as the paper's stopping rule requires).
 #[derive(Clone, Debug, Default)]
 pub struct Thinner {
@@ -31,9 +31,9 @@ pub struct Thinner {
     words_per_row: usize,
     height: usize,
     /// The words that lost cells in each of the last two steps (which is the newer alternates).
-    changed: [WordMask; 2],
+    changed: [RowSpans; 2],
     /// The words to evaluate in the current step.
-    dirty: WordMask,
+    dirty: RowSpans,
     /// The removed cells of the last two rows evaluated, by row parity, word by word: a row's
     /// removals are applied once the row below has been evaluated against the old cells.
     pending: [Vec<u64>; 2],
@@ -102,30 +102,41 @@ impl Thinner {
         }
     }
 
-    /// One Zhang-Suen step over the dirty words, recording removals in `changed[out]`;
-    /// whether any cell was removed.
+    /// One Zhang-Suen step over the dirty words, recording each row's removals in
+    /// `changed[out]`; whether any cell was removed.
     fn step<const STEP_TWO: bool>(&mut self, out: usize) -> bool {
         let stride = self.stride;
         let mut removed_any = false;
         for row in 0..self.height {
-            let pending = &mut self.pending[row % 2];
-            for word in self.dirty.words_in_row(row) {
-                let at = (row + 1) * stride + word + 1;
-                let centre = [self.cells[at - 1], self.cells[at], self.cells[at + 1]];
-                if centre[1] == 0 {
-                    continue;
+            let words = self.dirty.get(row);
+            let removed = if words.is_empty() {
+                0..0
+            } else {
+                // Padded row `row + 1` holds grid row `row`; grid word w is padded word w + 1,
+                // so the triple around grid word w starts at padded word w.
+                let base = (row + 1) * stride;
+                let (lo, n) = (words.start, words.len());
+                let above = &self.cells[base - stride + lo..base - stride + lo + n + 2];
+                let centre = &self.cells[base + lo..base + lo + n + 2];
+                let below = &self.cells[base + stride + lo..base + stride + lo + n + 2];
+                let pending = &mut self.pending[row % 2][words];
+                for (i, out) in pending.iter_mut().enumerate() {
+                    *out = removable::<STEP_TWO>(
+                        [above[i], above[i + 1], above[i + 2]],
+                        [centre[i], centre[i + 1], centre[i + 2]],
+                        [below[i], below[i + 1], below[i + 2]],
+                    );
                 }
-                let up = at - stride;
-                let down = at + stride;
-                let above = [self.cells[up - 1], self.cells[up], self.cells[up + 1]];
-                let below = [self.cells[down - 1], self.cells[down], self.cells[down + 1]];
-                let removed = removable::<STEP_TWO>(above, centre, below);
-                if removed != 0 {
-                    pending[word] = removed;
-                    self.changed[out].set(row, word);
-                    removed_any = true;
+                match pending.iter().position(|&w| w != 0) {
+                    Some(first) => {
+                        let last = pending.iter().rposition(|&w| w != 0).unwrap_or(first);
+                        lo + first..lo + last + 1
+                    }
+                    None => 0..0,
                 }
-            }
+            };
+            removed_any |= !removed.is_empty();
+            self.changed[out].set(row, removed);
             if row > 0 {
                 self.apply(row - 1, out);
             }
@@ -136,10 +147,11 @@ impl Thinner {
 
     /// Clears the cells of `row` removed in the current step.
     fn apply(&mut self, row: usize, out: usize) {
+        let words = self.changed[out].get(row);
         let start = (row + 1) * self.stride + 1;
-        let pending = &self.pending[row % 2];
-        for word in self.changed[out].words_in_row(row) {
-            self.cells[start + word] &= !pending[word];
+        let cells = &mut self.cells[start + words.start..start + words.end];
+        for (cell, &removed) in cells.iter_mut().zip(&self.pending[row % 2][words]) {
+            *cell &= !removed;
         }
     }
 }
