@@ -3,7 +3,8 @@
 
 mod bitgrid;
 mod reference;
-mod row_spans;
+mod strip_kernel;
+mod strip_spans;
 mod thinner;
 mod word_rule;
 

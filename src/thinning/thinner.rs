@@ -1,47 +1,63 @@
 //! Fast Zhang-Suen: whole words at a time, revisiting only the words that can still change.
 
-use super::row_spans::RowSpans;
-use super::word_rule::removable;
+use super::strip_kernel::StripKernel;
+use super::strip_spans::StripSpans;
 use super::BitGrid;
 
 /// Thins the set cells of `grid` to a skeleton; the same result as
 /// [`thin_reference`](super::thin_reference), cell for cell.
 pub fn thin(grid: &BitGrid) -> BitGrid {
     let mut skeleton = grid.clone();
-    Thinner::default().thin_in_place(&mut skeleton);
+    Thinner::new().thin_in_place(&mut skeleton);
     skeleton
 }
 
 /// Zhang-Suen thinning with its scratch buffers kept between calls, for thinning a local map on
 /// every scan without allocating.
 ///
-/// Each step evaluates [`removable`] on whole words and clears the removed cells only after the
-/// whole step is evaluated, as the paper's steps require. A cell's verdict in a step depends only
-/// on its 3 × 3 neighbourhood, so a word needs evaluating again only if cells were removed in or
-/// next to it since the last step of the same kind, that is in the previous two steps. Those
-/// words are tracked as [`RowSpans`]s; thinning ends when two steps in a row remove nothing (the
-/// grid is then stable under both steps, as the paper's stopping rule requires).
-#[derive(Clone, Debug, Default)]
+/// The grid is held strip by strip: a strip is the words with the same index in every row, a
+/// band 64 cells wide, stored top to bottom. Along a strip, the rows above and below a word are
+/// its neighbours in memory, so a stretch of a strip is evaluated as one vector loop even on a
+/// grid only a few words wide (a 200 × 200 local map has 4 strips of 200 words).
+///
+/// Each step evaluates the removal rule ([`word_rule`](super::word_rule)) on whole words and
+/// clears the removed cells only after the strip to the right has been evaluated against the old
+/// cells, so every cell sees the grid as it was when the step began, as the paper's steps
+/// require. A cell's verdict in a step depends only on its 3 × 3 neighbourhood, so a word needs
+/// evaluating again only if cells were removed in or next to it since the last step of the same
+/// kind, that is in the previous two steps; those rows are tracked per strip as
+/// [`StripSpans`]. Thinning ends when two steps in a row remove nothing: the grid is then stable
+/// under both steps, the paper's stopping rule.
+#[derive(Clone, Debug)]
 pub struct Thinner {
-    /// The grid with a zero word either side of each row and a zero row above and below, so
-    /// every word has eight neighbour words and cells outside the grid read as not free.
+    /// The grid strip after strip, with a zero strip either side and a zero word above and below
+    /// each strip, so every word has eight neighbour words and cells outside read as not free.
     cells: Vec<u64>,
-    /// Words per padded row: the grid's words per row + 2.
+    /// Words per padded strip: the grid's height + 2.
     stride: usize,
-    words_per_row: usize,
+    strips: usize,
     height: usize,
-    /// The words that lost cells in each of the last two steps (which is the newer alternates).
-    changed: [RowSpans; 2],
-    /// The words to evaluate in the current step.
-    dirty: RowSpans,
-    /// The removed cells of the last two rows evaluated, by row parity, word by word: a row's
-    /// removals are applied once the row below has been evaluated against the old cells.
+    /// The rows that lost cells in each of the last two steps (which one is newer alternates).
+    changed: [StripSpans; 2],
+    /// The rows to evaluate in the current step.
+    dirty: StripSpans,
+    /// The removed cells of the last two strips evaluated, by strip parity, row by row.
     pending: [Vec<u64>; 2],
+    kernel: StripKernel,
 }
 
 impl Thinner {
     pub fn new() -> Self {
-        Self::default()
+        Self {
+            cells: Vec::new(),
+            stride: 0,
+            strips: 0,
+            height: 0,
+            changed: Default::default(),
+            dirty: StripSpans::default(),
+            pending: Default::default(),
+            kernel: StripKernel::detect(),
+        }
     }
 
     /// Thins `grid` in place; the same result as [`thin`].
@@ -50,9 +66,9 @@ impl Thinner {
             return;
         }
         self.load(grid);
-        // Every word is unevaluated under both steps: mark all as changed twice.
-        for mask in &mut self.changed {
-            mask.reset(self.height, self.words_per_row, true);
+        // No word has been evaluated under either step: every row counts as changed twice.
+        for spans in &mut self.changed {
+            spans.reset(self.strips, self.height, true);
         }
         let mut newest = 1;
         let mut newest_removed = true;
@@ -60,7 +76,7 @@ impl Thinner {
         loop {
             let older = 1 - newest;
             self.dirty.dilate_union(&self.changed[0], &self.changed[1]);
-            self.changed[older].reset(self.height, self.words_per_row, false);
+            self.changed[older].reset(self.strips, self.height, false);
             let removed = if step_two {
                 self.step::<true>(older)
             } else {
@@ -76,57 +92,52 @@ impl Thinner {
         self.store(grid);
     }
 
-    /// Copies `grid` into the padded buffer.
+    /// Copies `grid` into the padded strips.
     fn load(&mut self, grid: &BitGrid) {
-        self.words_per_row = grid.words_per_row();
+        self.strips = grid.words_per_row();
         self.height = grid.height();
-        self.stride = self.words_per_row + 2;
+        self.stride = self.height + 2;
         self.cells.clear();
-        self.cells.resize(self.stride * (self.height + 2), 0);
+        self.cells.resize(self.stride * (self.strips + 2), 0);
         for row in 0..self.height {
-            let start = (row + 1) * self.stride + 1;
-            self.cells[start..start + self.words_per_row].copy_from_slice(grid.row_words(row));
+            for (strip, &word) in grid.row_words(row).iter().enumerate() {
+                self.cells[(strip + 1) * self.stride + row + 1] = word;
+            }
         }
         for pending in &mut self.pending {
             pending.clear();
-            pending.resize(self.words_per_row, 0);
+            pending.resize(self.height, 0);
         }
     }
 
-    /// Copies the padded buffer back into `grid`.
+    /// Copies the padded strips back into `grid`.
     fn store(&self, grid: &mut BitGrid) {
         for row in 0..self.height {
-            let start = (row + 1) * self.stride + 1;
-            grid.row_words_mut(row)
-                .copy_from_slice(&self.cells[start..start + self.words_per_row]);
+            for (strip, word) in grid.row_words_mut(row).iter_mut().enumerate() {
+                *word = self.cells[(strip + 1) * self.stride + row + 1];
+            }
         }
     }
 
-    /// One Zhang-Suen step over the dirty words, recording each row's removals in
+    /// One Zhang-Suen step over the dirty rows, recording each strip's removals in
     /// `changed[out]`; whether any cell was removed.
     fn step<const STEP_TWO: bool>(&mut self, out: usize) -> bool {
         let stride = self.stride;
         let mut removed_any = false;
-        for row in 0..self.height {
-            let words = self.dirty.get(row);
-            let removed = if words.is_empty() {
+        for strip in 0..self.strips {
+            let rows = self.dirty.get(strip);
+            let removed = if rows.is_empty() {
                 0..0
             } else {
-                // Padded row `row + 1` holds grid row `row`; grid word w is padded word w + 1,
-                // so the triple around grid word w starts at padded word w.
-                let base = (row + 1) * stride;
-                let (lo, n) = (words.start, words.len());
-                let above = &self.cells[base - stride + lo..base - stride + lo + n + 2];
-                let centre = &self.cells[base + lo..base + lo + n + 2];
-                let below = &self.cells[base + stride + lo..base + stride + lo + n + 2];
-                let pending = &mut self.pending[row % 2][words];
-                for (i, out) in pending.iter_mut().enumerate() {
-                    *out = removable::<STEP_TWO>(
-                        [above[i], above[i + 1], above[i + 2]],
-                        [centre[i], centre[i + 1], centre[i + 2]],
-                        [below[i], below[i + 1], below[i + 2]],
-                    );
-                }
+                // Padded strip `strip + 1` holds grid strip `strip`, and padded word r + 1 of it
+                // grid row r: the rows lo - 1 ..= hi of the grid are padded words lo .. hi + 2.
+                let (lo, n) = (rows.start, rows.len());
+                let at = |padded_strip: usize| padded_strip * stride + lo;
+                let west = &self.cells[at(strip)..at(strip) + n + 2];
+                let centre = &self.cells[at(strip + 1)..at(strip + 1) + n + 2];
+                let east = &self.cells[at(strip + 2)..at(strip + 2) + n + 2];
+                let pending = &mut self.pending[strip % 2][rows];
+                self.kernel.run::<STEP_TWO>(west, centre, east, pending);
                 match pending.iter().position(|&w| w != 0) {
                     Some(first) => {
                         let last = pending.iter().rposition(|&w| w != 0).unwrap_or(first);
@@ -136,22 +147,29 @@ impl Thinner {
                 }
             };
             removed_any |= !removed.is_empty();
-            self.changed[out].set(row, removed);
-            if row > 0 {
-                self.apply(row - 1, out);
+            self.changed[out].set(strip, removed);
+            // The strip to the left has served as this one's west neighbour: clear its cells.
+            if strip > 0 {
+                self.apply(strip - 1, out);
             }
         }
-        self.apply(self.height - 1, out);
+        self.apply(self.strips - 1, out);
         removed_any
     }
 
-    /// Clears the cells of `row` removed in the current step.
-    fn apply(&mut self, row: usize, out: usize) {
-        let words = self.changed[out].get(row);
-        let start = (row + 1) * self.stride + 1;
-        let cells = &mut self.cells[start + words.start..start + words.end];
-        for (cell, &removed) in cells.iter_mut().zip(&self.pending[row % 2][words]) {
+    /// Clears the cells of `strip` removed in the current step.
+    fn apply(&mut self, strip: usize, out: usize) {
+        let rows = self.changed[out].get(strip);
+        let start = (strip + 1) * self.stride + 1;
+        let cells = &mut self.cells[start + rows.start..start + rows.end];
+        for (cell, &removed) in cells.iter_mut().zip(&self.pending[strip % 2][rows]) {
             *cell &= !removed;
         }
+    }
+}
+
+impl Default for Thinner {
+    fn default() -> Self {
+        Self::new()
     }
 }
