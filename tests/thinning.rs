@@ -194,7 +194,11 @@ fn cli_thins_a_golden_input_to_its_skeleton() {
     let output = dir.path().join("skeleton.pgm");
     let golden = golden_dir();
     let run = thinmap(&[&golden.join("office_200.in.pgm"), &output]);
-    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
     let written = pgm::read_pgm(&output).expect("a PGM");
     assert!(written.pixels.iter().all(|&v| v == 0 || v == 255));
     let expected = read_free(&golden.join("office_200.zs.pgm"));

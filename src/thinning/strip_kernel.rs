@@ -6,7 +6,12 @@ use super::word_rule::removable;
 /// `west`, `centre` and `east` are three neighbouring strips, consecutive rows of them, each
 /// `out.len() + 2` words: the stretch with one row above and one below.
 #[inline(always)]
-fn removable_strip<const STEP_TWO: bool>(west: &[u64], centre: &[u64], east: &[u64], out: &mut [u64]) {
+fn removable_strip<const STEP_TWO: bool>(
+    west: &[u64],
+    centre: &[u64],
+    east: &[u64],
+    out: &mut [u64],
+) {
     let n = out.len();
     let (west, centre, east) = (&west[..n + 2], &centre[..n + 2], &east[..n + 2]);
     for (i, out) in out.iter_mut().enumerate() {
@@ -64,12 +69,22 @@ impl StripKernel {
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn removable_strip_avx2<const STEP_TWO: bool>(west: &[u64], centre: &[u64], east: &[u64], out: &mut [u64]) {
+fn removable_strip_avx2<const STEP_TWO: bool>(
+    west: &[u64],
+    centre: &[u64],
+    east: &[u64],
+    out: &mut [u64],
+) {
     removable_strip::<STEP_TWO>(west, centre, east, out)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
-fn removable_strip_avx512<const STEP_TWO: bool>(west: &[u64], centre: &[u64], east: &[u64], out: &mut [u64]) {
+fn removable_strip_avx512<const STEP_TWO: bool>(
+    west: &[u64],
+    centre: &[u64],
+    east: &[u64],
+    out: &mut [u64],
+) {
     removable_strip::<STEP_TWO>(west, centre, east, out)
 }

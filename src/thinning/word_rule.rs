@@ -112,9 +112,7 @@ mod tests {
                 let below = triple([(-1, n[5]), (0, n[4]), (1, n[3])]);
 
                 let count: u64 = n.iter().sum();
-                let transitions = (0..8)
-                    .filter(|&i| n[i] == 0 && n[(i + 1) % 8] == 1)
-                    .count();
+                let transitions = (0..8).filter(|&i| n[i] == 0 && n[(i + 1) % 8] == 1).count();
                 let (p2, p4, p6, p8) = (n[0], n[2], n[4], n[6]);
                 let common = (2..=6).contains(&count) && transitions == 1;
                 let one = common && p2 * p4 * p6 == 0 && p4 * p6 * p8 == 0;
