@@ -19,8 +19,10 @@
 //! one lane-wise formula:
 //!
 //! * ② S(p1) = 1, one 0→1 transition in the cycle p2, p3, …, p9, p2: the transitions are
-//!   `t_i = !n_i & n_{i+1}`; "exactly one `t_i`" is computed with two accumulators, `ones` (some
-//!   `t` seen) and `twos` (a second `t` seen): `twos |= ones & t; ones |= t`, then `ones & !twos`.
+//!   `t_i = !n_i & n_{i+1}` (indices mod 8). Two consecutive ones never both occur (`t_i` needs
+//!   `n_{i+1}` set, `t_{i+1}` needs it clear), so the pairs `u_j = t_{2j} | t_{2j+1}` count the
+//!   transitions exactly, and "exactly one `t_i`" is "exactly one of `u_0 … u_3`": some `u` set
+//!   and no two of them.
 //! * ① 2 ≤ N(p1) ≤ 6 is cheap *given* ②: one transition means the set neighbours form a single
 //!   cyclic run, 1 to 7 long. The run has at least two cells iff two cyclically adjacent
 //!   neighbours are both set, and at most six iff two cyclically adjacent ones are both clear.
@@ -48,14 +50,11 @@ pub(super) fn removable<const STEP_TWO: bool>(above: Triple, centre: Triple, bel
     let n = [p2, p3, p4, p5, p6, p7, p8, p9];
 
     // ② exactly one 0→1 transition around the cycle.
-    let mut ones = 0u64;
-    let mut twos = 0u64;
-    for i in 0..8 {
-        let t = !n[i] & n[(i + 1) % 8];
-        twos |= ones & t;
-        ones |= t;
-    }
-    let one_transition = ones & !twos;
+    let t = |i: usize| !n[i] & n[(i + 1) % 8];
+    let u = [t(0) | t(1), t(2) | t(3), t(4) | t(5), t(6) | t(7)];
+    let (first_half, second_half) = (u[0] | u[1], u[2] | u[3]);
+    let two_or_more = (u[0] & u[1]) | (u[2] & u[3]) | (first_half & second_half);
+    let one_transition = (first_half | second_half) & !two_or_more;
 
     // ① given ②: a run of at least two set and at least two clear neighbours.
     let mut adjacent_set = 0u64;
