@@ -173,3 +173,30 @@ impl Default for Thinner {
         Self::new()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::thinning::thin_reference;
+
+    #[test]
+    fn degenerate_grids_pass_through() {
+        for (w, h) in [(0, 0), (0, 3), (3, 0)] {
+            let grid = BitGrid::new(w, h);
+            assert_eq!(thin(&grid), grid);
+        }
+        let single = BitGrid::from_ascii("o", "o");
+        assert_eq!(thin(&single), single);
+    }
+
+    #[test]
+    fn full_grids_at_word_boundaries_match_the_reference() {
+        // Free cells touching the grid's edge see the outside as not free.
+        for width in [1, 2, 63, 64, 65, 128, 129] {
+            for height in [1, 2, 3, 7] {
+                let full = BitGrid::from_fn(width, height, |_, _| true);
+                assert_eq!(thin(&full), thin_reference(&full), "{width} x {height}");
+            }
+        }
+    }
+}
