@@ -13,21 +13,21 @@ pub fn thin(grid: &BitGrid) -> BitGrid {
 }
 
 /// Zhang-Suen thinning with its scratch buffers kept between calls, for thinning a local map on
-/// every scan without allocating.
+/// every scan: it allocates only when a grid is larger than any it thinned before.
 ///
 /// The grid is held strip by strip: a strip is the words with the same index in every row, a
 /// band 64 cells wide, stored top to bottom. Along a strip, the rows above and below a word are
 /// its neighbours in memory, so a stretch of a strip is evaluated as one vector loop even on a
 /// grid only a few words wide (a 200 × 200 local map has 4 strips of 200 words).
 ///
-/// Each step evaluates the removal rule ([`word_rule`](super::word_rule)) on whole words and
-/// clears the removed cells only after the strip to the right has been evaluated against the old
-/// cells, so every cell sees the grid as it was when the step began, as the paper's steps
-/// require. A cell's verdict in a step depends only on its 3 × 3 neighbourhood, so a word needs
-/// evaluating again only if cells were removed in or next to it since the last step of the same
-/// kind, that is in the previous two steps; those rows are tracked per strip as
-/// [`StripSpans`]. Thinning ends when two steps in a row remove nothing: the grid is then stable
-/// under both steps, the paper's stopping rule.
+/// Each step evaluates the removal rule (the conditions as word-wide boolean algebra, explained
+/// in `word_rule.rs`) on whole words, and clears the removed cells only after the strip to the
+/// right has been evaluated against the old cells, so every cell sees the grid as it was when the
+/// step began, as the paper's steps require. A cell's verdict in a step depends only on its 3 × 3
+/// neighbourhood, so a word needs evaluating again only if cells were removed in or next to it
+/// since the last step of the same kind, that is in the previous two steps; those rows are
+/// tracked as one range of rows a strip (`StripSpans`). Thinning ends when two steps in a row
+/// remove nothing: the grid is then stable under both steps, the paper's stopping rule.
 #[derive(Clone, Debug)]
 pub struct Thinner {
     /// The grid strip after strip, with a zero strip either side and a zero word above and below
