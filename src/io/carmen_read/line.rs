@@ -1,0 +1,341 @@
+//! One log line into one record: tokenising, counting and checking every field.
+
+use std::path::Path;
+use std::str::SplitAsciiWhitespace;
+
+use super::error::{CarmenError, FieldProblem, LineKind};
+use crate::geom::Pose2;
+
+const FLASER_LAYOUT: &str =
+    "FLASER n r1..rn x y theta odom_x odom_y odom_theta ipc_timestamp host logger_timestamp";
+const ROBOTLASER1_LAYOUT: &str = "ROBOTLASER1 type start_angle fov resolution max_range accuracy \
+     remission_mode n r1..rn m e1..em laser_x laser_y laser_theta robot_x robot_y robot_theta \
+     tv rv forward_safety side_safety turn_axis ipc_timestamp host logger_timestamp";
+const ODOM_LAYOUT: &str = "ODOM x y theta tv rv accel ipc_timestamp host logger_timestamp";
+const TRUEPOS_LAYOUT: &str = "TRUEPOS true_x true_y true_theta odom_x odom_y odom_theta \
+     ipc_timestamp host logger_timestamp";
+const PARAM_LAYOUT: &str = "PARAM name value [host timestamp]";
+
+/// A laser's own description of its beams (ROBOTLASER1 carries one; FLASER does not).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BeamGeometry {
+    pub start_angle_rad: f64,
+    pub angle_step_rad: f64,
+    pub max_range_m: f64,
+}
+
+/// A scan line as logged, before the log's settings give it angles and an offset.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RawScan {
+    pub time_s: f64,
+    pub ranges_m: Vec<f64>,
+    /// Where the laser was in the world, as logged (FLASER `x y theta`, ROBOTLASER1's laser pose).
+    pub world_from_laser: Pose2,
+    /// The robot's odometry pose, as logged in the scan line.
+    pub odom: Pose2,
+    /// ROBOTLASER1: its geometry and `robot_from_laser` (from its two poses). FLASER: none.
+    pub described: Option<(BeamGeometry, Pose2)>,
+}
+
+/// A pose with the time it was logged at.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TimedPose {
+    pub time_s: f64,
+    pub pose: Pose2,
+}
+
+/// The PARAM lines the reader uses; every other parameter is skipped.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LaserParam {
+    /// `robot_frontlaser_offset`: metres ahead of the robot's centre.
+    FrontOffsetM(f64),
+    /// `robot_frontlaser_side_offset`: metres to the left.
+    FrontSideOffsetM(f64),
+    /// `robot_frontlaser_angular_offset`: radians, counter-clockwise.
+    FrontAngularOffsetRad(f64),
+    /// `robot_front_laser_max`: metres.
+    FrontMaxRangeM(f64),
+    /// `laser_front_laser_resolution`: degrees.
+    FrontResolutionDeg(f64),
+}
+
+/// One parsed line.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Record {
+    Scan(RawScan),
+    Odom(TimedPose),
+    /// TRUEPOS: the simulator's true pose.
+    TruePos(TimedPose),
+    Param(LaserParam),
+    /// A PARAM the reader does not use.
+    OtherParam,
+}
+
+/// Parses a line whose tag is `kind` (`line` is the whole line, tag included).
+pub fn parse_record(
+    kind: LineKind,
+    text: &str,
+    path: &Path,
+    line: u64,
+) -> Result<Record, CarmenError> {
+    let mut c = Cursor {
+        text,
+        tokens: text.split_ascii_whitespace(),
+        field: 0,
+        total: text.split_ascii_whitespace().count(),
+        kind,
+        layout: match kind {
+            LineKind::Flaser => FLASER_LAYOUT,
+            LineKind::RobotLaser1 => ROBOTLASER1_LAYOUT,
+            LineKind::Odom => ODOM_LAYOUT,
+            LineKind::TruePos => TRUEPOS_LAYOUT,
+            LineKind::Param => PARAM_LAYOUT,
+        },
+        path,
+        line,
+    };
+    c.word()?;
+    match kind {
+        LineKind::Flaser => flaser(&mut c).map(Record::Scan),
+        LineKind::RobotLaser1 => robot_laser1(&mut c).map(Record::Scan),
+        LineKind::Odom => {
+            c.expect_total(10)?;
+            let pose = c.pose(["x", "y", "theta"])?;
+            for name in ["tv", "rv", "accel"] {
+                c.finite(name)?;
+            }
+            let time_s = c.finite("ipc_timestamp")?;
+            Ok(Record::Odom(TimedPose { time_s, pose }))
+        }
+        LineKind::TruePos => {
+            c.expect_total(10)?;
+            let pose = c.pose(["true_x", "true_y", "true_theta"])?;
+            c.pose(["odom_x", "odom_y", "odom_theta"])?;
+            let time_s = c.finite("ipc_timestamp")?;
+            Ok(Record::TruePos(TimedPose { time_s, pose }))
+        }
+        LineKind::Param => param(&mut c),
+    }
+}
+
+fn flaser(c: &mut Cursor) -> Result<RawScan, CarmenError> {
+    let n = c.count("num_readings", 1, 9)?;
+    c.expect_total(n + 11)?;
+    let ranges_m = c.ranges(n)?;
+    let world_from_laser = c.pose(["x", "y", "theta"])?;
+    let odom = c.pose(["odom_x", "odom_y", "odom_theta"])?;
+    let time_s = c.finite("ipc_timestamp")?;
+    Ok(RawScan {
+        time_s,
+        ranges_m,
+        world_from_laser,
+        odom,
+        described: None,
+    })
+}
+
+fn robot_laser1(c: &mut Cursor) -> Result<RawScan, CarmenError> {
+    // The remission count sits after the readings, so the total is checked in two steps.
+    c.expect_at_least(24)?;
+    c.word()?;
+    let start_angle_rad = c.finite("start_angle")?;
+    c.finite("fov")?;
+    let angle_step_rad = c.bounded("angular_resolution", "a step in (0, π]", |v| {
+        v > 0.0 && v <= std::f64::consts::PI
+    })?;
+    let max_range_m = c.bounded("maximum_range", "a range > 0", |v| v > 0.0)?;
+    c.finite("accuracy")?;
+    c.word()?;
+    let n = c.count("num_readings", 1, 15)?;
+    let ranges_m = c.ranges(n)?;
+    let m = c.count("num_remissions", 0, 14)?;
+    c.expect_total(n + m + 24)?;
+    for _ in 0..m {
+        c.finite("remission")?;
+    }
+    let world_from_laser = c.pose(["laser_x", "laser_y", "laser_theta"])?;
+    let world_from_robot = c.pose(["robot_x", "robot_y", "robot_theta"])?;
+    for name in ["tv", "rv", "forward_safety", "side_safety", "turn_axis"] {
+        c.finite(name)?;
+    }
+    let time_s = c.finite("ipc_timestamp")?;
+    let geometry = BeamGeometry {
+        start_angle_rad,
+        angle_step_rad,
+        max_range_m,
+    };
+    let robot_from_laser = world_from_robot.inverse().compose(&world_from_laser);
+    Ok(RawScan {
+        time_s,
+        ranges_m,
+        world_from_laser,
+        odom: world_from_robot,
+        described: Some((geometry, robot_from_laser)),
+    })
+}
+
+fn param(c: &mut Cursor) -> Result<Record, CarmenError> {
+    c.expect_at_least(3)?;
+    let name = c.word()?;
+    let make: fn(f64) -> LaserParam = match name {
+        "robot_frontlaser_offset" => LaserParam::FrontOffsetM,
+        "robot_frontlaser_side_offset" => LaserParam::FrontSideOffsetM,
+        "robot_frontlaser_angular_offset" => LaserParam::FrontAngularOffsetRad,
+        "robot_front_laser_max" => LaserParam::FrontMaxRangeM,
+        "laser_front_laser_resolution" => LaserParam::FrontResolutionDeg,
+        _ => return Ok(Record::OtherParam),
+    };
+    let value = match make(0.0) {
+        LaserParam::FrontMaxRangeM(_) => c.bounded("param_value", "a range > 0", |v| v > 0.0)?,
+        LaserParam::FrontResolutionDeg(_) => {
+            c.bounded("param_value", "degrees in (0, 180]", |v| v > 0.0 && v <= 180.0)?
+        }
+        _ => c.finite("param_value")?,
+    };
+    Ok(Record::Param(make(value)))
+}
+
+/// Walks a line's tokens, naming each field for the errors.
+struct Cursor<'a> {
+    text: &'a str,
+    tokens: SplitAsciiWhitespace<'a>,
+    /// Tokens taken so far (the next one is field `field + 1`).
+    field: usize,
+    total: usize,
+    kind: LineKind,
+    /// The line type's layout, for count errors.
+    layout: &'static str,
+    path: &'a Path,
+    line: u64,
+}
+
+impl<'a> Cursor<'a> {
+    fn count_error(&self, expected: usize) -> CarmenError {
+        CarmenError::FieldCount {
+            path: self.path.to_path_buf(),
+            line: self.line,
+            kind: self.kind,
+            found: self.total,
+            expected,
+            layout: self.layout,
+        }
+    }
+
+    fn expect_total(&self, expected: usize) -> Result<(), CarmenError> {
+        if self.total == expected {
+            Ok(())
+        } else {
+            Err(self.count_error(expected))
+        }
+    }
+
+    fn expect_at_least(&self, expected: usize) -> Result<(), CarmenError> {
+        if self.total >= expected {
+            Ok(())
+        } else {
+            Err(self.count_error(expected))
+        }
+    }
+
+    fn word(&mut self) -> Result<&'a str, CarmenError> {
+        self.field += 1;
+        // Totals are checked before fields are taken, so running out is a count error.
+        match self.tokens.next() {
+            Some(token) => Ok(token),
+            None => Err(self.count_error(self.field)),
+        }
+    }
+
+    fn bad(
+        &self,
+        token: &str,
+        name: &'static str,
+        problem: FieldProblem,
+        expected: &'static str,
+    ) -> CarmenError {
+        CarmenError::BadField {
+            path: self.path.to_path_buf(),
+            line: self.line,
+            column: token.as_ptr() as usize - self.text.as_ptr() as usize + 1,
+            kind: self.kind,
+            field: self.field,
+            name,
+            found: token.to_string(),
+            problem,
+            expected,
+        }
+    }
+
+    fn bounded(
+        &mut self,
+        name: &'static str,
+        expected: &'static str,
+        ok: impl Fn(f64) -> bool,
+    ) -> Result<f64, CarmenError> {
+        let token = self.word()?;
+        match token.parse::<f64>() {
+            Err(_) => Err(self.bad(token, name, FieldProblem::NotANumber, expected)),
+            Ok(v) if !v.is_finite() => Err(self.bad(token, name, FieldProblem::NotFinite, expected)),
+            Ok(v) if !ok(v) => Err(self.bad(token, name, FieldProblem::OutOfRange, expected)),
+            Ok(v) => Ok(v),
+        }
+    }
+
+    fn finite(&mut self, name: &'static str) -> Result<f64, CarmenError> {
+        self.bounded(name, "a finite number", |_| true)
+    }
+
+    fn pose(&mut self, names: [&'static str; 3]) -> Result<Pose2, CarmenError> {
+        Ok(Pose2::new(
+            self.finite(names[0])?,
+            self.finite(names[1])?,
+            self.finite(names[2])?,
+        ))
+    }
+
+    /// A count of items that must fit in the line with at least `after` more fields behind them,
+    /// checked before anything is allocated for them.
+    fn count(
+        &mut self,
+        name: &'static str,
+        min: usize,
+        after: usize,
+    ) -> Result<usize, CarmenError> {
+        let token = self.word()?;
+        let expected = if min == 0 {
+            "a whole number of items"
+        } else {
+            "a whole number of items, at least 1"
+        };
+        let n = match token.parse::<usize>() {
+            Ok(n) if n >= min => n,
+            Ok(_) => return Err(self.bad(token, name, FieldProblem::OutOfRange, expected)),
+            Err(_) => return Err(self.bad(token, name, FieldProblem::NotANumber, expected)),
+        };
+        let needed = self.field.saturating_add(n).saturating_add(after);
+        if needed > self.total {
+            return Err(self.count_error(needed));
+        }
+        Ok(n)
+    }
+
+    fn ranges(&mut self, n: usize) -> Result<Vec<f64>, CarmenError> {
+        let expected = "a range in metres, finite and >= 0";
+        let mut ranges_m = Vec::with_capacity(n);
+        for _ in 0..n {
+            let token = self.word()?;
+            let v = match token.parse::<f64>() {
+                Err(_) => return Err(self.bad(token, "range", FieldProblem::NotANumber, expected)),
+                Ok(v) => v,
+            };
+            if !v.is_finite() {
+                return Err(self.bad(token, "range", FieldProblem::NotFinite, expected));
+            }
+            if v < 0.0 {
+                return Err(self.bad(token, "range", FieldProblem::NegativeRange, expected));
+            }
+            ranges_m.push(v);
+        }
+        Ok(ranges_m)
+    }
+}
