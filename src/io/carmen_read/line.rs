@@ -188,7 +188,9 @@ fn param(c: &mut Cursor) -> Result<Record, CarmenError> {
     let value = match make(0.0) {
         LaserParam::FrontMaxRangeM(_) => c.bounded("param_value", "a range > 0", |v| v > 0.0)?,
         LaserParam::FrontResolutionDeg(_) => {
-            c.bounded("param_value", "degrees in (0, 180]", |v| v > 0.0 && v <= 180.0)?
+            c.bounded("param_value", "degrees in (0, 180]", |v| {
+                v > 0.0 && v <= 180.0
+            })?
         }
         _ => c.finite("param_value")?,
     };
@@ -275,7 +277,9 @@ impl<'a> Cursor<'a> {
         let token = self.word()?;
         match token.parse::<f64>() {
             Err(_) => Err(self.bad(token, name, FieldProblem::NotANumber, expected)),
-            Ok(v) if !v.is_finite() => Err(self.bad(token, name, FieldProblem::NotFinite, expected)),
+            Ok(v) if !v.is_finite() => {
+                Err(self.bad(token, name, FieldProblem::NotFinite, expected))
+            }
             Ok(v) if !ok(v) => Err(self.bad(token, name, FieldProblem::OutOfRange, expected)),
             Ok(v) => Ok(v),
         }

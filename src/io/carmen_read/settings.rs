@@ -123,7 +123,11 @@ impl TryFrom<LogSettings> for LogOptions {
             .transpose()?;
         let front_laser_offset_m = s
             .front_laser_offset_m
-            .map(|v| checked("front_laser_offset_m", v, "in [-10, 10]", |v| v.abs() <= 10.0))
+            .map(|v| {
+                checked("front_laser_offset_m", v, "in [-10, 10]", |v| {
+                    v.abs() <= 10.0
+                })
+            })
             .transpose()?;
         Ok(Self {
             poses: s.poses,
