@@ -3,6 +3,7 @@
 
 use criterion::{criterion_group, criterion_main};
 
+mod carmen;
 mod features;
 mod grid;
 mod sim;
@@ -15,6 +16,7 @@ criterion_group!(
     topology::benches,
     sim::benches,
     grid::benches,
-    features::benches
+    features::benches,
+    carmen::benches
 );
 criterion_main!(benches);

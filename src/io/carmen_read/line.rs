@@ -343,3 +343,120 @@ impl<'a> Cursor<'a> {
         Ok(ranges_m)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(text: &str) -> Result<Record, CarmenError> {
+        let tag = text.split_ascii_whitespace().next().unwrap();
+        parse_record(
+            LineKind::from_tag(tag).unwrap(),
+            text,
+            Path::new("t.log"),
+            7,
+        )
+    }
+
+    #[test]
+    fn flaser_fields_in_order() {
+        let r = parse("FLASER 2 1.5 81.83 0.1 0.2 0.3 1.1 1.2 1.3 5.5 nohost 5.6").unwrap();
+        assert_eq!(
+            r,
+            Record::Scan(RawScan {
+                time_s: 5.5,
+                ranges_m: vec![1.5, 81.83],
+                world_from_laser: Pose2::new(0.1, 0.2, 0.3),
+                odom: Pose2::new(1.1, 1.2, 1.3),
+                described: None,
+            })
+        );
+    }
+
+    #[test]
+    fn robotlaser1_fields_in_order() {
+        let text = "ROBOTLASER1 0 -1.5 3.0 0.5 8.1 0.01 0 2 1 2 1 9 \
+                    1 0 0 0.5 0 0 0.3 0.1 0 0 0 4.0 host 4.1";
+        let Record::Scan(scan) = parse(text).unwrap() else {
+            panic!("not a scan")
+        };
+        assert_eq!(scan.ranges_m, [1.0, 2.0]);
+        assert_eq!(scan.time_s, 4.0);
+        assert_eq!(scan.odom, Pose2::new(0.5, 0.0, 0.0));
+        let (geometry, robot_from_laser) = scan.described.unwrap();
+        assert_eq!(
+            geometry,
+            BeamGeometry {
+                start_angle_rad: -1.5,
+                angle_step_rad: 0.5,
+                max_range_m: 8.1
+            }
+        );
+        assert_eq!(robot_from_laser, Pose2::new(0.5, 0.0, 0.0));
+    }
+
+    #[test]
+    fn odom_truepos_and_param() {
+        assert_eq!(
+            parse("ODOM 1 2 3 0.1 0.2 0 9.5 h 9.5").unwrap(),
+            Record::Odom(TimedPose {
+                time_s: 9.5,
+                pose: Pose2::new(1.0, 2.0, 3.0)
+            })
+        );
+        assert_eq!(
+            parse("TRUEPOS 1 2 3 4 5 6 9.5 h 9.5").unwrap(),
+            Record::TruePos(TimedPose {
+                time_s: 9.5,
+                pose: Pose2::new(1.0, 2.0, 3.0)
+            })
+        );
+        assert_eq!(
+            parse("PARAM robot_frontlaser_offset -0.04 merci 1.0").unwrap(),
+            Record::Param(LaserParam::FrontOffsetM(-0.04))
+        );
+        assert_eq!(
+            parse("PARAM laser_front_laser_resolution 0.5").unwrap(),
+            Record::Param(LaserParam::FrontResolutionDeg(0.5))
+        );
+        assert_eq!(
+            parse("PARAM laser_front_laser_dev /dev/usb/ttyUSB1 merci 1.0").unwrap(),
+            Record::OtherParam
+        );
+    }
+
+    #[test]
+    fn errors_give_field_and_column() {
+        let err = parse("FLASER 2 1.5 -2 0 0 0 0 0 0 1 h 1").unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "t.log:7:14: FLASER field 4 (range) is `-2`: a negative range, \
+             expected a range in metres, finite and >= 0"
+        );
+        let err = parse("FLASER 99999999999 1").unwrap_err();
+        assert!(
+            matches!(err, CarmenError::FieldCount { found: 3, .. }),
+            "{err}"
+        );
+        let err = parse("FLASER 0 0 0 0 0 0 0 1 h 1").unwrap_err();
+        assert!(
+            matches!(
+                err,
+                CarmenError::BadField {
+                    problem: FieldProblem::OutOfRange,
+                    field: 2,
+                    ..
+                }
+            ),
+            "{err}"
+        );
+        let err = parse("ROBOTLASER1 0 -1.5 3.0 0 8.1 0.01 0 1 1 0 0 0 0 0 0 0 0 0 0 0 0 1 h 1");
+        assert!(matches!(
+            err,
+            Err(CarmenError::BadField {
+                name: "angular_resolution",
+                ..
+            })
+        ));
+    }
+}

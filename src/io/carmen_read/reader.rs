@@ -292,3 +292,33 @@ impl Iterator for CarmenReader<'_> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn interpolation_takes_the_short_way_across_pi() {
+        let at = |time_s, theta| TimedPose {
+            time_s,
+            pose: Pose2::new(0.0, 0.0, theta),
+        };
+        let mid = interpolate(at(0.0, PI - 0.1), at(1.0, -PI + 0.1), 0.5);
+        assert!((mid.theta.abs() - PI).abs() < 1e-12, "{mid:?}");
+        // Timestamps that do not bracket the scan (re-anchoring lines stamped 0) give the earlier.
+        let latest = interpolate(at(5.0, 0.3), at(0.0, 0.9), 5.0);
+        assert_eq!(latest.theta, 0.3);
+        let zeros = interpolate(at(0.0, 0.3), at(0.0, 0.9), 0.0);
+        assert_eq!(zeros.theta, 0.3);
+    }
+
+    #[test]
+    fn flaser_counts_and_steps() {
+        let deg = |d: f64| d.to_radians();
+        assert_eq!(flaser_beams(181, 0.0), (-PI / 2.0, deg(1.0)));
+        assert_eq!(flaser_beams(180, -1.0), (-1.0, deg(1.0)));
+        assert_eq!(flaser_beams(360, -1.0), (-1.0, deg(0.5)));
+        assert_eq!(flaser_beams(1, -1.0), (-PI / 2.0, 0.0));
+    }
+}
