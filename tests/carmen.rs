@@ -1,5 +1,5 @@
 //! CARMEN log reading: every line type, gzip, the beam conventions, malformed lines, and the real
-//! Intel and Freiburg 079 logs (each read whole: about 0.1-0.6 s per log in release).
+//! Intel and Freiburg 079 logs (each read whole: 0.2-0.4 s a log in release, measured).
 
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::io::Write;
@@ -436,4 +436,60 @@ fn raw_intel_log_has_13631_scans_with_odom_based_poses() {
     assert!(median_m < 0.005 && p95_m < 0.05, "{median_m} {p95_m}");
     let differ = gaps_m.iter().filter(|&&d| d > 1e-9).count();
     assert!(differ > 1000, "{differ}");
+}
+
+/// Distinct 5 cm cells hit by the returns (under 15 m) of every scan placed by its logged pose
+/// and laser offset, the beams turned by `turn_deg` and the laser moved `ahead_m` further: the
+/// sharper the map, the fewer cells.
+fn map_cells(frames: &[SensorFrame], turn_deg: f64, ahead_m: f64) -> usize {
+    let mut cells = std::collections::BTreeSet::new();
+    let extra = thinmap::geom::Pose2::new(ahead_m, 0.0, turn_deg.to_radians());
+    for f in frames {
+        let world_from_laser = f
+            .corrected
+            .unwrap()
+            .compose(&f.scan.robot_from_laser)
+            .compose(&extra);
+        for (i, &r) in f.scan.ranges_m.iter().enumerate() {
+            if f.scan.is_return(r) && r < 15.0 {
+                let a = f.scan.beam_angle_rad(i);
+                let p = world_from_laser.transform_point([r * a.cos(), r * a.sin()]);
+                cells.insert(((p[0] / 0.05).floor() as i64, (p[1] / 0.05).floor() as i64));
+            }
+        }
+    }
+    cells.len()
+}
+
+/// The first beam of a 180-reading FLASER line at −90° is what the Intel corrected poses fit:
+/// the map is sharpest there (26,265 cells measured; 27,775 at −89.5°, 28,093 at −90.5°).
+/// About 0.5 s in release.
+#[test]
+fn intel_corrected_poses_fit_the_first_beam_at_minus_90() {
+    let intel = read_log(
+        &Path::new(DATA).join("intel/intel-corrected.log.gz"),
+        LogOptions::default(),
+    )
+    .unwrap();
+    let at = |turn_deg| map_cells(&intel.frames, turn_deg, 0.0);
+    let best = at(0.0);
+    assert!(best < at(0.5) && best < at(-0.5) && best < at(0.1) && best < at(-0.1));
+}
+
+/// FLASER `x y theta` is the laser's pose: the Freiburg 079 corrected poses, with the laser put
+/// exactly there, give the sharpest map (51,169 cells measured; 54,342 with PARAM's −0.04 m
+/// offset applied once more on top, 54,294 with it undone, 51,321 and 51,332 a centimetre either
+/// side). About 2.5 s in release.
+#[test]
+fn fr079_corrected_poses_are_laser_poses() {
+    let fr = read_log(
+        &Path::new(DATA).join("fr079/freiburg-079-corrected.log.gz"),
+        LogOptions::default(),
+    )
+    .unwrap();
+    assert!(fr.frames.iter().all(|f| f.scan.robot_from_laser.x == -0.04));
+    let at = |ahead_m| map_cells(&fr.frames, 0.0, ahead_m);
+    let best = at(0.0);
+    let others = [at(0.01), at(-0.01), at(0.04), at(-0.04)];
+    assert!(others.iter().all(|&n| best < n), "{best} {others:?}");
 }

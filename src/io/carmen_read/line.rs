@@ -29,7 +29,8 @@ pub struct BeamGeometry {
 pub struct RawScan {
     pub time_s: f64,
     pub ranges_m: Vec<f64>,
-    /// Where the laser was in the world, as logged (FLASER `x y theta`, ROBOTLASER1's laser pose).
+    /// Where the laser was in the world, as logged (FLASER `x y theta`, ROBOTLASER1's laser pose):
+    /// SLAM-corrected in a corrected log.
     pub world_from_laser: Pose2,
     /// The robot's odometry pose, as logged in the scan line.
     pub odom: Pose2,
@@ -169,6 +170,7 @@ fn robot_laser1(c: &mut Cursor) -> Result<RawScan, CarmenError> {
         time_s,
         ranges_m,
         world_from_laser,
+        // CARMEN's robot pose in a ROBOTLASER1 line is its odometry (thinmap's writer too).
         odom: world_from_robot,
         described: Some((geometry, robot_from_laser)),
     })

@@ -1,10 +1,12 @@
 use std::collections::BTreeMap;
 
+use serde::Serialize;
+
 use super::line::LaserParam;
 use crate::geom::Pose2;
 
 /// The front laser's PARAM lines, as far as the log has given them.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct LaserParams {
     /// `robot_frontlaser_offset`, metres ahead of the robot's centre (absent: 0).
     pub front_offset_m: Option<f64>,
@@ -43,7 +45,7 @@ impl LaserParams {
 
 /// What a read saw besides the frames: counts by line type, the log's time span, its laser
 /// parameters. Complete once the reader has returned its last frame.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct LogSummary {
     /// Lines read, blank and comment lines included.
     pub lines: u64,
