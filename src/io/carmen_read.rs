@@ -25,6 +25,7 @@
 //!   (corrected logs may carry only zeros).
 
 mod error;
+mod fields;
 mod line;
 mod reader;
 mod settings;

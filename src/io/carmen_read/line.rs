@@ -1,9 +1,9 @@
 //! One log line into one record: tokenising, counting and checking every field.
 
 use std::path::Path;
-use std::str::SplitAsciiWhitespace;
 
-use super::error::{CarmenError, FieldProblem, LineKind};
+use super::error::{CarmenError, LineKind};
+use super::fields::Cursor;
 use crate::geom::Pose2;
 
 const FLASER_LAYOUT: &str =
@@ -72,30 +72,22 @@ pub enum Record {
     OtherParam,
 }
 
-/// Parses a line whose tag is `kind` (`line` is the whole line, tag included).
+/// Parses `text`, line number `line` of `path`, whose tag is `kind` (`text` starts with it).
 pub fn parse_record(
     kind: LineKind,
     text: &str,
     path: &Path,
     line: u64,
 ) -> Result<Record, CarmenError> {
-    let mut c = Cursor {
-        text,
-        tokens: text.split_ascii_whitespace(),
-        field: 0,
-        total: text.split_ascii_whitespace().count(),
-        kind,
-        layout: match kind {
-            LineKind::Flaser => FLASER_LAYOUT,
-            LineKind::RobotLaser1 => ROBOTLASER1_LAYOUT,
-            LineKind::Odom => ODOM_LAYOUT,
-            LineKind::TruePos => TRUEPOS_LAYOUT,
-            LineKind::Param => PARAM_LAYOUT,
-        },
-        path,
-        line,
+    let layout = match kind {
+        LineKind::Flaser => FLASER_LAYOUT,
+        LineKind::RobotLaser1 => ROBOTLASER1_LAYOUT,
+        LineKind::Odom => ODOM_LAYOUT,
+        LineKind::TruePos => TRUEPOS_LAYOUT,
+        LineKind::Param => PARAM_LAYOUT,
     };
-    c.word()?;
+    let mut c = Cursor::new(kind, layout, text, path, line);
+    c.word()?; // the tag
     match kind {
         LineKind::Flaser => flaser(&mut c).map(Record::Scan),
         LineKind::RobotLaser1 => robot_laser1(&mut c).map(Record::Scan),
@@ -138,7 +130,7 @@ fn flaser(c: &mut Cursor) -> Result<RawScan, CarmenError> {
 fn robot_laser1(c: &mut Cursor) -> Result<RawScan, CarmenError> {
     // The remission count sits after the readings, so the total is checked in two steps.
     c.expect_at_least(24)?;
-    c.word()?;
+    c.word()?; // laser_type
     let start_angle_rad = c.finite("start_angle")?;
     c.finite("fov")?;
     let angle_step_rad = c.bounded("angular_resolution", "a step in (0, π]", |v| {
@@ -146,7 +138,7 @@ fn robot_laser1(c: &mut Cursor) -> Result<RawScan, CarmenError> {
     })?;
     let max_range_m = c.bounded("maximum_range", "a range > 0", |v| v > 0.0)?;
     c.finite("accuracy")?;
-    c.word()?;
+    c.word()?; // remission_mode
     let n = c.count("num_readings", 1, 15)?;
     let ranges_m = c.ranges(n)?;
     let m = c.count("num_remissions", 0, 14)?;
@@ -199,156 +191,10 @@ fn param(c: &mut Cursor) -> Result<Record, CarmenError> {
     Ok(Record::Param(make(value)))
 }
 
-/// Walks a line's tokens, naming each field for the errors.
-struct Cursor<'a> {
-    text: &'a str,
-    tokens: SplitAsciiWhitespace<'a>,
-    /// Tokens taken so far (the next one is field `field + 1`).
-    field: usize,
-    total: usize,
-    kind: LineKind,
-    /// The line type's layout, for count errors.
-    layout: &'static str,
-    path: &'a Path,
-    line: u64,
-}
-
-impl<'a> Cursor<'a> {
-    fn count_error(&self, expected: usize) -> CarmenError {
-        CarmenError::FieldCount {
-            path: self.path.to_path_buf(),
-            line: self.line,
-            kind: self.kind,
-            found: self.total,
-            expected,
-            layout: self.layout,
-        }
-    }
-
-    fn expect_total(&self, expected: usize) -> Result<(), CarmenError> {
-        if self.total == expected {
-            Ok(())
-        } else {
-            Err(self.count_error(expected))
-        }
-    }
-
-    fn expect_at_least(&self, expected: usize) -> Result<(), CarmenError> {
-        if self.total >= expected {
-            Ok(())
-        } else {
-            Err(self.count_error(expected))
-        }
-    }
-
-    fn word(&mut self) -> Result<&'a str, CarmenError> {
-        self.field += 1;
-        // Totals are checked before fields are taken, so running out is a count error.
-        match self.tokens.next() {
-            Some(token) => Ok(token),
-            None => Err(self.count_error(self.field)),
-        }
-    }
-
-    fn bad(
-        &self,
-        token: &str,
-        name: &'static str,
-        problem: FieldProblem,
-        expected: &'static str,
-    ) -> CarmenError {
-        CarmenError::BadField {
-            path: self.path.to_path_buf(),
-            line: self.line,
-            column: token.as_ptr() as usize - self.text.as_ptr() as usize + 1,
-            kind: self.kind,
-            field: self.field,
-            name,
-            found: token.to_string(),
-            problem,
-            expected,
-        }
-    }
-
-    fn bounded(
-        &mut self,
-        name: &'static str,
-        expected: &'static str,
-        ok: impl Fn(f64) -> bool,
-    ) -> Result<f64, CarmenError> {
-        let token = self.word()?;
-        match token.parse::<f64>() {
-            Err(_) => Err(self.bad(token, name, FieldProblem::NotANumber, expected)),
-            Ok(v) if !v.is_finite() => {
-                Err(self.bad(token, name, FieldProblem::NotFinite, expected))
-            }
-            Ok(v) if !ok(v) => Err(self.bad(token, name, FieldProblem::OutOfRange, expected)),
-            Ok(v) => Ok(v),
-        }
-    }
-
-    fn finite(&mut self, name: &'static str) -> Result<f64, CarmenError> {
-        self.bounded(name, "a finite number", |_| true)
-    }
-
-    fn pose(&mut self, names: [&'static str; 3]) -> Result<Pose2, CarmenError> {
-        Ok(Pose2::new(
-            self.finite(names[0])?,
-            self.finite(names[1])?,
-            self.finite(names[2])?,
-        ))
-    }
-
-    /// A count of items that must fit in the line with at least `after` more fields behind them,
-    /// checked before anything is allocated for them.
-    fn count(
-        &mut self,
-        name: &'static str,
-        min: usize,
-        after: usize,
-    ) -> Result<usize, CarmenError> {
-        let token = self.word()?;
-        let expected = if min == 0 {
-            "a whole number of items"
-        } else {
-            "a whole number of items, at least 1"
-        };
-        let n = match token.parse::<usize>() {
-            Ok(n) if n >= min => n,
-            Ok(_) => return Err(self.bad(token, name, FieldProblem::OutOfRange, expected)),
-            Err(_) => return Err(self.bad(token, name, FieldProblem::NotANumber, expected)),
-        };
-        let needed = self.field.saturating_add(n).saturating_add(after);
-        if needed > self.total {
-            return Err(self.count_error(needed));
-        }
-        Ok(n)
-    }
-
-    fn ranges(&mut self, n: usize) -> Result<Vec<f64>, CarmenError> {
-        let expected = "a range in metres, finite and >= 0";
-        let mut ranges_m = Vec::with_capacity(n);
-        for _ in 0..n {
-            let token = self.word()?;
-            let v = match token.parse::<f64>() {
-                Err(_) => return Err(self.bad(token, "range", FieldProblem::NotANumber, expected)),
-                Ok(v) => v,
-            };
-            if !v.is_finite() {
-                return Err(self.bad(token, "range", FieldProblem::NotFinite, expected));
-            }
-            if v < 0.0 {
-                return Err(self.bad(token, "range", FieldProblem::NegativeRange, expected));
-            }
-            ranges_m.push(v);
-        }
-        Ok(ranges_m)
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::io::carmen_read::FieldProblem;
 
     fn parse(text: &str) -> Result<Record, CarmenError> {
         let tag = text.split_ascii_whitespace().next().unwrap();

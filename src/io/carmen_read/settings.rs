@@ -59,7 +59,8 @@ impl Default for LogSettings {
     }
 }
 
-/// Validated [`LogSettings`], angles in radians.
+/// Validated [`LogSettings`], angles in radians. `poses` is for the consumer: every frame carries
+/// both its odometry and its logged pose, and [`PoseSource::world_from_robot`] picks one.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LogOptions {
     pub poses: PoseSource,
