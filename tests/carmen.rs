@@ -493,3 +493,33 @@ fn fr079_corrected_poses_are_laser_poses() {
     let others = [at(0.01), at(-0.01), at(0.04), at(-0.04)];
     assert!(others.iter().all(|&n| best < n), "{best} {others:?}");
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(128))]
+
+    /// Any mix of the log's tokens, in any order, gives frames or an error: never a panic.
+    #[test]
+    fn scrambled_lines_never_panic(
+        lines in proptest::collection::vec(
+            proptest::collection::vec(
+                proptest::sample::select(vec![
+                    "FLASER", "ROBOTLASER1", "ODOM", "TRUEPOS", "PARAM", "NEFF", "#", "0", "1",
+                    "2", "3", "-1", "1e400", "nan", "-0.5", "81.83", "nohost",
+                    "robot_frontlaser_offset", "robot_front_laser_max", "18446744073709551616",
+                ]),
+                0..30,
+            ),
+            0..12,
+        ),
+        lenient in proptest::bool::ANY,
+    ) {
+        let text: String = lines.iter().map(|l| l.join(" ") + "\n").collect();
+        let options = LogOptions { lenient, ..LogOptions::default() };
+        if let Ok(log) = read_bytes(text.as_bytes(), options) {
+            proptest::prop_assert!(!log.frames.is_empty());
+            for f in &log.frames {
+                proptest::prop_assert!(f.scan.ranges_m.iter().all(|r| r.is_finite() && *r >= 0.0));
+            }
+        }
+    }
+}
