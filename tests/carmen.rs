@@ -523,3 +523,60 @@ proptest::proptest! {
         }
     }
 }
+
+/// The raw Intel log's odometry poses (the ODOM stream at each scan's time) against the 2,984
+/// ground-truth relations of Kümmerle et al. (2009): the data README gives 7.37 m / 39.2° mean
+/// error for raw odometry; these poses give 7.378 m / 39.34° (measured; the scan lines' own
+/// odometry fields give 7.370 m / 39.17°). About 0.4 s in release.
+#[test]
+fn raw_intel_odometry_matches_the_benchmark_relations() {
+    let options = LogOptions {
+        poses: PoseSource::Odometry,
+        ..LogOptions::default()
+    };
+    let log = read_log(&Path::new(DATA).join("intel/intel.clf.gz"), options).unwrap();
+    let micros = |t: f64| (t * 1e6).round() as i64;
+    let by_time: std::collections::BTreeMap<i64, thinmap::geom::Pose2> = log
+        .frames
+        .iter()
+        .map(|f| (micros(f.time_s), PoseSource::Odometry.world_from_robot(f)))
+        .collect();
+    let relations = std::fs::read_to_string(Path::new(DATA).join("intel/intel.relations")).unwrap();
+    let (mut n, mut sum_m, mut sum_rad) = (0usize, 0.0, 0.0);
+    for line in relations.lines() {
+        let v: Vec<f64> = line
+            .split_whitespace()
+            .map(|t| t.parse().unwrap())
+            .collect();
+        let (a, b) = (by_time[&micros(v[0])], by_time[&micros(v[1])]);
+        let moved = a.inverse().compose(&b);
+        sum_m += (moved.x - v[2]).hypot(moved.y - v[3]);
+        sum_rad += thinmap::geom::wrap_angle(moved.theta - v[7]).abs();
+        n += 1;
+    }
+    assert_eq!(n, 2984);
+    let (mean_m, mean_deg) = (sum_m / n as f64, (sum_rad / n as f64).to_degrees());
+    assert!((7.2..7.6).contains(&mean_m), "{mean_m}");
+    assert!((38.5..40.0).contains(&mean_deg), "{mean_deg}");
+}
+
+/// The raw Freiburg 079 log writes no PARAM lines: the laser's 0.04 m offset (data README) comes
+/// from the setting. About 0.3 s in release.
+#[test]
+fn raw_fr079_log_takes_the_laser_offset_from_the_settings() {
+    let settings = LogSettings {
+        front_laser_offset_m: Some(0.04),
+        ..LogSettings::default()
+    };
+    let options = LogOptions::try_from(settings).unwrap();
+    let log = read_log(&Path::new(DATA).join("fr079/fr079.clf.gz"), options).unwrap();
+    assert_eq!(log.frames.len(), 4934);
+    assert_eq!(log.summary.param_lines, 0);
+    let duration_s = log.summary.duration_s().unwrap();
+    assert!((1050.0..1070.0).contains(&duration_s), "{duration_s}");
+    for f in &log.frames {
+        assert_eq!(f.scan.robot_from_laser.x, 0.04);
+        assert_eq!(f.scan.ranges_m.len(), 360);
+        assert_eq!(f.scan.max_range_m, 80.0);
+    }
+}
