@@ -2,7 +2,7 @@
 //!
 //! Line types read: `FLASER` (old style: readings and two poses, no angles), `ROBOTLASER1`
 //! (self-describing angles, maximum range and laser pose), `ODOM`, `TRUEPOS` (thinmap's simulated
-//! logs: the true pose, given to the next scan) and `PARAM` (the front laser's offset, maximum and
+//! logs: the true pose, given to the scans after it until the next TRUEPOS) and `PARAM` (the front laser's offset, maximum and
 //! resolution). Other types (`NEFF`, `RLASER`, `SYNC`…) are skipped and counted by tag; `#` lines
 //! are comments.
 //!
