@@ -2,8 +2,8 @@
 //!
 //! Line types read: `FLASER` (old style: readings and two poses, no angles), `ROBOTLASER1`
 //! (self-describing angles, maximum range and laser pose), `ODOM`, `TRUEPOS` (thinmap's simulated
-//! logs: the true pose, given to the scans after it until the next TRUEPOS) and `PARAM` (the front laser's offset, maximum and
-//! resolution). Other types (`NEFF`, `RLASER`, `SYNC`…) are skipped and counted by tag; `#` lines
+//! logs: the true pose, given to the scans after it until the next TRUEPOS) and `PARAM` (the
+//! front laser's offset, maximum and resolution). Other types (`NEFF`, `RLASER`, `SYNC`…) are skipped and counted by tag; `#` lines
 //! are comments.
 //!
 //! Conventions, where the format leaves them open:
