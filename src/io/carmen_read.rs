@@ -3,8 +3,8 @@
 //! Line types read: `FLASER` (old style: readings and two poses, no angles), `ROBOTLASER1`
 //! (self-describing angles, maximum range and laser pose), `ODOM`, `TRUEPOS` (thinmap's simulated
 //! logs: the true pose, given to the scans after it until the next TRUEPOS) and `PARAM` (the
-//! front laser's offset, maximum and resolution). Other types (`NEFF`, `RLASER`, `SYNC`…) are skipped and counted by tag; `#` lines
-//! are comments.
+//! front laser's offset, maximum and resolution). Other types (`NEFF`, `RLASER`, `SYNC`…) are
+//! skipped and counted by tag; `#` lines are comments.
 //!
 //! Conventions, where the format leaves them open:
 //! - A FLASER line of 181 or 361 readings spans −90°..+90° inclusive. 180 or 360 readings are 1° or
