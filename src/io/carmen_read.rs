@@ -11,8 +11,8 @@
 //!   0.5° apart and start at `first_beam_angle_deg` (default −90°): CARMEN's own reader
 //!   (`carmen_laser_guess_fov`: "179 degrees, last beam ignored") reads them as a 181/361-beam scan
 //!   without its +90° beam. The logs' PARAM lines give no start angle (079 gives
-//!   `laser_front_laser_resolution 0.5`), but the Intel corrected poses do: its map is sharpest with
-//!   the first beam at −90°, worse at −89.5° (the centred fan) or −90.5° (tested).
+//!   `laser_front_laser_resolution 0.5`), but the Intel corrected poses do: its map is sharpest
+//!   with the first beam at −90°, worse at −89.5° (the centred fan) or −90.5° (tested).
 //! - FLASER `x y theta` is the laser's pose in the world (CARMEN's `laser_pose`); the robot's
 //!   logged (corrected) pose is that pose moved back by the PARAM laser offset, so the laser lands
 //!   where the log put it. The Freiburg 079 corrected log (`robot_frontlaser_offset -0.04`) agrees:
@@ -21,8 +21,8 @@
 //! - No-returns stay in the ranges as logged; [`LaserScan::is_return`](crate::frame::LaserScan)
 //!   decides with the maximum: ROBOTLASER1's own, else PARAM `robot_front_laser_max`, else
 //!   [`FLASER_DEFAULT_MAX_RANGE_M`], unless a setting overrides it.
-//! - Timestamps are the IPC timestamps; [`LogSummary::duration_s`] is `None` when they are all equal
-//!   (corrected logs may carry only zeros).
+//! - Timestamps are the IPC timestamps; [`LogSummary::duration_s`] is `None` when they are all
+//!   equal (corrected logs may carry only zeros).
 
 mod error;
 mod fields;
