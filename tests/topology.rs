@@ -1,1 +1,3 @@
-//! Integration tests: topology.
+//! Integration tests: topology (skeleton graphs, clearance, map_server maps, `thinmap graph`).
+
+mod laws;

@@ -1,0 +1,72 @@
+//! Douglas-Peucker polyline simplification.
+
+/// The points of `points` that Douglas-Peucker keeps at `tolerance`: the first and last always,
+/// and recursively the point farthest from the chord while it is farther than `tolerance`.
+/// A closed path (first == last) keeps its farthest point, so a loop stays a loop.
+pub fn douglas_peucker(points: &[[f64; 2]], tolerance: f64) -> Vec<[f64; 2]> {
+    if points.len() <= 2 {
+        return points.to_vec();
+    }
+    let mut keep = vec![false; points.len()];
+    keep[0] = true;
+    keep[points.len() - 1] = true;
+    let mut stack = vec![(0, points.len() - 1)];
+    while let Some((first, last)) = stack.pop() {
+        let farthest = (first + 1..last)
+            .map(|i| {
+                (
+                    i,
+                    distance_to_segment(points[i], points[first], points[last]),
+                )
+            })
+            .fold(None, |best: Option<(usize, f64)>, (i, d)| match best {
+                Some((_, bd)) if bd >= d => best,
+                _ => Some((i, d)),
+            });
+        if let Some((i, d)) = farthest {
+            if d > tolerance {
+                keep[i] = true;
+                stack.push((first, i));
+                stack.push((i, last));
+            }
+        }
+    }
+    points
+        .iter()
+        .zip(keep)
+        .filter_map(|(p, k)| k.then_some(*p))
+        .collect()
+}
+
+fn distance_to_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let length_sq = dx * dx + dy * dy;
+    let t = if length_sq > 0.0 {
+        (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / length_sq).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (p[0] - a[0] - t * dx).hypot(p[1] - a[1] - t * dy)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn keeps_corners_and_drops_collinear_points() {
+        let path = [[0.0, 0.0], [1.0, 0.0], [2.0, 0.1], [3.0, 0.0], [3.0, 2.0]];
+        assert_eq!(
+            douglas_peucker(&path, 0.5),
+            vec![[0.0, 0.0], [3.0, 0.0], [3.0, 2.0]]
+        );
+        assert_eq!(douglas_peucker(&path, 0.05).len(), 5);
+    }
+
+    #[test]
+    fn a_closed_loop_keeps_its_far_side() {
+        let square = [[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0], [0.0, 0.0]];
+        let kept = douglas_peucker(&square, 0.5);
+        assert!(kept.len() >= 3 && kept.contains(&[2.0, 2.0]));
+    }
+}
