@@ -1,3 +1,5 @@
 //! Integration tests: topology (skeleton graphs, clearance, map_server maps, `thinmap graph`).
 
+mod ascii;
+mod clearance;
 mod laws;
