@@ -3,3 +3,4 @@
 mod ascii;
 mod clearance;
 mod laws;
+mod map_server;

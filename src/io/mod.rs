@@ -1,6 +1,8 @@
-//! Files in and out: PGM images, and writing outputs safely.
+//! Files in and out: PGM images, map_server maps, graph JSON, and writing outputs safely.
 
 mod atomic;
+pub mod graph_json;
+pub mod map_server;
 pub mod pgm;
 
 pub use atomic::write_atomically;

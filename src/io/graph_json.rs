@@ -1,0 +1,203 @@
+//! `graph.json`: a topological graph in world metres, the format `thinmap graph` and
+//! `thinmap run` write.
+//!
+//! ```json
+//! {"resolution_m": 0.05, "origin": [x, y],
+//!  "nodes": [{"id", "kind", "x", "y", "clearance_m"}],
+//!  "edges": [{"id", "from", "to", "length_m", "min_clearance_m", "mean_clearance_m",
+//!             "polyline": [[x, y], ...]}]}
+//! ```
+//! Nodes and edges in id order, one to a line; every length and coordinate rounded to 0.1 mm
+//! ([`ROUNDING_M`]) so the bytes are the same on every machine. A clearance is `null` where it is
+//! infinite (a map with no obstacle).
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::topology::{component_count, Graph, NodeId, NodeKind};
+
+/// The step every length in the file is rounded to (m).
+pub const ROUNDING_M: f64 = 1e-4;
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GraphJson {
+    pub resolution_m: f64,
+    /// World position of the raster's lower-left corner (m).
+    pub origin: [f64; 2],
+    pub nodes: Vec<NodeJson>,
+    pub edges: Vec<EdgeJson>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct NodeJson {
+    pub id: u32,
+    pub kind: NodeKind,
+    pub x: f64,
+    pub y: f64,
+    pub clearance_m: Option<f64>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EdgeJson {
+    pub id: u32,
+    pub from: u32,
+    pub to: u32,
+    pub length_m: f64,
+    pub min_clearance_m: Option<f64>,
+    pub mean_clearance_m: Option<f64>,
+    pub polyline: Vec<[f64; 2]>,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum GraphJsonError {
+    #[error("{}: cannot read: {source}", path.display())]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{}:{line}:{column}: not a graph file: {source}", path.display())]
+    Parse {
+        path: PathBuf,
+        line: usize,
+        column: usize,
+        source: serde_json::Error,
+    },
+}
+
+fn round_m(value: f64) -> f64 {
+    let rounded = (value / ROUNDING_M).round() * ROUNDING_M;
+    // Print 0.3, not 0.30000000000000004, and never -0.
+    let rounded: f64 = format!("{rounded:.4}").parse().unwrap_or(rounded);
+    if rounded == 0.0 {
+        0.0
+    } else {
+        rounded
+    }
+}
+
+fn finite_m(value: f64) -> Option<f64> {
+    value.is_finite().then(|| round_m(value))
+}
+
+impl GraphJson {
+    pub fn from_graph(graph: &Graph) -> Self {
+        let point = |p: [f64; 2]| [round_m(p[0]), round_m(p[1])];
+        Self {
+            resolution_m: graph.frame.resolution_m,
+            origin: graph.frame.origin_m,
+            nodes: graph
+                .nodes
+                .iter()
+                .map(|n| NodeJson {
+                    id: n.id.0,
+                    kind: n.kind,
+                    x: round_m(n.position_m[0]),
+                    y: round_m(n.position_m[1]),
+                    clearance_m: finite_m(n.clearance_m),
+                })
+                .collect(),
+            edges: graph
+                .edges
+                .iter()
+                .map(|e| EdgeJson {
+                    id: e.id.0,
+                    from: e.from.0,
+                    to: e.to.0,
+                    length_m: round_m(e.length_m),
+                    min_clearance_m: finite_m(e.min_clearance_m),
+                    mean_clearance_m: finite_m(e.mean_clearance_m),
+                    polyline: e.polyline_m.iter().copied().map(point).collect(),
+                })
+                .collect(),
+        }
+    }
+
+    /// The file's text: a header line, then one node or edge a line.
+    pub fn to_json_string(&self) -> String {
+        let list = |items: Vec<String>| {
+            if items.is_empty() {
+                "[]".to_owned()
+            } else {
+                format!("[\n    {}\n  ]", items.join(",\n    "))
+            }
+        };
+        format!(
+            "{{\n  \"resolution_m\": {},\n  \"origin\": {},\n  \"nodes\": {},\n  \"edges\": {}\n}}\n",
+            compact(&self.resolution_m),
+            compact(&self.origin),
+            list(self.nodes.iter().map(compact).collect()),
+            list(self.edges.iter().map(compact).collect()),
+        )
+    }
+
+    /// Connected components, counting an isolated node as one.
+    pub fn component_count(&self) -> usize {
+        let ends = self.edges.iter().map(|e| (NodeId(e.from), NodeId(e.to)));
+        component_count(self.nodes.len(), ends)
+    }
+
+    /// E − V + C.
+    pub fn cycle_rank(&self) -> usize {
+        (self.edges.len() + self.component_count()).saturating_sub(self.nodes.len())
+    }
+}
+
+/// Compact JSON of one value; serializing these plain structs (no maps, no non-string keys)
+/// cannot fail.
+fn compact<T: Serialize>(value: &T) -> String {
+    serde_json::to_string(value).unwrap_or_default()
+}
+
+/// Reads a graph file.
+pub fn read_graph_json(path: &Path) -> Result<GraphJson, GraphJsonError> {
+    let text = std::fs::read_to_string(path).map_err(|source| GraphJsonError::Io {
+        path: path.to_owned(),
+        source,
+    })?;
+    parse_graph_json(&text, path)
+}
+
+/// Parses a graph file's text; `path` only names it in errors.
+pub fn parse_graph_json(text: &str, path: &Path) -> Result<GraphJson, GraphJsonError> {
+    serde_json::from_str(text).map_err(|source| GraphJsonError::Parse {
+        path: path.to_owned(),
+        line: source.line(),
+        column: source.column(),
+        source,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rounds_to_a_tenth_of_a_millimetre() {
+        assert_eq!(round_m(0.1 + 0.2), 0.3);
+        assert_eq!(round_m(1.234_56), 1.2346);
+        assert_eq!(round_m(-0.000_01).to_string(), "0");
+        assert_eq!(finite_m(f64::INFINITY), None);
+    }
+
+    #[test]
+    fn round_trips_and_names_bad_files() {
+        let graph = GraphJson {
+            resolution_m: 0.05,
+            origin: [-10.0, -10.0],
+            nodes: vec![NodeJson {
+                id: 0,
+                kind: NodeKind::Isolated,
+                x: 1.0,
+                y: 2.0,
+                clearance_m: None,
+            }],
+            edges: vec![],
+        };
+        let text = graph.to_json_string();
+        assert!(text.contains(r#"{"id":0,"kind":"isolated","x":1.0,"y":2.0,"clearance_m":null}"#));
+        assert_eq!(parse_graph_json(&text, Path::new("g.json")).unwrap(), graph);
+        let err = parse_graph_json("{\"nodes\": 3}", Path::new("g.json")).unwrap_err();
+        assert!(err.to_string().starts_with("g.json:1:"), "{err}");
+    }
+}
