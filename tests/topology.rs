@@ -2,5 +2,6 @@
 
 mod ascii;
 mod clearance;
+mod cli;
 mod laws;
 mod map_server;

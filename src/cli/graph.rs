@@ -1,8 +1,95 @@
+use std::path::PathBuf;
 use std::process::ExitCode;
 
-#[derive(Debug, clap::Args)]
-pub struct GraphArgs {}
+use anyhow::Context;
+use thinmap::geom::{CellState, RasterFrame};
+use thinmap::io::graph_json::GraphJson;
+use thinmap::io::map_server::load_map_server;
+use thinmap::io::{pgm, write_atomically};
+use thinmap::render::graph_svg;
+use thinmap::thinning::BitGrid;
+use thinmap::topology::{graph_of_free_space, NodeKind};
 
-pub fn run(_args: GraphArgs) -> anyhow::Result<ExitCode> {
-    anyhow::bail!("`thinmap graph` is not built yet")
+#[derive(Debug, clap::Args)]
+pub struct GraphArgs {
+    /// The map: a PGM image (cells ≥ 128 are free, the rest occupied; origin 0, 0) or a
+    /// map_server YAML (its resolution, origin and thresholds; only free cells are thinned,
+    /// only occupied cells limit clearance).
+    map: PathBuf,
+    /// Where to write the graph (graph.json format).
+    #[arg(long)]
+    json: PathBuf,
+    /// Also draw the map and the graph as SVG here.
+    #[arg(long)]
+    svg: Option<PathBuf>,
+    /// Cell size of a PGM map in metres (default: 1). A YAML map has its own.
+    #[arg(long, value_name = "M")]
+    resolution: Option<f64>,
+}
+
+pub fn run(args: GraphArgs) -> anyhow::Result<ExitCode> {
+    let (frame, cells) = read_map(&args)?;
+    let grid = |state: CellState| {
+        BitGrid::from_fn(frame.width, frame.height, |c, r| {
+            cells[r * frame.width + c] == state
+        })
+    };
+    let result = graph_of_free_space(&grid(CellState::Free), &grid(CellState::Occupied), &frame);
+    let graph = &result.graph;
+    let json = GraphJson::from_graph(graph).to_json_string();
+    write_atomically(&args.json, json.as_bytes())
+        .with_context(|| format!("cannot write {}", args.json.display()))?;
+    if let Some(svg_path) = &args.svg {
+        let svg = graph_svg(&frame, &cells, graph)?;
+        write_atomically(svg_path, svg.as_bytes())
+            .with_context(|| format!("cannot write {}", svg_path.display()))?;
+    }
+    println!(
+        "{} nodes ({} junctions, {} ends, {} isolated, {} rings), {} edges, cycle rank {}",
+        graph.nodes.len(),
+        graph.count_kind(NodeKind::Junction),
+        graph.count_kind(NodeKind::End),
+        graph.count_kind(NodeKind::Isolated),
+        graph.count_kind(NodeKind::Ring),
+        graph.edges.len(),
+        graph.cycle_rank()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The map's frame and cell states, from a map_server YAML or a PGM.
+fn read_map(args: &GraphArgs) -> anyhow::Result<(RasterFrame, Vec<CellState>)> {
+    let is_yaml = args
+        .map
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("yaml") || e.eq_ignore_ascii_case("yml"));
+    if is_yaml {
+        if args.resolution.is_some() {
+            anyhow::bail!(
+                "{}: --resolution is for PGM maps; a map_server YAML sets its own",
+                args.map.display()
+            );
+        }
+        let map = load_map_server(&args.map)?;
+        return Ok((map.frame, map.cells));
+    }
+    let resolution_m = args.resolution.unwrap_or(1.0);
+    if !(resolution_m > 0.0 && resolution_m.is_finite()) {
+        anyhow::bail!("--resolution {resolution_m}: expected a positive number of metres");
+    }
+    let free = pgm::read_pgm(&args.map)?.threshold(128);
+    let frame = RasterFrame {
+        width: free.width(),
+        height: free.height(),
+        resolution_m,
+        origin_m: [0.0, 0.0],
+    };
+    let cells = (0..frame.height)
+        .flat_map(|r| (0..frame.width).map(move |c| (c, r)))
+        .map(|(c, r)| match free.get(c, r) {
+            true => CellState::Free,
+            false => CellState::Occupied,
+        })
+        .collect();
+    Ok((frame, cells))
 }

@@ -8,9 +8,10 @@ use super::{ClearanceMap, Edge, EdgeId, Graph, Node, NodeId, NodeKind};
 use crate::geom::RasterFrame;
 use crate::thinning::BitGrid;
 
-/// Douglas-Peucker tolerance of edge polylines, in cells: half a cell keeps every bend the
-/// raster can resolve and drops the staircase of a straight diagonal run.
-pub const POLYLINE_TOLERANCE_CELLS: f64 = 0.5;
+/// Douglas-Peucker tolerance of edge polylines, in cells. A Zhang-Suen skeleton runs a slanted
+/// line as a staircase that strays up to about 0.7 cells from the straight line; one cell drops
+/// that noise and keeps every bend wider than a cell.
+pub const POLYLINE_TOLERANCE_CELLS: f64 = 1.0;
 
 const NO_NODE: usize = usize::MAX;
 
