@@ -22,30 +22,43 @@ pub struct ClearanceMap {
 /// Marks "no obstacle in this line or anywhere": larger than any squared distance in a raster of
 /// at most [`crate::io::MAX_RASTER_CELLS`] cells.
 const NO_OBSTACLE: u64 = u64::MAX;
+/// The same for the first pass's distances in rows, which saturate below it.
+const NO_OBSTACLE_ROWS: u32 = u32::MAX;
 
 impl ClearanceMap {
     /// The distance transform of `obstacles` on cells of `resolution_m` metres.
     pub fn from_obstacles(obstacles: &BitGrid, resolution_m: f64) -> Self {
         let (width, height) = (obstacles.width(), obstacles.height());
-        let mut distance_sq_cells = vec![NO_OBSTACLE; width * height];
+        // Pass 1, per column but swept row by row (contiguous, so it vectorises): the distance
+        // to the nearest obstacle in the same column, from above and then from below.
+        let mut vertical = vec![NO_OBSTACLE_ROWS; width * height];
         for row in 0..height {
             for col in 0..width {
-                if obstacles.get(col, row) {
-                    distance_sq_cells[row * width + col] = 0;
-                }
+                let i = row * width + col;
+                vertical[i] = if obstacles.get(col, row) {
+                    0
+                } else if row > 0 {
+                    vertical[i - width].saturating_add(1)
+                } else {
+                    NO_OBSTACLE_ROWS
+                };
             }
         }
-        let mut envelope = Envelope::with_capacity(width.max(height));
-        let mut line = vec![NO_OBSTACLE; height];
-        for col in 0..width {
-            for (row, value) in line.iter_mut().enumerate() {
-                *value = distance_sq_cells[row * width + col];
-            }
-            envelope.transform(&mut line);
-            for (row, &value) in line.iter().enumerate() {
-                distance_sq_cells[row * width + col] = value;
+        for row in (0..height.saturating_sub(1)).rev() {
+            let (upper, lower) = vertical.split_at_mut((row + 1) * width);
+            for (above, &below) in upper[row * width..].iter_mut().zip(&lower[..width]) {
+                *above = (*above).min(below.saturating_add(1));
             }
         }
+        // Pass 2, per row: the lower envelope of the parabolas rooted at each column.
+        let mut distance_sq_cells: Vec<u64> = vertical
+            .iter()
+            .map(|&d| match d {
+                NO_OBSTACLE_ROWS => NO_OBSTACLE,
+                d => u64::from(d) * u64::from(d),
+            })
+            .collect();
+        let mut envelope = Envelope::with_capacity(width);
         for row in distance_sq_cells.chunks_exact_mut(width.max(1)) {
             envelope.transform(row);
         }
@@ -91,18 +104,51 @@ impl ClearanceMap {
 }
 
 /// Scratch space for the 1-D transform: the parabolas of the lower envelope and where each one
-/// starts to be the lowest.
+/// starts to be the lowest, as an exact fraction (integer arithmetic: no division, no rounding).
 struct Envelope {
     sites: Vec<usize>,
-    starts: Vec<f64>,
+    starts: Vec<Crossing>,
     out: Vec<u64>,
+}
+
+/// The abscissa `numerator / denominator` (denominator > 0), or −∞ when the denominator is 0.
+#[derive(Clone, Copy)]
+struct Crossing {
+    numerator: i128,
+    denominator: i128,
+}
+
+impl Crossing {
+    const NEG_INFINITY: Self = Self {
+        numerator: -1,
+        denominator: 0,
+    };
+
+    /// Where the parabola rooted at q overtakes the one rooted at p (p < q):
+    /// ((f(q) + q²) − (f(p) + p²)) / 2(q − p).
+    fn between(f: &[u64], p: usize, q: usize) -> Self {
+        let lift = |x: usize| f[x] as i128 + (x as i128) * (x as i128);
+        Self {
+            numerator: lift(q) - lift(p),
+            denominator: 2 * (q - p) as i128,
+        }
+    }
+
+    fn at_or_before(self, other: Self) -> bool {
+        other.denominator != 0
+            && self.numerator * other.denominator <= other.numerator * self.denominator
+    }
+
+    fn before(self, x: usize) -> bool {
+        self.denominator == 0 || self.numerator < x as i128 * self.denominator
+    }
 }
 
 impl Envelope {
     fn with_capacity(n: usize) -> Self {
         Self {
             sites: Vec::with_capacity(n),
-            starts: Vec::with_capacity(n + 1),
+            starts: Vec::with_capacity(n),
             out: Vec::with_capacity(n),
         }
     }
@@ -112,30 +158,23 @@ impl Envelope {
     fn transform(&mut self, f: &mut [u64]) {
         self.sites.clear();
         self.starts.clear();
-        // Where the parabola rooted at q overtakes the one rooted at p (p < q).
-        let crossing = |f: &[u64], p: usize, q: usize| {
-            let (fp, fq) = (f[p] as f64, f[q] as f64);
-            let (p, q) = (p as f64, q as f64);
-            ((fq + q * q) - (fp + p * p)) / (2.0 * (q - p))
-        };
         for q in 0..f.len() {
             if f[q] == NO_OBSTACLE {
                 continue;
             }
-            while let Some(&p) = self.sites.last() {
-                let s = crossing(f, p, q);
-                if self.starts.last().is_some_and(|&start| s <= start) {
+            let mut start = Crossing::NEG_INFINITY;
+            while let (Some(&p), Some(&p_start)) = (self.sites.last(), self.starts.last()) {
+                start = Crossing::between(f, p, q);
+                if start.at_or_before(p_start) {
                     self.sites.pop();
                     self.starts.pop();
+                    start = Crossing::NEG_INFINITY;
                 } else {
-                    self.starts.push(s);
                     break;
                 }
             }
-            if self.sites.is_empty() {
-                self.starts.push(f64::NEG_INFINITY);
-            }
             self.sites.push(q);
+            self.starts.push(start);
         }
         if self.sites.is_empty() {
             return;
@@ -143,7 +182,7 @@ impl Envelope {
         self.out.clear();
         let mut k = 0;
         for q in 0..f.len() {
-            while k + 1 < self.sites.len() && self.starts[k + 1] < q as f64 {
+            while k + 1 < self.sites.len() && self.starts[k + 1].before(q) {
                 k += 1;
             }
             let p = self.sites[k];
