@@ -7,7 +7,8 @@
 //!  "edges": [{"id", "from", "to", "length_m", "min_clearance_m", "mean_clearance_m",
 //!             "polyline": [[x, y], ...]}]}
 //! ```
-//! Nodes and edges in id order, one to a line; every length and coordinate rounded to 0.1 mm
+//! `kind` is `"end"`, `"junction"`, `"isolated"` or `"ring"` (the node on a junction-free loop);
+//! see [`NodeKind`]. Nodes and edges in id order, one to a line; every length and coordinate rounded to 0.1 mm
 //! ([`ROUNDING_M`]) so the bytes are the same on every machine. A clearance is `null` where it is
 //! infinite (a map with no obstacle).
 

@@ -103,8 +103,12 @@ impl<'a> Groups<'a> {
         let mut split_seen = vec![false; adjacency.len()];
         for index in 0..adjacency.len() {
             match adjacency.degree(index) {
-                0 => drop(self.add(vec![index], NodeKind::Isolated)),
-                1 => drop(self.add(vec![index], NodeKind::End)),
+                0 => {
+                    self.add(vec![index], NodeKind::Isolated);
+                }
+                1 => {
+                    self.add(vec![index], NodeKind::End);
+                }
                 2 => {}
                 _ if !seen[index] => {
                     let mut cluster = flood(index, &mut seen, |i| {

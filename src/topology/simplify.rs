@@ -60,7 +60,7 @@ mod tests {
             douglas_peucker(&path, 0.5),
             vec![[0.0, 0.0], [3.0, 0.0], [3.0, 2.0]]
         );
-        assert_eq!(douglas_peucker(&path, 0.05).len(), 5);
+        assert_eq!(douglas_peucker(&path, 0.01).len(), 5);
     }
 
     #[test]

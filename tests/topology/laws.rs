@@ -7,7 +7,7 @@ use proptest::prelude::*;
 use thinmap::geom::RasterFrame;
 use thinmap::io::pgm::read_pgm;
 use thinmap::thinning::{thin_reference, BitGrid};
-use thinmap::topology::{extract_graph, ClearanceMap, Graph, NodeKind};
+use thinmap::topology::{extract_graph, ClearanceMap, Graph, NodeKind, POLYLINE_TOLERANCE_CELLS};
 
 pub const GOLDEN: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/golden/thinning");
 
@@ -84,6 +84,17 @@ fn flood_count(
     (count, touching)
 }
 
+fn distance_to_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let length_sq = dx * dx + dy * dy;
+    let t = if length_sq > 0.0 {
+        (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / length_sq).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (p[0] - a[0] - t * dx).hypot(p[1] - a[1] - t * dy)
+}
+
 /// Checks every law; the error says which failed.
 pub fn check_laws(skeleton: &BitGrid, graph: &Graph) -> Result<(), String> {
     let mut owners = vec![0u32; skeleton.width() * skeleton.height()];
@@ -142,6 +153,20 @@ pub fn check_laws(skeleton: &BitGrid, graph: &Graph) -> Result<(), String> {
         }
         if edge.min_clearance_m > edge.mean_clearance_m + 1e-12 || edge.length_m < 0.0 {
             return Err(format!("edge {} has inconsistent measures", edge.id.0));
+        }
+        // Douglas-Peucker keeps every cell within its tolerance of the simplified line.
+        let tolerance_m = POLYLINE_TOLERANCE_CELLS * graph.frame.resolution_m + 1e-9;
+        for cell in &edge.cells {
+            let p = graph.frame.cell_center_in_world(cell.col(), cell.row());
+            let near = line
+                .windows(2)
+                .any(|w| distance_to_segment(p, w[0], w[1]) <= tolerance_m);
+            if !near && line.len() > 1 {
+                return Err(format!(
+                    "edge {}: {cell:?} strays from its polyline",
+                    edge.id.0
+                ));
+            }
         }
     }
     Ok(())
