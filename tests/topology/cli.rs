@@ -160,3 +160,28 @@ fn bad_input_exits_2_naming_the_file() {
     assert!(run("p6.pgm", None).contains("magic number"));
     assert!(!out.exists(), "no output on bad input");
 }
+
+#[test]
+fn map_server_rows_flip_into_world_y() {
+    let dir = tempfile::tempdir().unwrap();
+    // One free pixel, in the image's top-left corner: the world's top-left cell.
+    std::fs::write(
+        dir.path().join("m.pgm"),
+        b"P2 4 3 255\n254 0 0 0\n0 0 0 0\n0 0 0 0\n",
+    )
+    .unwrap();
+    let yaml = dir.path().join("m.yaml");
+    std::fs::write(
+        &yaml,
+        "image: m.pgm\nresolution: 0.5\norigin: [1.0, 2.0, 0.0]\n",
+    )
+    .unwrap();
+    let (graph, _) = graph(&yaml, dir.path(), &[]);
+    assert_eq!(graph.nodes.len(), 1);
+    let node = &graph.nodes[0];
+    assert_eq!(
+        (node.kind, node.x, node.y),
+        (NodeKind::Isolated, 1.25, 3.25)
+    );
+    assert_eq!(node.clearance_m, Some(0.5));
+}

@@ -36,6 +36,11 @@ fn reads_the_tb3_sandbox_and_round_trips_every_cell() {
     save_map_server(&copy, &map).unwrap();
     assert!(dir.path().join("copy.pgm").exists());
     assert_eq!(load_map_server(&copy).unwrap(), map);
+
+    let mut short = map.clone();
+    short.cells.pop();
+    let err = save_map_server(&dir.path().join("short.yaml"), &short).unwrap_err();
+    assert!(err.to_string().contains("short.yaml"), "{err}");
 }
 
 #[test]
