@@ -4,14 +4,13 @@
 mod image;
 mod yaml;
 
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use crate::geom::{CellState, RasterFrame};
 use crate::io::pgm::{encode_pgm, PgmError};
 use crate::io::write_atomically;
 use crate::thinning::BitGrid;
-use yaml::{parse_flat_yaml, Entry, Value};
+use yaml::{parse_flat_yaml, Keys};
 
 /// How shades become cell states (map_server's `mode`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -124,10 +123,7 @@ pub fn load_map_server(yaml_path: &Path) -> Result<MapServerMap, MapServerError>
         path: yaml_path.to_owned(),
         source,
     })?;
-    let keys = Keys {
-        path: yaml_path,
-        entries: parse_flat_yaml(&text, yaml_path)?,
-    };
+    let keys = Keys::new(yaml_path, parse_flat_yaml(&text, yaml_path)?);
     let image_name = keys.string("image")?;
     let resolution_m = keys.number("resolution", None, "a positive number of metres")?;
     if !(resolution_m > 0.0 && resolution_m.is_finite()) {
@@ -236,108 +232,5 @@ impl MapServerMap {
         BitGrid::from_fn(width, self.frame.height, |c, r| {
             self.cells.get(r * width + c) == Some(&state)
         })
-    }
-}
-
-/// The parsed YAML with typed, located access.
-struct Keys<'a> {
-    path: &'a Path,
-    entries: BTreeMap<String, Entry>,
-}
-
-impl Keys<'_> {
-    fn get(&self, key: &'static str) -> Option<&Entry> {
-        self.entries.get(key)
-    }
-
-    fn missing(&self, key: &'static str) -> MapServerError {
-        MapServerError::MissingKey {
-            path: self.path.to_owned(),
-            key,
-        }
-    }
-
-    fn bad(&self, key: &'static str, expected: &'static str) -> MapServerError {
-        let entry = self.get(key);
-        MapServerError::BadValue {
-            path: self.path.to_owned(),
-            line: entry.map_or(0, |e| e.line),
-            key,
-            found: entry.map_or_else(String::new, |e| e.value.shown()),
-            expected,
-        }
-    }
-
-    fn scalar(
-        &self,
-        key: &'static str,
-        expected: &'static str,
-    ) -> Result<Option<&str>, MapServerError> {
-        match self.get(key).map(|e| &e.value) {
-            None => Ok(None),
-            Some(Value::Scalar(s)) => Ok(Some(s)),
-            Some(Value::List(_)) => Err(self.bad(key, expected)),
-        }
-    }
-
-    fn string(&self, key: &'static str) -> Result<&str, MapServerError> {
-        match self.scalar(key, "a file name")? {
-            Some(s) if !s.is_empty() => Ok(s),
-            Some(_) => Err(self.bad(key, "a file name")),
-            None => Err(self.missing(key)),
-        }
-    }
-
-    fn number(
-        &self,
-        key: &'static str,
-        default: Option<f64>,
-        expected: &'static str,
-    ) -> Result<f64, MapServerError> {
-        match self.scalar(key, expected)? {
-            None => default.ok_or_else(|| self.missing(key)),
-            Some(s) => s
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| self.bad(key, expected)),
-        }
-    }
-
-    fn origin(&self) -> Result<[f64; 3], MapServerError> {
-        let expected = "a list of three numbers [x, y, yaw] (m, m, rad)";
-        match self.get("origin").map(|e| &e.value) {
-            None => Err(self.missing("origin")),
-            Some(Value::List(items)) if items.len() == 3 => {
-                let mut origin = [0.0; 3];
-                for (slot, item) in origin.iter_mut().zip(items) {
-                    *slot = item
-                        .parse::<f64>()
-                        .ok()
-                        .filter(|v| v.is_finite())
-                        .ok_or_else(|| self.bad("origin", expected))?;
-                }
-                Ok(origin)
-            }
-            Some(_) => Err(self.bad("origin", expected)),
-        }
-    }
-
-    fn negate(&self) -> Result<bool, MapServerError> {
-        match self.scalar("negate", "0 or 1")? {
-            None | Some("0") | Some("false") => Ok(false),
-            Some("1") | Some("true") => Ok(true),
-            Some(_) => Err(self.bad("negate", "0 or 1")),
-        }
-    }
-
-    fn mode(&self) -> Result<MapMode, MapServerError> {
-        let expected = "trinary, scale or raw";
-        match self.scalar("mode", expected)? {
-            None | Some("trinary") => Ok(MapMode::Trinary),
-            Some("scale") => Ok(MapMode::Scale),
-            Some("raw") => Ok(MapMode::Raw),
-            Some(_) => Err(self.bad("mode", expected)),
-        }
     }
 }

@@ -4,13 +4,15 @@
 //! with clearance from the obstacle cells.
 
 mod adjacency;
+mod assemble;
 mod clearance;
 mod extract;
 mod graph;
 mod simplify;
 
+pub use assemble::POLYLINE_TOLERANCE_CELLS;
 pub use clearance::ClearanceMap;
-pub use extract::{extract_graph, POLYLINE_TOLERANCE_CELLS};
+pub use extract::extract_graph;
 pub use graph::{component_count, Cell, Edge, EdgeId, Graph, Node, NodeId, NodeKind};
 pub use simplify::douglas_peucker;
 

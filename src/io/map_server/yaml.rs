@@ -1,10 +1,11 @@
 //! The flat YAML subset map_server files use: `key: value` lines, `[a, b, c]` lists, `#`
-//! comments, single- or double-quoted strings. Nothing nested.
+//! comments, single- or double-quoted strings. Nothing nested. Then typed access to the keys,
+//! each error naming the file, the line and the key.
 
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use super::MapServerError;
+use super::{MapMode, MapServerError};
 
 /// A value and the line (1-based) it came from.
 #[derive(Clone, Debug, PartialEq)]
@@ -107,6 +108,113 @@ fn unquote(text: &str) -> Option<String> {
         }
     }
     Some(text.to_owned())
+}
+
+/// The parsed YAML with typed, located access.
+pub(super) struct Keys<'a> {
+    path: &'a Path,
+    entries: BTreeMap<String, Entry>,
+}
+
+impl<'a> Keys<'a> {
+    pub fn new(path: &'a Path, entries: BTreeMap<String, Entry>) -> Self {
+        Self { path, entries }
+    }
+
+    fn get(&self, key: &'static str) -> Option<&Entry> {
+        self.entries.get(key)
+    }
+
+    fn missing(&self, key: &'static str) -> MapServerError {
+        MapServerError::MissingKey {
+            path: self.path.to_owned(),
+            key,
+        }
+    }
+
+    pub fn bad(&self, key: &'static str, expected: &'static str) -> MapServerError {
+        let entry = self.get(key);
+        MapServerError::BadValue {
+            path: self.path.to_owned(),
+            line: entry.map_or(0, |e| e.line),
+            key,
+            found: entry.map_or_else(String::new, |e| e.value.shown()),
+            expected,
+        }
+    }
+
+    fn scalar(
+        &self,
+        key: &'static str,
+        expected: &'static str,
+    ) -> Result<Option<&str>, MapServerError> {
+        match self.get(key).map(|e| &e.value) {
+            None => Ok(None),
+            Some(Value::Scalar(s)) => Ok(Some(s)),
+            Some(Value::List(_)) => Err(self.bad(key, expected)),
+        }
+    }
+
+    pub fn string(&self, key: &'static str) -> Result<&str, MapServerError> {
+        match self.scalar(key, "a file name")? {
+            Some(s) if !s.is_empty() => Ok(s),
+            Some(_) => Err(self.bad(key, "a file name")),
+            None => Err(self.missing(key)),
+        }
+    }
+
+    pub fn number(
+        &self,
+        key: &'static str,
+        default: Option<f64>,
+        expected: &'static str,
+    ) -> Result<f64, MapServerError> {
+        match self.scalar(key, expected)? {
+            None => default.ok_or_else(|| self.missing(key)),
+            Some(s) => s
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| self.bad(key, expected)),
+        }
+    }
+
+    pub fn origin(&self) -> Result<[f64; 3], MapServerError> {
+        let expected = "a list of three numbers [x, y, yaw] (m, m, rad)";
+        match self.get("origin").map(|e| &e.value) {
+            None => Err(self.missing("origin")),
+            Some(Value::List(items)) if items.len() == 3 => {
+                let mut origin = [0.0; 3];
+                for (slot, item) in origin.iter_mut().zip(items) {
+                    *slot = item
+                        .parse::<f64>()
+                        .ok()
+                        .filter(|v| v.is_finite())
+                        .ok_or_else(|| self.bad("origin", expected))?;
+                }
+                Ok(origin)
+            }
+            Some(_) => Err(self.bad("origin", expected)),
+        }
+    }
+
+    pub fn negate(&self) -> Result<bool, MapServerError> {
+        match self.scalar("negate", "0 or 1")? {
+            None | Some("0") | Some("false") => Ok(false),
+            Some("1") | Some("true") => Ok(true),
+            Some(_) => Err(self.bad("negate", "0 or 1")),
+        }
+    }
+
+    pub fn mode(&self) -> Result<MapMode, MapServerError> {
+        let expected = "trinary, scale or raw";
+        match self.scalar("mode", expected)? {
+            None | Some("trinary") => Ok(MapMode::Trinary),
+            Some("scale") => Ok(MapMode::Scale),
+            Some("raw") => Ok(MapMode::Raw),
+            Some(_) => Err(self.bad("mode", expected)),
+        }
+    }
 }
 
 #[cfg(test)]
