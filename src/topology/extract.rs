@@ -13,7 +13,10 @@ const NO_NODE: usize = usize::MAX;
 /// The graph of a skeleton (set cells of `skeleton`, placed by `frame`, with `clearance` from
 /// the same raster).
 ///
-/// Cells are linked by the rule of [`super::adjacency`]; a cell's degree is its link count.
+/// Cells are linked as in digital topology's m-adjacency: 4-neighbours always, diagonal
+/// neighbours only when neither cell between them is a skeleton cell (so a staircase corner is a
+/// bend, not a junction), and the top side of every full 2 × 2 window of skeleton cells is cut (so
+/// a clump is not a cycle). A cell's degree is its number of links.
 /// Nodes: every cell of degree 0 (isolated) or 1 (end); every 8-connected cluster of cells of
 /// degree ≥ 3 (one junction, together with any degree-2 cell both of whose links go into the
 /// cluster; a cluster that the links do not connect is split into its linked parts, so no cycle
