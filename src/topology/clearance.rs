@@ -114,8 +114,8 @@ struct Envelope {
 /// The abscissa `numerator / denominator` (denominator > 0), or −∞ when the denominator is 0.
 #[derive(Clone, Copy)]
 struct Crossing {
-    numerator: i128,
-    denominator: i128,
+    numerator: i64,
+    denominator: i64,
 }
 
 impl Crossing {
@@ -127,20 +127,34 @@ impl Crossing {
     /// Where the parabola rooted at q overtakes the one rooted at p (p < q):
     /// ((f(q) + q²) − (f(p) + p²)) / 2(q − p).
     fn between(f: &[u64], p: usize, q: usize) -> Self {
-        let lift = |x: usize| f[x] as i128 + (x as i128) * (x as i128);
+        // f ≤ 2·10¹⁶ and x² ≤ 10¹⁶ in a raster of at most 10⁸ cells: all fit in i64.
+        let lift = |x: usize| f[x] as i64 + (x as i64) * (x as i64);
         Self {
             numerator: lift(q) - lift(p),
-            denominator: 2 * (q - p) as i128,
+            denominator: 2 * (q - p) as i64,
         }
     }
 
     fn at_or_before(self, other: Self) -> bool {
-        other.denominator != 0
-            && self.numerator * other.denominator <= other.numerator * self.denominator
+        if other.denominator == 0 {
+            return false;
+        }
+        // The products overflow i64 only on rasters over 2²⁰ cells long: widen there.
+        match (
+            self.numerator.checked_mul(other.denominator),
+            other.numerator.checked_mul(self.denominator),
+        ) {
+            (Some(a), Some(b)) => a <= b,
+            _ => {
+                i128::from(self.numerator) * i128::from(other.denominator)
+                    <= i128::from(other.numerator) * i128::from(self.denominator)
+            }
+        }
     }
 
     fn before(self, x: usize) -> bool {
-        self.denominator == 0 || self.numerator < x as i128 * self.denominator
+        // x < 10⁸ and the denominator < 2·10⁸: the product fits in i64.
+        self.denominator == 0 || self.numerator < x as i64 * self.denominator
     }
 }
 
