@@ -206,3 +206,22 @@ impl Envelope {
         f.copy_from_slice(&self.out);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn crossings_compare_exactly_beyond_i64_products() {
+        // 10¹⁶ · 2·10⁸ overflows i64; the comparison must still be exact.
+        let big = |numerator: i64, denominator: i64| Crossing {
+            numerator,
+            denominator,
+        };
+        let a = big(10_000_000_000_000_000, 200_000_000);
+        let b = big(10_000_000_000_000_001, 200_000_000);
+        assert!(a.at_or_before(b) && !b.at_or_before(a) && a.at_or_before(a));
+        assert!(!a.at_or_before(Crossing::NEG_INFINITY));
+        assert!(Crossing::NEG_INFINITY.before(0) && !a.before(50_000_000));
+    }
+}
