@@ -70,41 +70,70 @@ pub fn graph_svg(
     out.push_str("</g>\n<g stroke=\"#000000\" stroke-width=\"0.2\">\n");
     for node in &graph.nodes {
         let (x, y) = to_svg(node.position_m);
-        let s = size;
-        let _ = match node.kind {
-            NodeKind::Junction => writeln!(
-                out,
-                r##"<circle cx="{x:.2}" cy="{y:.2}" r="{s:.2}" fill="#d62728"/>"##
-            ),
-            NodeKind::End => writeln!(
-                out,
-                r##"<rect x="{:.2}" y="{:.2}" width="{:.2}" height="{:.2}" fill="#1f5fd4"/>"##,
-                x - s * 0.8,
-                y - s * 0.8,
-                s * 1.6,
-                s * 1.6
-            ),
-            NodeKind::Isolated => writeln!(
-                out,
-                r##"<polygon points="{x:.2},{:.2} {:.2},{y:.2} {x:.2},{:.2} {:.2},{y:.2}" fill="#7f7f7f"/>"##,
-                y - s,
-                x + s,
-                y + s,
-                x - s
-            ),
-            NodeKind::Ring => writeln!(
-                out,
-                r##"<polygon points="{x:.2},{:.2} {:.2},{:.2} {:.2},{:.2}" fill="#2ca02c"/>"##,
-                y - s,
-                x + s,
-                y + s * 0.8,
-                x - s,
-                y + s * 0.8
-            ),
-        };
+        node_shape(&mut out, node.kind, x, y, size);
+    }
+    // A legend in the top-left corner, one line a kind.
+    out.push_str("</g>\n<g stroke=\"#000000\" stroke-width=\"0.2\">\n");
+    let _ = writeln!(
+        out,
+        r##"<rect x="0" y="0" width="{:.2}" height="{:.2}" fill="#ffffff" fill-opacity="0.85" stroke="none"/>"##,
+        size * 14.0,
+        size * 12.5
+    );
+    let kinds = [
+        (NodeKind::Junction, "junction"),
+        (NodeKind::End, "end"),
+        (NodeKind::Isolated, "isolated"),
+        (NodeKind::Ring, "ring"),
+    ];
+    for (line, (kind, name)) in kinds.into_iter().enumerate() {
+        let y = size * (2.0 + 3.0 * line as f64);
+        node_shape(&mut out, kind, size * 2.0, y, size);
+        let _ = writeln!(
+            out,
+            r#"<text x="{:.2}" y="{:.2}" font-size="{:.2}" font-family="sans-serif" stroke="none">{name}</text>"#,
+            size * 4.0,
+            y + size * 0.8,
+            size * 2.4
+        );
     }
     out.push_str("</g>\n</svg>\n");
     Ok(out)
+}
+
+/// A node mark: junction red circle, end blue square, isolated grey diamond, ring green triangle.
+fn node_shape(out: &mut String, kind: NodeKind, x: f64, y: f64, s: f64) {
+    let _ = match kind {
+        NodeKind::Junction => writeln!(
+            out,
+            r##"<circle cx="{x:.2}" cy="{y:.2}" r="{s:.2}" fill="#d62728"/>"##
+        ),
+        NodeKind::End => writeln!(
+            out,
+            r##"<rect x="{:.2}" y="{:.2}" width="{:.2}" height="{:.2}" fill="#1f5fd4"/>"##,
+            x - s * 0.8,
+            y - s * 0.8,
+            s * 1.6,
+            s * 1.6
+        ),
+        NodeKind::Isolated => writeln!(
+            out,
+            r##"<polygon points="{x:.2},{:.2} {:.2},{y:.2} {x:.2},{:.2} {:.2},{y:.2}" fill="#7f7f7f"/>"##,
+            y - s,
+            x + s,
+            y + s,
+            x - s
+        ),
+        NodeKind::Ring => writeln!(
+            out,
+            r##"<polygon points="{x:.2},{:.2} {:.2},{:.2} {:.2},{:.2}" fill="#2ca02c"/>"##,
+            y - s,
+            x + s,
+            y + s * 0.8,
+            x - s,
+            y + s * 0.8
+        ),
+    };
 }
 
 /// The raster as an 8-bit greyscale PNG: free light, unknown mid grey, occupied dark.
