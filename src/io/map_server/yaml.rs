@@ -36,6 +36,7 @@ pub(super) fn parse_flat_yaml(
     path: &Path,
 ) -> Result<BTreeMap<String, Entry>, MapServerError> {
     let mut entries = BTreeMap::new();
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text); // a byte-order mark from Windows editors
     for (i, raw) in text.lines().enumerate() {
         let line = i + 1;
         let syntax = |expected: &'static str| MapServerError::Syntax {
@@ -228,7 +229,7 @@ mod tests {
     #[test]
     fn reads_scalars_lists_quotes_and_comments() {
         let map = parse(
-            "# a map\nimage: \"my map.pgm\"  # the image\n\norigin: [-1.5, 2, 0.0]\nnegate: 0\nname: 'a#b'\n",
+            "\u{feff}# a map\r\nimage: \"my map.pgm\"  # the image\n\norigin: [-1.5, 2, 0.0]\nnegate: 0\nname: 'a#b'\n",
         )
         .unwrap();
         assert_eq!(map["image"].value, Value::Scalar("my map.pgm".into()));
