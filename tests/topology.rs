@@ -2,4 +2,6 @@
 
 mod ascii;
 mod clearance;
+mod cli;
 mod laws;
+mod map_server;
