@@ -18,6 +18,7 @@ pub mod frame;
 pub mod geom;
 pub mod grid;
 pub mod io;
+pub mod mapping;
 pub mod render;
 pub mod scenario;
 pub mod sim;

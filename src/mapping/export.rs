@@ -1,0 +1,139 @@
+//! The global map as a [`Graph`] on one raster, the form every later stage reads.
+
+use crate::geom::RasterFrame;
+use crate::grid::{CellIndex, CellRect};
+use crate::thinning::BitGrid;
+use crate::topology::{douglas_peucker, Cell, Edge, EdgeId, Graph, Node, NodeId, POLYLINE_TOLERANCE_CELLS};
+
+use super::global_graph::GlobalGraph;
+use super::skeleton_store::SkeletonStore;
+use super::view::{row_major_key, SkeletonView};
+
+/// The global graph on the raster that bounds its skeleton, plus each node's stable id (by
+/// index). Nodes are in the order of their stable ids; edges are oriented and sorted as
+/// `extract_graph` does (from the lower id, by (from, to, cells)).
+pub(crate) fn export(graph: &GlobalGraph, store: &SkeletonStore) -> (Graph, Vec<u32>) {
+    let geometry = graph.geometry;
+    let cell_m = geometry.cell_m();
+    let all = store.all_cells();
+    let Some(&first) = all.first() else {
+        let frame = RasterFrame {
+            width: 0,
+            height: 0,
+            resolution_m: cell_m,
+            origin_m: [0.0, 0.0],
+        };
+        return (
+            Graph {
+                frame,
+                nodes: Vec::new(),
+                edges: Vec::new(),
+            },
+            Vec::new(),
+        );
+    };
+    let mut bounds = CellRect::of_cell(first);
+    for &cell in &all {
+        bounds.include(cell);
+    }
+    let frame = RasterFrame {
+        width: bounds.width() as usize,
+        height: bounds.height() as usize,
+        resolution_m: cell_m,
+        origin_m: [bounds.min.x as f64 * cell_m, bounds.min.y as f64 * cell_m],
+    };
+    let raster_cell = |c: CellIndex| {
+        Cell::new(
+            (c.x - bounds.min.x) as usize,
+            (bounds.max.y - c.y) as usize,
+        )
+    };
+    let empty = BitGrid::new(0, 0);
+    let view = SkeletonView {
+        dense: &empty,
+        rect: CellRect {
+            min: CellIndex::new(1, 1),
+            max: CellIndex::new(0, 0),
+        },
+        store,
+    };
+    let stable_ids: Vec<u32> = graph.nodes.keys().copied().collect();
+    let dense_of = |id: u32| stable_ids.binary_search(&id).ok().map(|i| i as u32);
+    let nodes: Vec<Node> = graph
+        .nodes
+        .values()
+        .enumerate()
+        .map(|(i, n)| Node {
+            id: NodeId(i as u32),
+            kind: n.kind,
+            position_m: n.position_m,
+            clearance_m: n.clearance_m,
+            cells: n.cells.iter().map(|&c| raster_cell(c)).collect(),
+        })
+        .collect();
+    let mut oriented = Vec::with_capacity(graph.edges.len());
+    for edge in graph.edges.values() {
+        let (Some(from), Some(to)) = (dense_of(edge.from), dense_of(edge.to)) else {
+            continue;
+        };
+        let mut path = vec![edge.start.0];
+        let (mut previous, mut current) = edge.start;
+        while !graph.node_at.contains_key(&current) {
+            path.push(current);
+            match view.linked(current).find(|&j| j != previous) {
+                Some(next) => (previous, current) = (current, next),
+                None => break,
+            }
+        }
+        path.push(current);
+        let keys: Vec<(i64, i64)> = path.iter().map(|&c| row_major_key(c)).collect();
+        let reversed: Vec<(i64, i64)> = keys.iter().rev().copied().collect();
+        if from > to || (from == to && reversed < keys) {
+            path.reverse();
+            oriented.push((to, from, reversed, path));
+        } else {
+            oriented.push((from, to, keys, path));
+        }
+    }
+    oriented.sort_unstable_by(|a, b| (a.0, a.1, &a.2).cmp(&(b.0, b.1, &b.2)));
+    let tolerance_m = POLYLINE_TOLERANCE_CELLS * cell_m;
+    let clearance = |c: CellIndex| store.clearance_m(c).unwrap_or(f64::NAN);
+    let edges = oriented
+        .into_iter()
+        .enumerate()
+        .map(|(id, (from, to, _, path))| {
+            let (start, end) = (&nodes[from as usize], &nodes[to as usize]);
+            let inner = &path[1..path.len() - 1];
+            let mut points = vec![start.position_m];
+            points.extend(path.iter().map(|&c| geometry.cell_center(c)));
+            points.push(end.position_m);
+            points.dedup();
+            let length_m = points
+                .windows(2)
+                .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
+                .sum();
+            let samples: Vec<f64> = std::iter::once(start.clearance_m)
+                .chain(inner.iter().map(|&c| clearance(c)))
+                .chain(std::iter::once(end.clearance_m))
+                .collect();
+            Edge {
+                id: EdgeId(id as u32),
+                from: NodeId(from),
+                to: NodeId(to),
+                cells: inner.iter().map(|&c| raster_cell(c)).collect(),
+                length_m,
+                polyline_m: douglas_peucker(&points, tolerance_m),
+                min_clearance_m: samples.iter().copied().fold(f64::INFINITY, f64::min),
+                mean_clearance_m: samples.iter().sum::<f64>() / samples.len() as f64,
+            }
+        })
+        .collect();
+    (
+        Graph {
+            frame,
+            nodes,
+            edges,
+        },
+        stable_ids,
+    )
+}

@@ -1,0 +1,244 @@
+//! The mapper: one call per scan, from the scan to the merged global graph.
+
+use std::time::{Duration, Instant};
+
+use crate::frame::SensorFrame;
+use crate::geom::Pose2;
+use crate::grid::{CellIndex, CellRect, GridError, InsertStats, OccupancyGrid};
+use crate::thinning::{BitGrid, Thinner};
+use crate::topology::{extract_graph, ClearanceMap, Graph};
+
+use super::export::export;
+use super::global_graph::{GlobalGraph, GlobalNode};
+use super::report::MemoryReport;
+use super::retrace::{retrace, MergeStats};
+use super::skeleton_store::SkeletonStore;
+use super::view::SkeletonView;
+use super::MappingConfig;
+
+/// Grows a rectangle by `cells` on every side.
+fn grow(rect: CellRect, cells: i64) -> CellRect {
+    CellRect {
+        min: CellIndex::new(rect.min.x - cells, rect.min.y - cells),
+        max: CellIndex::new(rect.max.x + cells, rect.max.y + cells),
+    }
+}
+
+/// Cells a two-cell ring past the patched zone: every node or edge wholly outside it is
+/// unchanged by the patch (links read 3 × 3 neighbourhoods), one cell of slack beyond that.
+const DIRTY_RING_CELLS: i64 = 3;
+
+/// What one scan did, and how long each stage took (the only non-deterministic part).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ScanStats {
+    pub insert: InsertStats,
+    /// The cells whose skeleton was replaced; `None` when the scan touched nothing.
+    pub zone: Option<CellRect>,
+    /// The cells re-traced around the zone: nodes and edges wholly outside it are unchanged.
+    pub dirty: Option<CellRect>,
+    /// The cells thinned.
+    pub region: Option<CellRect>,
+    pub merge: MergeStats,
+    pub insert_time: Duration,
+    pub thin_time: Duration,
+    pub graph_time: Duration,
+    pub merge_time: Duration,
+}
+
+impl ScanStats {
+    /// Insert + thin + graph + merge.
+    pub fn total_time(&self) -> Duration {
+        self.insert_time + self.thin_time + self.graph_time + self.merge_time
+    }
+}
+
+/// The incremental mapping pipeline of the paper: each scan updates the grid, the free space of
+/// a local region around the robot is thinned, and the result replaces the global skeleton and
+/// graph in a zone around the scan (see the module docs for the design).
+#[derive(Clone, Debug)]
+pub struct Mapper {
+    config: MappingConfig,
+    grid: OccupancyGrid,
+    store: SkeletonStore,
+    graph: GlobalGraph,
+    thinner: Thinner,
+    scan_times: Vec<Duration>,
+    windows_with_grid_max: usize,
+    grid_bytes_peak: usize,
+}
+
+impl Mapper {
+    pub fn new(config: MappingConfig) -> Self {
+        let geometry = config.grid.geometry;
+        Self {
+            grid: OccupancyGrid::new(config.grid.clone()),
+            store: SkeletonStore::new(geometry),
+            graph: GlobalGraph::new(geometry),
+            thinner: Thinner::new(),
+            scan_times: Vec::new(),
+            windows_with_grid_max: 0,
+            grid_bytes_peak: 0,
+            config,
+        }
+    }
+
+    pub fn config(&self) -> &MappingConfig {
+        &self.config
+    }
+
+    pub fn grid(&self) -> &OccupancyGrid {
+        &self.grid
+    }
+
+    /// Maps one scan taken at `world_from_robot` (the caller's pose source: truth, odometry or
+    /// a logged corrected pose).
+    pub fn process(&mut self, frame: &SensorFrame, world_from_robot: Pose2) -> ScanStats {
+        let started = Instant::now();
+        let mut stats = ScanStats {
+            insert: self.grid.insert_scan(&world_from_robot, &frame.scan),
+            ..ScanStats::default()
+        };
+        let memory = self.grid.memory();
+        self.windows_with_grid_max = self.windows_with_grid_max.max(memory.windows_with_grid);
+        self.grid_bytes_peak = self.grid_bytes_peak.max(memory.grid_bytes);
+        stats.insert_time = started.elapsed();
+        if let Some(touched) = stats.insert.touched {
+            // Only a region beyond MAX_RASTER_CELLS fails, which the settings' bounds exclude.
+            let _ = self.update_topology(touched, &mut stats);
+        }
+        self.scan_times.push(stats.total_time());
+        stats
+    }
+
+    fn update_topology(&mut self, touched: CellRect, stats: &mut ScanStats) -> Result<(), GridError> {
+        let cell_m = self.config.grid.geometry.cell_m();
+        let influence_cells = (self.config.influence_m / cell_m).ceil() as i64;
+        let margin_cells = (self.config.margin_m / cell_m).ceil() as i64;
+        let zone = grow(touched, influence_cells);
+        let region = grow(zone, margin_cells.max(DIRTY_RING_CELLS));
+        let dirty = grow(zone, DIRTY_RING_CELLS);
+
+        let started = Instant::now();
+        let raster = self.grid.region(region.min, region.max)?;
+        let mut skeleton = raster.free.clone();
+        self.thinner.thin_in_place(&mut skeleton);
+        stats.thin_time = started.elapsed();
+
+        let started = Instant::now();
+        let clearance = ClearanceMap::from_obstacles(&raster.occupied, cell_m);
+        let mut dense = BitGrid::new(skeleton.width(), skeleton.height());
+        self.store.fill(region, &mut dense);
+        overwrite(&mut dense, &skeleton, region, zone);
+        stats.graph_time = started.elapsed();
+
+        let started = Instant::now();
+        self.store
+            .replace_zone(zone, region, &skeleton, |c, r| clearance.distance_sq_cells(c, r));
+        let view = SkeletonView {
+            dense: &dense,
+            rect: region,
+            store: &self.store,
+        };
+        stats.merge = retrace(
+            &mut self.graph,
+            dirty,
+            &view,
+            &self.store,
+            self.config.id_match_radius_m,
+        );
+        stats.merge_time = started.elapsed();
+        stats.zone = Some(zone);
+        stats.dirty = Some(dirty);
+        stats.region = Some(region);
+        Ok(())
+    }
+
+    /// The global graph on the raster bounding its skeleton, and each node's stable id.
+    pub fn graph_with_ids(&self) -> (Graph, Vec<u32>) {
+        export(&self.graph, &self.store)
+    }
+
+    /// The global graph on the raster bounding its skeleton.
+    pub fn graph(&self) -> Graph {
+        self.graph_with_ids().0
+    }
+
+    /// The nodes of the global map by stable id.
+    pub fn nodes(&self) -> impl Iterator<Item = &GlobalNode> {
+        self.graph.nodes.values()
+    }
+
+    /// The global skeleton as one raster (image order) and the cells it covers; `None` while
+    /// it is empty.
+    pub fn skeleton(&self) -> Option<(BitGrid, CellRect)> {
+        let cells = self.store.all_cells();
+        let mut bounds = CellRect::of_cell(*cells.first()?);
+        for &c in &cells {
+            bounds.include(c);
+        }
+        let mut raster = BitGrid::new(bounds.width() as usize, bounds.height() as usize);
+        self.store.fill(bounds, &mut raster);
+        Some((raster, bounds))
+    }
+
+    /// The graph of thinning the current grid once, over every window that holds its cells (for
+    /// the comparison with the incremental map, run with eviction off).
+    pub fn batch_graph(&self) -> Result<Graph, GridError> {
+        let geometry = self.grid.geometry();
+        let n = geometry.window_cells() as i64;
+        let mut bounds: Option<CellRect> = None;
+        for info in self.grid.windows().into_iter().filter(|w| w.has_grid) {
+            let first = geometry.first_cell(info.key);
+            let last = CellIndex::new(first.x + n - 1, first.y + n - 1);
+            let rect = bounds.get_or_insert(CellRect::of_cell(first));
+            rect.include(first);
+            rect.include(last);
+        }
+        let Some(bounds) = bounds else {
+            return Ok(export(&GlobalGraph::new(*geometry), &SkeletonStore::new(*geometry)).0);
+        };
+        let raster = self.grid.region(bounds.min, bounds.max)?;
+        let mut skeleton = raster.free.clone();
+        Thinner::new().thin_in_place(&mut skeleton);
+        let clearance = ClearanceMap::from_obstacles(&raster.occupied, geometry.cell_m());
+        Ok(extract_graph(&skeleton, &raster.frame, &clearance))
+    }
+
+    /// Every scan's insert + thin + graph + merge time, in order.
+    pub fn scan_times(&self) -> &[Duration] {
+        &self.scan_times
+    }
+
+    pub fn memory(&self) -> MemoryReport {
+        let grid = self.grid.memory();
+        MemoryReport {
+            windows_total: grid.windows_total,
+            windows_with_grid_max: self.windows_with_grid_max,
+            grid_bytes_peak: self.grid_bytes_peak,
+            grid_bytes_full: grid.grid_bytes_full,
+            topology_bytes: self.store.bytes() + self.graph.bytes(),
+        }
+    }
+}
+
+/// Copies the cells of `zone` from `source` into `target`, both covering `raster` in image order.
+fn overwrite(target: &mut BitGrid, source: &BitGrid, raster: CellRect, zone: CellRect) {
+    let (c0, c1) = (
+        (zone.min.x - raster.min.x) as usize,
+        (zone.max.x - raster.min.x) as usize,
+    );
+    let (r0, r1) = (
+        (raster.max.y - zone.max.y) as usize,
+        (raster.max.y - zone.min.y) as usize,
+    );
+    for row in r0..=r1 {
+        let from = source.row_words(row);
+        let to = target.row_words_mut(row);
+        for w in c0 / 64..=c1 / 64 {
+            let lo = (c0.max(64 * w) - 64 * w) as u32;
+            let hi = (c1.min(64 * w + 63) - 64 * w) as u32;
+            let mask = (u64::MAX >> (63 - hi)) & (u64::MAX << lo);
+            to[w] = (to[w] & !mask) | (from[w] & mask);
+        }
+    }
+}

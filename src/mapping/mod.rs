@@ -1,0 +1,53 @@
+//! Local to global: every scan updates the grid, the free space around the robot is thinned,
+//! and the result replaces the global skeleton and graph in a zone around the scan.
+//!
+//! # Design
+//!
+//! The global map is a **skeleton** and the **graph** traced on it; the graph is always the one
+//! `topology::extract_graph` would draw from that skeleton (the same link rule, junction
+//! clusters and rings), so it has no duplicated nodes, no dangling or doubled edges by
+//! construction. Per scan:
+//!
+//! 1. *insert*: the scan goes into the [`OccupancyGrid`](crate::grid::OccupancyGrid), which
+//!    reports the rectangle of cells it touched (within the laser's reach);
+//! 2. *thin*: the **zone** is that rectangle grown by `influence_m` (a change of free space
+//!    moves the skeleton up to about the local clearance away); the **region** is the zone grown
+//!    by `margin_m`, and its free space is thinned with the reusable
+//!    [`Thinner`](crate::thinning::Thinner). Only the zone is kept: the margin absorbs the
+//!    branches the region's border would create or cut;
+//! 3. *graph*: clearance over the region, and a dense raster of the patched global skeleton
+//!    over the region (the old skeleton outside the zone, the new one inside);
+//! 4. *merge*: the zone's cells in the per-window skeleton store are replaced; every node with
+//!    a cell within three cells of the zone (the **dirty** rectangle; links depend on 3 × 3
+//!    neighbourhoods) and every edge passing a window over it (found through a per-window
+//!    index) is removed; nodes are derived again from the dirty rectangle's cells, and edges
+//!    traced from them and from every surviving node that lost one, along the skeleton out to
+//!    the nearest unchanged nodes. A re-derived node takes over the id of a removed one of the
+//!    same kind at the same anchor cell (else the nearest within `id_match_radius_m`), so ids
+//!    are stable wherever nothing changed.
+//!
+//! Storage survives the grid's eviction: a window's skeleton is a sorted list of 16-bit cell
+//! offsets with a one-byte clearance each (3 bytes a skeleton cell, where the grid takes 2 bytes
+//! every cell), and edges are stored by their two end steps only (their cells are read back from
+//! the skeleton), so a long corridor costs one record. A window revisited after its grid was
+//! dropped starts from unknown cells; the scans that see it again replace the skeleton where
+//! they reach, so a corridor is never laid twice.
+//!
+//! Per-scan cost depends on the region (the laser's reach) and on the length of the chains that
+//! cross the zone's border (each is walked out to its nodes), not on the size of the map.
+
+mod export;
+mod global_graph;
+mod mapper;
+mod report;
+mod retrace;
+mod settings;
+mod skeleton_store;
+mod view;
+
+pub use global_graph::GlobalNode;
+pub use mapper::{Mapper, ScanStats};
+pub use report::{hausdorff_m, GraphSummary, IncrementalVsBatch, MemoryReport, ScanTiming};
+pub use retrace::MergeStats;
+pub use settings::{MappingConfig, MappingSettings, MappingSettingsError};
+pub use skeleton_store::MAX_STORE_WINDOW_CELLS;

@@ -1,0 +1,150 @@
+//! What a run reports about its map: memory, the graph's shape, incremental against batch, and
+//! the per-scan times (issue 4's report.json fields, by these names).
+
+use std::time::Duration;
+
+use serde::Serialize;
+
+use crate::grid::{CellIndex, CellRect};
+use crate::thinning::BitGrid;
+use crate::topology::{ClearanceMap, Graph, NodeKind};
+
+/// Memory of the grid and of the topology.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct MemoryReport {
+    /// Windows ever touched.
+    pub windows_total: usize,
+    /// The most windows holding their cells at once, after any scan.
+    pub windows_with_grid_max: usize,
+    /// The most bytes of grid cells held at once.
+    pub grid_bytes_peak: usize,
+    /// What the cells of every window touched would take.
+    pub grid_bytes_full: usize,
+    /// The global topology as stored: the per-window skeleton, nodes, edges and their indexes.
+    pub topology_bytes: usize,
+}
+
+/// The shape of a graph.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct GraphSummary {
+    pub nodes: usize,
+    pub junctions: usize,
+    pub end_points: usize,
+    pub edges: usize,
+    /// Cycle rank E − V + C.
+    pub cycles: usize,
+}
+
+impl GraphSummary {
+    pub fn of(graph: &Graph) -> Self {
+        Self {
+            nodes: graph.nodes.len(),
+            junctions: graph.count_kind(NodeKind::Junction),
+            end_points: graph.count_kind(NodeKind::End),
+            edges: graph.edges.len(),
+            cycles: graph.cycle_rank(),
+        }
+    }
+}
+
+/// The incremental global graph against thinning the final grid once.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct IncrementalVsBatch {
+    pub cycle_rank_equal: bool,
+    pub junctions_incremental: usize,
+    pub junctions_batch: usize,
+    /// Hausdorff distance between the two graphs' cells (every node and edge cell), metres;
+    /// 0 when both are empty, infinite (null in JSON) when only one is.
+    pub hausdorff_m: f64,
+}
+
+impl IncrementalVsBatch {
+    pub fn compare(incremental: &Graph, batch: &Graph) -> Self {
+        Self {
+            cycle_rank_equal: incremental.cycle_rank() == batch.cycle_rank(),
+            junctions_incremental: incremental.count_kind(NodeKind::Junction),
+            junctions_batch: batch.count_kind(NodeKind::Junction),
+            hausdorff_m: hausdorff_m(incremental, batch),
+        }
+    }
+}
+
+/// The global cells of a graph's nodes and edges (its frame lies on the grid's lattice).
+fn graph_cells(graph: &Graph) -> Vec<CellIndex> {
+    let frame = &graph.frame;
+    let to_global = |c: &crate::topology::Cell| {
+        let p = frame.cell_center_in_world(c.col(), c.row());
+        CellIndex::new(
+            (p[0] / frame.resolution_m).floor() as i64,
+            (p[1] / frame.resolution_m).floor() as i64,
+        )
+    };
+    graph
+        .nodes
+        .iter()
+        .flat_map(|n| n.cells.iter())
+        .chain(graph.edges.iter().flat_map(|e| e.cells.iter()))
+        .map(to_global)
+        .collect()
+}
+
+/// The Hausdorff distance between two graphs' cell sets, exact on the lattice: a distance
+/// transform of each set, read at the other's cells.
+pub fn hausdorff_m(a: &Graph, b: &Graph) -> f64 {
+    let (cells_a, cells_b) = (graph_cells(a), graph_cells(b));
+    let (Some(&first), false) = (cells_a.first().or(cells_b.first()), cells_a.is_empty() && cells_b.is_empty()) else {
+        return 0.0;
+    };
+    if cells_a.is_empty() || cells_b.is_empty() {
+        return f64::INFINITY;
+    }
+    let mut bounds = CellRect::of_cell(first);
+    for &c in cells_a.iter().chain(&cells_b) {
+        bounds.include(c);
+    }
+    let (width, height) = (bounds.width() as usize, bounds.height() as usize);
+    let at = |c: CellIndex| ((c.x - bounds.min.x) as usize, (bounds.max.y - c.y) as usize);
+    let directed = |from: &[CellIndex], to: &[CellIndex]| {
+        let mut targets = BitGrid::new(width, height);
+        for &c in to {
+            let (col, row) = at(c);
+            targets.set(col, row, true);
+        }
+        let distance = ClearanceMap::from_obstacles(&targets, a.frame.resolution_m);
+        from.iter()
+            .map(|&c| {
+                let (col, row) = at(c);
+                distance.clearance_m(col, row)
+            })
+            .fold(0.0, f64::max)
+    };
+    directed(&cells_a, &cells_b).max(directed(&cells_b, &cells_a))
+}
+
+/// Per-scan times as the report gives them.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct ScanTiming {
+    pub scans: usize,
+    pub per_scan_ms_p50: f64,
+    pub per_scan_ms_p99: f64,
+}
+
+impl ScanTiming {
+    /// Nearest-rank percentiles of `times` (zero when there are none).
+    pub fn of(times: &[Duration]) -> Self {
+        let mut ms: Vec<f64> = times.iter().map(|t| t.as_secs_f64() * 1e3).collect();
+        ms.sort_unstable_by(f64::total_cmp);
+        let percentile = |p: f64| {
+            if ms.is_empty() {
+                return 0.0;
+            }
+            let rank = ((p / 100.0) * ms.len() as f64).ceil() as usize;
+            ms[rank.clamp(1, ms.len()) - 1]
+        };
+        Self {
+            scans: times.len(),
+            per_scan_ms_p50: percentile(50.0),
+            per_scan_ms_p99: percentile(99.0),
+        }
+    }
+}

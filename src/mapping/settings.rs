@@ -1,0 +1,164 @@
+//! The mapper's settings: the grid's, and how far around each scan the skeleton is redone.
+
+use serde::{Deserialize, Serialize};
+
+use crate::grid::{GridConfig, GridSettings, GridSettingsError};
+
+use super::MAX_STORE_WINDOW_CELLS;
+
+/// The mapper's settings as written in scenario files; [`MappingConfig::try_from`] checks them.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MappingSettings {
+    /// The occupancy grid (cells, windows, sensor model, eviction of far windows: on by default
+    /// with `evict_far_windows`, beyond `keep_radius_m`).
+    pub grid: GridSettings,
+    /// How far beyond the cells a scan touched the global skeleton is replaced, metres: thinning
+    /// moves the skeleton up to about the local clearance away from a change of free space
+    /// (default: 1.0).
+    pub influence_m: f64,
+    /// How far beyond the replaced zone free space is thinned with it, metres, so that the thinned
+    /// region's border neither creates nor cuts branches inside the zone; it should exceed the
+    /// clearance of the widest corridor the map has (default: 2.5).
+    pub margin_m: f64,
+    /// A node re-derived within this distance of a node of the same kind that the scan replaced
+    /// takes over that node's id, metres (default: 0.15, one and a half cells).
+    pub id_match_radius_m: f64,
+}
+
+impl Default for MappingSettings {
+    fn default() -> Self {
+        Self {
+            grid: GridSettings::default(),
+            influence_m: 1.0,
+            margin_m: 2.5,
+            id_match_radius_m: 0.15,
+        }
+    }
+}
+
+/// A mapping setting outside its valid range.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum MappingSettingsError {
+    #[error(transparent)]
+    Grid(#[from] GridSettingsError),
+    #[error("mapping setting `{field}` = {value}: expected {bound}")]
+    Field {
+        /// The field's name as written in settings files.
+        field: &'static str,
+        value: f64,
+        /// The bound it broke, in words.
+        bound: String,
+    },
+}
+
+/// Checked mapping settings.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MappingConfig {
+    pub grid: GridConfig,
+    pub influence_m: f64,
+    pub margin_m: f64,
+    pub id_match_radius_m: f64,
+}
+
+impl MappingConfig {
+    /// Half the side of the square region thinned around the laser, metres: the laser's reach,
+    /// the replaced zone beyond it and the margin.
+    pub fn region_half_side_m(&self) -> f64 {
+        self.grid.max_range_m + self.influence_m + self.margin_m
+    }
+}
+
+fn check(
+    field: &'static str,
+    value: f64,
+    ok: bool,
+    bound: impl FnOnce() -> String,
+) -> Result<(), MappingSettingsError> {
+    if ok && value.is_finite() {
+        Ok(())
+    } else {
+        Err(MappingSettingsError::Field {
+            field,
+            value,
+            bound: bound(),
+        })
+    }
+}
+
+impl TryFrom<MappingSettings> for MappingConfig {
+    type Error = MappingSettingsError;
+
+    fn try_from(s: MappingSettings) -> Result<Self, Self::Error> {
+        let grid = GridConfig::try_from(s.grid.clone())?;
+        let cell_m = grid.geometry.cell_m();
+        let window_cells = s.grid.window_cells;
+        check(
+            "grid.window_cells",
+            f64::from(window_cells),
+            window_cells <= MAX_STORE_WINDOW_CELLS,
+            || format!("at most {MAX_STORE_WINDOW_CELLS} cells: the skeleton store packs a cell's place in its window in 16 bits"),
+        )?;
+        check("influence_m", s.influence_m, s.influence_m >= 0.0, || {
+            "a length ≥ 0 metres".into()
+        })?;
+        check("margin_m", s.margin_m, s.margin_m >= 2.0 * cell_m, || {
+            format!("a length ≥ two cells ({} metres)", 2.0 * cell_m)
+        })?;
+        check(
+            "id_match_radius_m",
+            s.id_match_radius_m,
+            s.id_match_radius_m >= 0.0,
+            || "a length ≥ 0 metres".into(),
+        )?;
+        // The thinned square must lie in windows that still hold their cells: its corners are
+        // √2 half-sides from the laser.
+        let reach_m = std::f64::consts::SQRT_2 * (grid.max_range_m + s.influence_m + s.margin_m);
+        if grid.evict_far_windows {
+            check(
+                "grid.keep_radius_m",
+                grid.keep_radius_m,
+                grid.keep_radius_m >= reach_m,
+                || {
+                    format!(
+                        "a radius ≥ √2 · (max_range_m + influence_m + margin_m) = {reach_m:.3} \
+                         metres, so the thinned region keeps its grid"
+                    )
+                },
+            )?;
+        }
+        Ok(Self {
+            grid,
+            influence_m: s.influence_m,
+            margin_m: s.margin_m,
+            id_match_radius_m: s.id_match_radius_m,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid_and_errors_name_the_field() {
+        assert!(MappingConfig::try_from(MappingSettings::default()).is_ok());
+        let bad = MappingSettings {
+            margin_m: 0.05,
+            ..MappingSettings::default()
+        };
+        let err = MappingConfig::try_from(bad).unwrap_err();
+        assert!(matches!(err, MappingSettingsError::Field { field: "margin_m", .. }));
+        let mut near = MappingSettings::default();
+        near.grid.keep_radius_m = 10.0;
+        let err = MappingConfig::try_from(near).unwrap_err();
+        assert!(err.to_string().contains("grid.keep_radius_m"), "{err}");
+    }
+
+    #[test]
+    fn unknown_fields_are_rejected() {
+        assert!(ron::from_str::<MappingSettings>("(margin: 1.0)").is_err());
+        let s: MappingSettings = ron::from_str("(margin_m: 3.0, grid: (cell_m: 0.05))").unwrap();
+        assert_eq!((s.margin_m, s.grid.cell_m, s.influence_m), (3.0, 0.05, 1.0));
+    }
+}

@@ -1,0 +1,181 @@
+//! The global skeleton, kept per window as sorted cell offsets: it outlives the grid's cells.
+
+use std::collections::HashMap;
+
+use crate::grid::{CellIndex, CellRect, WindowGeometry, WindowKey};
+use crate::thinning::BitGrid;
+
+/// Clearance is kept per skeleton cell in half cells, one byte; this value means "at least this
+/// far, or no obstacle in reach".
+const CLEARANCE_SATURATED: u8 = u8::MAX;
+
+/// The largest window side the store packs: a cell's offset in its window fits 16 bits.
+pub const MAX_STORE_WINDOW_CELLS: u32 = 256;
+
+/// The skeleton of every window touched, sparse: a window's skeleton cells as sorted 16-bit
+/// offsets (row-major from its lower-left cell) and each one's clearance in half cells. Three
+/// bytes a skeleton cell, against two bytes a grid cell for the whole window.
+#[derive(Clone, Debug)]
+pub(crate) struct SkeletonStore {
+    geometry: WindowGeometry,
+    windows: HashMap<WindowKey, WindowSkeleton>,
+}
+
+#[derive(Clone, Debug, Default)]
+struct WindowSkeleton {
+    offsets: Vec<u16>,
+    clearance: Vec<u8>,
+}
+
+impl SkeletonStore {
+    pub fn new(geometry: WindowGeometry) -> Self {
+        Self {
+            geometry,
+            windows: HashMap::new(),
+        }
+    }
+
+    fn locate(&self, cell: CellIndex) -> (WindowKey, u16) {
+        // In range: window sides are at most MAX_STORE_WINDOW_CELLS (checked by MappingConfig).
+        let offset = self.geometry.offset_in_window(cell) as u16;
+        (self.geometry.window_of(cell), offset)
+    }
+
+    fn cell_of(&self, key: WindowKey, offset: u16) -> CellIndex {
+        let n = self.geometry.window_cells() as i64;
+        let first = self.geometry.first_cell(key);
+        CellIndex::new(
+            first.x + i64::from(offset) % n,
+            first.y + i64::from(offset) / n,
+        )
+    }
+
+    pub fn contains(&self, cell: CellIndex) -> bool {
+        let (key, offset) = self.locate(cell);
+        self.windows
+            .get(&key)
+            .is_some_and(|w| w.offsets.binary_search(&offset).is_ok())
+    }
+
+    /// Clearance of a skeleton cell in metres (infinite where saturated), `None` off the skeleton.
+    pub fn clearance_m(&self, cell: CellIndex) -> Option<f64> {
+        let (key, offset) = self.locate(cell);
+        let window = self.windows.get(&key)?;
+        let i = window.offsets.binary_search(&offset).ok()?;
+        let half_cells = *window.clearance.get(i)?;
+        Some(if half_cells == CLEARANCE_SATURATED {
+            f64::INFINITY
+        } else {
+            f64::from(half_cells) * 0.5 * self.geometry.cell_m()
+        })
+    }
+
+    /// Windows whose square meets `rect`, in key order.
+    pub fn window_keys_over(&self, rect: CellRect) -> Vec<WindowKey> {
+        let (lo, hi) = (
+            self.geometry.window_of(rect.min),
+            self.geometry.window_of(rect.max),
+        );
+        (lo.y..=hi.y)
+            .flat_map(|y| (lo.x..=hi.x).map(move |x| WindowKey { x, y }))
+            .collect()
+    }
+
+    /// Every skeleton cell in `rect`, in no particular order.
+    pub fn cells_in(&self, rect: CellRect) -> impl Iterator<Item = CellIndex> + '_ {
+        self.window_keys_over(rect).into_iter().flat_map(move |key| {
+            self.windows
+                .get(&key)
+                .into_iter()
+                .flat_map(move |w| w.offsets.iter().map(move |&o| self.cell_of(key, o)))
+                .filter(move |&c| rect.contains(c))
+        })
+    }
+
+    /// Every skeleton cell, in window-key order.
+    pub fn all_cells(&self) -> Vec<CellIndex> {
+        let mut keys: Vec<&WindowKey> = self.windows.keys().collect();
+        keys.sort_unstable();
+        keys.into_iter()
+            .flat_map(|&key| self.windows[&key].offsets.iter().map(move |&o| (key, o)))
+            .map(|(key, o)| self.cell_of(key, o))
+            .collect()
+    }
+
+    pub fn cell_count(&self) -> usize {
+        self.windows.values().map(|w| w.offsets.len()).sum()
+    }
+
+    /// Bytes of skeleton as stored (offsets and clearances, plus each window's key).
+    pub fn bytes(&self) -> usize {
+        let per_window = std::mem::size_of::<WindowKey>() + 2 * std::mem::size_of::<Vec<u8>>();
+        self.windows.len() * per_window + self.cell_count() * 3
+    }
+
+    /// Replaces the skeleton inside `zone` by the set cells of `skeleton` there. `skeleton`
+    /// covers `raster` (image order: row 0 is `raster.max.y`), which must contain `zone`;
+    /// `clearance_sq_cells(col, row)` gives each new cell's squared clearance in cells².
+    pub fn replace_zone(
+        &mut self,
+        zone: CellRect,
+        raster: CellRect,
+        skeleton: &BitGrid,
+        clearance_sq_cells: impl Fn(usize, usize) -> Option<u64>,
+    ) {
+        let n = self.geometry.window_cells() as i64;
+        for key in self.window_keys_over(zone) {
+            let first = self.geometry.first_cell(key);
+            let window_rect = CellRect {
+                min: first,
+                max: CellIndex::new(first.x + n - 1, first.y + n - 1),
+            };
+            let lo = CellIndex::new(zone.min.x.max(window_rect.min.x), zone.min.y.max(window_rect.min.y));
+            let hi = CellIndex::new(zone.max.x.min(window_rect.max.x), zone.max.y.min(window_rect.max.y));
+            let part = CellRect { min: lo, max: hi };
+            let mut fresh: Vec<(u16, u8)> = Vec::new();
+            for y in lo.y..=hi.y {
+                let row = (raster.max.y - y) as usize;
+                for x in lo.x..=hi.x {
+                    let col = (x - raster.min.x) as usize;
+                    if skeleton.get(col, row) {
+                        let half_cells = clearance_sq_cells(col, row).map_or(
+                            CLEARANCE_SATURATED,
+                            |d2| ((d2 as f64).sqrt() * 2.0).round().min(254.0) as u8,
+                        );
+                        let offset = ((y - first.y) * n + (x - first.x)) as u16;
+                        fresh.push((offset, half_cells));
+                    }
+                }
+            }
+            let window = self.windows.entry(key).or_default();
+            let mut merged: Vec<(u16, u8)> = window
+                .offsets
+                .iter()
+                .zip(&window.clearance)
+                .map(|(&o, &c)| (o, c))
+                .filter(|&(o, _)| {
+                    let cell = CellIndex::new(first.x + i64::from(o) % n, first.y + i64::from(o) / n);
+                    !part.contains(cell)
+                })
+                .collect();
+            merged.extend(fresh);
+            merged.sort_unstable_by_key(|&(o, _)| o);
+            window.offsets = merged.iter().map(|&(o, _)| o).collect();
+            window.clearance = merged.iter().map(|&(_, c)| c).collect();
+            if window.offsets.is_empty() {
+                self.windows.remove(&key);
+            }
+        }
+    }
+
+    /// Sets, in `dense` (which covers `raster` in image order), every skeleton cell of `raster`.
+    pub fn fill(&self, raster: CellRect, dense: &mut BitGrid) {
+        for cell in self.cells_in(raster) {
+            dense.set(
+                (cell.x - raster.min.x) as usize,
+                (raster.max.y - cell.y) as usize,
+                true,
+            );
+        }
+    }
+}
