@@ -42,8 +42,17 @@ fn a_loop_round_a_block_is_one_cycle_like_batch() {
 
 #[test]
 fn merge_laws_hold_after_every_scan() {
-    let world = ring_world();
-    let poses = drive(&RING_TOUR, 0.25);
+    for (world, tour) in [
+        (ring_world(), &RING_TOUR[..]),
+        (two_block_world(), &TWO_BLOCK_TOUR[..]),
+    ] {
+        merge_laws_along(&world, tour);
+    }
+}
+
+fn merge_laws_along(world: &World, tour: &[[f64; 2]]) {
+    let world = world.clone();
+    let poses = drive(tour, 0.25);
     let mut mapper = thinmap::mapping::Mapper::new(config(true));
     for (i, &pose) in poses.iter().enumerate() {
         let before = snapshot(&mapper);
@@ -52,4 +61,177 @@ fn merge_laws_hold_after_every_scan() {
         assert_merge_laws(&mapper);
         assert_ids_stable(&before, &mapper, &stats);
     }
+}
+
+/// Two blocks in a 20 m × 12 m floor: a ring corridor and a cross corridor between the blocks,
+/// so two T junctions and two independent cycles.
+fn two_block_world() -> World {
+    World::default()
+        .rect([0.0, 0.0], [20.0, 12.0])
+        .rect([2.0, 2.0], [8.0, 10.0])
+        .rect([10.0, 2.0], [18.0, 10.0])
+}
+
+const TWO_BLOCK_TOUR: [[f64; 2]; 8] = [
+    [1.0, 1.0],
+    [19.0, 1.0],
+    [19.0, 11.0],
+    [1.0, 11.0],
+    [1.0, 1.0],
+    [9.0, 1.0],
+    [9.0, 11.0],
+    [12.0, 11.0],
+];
+
+fn shifted_tour(tour: &[[f64; 2]], offset: [f64; 2]) -> Vec<[f64; 2]> {
+    tour.iter().map(|p| [p[0] + offset[0], p[1] + offset[1]]).collect()
+}
+
+/// Junction positions, sorted, moved back by `offset`.
+fn junctions(graph: &thinmap::topology::Graph, offset: [f64; 2]) -> Vec<[f64; 2]> {
+    let mut points: Vec<[f64; 2]> = graph
+        .nodes
+        .iter()
+        .filter(|n| n.kind == thinmap::topology::NodeKind::Junction)
+        .map(|n| [n.position_m[0] - offset[0], n.position_m[1] - offset[1]])
+        .collect();
+    points.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
+    points
+}
+
+#[test]
+fn shifting_the_world_moves_the_graph() {
+    let world = two_block_world();
+    let map = |offset: [f64; 2]| {
+        let poses = drive(&shifted_tour(&TWO_BLOCK_TOUR, offset), 0.1);
+        map_drive(&world.shifted(offset), &poses, config(true), |_, _| {}).graph()
+    };
+    let reference = map([0.0, 0.0]);
+    let summary = GraphSummary::of(&reference);
+    eprintln!("reference {summary:?}");
+    assert_eq!(summary.cycles, 2);
+    for offset in [[3.37, -7.91], [0.05, 0.05], [-12.34, 5.55], [9.96, 9.96]] {
+        let graph = map(offset);
+        let moved = GraphSummary::of(&graph);
+        eprintln!("{offset:?} {moved:?}");
+        assert_eq!(moved.junctions, summary.junctions, "{offset:?}");
+        assert_eq!(moved.edges, summary.edges, "{offset:?}");
+        assert_eq!(moved.cycles, summary.cycles, "{offset:?}");
+        for (a, b) in junctions(&reference, [0.0, 0.0]).iter().zip(junctions(&graph, offset)) {
+            let d = (a[0] - b[0]).hypot(a[1] - b[1]);
+            assert!(d <= 0.3, "{offset:?}: junction {a:?} moved to {b:?}");
+        }
+    }
+}
+
+/// Maps `world` along `tour` with eviction off; the incremental graph's summary, after checking
+/// it against batch thinning of the same grid.
+fn incremental_like_batch(world: &World, tour: &[[f64; 2]]) -> GraphSummary {
+    let mapper = map_drive(world, &drive(tour, 0.1), config(false), |_, s| {
+        assert_eq!(s.merge.repairs, 0)
+    });
+    assert_merge_laws(&mapper);
+    let graph = mapper.graph();
+    let batch = mapper.batch_graph().unwrap();
+    let comparison = IncrementalVsBatch::compare(&graph, &batch);
+    eprintln!("{:?} {:?} {comparison:?}", GraphSummary::of(&graph), GraphSummary::of(&batch));
+    assert!(comparison.cycle_rank_equal, "{comparison:?}");
+    assert_eq!(comparison.junctions_incremental, comparison.junctions_batch);
+    assert!(comparison.hausdorff_m <= 0.2, "{comparison:?}");
+    GraphSummary::of(&graph)
+}
+
+#[test]
+fn a_wall_on_a_window_seam_is_invisible() {
+    // 10 m windows: the corridor's lower wall lies on the seam y = 10 m and it crosses x = 10 m.
+    let corridor = World::default().rect([1.0, 10.0], [19.0, 12.0]);
+    let tour = [[2.0, 11.0], [18.0, 11.0]];
+    let on_seam = incremental_like_batch(&corridor, &tour);
+    let offset = [0.43, 0.37];
+    let off_seam = incremental_like_batch(&corridor.shifted(offset), &shifted_tour(&tour, offset));
+    assert_eq!(on_seam, off_seam);
+    assert_eq!((on_seam.junctions, on_seam.cycles), (0, 0));
+}
+
+/// Two 2 m corridors crossing at `centre`, 16 m long each.
+fn crossing(centre: [f64; 2]) -> (World, Vec<[f64; 2]>) {
+    let [cx, cy] = centre;
+    let mut world = World::default();
+    for (sx, sy) in [(1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)] {
+        // Each quadrant's corner walls, and the corridor end caps.
+        let corner = [cx + sx, cy + sy];
+        world = world
+            .wall(corner, [cx + 8.0 * sx, cy + sy])
+            .wall(corner, [cx + sx, cy + 8.0 * sy]);
+    }
+    for (dx, dy) in [(8.0, 0.0), (-8.0, 0.0), (0.0, 8.0), (0.0, -8.0)] {
+        let (ex, ey) = (cx + dx, cy + dy);
+        let (px, py) = (dy.signum().abs(), dx.signum().abs());
+        world = world.wall([ex - px, ey - py], [ex + px, ey + py]);
+    }
+    let tour = vec![
+        [cx - 7.0, cy],
+        [cx + 7.0, cy],
+        [cx, cy],
+        [cx, cy - 7.0],
+        [cx, cy + 7.0],
+    ];
+    (world, tour)
+}
+
+#[test]
+fn a_corridor_crossing_a_four_window_corner() {
+    // The same crossing at the corner of four windows and inside one: the same meet point(s)
+    // at the centre (the corridor caps' forks depend on how the caps fall on the cells).
+    let central = |centre: [f64; 2]| {
+        let (world, tour) = crossing(centre);
+        let mapper = map_drive(&world, &drive(&tour, 0.1), config(false), |_, _| {});
+        let graph = mapper.graph();
+        eprintln!("{:?}", junctions(&graph, centre));
+        let summary = incremental_like_batch(&world, &tour);
+        assert_eq!(summary.cycles, 0);
+        junctions(&graph, centre)
+            .into_iter()
+            .filter(|p| p[0].hypot(p[1]) < 2.0)
+            .collect::<Vec<_>>()
+    };
+    let at_corner = central([10.0, 10.0]);
+    let inside = central([15.55, 14.45]);
+    assert!(!at_corner.is_empty());
+    assert_eq!(at_corner.len(), inside.len());
+    for (a, b) in at_corner.iter().zip(&inside) {
+        assert!((a[0] - b[0]).hypot(a[1] - b[1]) <= 0.3, "{a:?} vs {b:?}");
+    }
+}
+
+#[test]
+fn eviction_bounds_grid_memory_and_a_revisit_lays_no_second_corridor() {
+    // A 100 m corridor, driven to the far end and back: every window leaves the robot's
+    // neighbourhood (20 m) and drops its grid, then is seen again with an empty grid.
+    let world = World::default().rect([0.0, 0.0], [100.0, 2.0]);
+    let tour = [[1.0, 1.0], [99.0, 1.0], [1.0, 1.0]];
+    let mut scans = 0;
+    let mapper = map_drive(&world, &drive(&tour, 0.2), config(true), |m, s| {
+        assert_eq!(s.merge.repairs, 0);
+        scans += 1;
+        if scans % 50 == 0 {
+            assert_merge_laws(m);
+        }
+    });
+    assert_merge_laws(&mapper);
+    let memory = mapper.memory();
+    eprintln!("{memory:?} {:?}", GraphSummary::of(&mapper.graph()));
+    // Within 20 m of the robot along a corridor of windows one high: at most 6 windows a row,
+    // the corridor's two rows (y < 0 holds the lower wall's far side).
+    assert!(memory.windows_with_grid_max <= 12, "{memory:?}");
+    assert!(memory.windows_total >= 20, "{memory:?}");
+    assert!(memory.grid_bytes_peak * 2 <= memory.grid_bytes_full, "{memory:?}");
+    assert!(memory.topology_bytes * 20 <= memory.grid_bytes_full, "{memory:?}");
+    let band = thinmap::grid::CellRect {
+        min: thinmap::grid::CellIndex::new(50, 0),
+        max: thinmap::grid::CellIndex::new(950, 19),
+    };
+    assert!(laws::max_cells_per_column(&mapper, band) <= 2, "one corridor line");
+    let summary = GraphSummary::of(&mapper.graph());
+    assert_eq!((summary.junctions, summary.cycles), (0, 0), "{summary:?}");
 }
