@@ -4,6 +4,7 @@
 use criterion::{criterion_group, criterion_main};
 
 mod grid;
+mod mapping;
 mod sim;
 mod thinning;
 mod topology;
@@ -13,6 +14,7 @@ criterion_group!(
     thinning::benches,
     topology::benches,
     sim::benches,
-    grid::benches
+    grid::benches,
+    mapping::benches
 );
 criterion_main!(benches);

@@ -1,10 +1,12 @@
 //! The global topological map: nodes with stable ids, edges between them, and a per-window index
 //! that finds what a scan's zone touches.
 
-use std::collections::{BTreeMap, HashMap};
+use std::collections::BTreeMap;
 
-use crate::grid::{CellIndex, WindowGeometry, WindowKey};
+use crate::grid::{CellIndex, CellRect, WindowGeometry, WindowKey};
 use crate::topology::NodeKind;
+
+use super::fast_hash::FastMap;
 
 /// A node of the global map. Its id survives every scan that does not replace it.
 #[derive(Clone, Debug, PartialEq)]
@@ -32,8 +34,9 @@ pub(crate) struct GlobalEdge {
     pub start: (CellIndex, CellIndex),
     /// (node cell of `to`, previous cell along the edge).
     pub end: (CellIndex, CellIndex),
-    /// The windows its cells pass through, sorted.
-    pub windows: Vec<WindowKey>,
+    /// The windows its cells pass through, sorted, each with the bounding box of its cells
+    /// there: what finds the edges a zone touches.
+    pub windows: Vec<(WindowKey, CellRect)>,
 }
 
 /// What lies in one window: the nodes and edges with a cell there.
@@ -50,8 +53,8 @@ pub(crate) struct GlobalGraph {
     pub nodes: BTreeMap<u32, GlobalNode>,
     pub edges: BTreeMap<u32, GlobalEdge>,
     /// Every node cell → its node.
-    pub node_at: HashMap<CellIndex, u32>,
-    pub index: HashMap<WindowKey, WindowIndex>,
+    pub node_at: FastMap<CellIndex, u32>,
+    pub index: FastMap<WindowKey, WindowIndex>,
     pub next_node_id: u32,
     pub next_edge_id: u32,
 }
@@ -62,8 +65,8 @@ impl GlobalGraph {
             geometry,
             nodes: BTreeMap::new(),
             edges: BTreeMap::new(),
-            node_at: HashMap::new(),
-            index: HashMap::new(),
+            node_at: FastMap::default(),
+            index: FastMap::default(),
             next_node_id: 0,
             next_edge_id: 0,
         }
@@ -74,6 +77,19 @@ impl GlobalGraph {
         keys.sort_unstable();
         keys.dedup();
         keys
+    }
+
+    fn boxes_of(&self, cells: &[CellIndex]) -> Vec<(WindowKey, CellRect)> {
+        let mut boxes: Vec<(WindowKey, CellRect)> = Vec::new();
+        for &cell in cells {
+            let key = self.geometry.window_of(cell);
+            match boxes.iter_mut().find(|(k, _)| *k == key) {
+                Some((_, rect)) => rect.include(cell),
+                None => boxes.push((key, CellRect::of_cell(cell))),
+            }
+        }
+        boxes.sort_unstable_by_key(|&(k, _)| k);
+        boxes
     }
 
     pub fn insert_node(&mut self, node: GlobalNode) {
@@ -111,9 +127,9 @@ impl GlobalGraph {
             to,
             start: (path[0], path[1]),
             end: (path[n - 1], path[n - 2]),
-            windows: self.windows_of(path),
+            windows: self.boxes_of(path),
         };
-        for &key in &edge.windows {
+        for &(key, _) in &edge.windows {
             self.index.entry(key).or_default().edges.push(id);
         }
         for end in [from, to] {
@@ -129,7 +145,7 @@ impl GlobalGraph {
 
     pub fn remove_edge(&mut self, id: u32) -> Option<GlobalEdge> {
         let edge = self.edges.remove(&id)?;
-        for key in &edge.windows {
+        for (key, _) in &edge.windows {
             if let Some(index) = self.index.get_mut(key) {
                 index.edges.retain(|&e| e != id);
                 if index.edges.is_empty() && index.nodes.is_empty() {
@@ -172,7 +188,7 @@ impl GlobalGraph {
         let edges: usize = self
             .edges
             .values()
-            .map(|e| size_of::<GlobalEdge>() + e.windows.len() * size_of::<WindowKey>())
+            .map(|e| size_of::<GlobalEdge>() + e.windows.len() * size_of::<(WindowKey, CellRect)>())
             .sum();
         let node_at = self.node_at.len() * (cell + 4);
         let index: usize = self

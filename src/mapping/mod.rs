@@ -19,8 +19,8 @@
 //!    over the region (the old skeleton outside the zone, the new one inside);
 //! 4. *merge*: the zone's cells in the per-window skeleton store are replaced; every node with
 //!    a cell within three cells of the zone (the **dirty** rectangle; links depend on 3 × 3
-//!    neighbourhoods) and every edge passing a window over it (found through a per-window
-//!    index) is removed; nodes are derived again from the dirty rectangle's cells, and edges
+//!    neighbourhoods) and every edge whose cells' bounding box in a window meets it (found
+//!    through a per-window index) is removed; nodes are derived again from the dirty rectangle's cells, and edges
 //!    traced from them and from every surviving node that lost one, along the skeleton out to
 //!    the nearest unchanged nodes. A re-derived node takes over the id of a removed one of the
 //!    same kind at the same anchor cell (else the nearest within `id_match_radius_m`), so ids
@@ -37,6 +37,7 @@
 //! cross the zone's border (each is walked out to its nodes), not on the size of the map.
 
 mod export;
+mod fast_hash;
 mod global_graph;
 mod mapper;
 mod report;

@@ -1,11 +1,12 @@
 //! The merge: replace what the global graph had around a patched zone of the skeleton, and
 //! trace it again from the patched skeleton out to the nodes that did not change.
 
-use std::collections::{BTreeSet, HashSet, VecDeque};
+use std::collections::{BTreeSet, VecDeque};
 
 use crate::grid::{CellIndex, CellRect};
 use crate::topology::NodeKind;
 
+use super::fast_hash::FastSet;
 use super::global_graph::{GlobalGraph, GlobalNode};
 use super::skeleton_store::SkeletonStore;
 use super::view::{row_major_key, SkeletonView};
@@ -46,8 +47,9 @@ pub(crate) fn retrace(
     id_match_radius_m: f64,
 ) -> MergeStats {
     let mut stats = MergeStats::default();
-    // 1. What the zone touches: nodes with a cell in it, edges in any window over it (an edge's
-    // cells are not stored, so its windows stand for them), and every edge of a removed node.
+    // 1. What the zone touches: nodes with a cell in it, edges whose cells' box in a window over
+    // it meets it (an edge's cells are not stored, its boxes stand for them), and every edge of
+    // a removed node.
     let keys = store.window_keys_over(dirty);
     let mut doomed_nodes = BTreeSet::new();
     let mut doomed_edges = BTreeSet::new();
@@ -58,7 +60,17 @@ pub(crate) fn retrace(
                     doomed_nodes.insert(n);
                 }
             }
-            doomed_edges.extend(index.edges.iter().copied());
+            for &e in &index.edges {
+                let meets = |r: &CellRect| {
+                    r.min.x <= dirty.max.x
+                        && dirty.min.x <= r.max.x
+                        && r.min.y <= dirty.max.y
+                        && dirty.min.y <= r.max.y
+                };
+                if graph.edges[&e].windows.iter().any(|(k, r)| k == key && meets(r)) {
+                    doomed_edges.insert(e);
+                }
+            }
         }
     }
     let mut retired = Vec::new();
@@ -75,10 +87,10 @@ pub(crate) fn retrace(
         id_match_radius_m,
         stats,
         to_trace: BTreeSet::new(),
-        visited: HashSet::new(),
+        visited: FastSet::default(),
     };
     tracer.to_trace.extend(stubs);
-    let mut seen = HashSet::new();
+    let mut seen = FastSet::default();
     for &cell in &cells {
         if tracer.graph.node_at.contains_key(&cell) {
             continue;
@@ -167,7 +179,7 @@ struct Tracer<'g, 'v> {
     stats: MergeStats,
     to_trace: BTreeSet<u32>,
     /// Chain cells walked in this merge.
-    visited: HashSet<CellIndex>,
+    visited: FastSet<CellIndex>,
 }
 
 impl Tracer<'_, '_> {
@@ -231,7 +243,7 @@ impl Tracer<'_, '_> {
     /// The junction nodes of the cluster of cells of degree ≥ 3 that holds `start`, as
     /// `extract_graph` forms them: 8-connected junction cells, plus each degree-2 cell both of
     /// whose links go into the cluster, split into parts the links connect.
-    fn add_junctions(&mut self, start: CellIndex, seen: &mut HashSet<CellIndex>) {
+    fn add_junctions(&mut self, start: CellIndex, seen: &mut FastSet<CellIndex>) {
         let view = self.view;
         let mut cluster = flood(start, seen, |c| {
             view.touching(c).filter(|&j| view.degree(j) >= 3).collect()
@@ -250,7 +262,7 @@ impl Tracer<'_, '_> {
                 self.to_trace.remove(n);
             }
         }
-        let mut in_cluster: HashSet<CellIndex> = cluster.iter().copied().collect();
+        let mut in_cluster: FastSet<CellIndex> = cluster.iter().copied().collect();
         let mut k = 0;
         while k < cluster.len() {
             let linked: Vec<CellIndex> = view.linked(cluster[k]).collect();
@@ -266,7 +278,7 @@ impl Tracer<'_, '_> {
             k += 1;
         }
         cluster.sort_unstable_by_key(|&c| row_major_key(c));
-        let mut split_seen = HashSet::new();
+        let mut split_seen = FastSet::default();
         for &cell in &cluster {
             if !split_seen.contains(&cell) {
                 let part = flood(cell, &mut split_seen, |c| {
@@ -399,7 +411,7 @@ impl Tracer<'_, '_> {
 /// Breadth-first flood from `start` over `next(c)`, marking `seen`; the cells reached.
 fn flood(
     start: CellIndex,
-    seen: &mut HashSet<CellIndex>,
+    seen: &mut FastSet<CellIndex>,
     next: impl Fn(CellIndex) -> Vec<CellIndex>,
 ) -> Vec<CellIndex> {
     let mut queue = VecDeque::from([start]);

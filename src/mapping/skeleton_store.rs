@@ -1,9 +1,9 @@
 //! The global skeleton, kept per window as sorted cell offsets: it outlives the grid's cells.
 
-use std::collections::HashMap;
-
 use crate::grid::{CellIndex, CellRect, WindowGeometry, WindowKey};
 use crate::thinning::BitGrid;
+
+use super::fast_hash::FastMap;
 
 /// Clearance is kept per skeleton cell in half cells, one byte; this value means "at least this
 /// far, or no obstacle in reach".
@@ -18,7 +18,7 @@ pub const MAX_STORE_WINDOW_CELLS: u32 = 256;
 #[derive(Clone, Debug)]
 pub(crate) struct SkeletonStore {
     geometry: WindowGeometry,
-    windows: HashMap<WindowKey, WindowSkeleton>,
+    windows: FastMap<WindowKey, WindowSkeleton>,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -31,7 +31,7 @@ impl SkeletonStore {
     pub fn new(geometry: WindowGeometry) -> Self {
         Self {
             geometry,
-            windows: HashMap::new(),
+            windows: FastMap::default(),
         }
     }
 
