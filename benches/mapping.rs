@@ -124,6 +124,33 @@ pub fn benches(c: &mut Criterion) {
         merge / n * 1e3,
         mapper.memory(),
     );
+    // A second lap over the finished map: the steady state the bench below times.
+    let first_lap = mapper.scan_times().len();
+    for frame in &frames {
+        mapper.process(frame, truth(frame));
+    }
+    let second = ScanTiming::of(&mapper.scan_times()[first_lap..]);
+    eprintln!(
+        "mapping second lap: per scan p50 {:.3} ms, p99 {:.3} ms",
+        second.per_scan_ms_p50, second.per_scan_ms_p99
+    );
+    // The machine may be shared: each step of a third lap runs on three copies of the state and
+    // keeps the fastest, which drops the time the step spent waiting for a core.
+    let mut fastest = Vec::with_capacity(frames.len());
+    for frame in &frames {
+        let mut best = std::time::Duration::MAX;
+        for _ in 0..3 {
+            let mut copy = mapper.clone();
+            best = best.min(copy.process(frame, truth(frame)).total_time());
+        }
+        fastest.push(best);
+        mapper.process(frame, truth(frame));
+    }
+    let fast = ScanTiming::of(&fastest);
+    eprintln!(
+        "mapping third lap, fastest of 3 per step: per scan p50 {:.3} ms, p99 {:.3} ms",
+        fast.per_scan_ms_p50, fast.per_scan_ms_p99
+    );
     let mut group = c.benchmark_group("mapping");
     let mut next = 0;
     group.bench_function("scan_step", |b| {
@@ -135,3 +162,4 @@ pub fn benches(c: &mut Criterion) {
     });
     group.finish();
 }
+
