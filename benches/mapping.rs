@@ -162,4 +162,3 @@ pub fn benches(c: &mut Criterion) {
     });
     group.finish();
 }
-

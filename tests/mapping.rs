@@ -26,15 +26,24 @@ const RING_TOUR: [[f64; 2]; 6] = [
 #[test]
 fn a_loop_round_a_block_is_one_cycle_like_batch() {
     let world = ring_world();
-    let mapper = map_drive(&world, &drive(&RING_TOUR, 0.1), config(false), |m, stats| {
-        assert_eq!(stats.merge.repairs, 0);
-        let _ = m;
-    });
+    let mapper = map_drive(
+        &world,
+        &drive(&RING_TOUR, 0.1),
+        config(false),
+        |m, stats| {
+            assert_eq!(stats.merge.repairs, 0);
+            let _ = m;
+        },
+    );
     assert_merge_laws(&mapper);
     let graph = mapper.graph();
     let batch = mapper.batch_graph().unwrap();
     let comparison = IncrementalVsBatch::compare(&graph, &batch);
-    eprintln!("{:?} {:?} {comparison:?}", GraphSummary::of(&graph), GraphSummary::of(&batch));
+    eprintln!(
+        "{:?} {:?} {comparison:?}",
+        GraphSummary::of(&graph),
+        GraphSummary::of(&batch)
+    );
     assert_eq!(graph.cycle_rank(), 1);
     assert!(comparison.cycle_rank_equal);
     assert!(comparison.hausdorff_m <= 0.2, "{comparison:?}");
@@ -84,7 +93,9 @@ const TWO_BLOCK_TOUR: [[f64; 2]; 8] = [
 ];
 
 fn shifted_tour(tour: &[[f64; 2]], offset: [f64; 2]) -> Vec<[f64; 2]> {
-    tour.iter().map(|p| [p[0] + offset[0], p[1] + offset[1]]).collect()
+    tour.iter()
+        .map(|p| [p[0] + offset[0], p[1] + offset[1]])
+        .collect()
 }
 
 /// Junction positions, sorted, moved back by `offset`.
@@ -117,7 +128,10 @@ fn shifting_the_world_moves_the_graph() {
         assert_eq!(moved.junctions, summary.junctions, "{offset:?}");
         assert_eq!(moved.edges, summary.edges, "{offset:?}");
         assert_eq!(moved.cycles, summary.cycles, "{offset:?}");
-        for (a, b) in junctions(&reference, [0.0, 0.0]).iter().zip(junctions(&graph, offset)) {
+        for (a, b) in junctions(&reference, [0.0, 0.0])
+            .iter()
+            .zip(junctions(&graph, offset))
+        {
             let d = (a[0] - b[0]).hypot(a[1] - b[1]);
             assert!(d <= 0.3, "{offset:?}: junction {a:?} moved to {b:?}");
         }
@@ -134,7 +148,11 @@ fn incremental_like_batch(world: &World, tour: &[[f64; 2]]) -> GraphSummary {
     let graph = mapper.graph();
     let batch = mapper.batch_graph().unwrap();
     let comparison = IncrementalVsBatch::compare(&graph, &batch);
-    eprintln!("{:?} {:?} {comparison:?}", GraphSummary::of(&graph), GraphSummary::of(&batch));
+    eprintln!(
+        "{:?} {:?} {comparison:?}",
+        GraphSummary::of(&graph),
+        GraphSummary::of(&batch)
+    );
     assert!(comparison.cycle_rank_equal, "{comparison:?}");
     assert_eq!(comparison.junctions_incremental, comparison.junctions_batch);
     assert!(comparison.hausdorff_m <= 0.2, "{comparison:?}");
@@ -225,13 +243,22 @@ fn eviction_bounds_grid_memory_and_a_revisit_lays_no_second_corridor() {
     // the corridor's two rows (y < 0 holds the lower wall's far side).
     assert!(memory.windows_with_grid_max <= 12, "{memory:?}");
     assert!(memory.windows_total >= 20, "{memory:?}");
-    assert!(memory.grid_bytes_peak * 2 <= memory.grid_bytes_full, "{memory:?}");
-    assert!(memory.topology_bytes * 20 <= memory.grid_bytes_full, "{memory:?}");
+    assert!(
+        memory.grid_bytes_peak * 2 <= memory.grid_bytes_full,
+        "{memory:?}"
+    );
+    assert!(
+        memory.topology_bytes * 20 <= memory.grid_bytes_full,
+        "{memory:?}"
+    );
     let band = thinmap::grid::CellRect {
         min: thinmap::grid::CellIndex::new(50, 0),
         max: thinmap::grid::CellIndex::new(950, 19),
     };
-    assert!(laws::max_cells_per_column(&mapper, band) <= 2, "one corridor line");
+    assert!(
+        laws::max_cells_per_column(&mapper, band) <= 2,
+        "one corridor line"
+    );
     let summary = GraphSummary::of(&mapper.graph());
     assert_eq!((summary.junctions, summary.cycles), (0, 0), "{summary:?}");
 }

@@ -3,7 +3,9 @@
 use crate::geom::RasterFrame;
 use crate::grid::{CellIndex, CellRect};
 use crate::thinning::BitGrid;
-use crate::topology::{douglas_peucker, Cell, Edge, EdgeId, Graph, Node, NodeId, POLYLINE_TOLERANCE_CELLS};
+use crate::topology::{
+    douglas_peucker, Cell, Edge, EdgeId, Graph, Node, NodeId, POLYLINE_TOLERANCE_CELLS,
+};
 
 use super::global_graph::GlobalGraph;
 use super::skeleton_store::SkeletonStore;
@@ -42,12 +44,8 @@ pub(crate) fn export(graph: &GlobalGraph, store: &SkeletonStore) -> (Graph, Vec<
         resolution_m: cell_m,
         origin_m: [bounds.min.x as f64 * cell_m, bounds.min.y as f64 * cell_m],
     };
-    let raster_cell = |c: CellIndex| {
-        Cell::new(
-            (c.x - bounds.min.x) as usize,
-            (bounds.max.y - c.y) as usize,
-        )
-    };
+    let raster_cell =
+        |c: CellIndex| Cell::new((c.x - bounds.min.x) as usize, (bounds.max.y - c.y) as usize);
     let empty = BitGrid::new(0, 0);
     let view = SkeletonView {
         dense: &empty,

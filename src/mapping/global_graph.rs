@@ -194,7 +194,11 @@ impl GlobalGraph {
         let index: usize = self
             .index
             .values()
-            .map(|w| size_of::<WindowKey>() + size_of::<WindowIndex>() + 4 * (w.nodes.len() + w.edges.len()))
+            .map(|w| {
+                size_of::<WindowKey>()
+                    + size_of::<WindowIndex>()
+                    + 4 * (w.nodes.len() + w.edges.len())
+            })
             .sum();
         nodes + edges + node_at + index
     }

@@ -110,7 +110,11 @@ impl Mapper {
         stats
     }
 
-    fn update_topology(&mut self, touched: CellRect, stats: &mut ScanStats) -> Result<(), GridError> {
+    fn update_topology(
+        &mut self,
+        touched: CellRect,
+        stats: &mut ScanStats,
+    ) -> Result<(), GridError> {
         let cell_m = self.config.grid.geometry.cell_m();
         let influence_cells = (self.config.influence_m / cell_m).ceil() as i64;
         let margin_cells = (self.config.margin_m / cell_m).ceil() as i64;
@@ -132,8 +136,9 @@ impl Mapper {
         stats.graph_time = started.elapsed();
 
         let started = Instant::now();
-        self.store
-            .replace_zone(zone, region, &skeleton, |c, r| clearance.distance_sq_cells(c, r));
+        self.store.replace_zone(zone, region, &skeleton, |c, r| {
+            clearance.distance_sq_cells(c, r)
+        });
         let view = SkeletonView {
             dense: &dense,
             rect: region,

@@ -92,7 +92,10 @@ fn graph_cells(graph: &Graph) -> Vec<CellIndex> {
 /// transform of each set, read at the other's cells.
 pub fn hausdorff_m(a: &Graph, b: &Graph) -> f64 {
     let (cells_a, cells_b) = (graph_cells(a), graph_cells(b));
-    let (Some(&first), false) = (cells_a.first().or(cells_b.first()), cells_a.is_empty() && cells_b.is_empty()) else {
+    let (Some(&first), false) = (
+        cells_a.first().or(cells_b.first()),
+        cells_a.is_empty() && cells_b.is_empty(),
+    ) else {
         return 0.0;
     };
     if cells_a.is_empty() || cells_b.is_empty() {

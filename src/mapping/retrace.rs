@@ -67,7 +67,11 @@ pub(crate) fn retrace(
                         && r.min.y <= dirty.max.y
                         && dirty.min.y <= r.max.y
                 };
-                if graph.edges[&e].windows.iter().any(|(k, r)| k == key && meets(r)) {
+                if graph.edges[&e]
+                    .windows
+                    .iter()
+                    .any(|(k, r)| k == key && meets(r))
+                {
                     doomed_edges.insert(e);
                 }
             }
@@ -75,7 +79,14 @@ pub(crate) fn retrace(
     }
     let mut retired = Vec::new();
     let mut stubs = BTreeSet::new();
-    retire(graph, &doomed_nodes, doomed_edges, &mut retired, &mut stubs, &mut stats);
+    retire(
+        graph,
+        &doomed_nodes,
+        doomed_edges,
+        &mut retired,
+        &mut stubs,
+        &mut stats,
+    );
 
     // 2. The nodes of the dirty zone, from the patched skeleton.
     let cells: Vec<CellIndex> = dense_cells_in(view, dirty);
@@ -256,7 +267,14 @@ impl Tracer<'_, '_> {
         if !stale.is_empty() {
             self.stats.repairs += 1;
             let mut stubs = BTreeSet::new();
-            retire(self.graph, &stale, BTreeSet::new(), &mut self.retired, &mut stubs, &mut self.stats);
+            retire(
+                self.graph,
+                &stale,
+                BTreeSet::new(),
+                &mut self.retired,
+                &mut stubs,
+                &mut self.stats,
+            );
             self.to_trace.extend(stubs);
             for n in &stale {
                 self.to_trace.remove(n);
@@ -386,9 +404,7 @@ impl Tracer<'_, '_> {
     /// or `None` (a repair) when the chain meets a node or a cell of another degree.
     fn ring_anchor(&mut self, start: CellIndex) -> Option<CellIndex> {
         let mut anchor = start;
-        let Some(first) = self.view.linked(start).next() else {
-            return None;
-        };
+        let first = self.view.linked(start).next()?;
         let (mut previous, mut current) = (start, first);
         self.visited.insert(start);
         while current != start {
@@ -401,7 +417,11 @@ impl Tracer<'_, '_> {
             if row_major_key(current) < row_major_key(anchor) {
                 anchor = current;
             }
-            let following = if links[0] == previous { links[1] } else { links[0] };
+            let following = if links[0] == previous {
+                links[1]
+            } else {
+                links[0]
+            };
             (previous, current) = (current, following);
         }
         Some(anchor)

@@ -97,7 +97,9 @@ impl TryFrom<MappingSettings> for MappingConfig {
             "grid.window_cells",
             f64::from(window_cells),
             window_cells <= MAX_STORE_WINDOW_CELLS,
-            || format!("at most {MAX_STORE_WINDOW_CELLS} cells: the skeleton store packs a cell's place in its window in 16 bits"),
+            || {
+                format!("at most {MAX_STORE_WINDOW_CELLS} cells: the skeleton store packs a cell's place in its window in 16 bits")
+            },
         )?;
         check("influence_m", s.influence_m, s.influence_m >= 0.0, || {
             "a length ≥ 0 metres".into()
@@ -148,7 +150,13 @@ mod tests {
             ..MappingSettings::default()
         };
         let err = MappingConfig::try_from(bad).unwrap_err();
-        assert!(matches!(err, MappingSettingsError::Field { field: "margin_m", .. }));
+        assert!(matches!(
+            err,
+            MappingSettingsError::Field {
+                field: "margin_m",
+                ..
+            }
+        ));
         let mut near = MappingSettings::default();
         near.grid.keep_radius_m = 10.0;
         let err = MappingConfig::try_from(near).unwrap_err();

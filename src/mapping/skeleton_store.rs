@@ -83,13 +83,15 @@ impl SkeletonStore {
 
     /// Every skeleton cell in `rect`, in no particular order.
     pub fn cells_in(&self, rect: CellRect) -> impl Iterator<Item = CellIndex> + '_ {
-        self.window_keys_over(rect).into_iter().flat_map(move |key| {
-            self.windows
-                .get(&key)
-                .into_iter()
-                .flat_map(move |w| w.offsets.iter().map(move |&o| self.cell_of(key, o)))
-                .filter(move |&c| rect.contains(c))
-        })
+        self.window_keys_over(rect)
+            .into_iter()
+            .flat_map(move |key| {
+                self.windows
+                    .get(&key)
+                    .into_iter()
+                    .flat_map(move |w| w.offsets.iter().map(move |&o| self.cell_of(key, o)))
+                    .filter(move |&c| rect.contains(c))
+            })
     }
 
     /// Every skeleton cell, in window-key order.
@@ -129,8 +131,14 @@ impl SkeletonStore {
                 min: first,
                 max: CellIndex::new(first.x + n - 1, first.y + n - 1),
             };
-            let lo = CellIndex::new(zone.min.x.max(window_rect.min.x), zone.min.y.max(window_rect.min.y));
-            let hi = CellIndex::new(zone.max.x.min(window_rect.max.x), zone.max.y.min(window_rect.max.y));
+            let lo = CellIndex::new(
+                zone.min.x.max(window_rect.min.x),
+                zone.min.y.max(window_rect.min.y),
+            );
+            let hi = CellIndex::new(
+                zone.max.x.min(window_rect.max.x),
+                zone.max.y.min(window_rect.max.y),
+            );
             let part = CellRect { min: lo, max: hi };
             let mut fresh: Vec<(u16, u8)> = Vec::new();
             for y in lo.y..=hi.y {
@@ -138,10 +146,10 @@ impl SkeletonStore {
                 for x in lo.x..=hi.x {
                     let col = (x - raster.min.x) as usize;
                     if skeleton.get(col, row) {
-                        let half_cells = clearance_sq_cells(col, row).map_or(
-                            CLEARANCE_SATURATED,
-                            |d2| ((d2 as f64).sqrt() * 2.0).round().min(254.0) as u8,
-                        );
+                        let half_cells = clearance_sq_cells(col, row)
+                            .map_or(CLEARANCE_SATURATED, |d2| {
+                                ((d2 as f64).sqrt() * 2.0).round().min(254.0) as u8
+                            });
                         let offset = ((y - first.y) * n + (x - first.x)) as u16;
                         fresh.push((offset, half_cells));
                     }
@@ -154,7 +162,8 @@ impl SkeletonStore {
                 .zip(&window.clearance)
                 .map(|(&o, &c)| (o, c))
                 .filter(|&(o, _)| {
-                    let cell = CellIndex::new(first.x + i64::from(o) % n, first.y + i64::from(o) / n);
+                    let cell =
+                        CellIndex::new(first.x + i64::from(o) % n, first.y + i64::from(o) / n);
                     !part.contains(cell)
                 })
                 .collect();

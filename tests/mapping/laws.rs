@@ -26,19 +26,29 @@ pub fn assert_merge_laws(mapper: &Mapper) {
     let mut owner = BTreeMap::new();
     for node in &graph.nodes {
         for &cell in &node.cells {
-            assert!(owner.insert(cell, ()).is_none(), "cell {cell:?} in two elements");
+            assert!(
+                owner.insert(cell, ()).is_none(),
+                "cell {cell:?} in two elements"
+            );
         }
     }
     for edge in &graph.edges {
         for &cell in &edge.cells {
-            assert!(owner.insert(cell, ()).is_none(), "cell {cell:?} in two elements");
+            assert!(
+                owner.insert(cell, ()).is_none(),
+                "cell {cell:?} in two elements"
+            );
         }
     }
     let Some((skeleton, _)) = mapper.skeleton() else {
         assert!(graph.nodes.is_empty() && graph.edges.is_empty());
         return;
     };
-    assert_eq!(owner.len(), skeleton.count_ones(), "every skeleton cell is traced once");
+    assert_eq!(
+        owner.len(),
+        skeleton.count_ones(),
+        "every skeleton cell is traced once"
+    );
     let batch = extract_graph(
         &skeleton,
         &graph.frame,
@@ -58,7 +68,11 @@ fn edge_shapes(graph: &Graph) -> Vec<Vec<(u32, u32)>> {
         .edges
         .iter()
         .map(|e| {
-            let anchor = |id| graph.node(id).map_or((0, 0), |n| (n.cells[0].row, n.cells[0].col));
+            let anchor = |id| {
+                graph
+                    .node(id)
+                    .map_or((0, 0), |n| (n.cells[0].row, n.cells[0].col))
+            };
             let mut cells: Vec<(u32, u32)> = e.cells.iter().map(|c| (c.row, c.col)).collect();
             cells.sort_unstable();
             let mut ends = [anchor(e.from), anchor(e.to)];
@@ -77,7 +91,11 @@ pub fn snapshot(mapper: &Mapper) -> BTreeMap<u32, Vec<CellIndex>> {
 }
 
 /// Nodes wholly outside the scan's dirty rectangle keep their id and cells.
-pub fn assert_ids_stable(before: &BTreeMap<u32, Vec<CellIndex>>, mapper: &Mapper, stats: &ScanStats) {
+pub fn assert_ids_stable(
+    before: &BTreeMap<u32, Vec<CellIndex>>,
+    mapper: &Mapper,
+    stats: &ScanStats,
+) {
     let after = snapshot(mapper);
     let Some(dirty) = stats.dirty else {
         assert_eq!(&after, before);
@@ -86,7 +104,11 @@ pub fn assert_ids_stable(before: &BTreeMap<u32, Vec<CellIndex>>, mapper: &Mapper
     let outside = |cells: &[CellIndex]| cells.iter().all(|&c| !dirty.contains(c));
     for (id, cells) in before {
         if outside(cells) {
-            assert_eq!(after.get(id), Some(cells), "node {id} far from the scan kept its id");
+            assert_eq!(
+                after.get(id),
+                Some(cells),
+                "node {id} far from the scan kept its id"
+            );
         }
     }
 }

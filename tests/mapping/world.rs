@@ -29,7 +29,11 @@ impl World {
     pub fn shifted(&self, offset: [f64; 2]) -> Self {
         let moved = |p: [f64; 2]| [p[0] + offset[0], p[1] + offset[1]];
         Self {
-            walls: self.walls.iter().map(|w| [moved(w[0]), moved(w[1])]).collect(),
+            walls: self
+                .walls
+                .iter()
+                .map(|w| [moved(w[0]), moved(w[1])])
+                .collect(),
         }
     }
 
