@@ -231,6 +231,21 @@ fn region_errors_name_the_region() {
     assert_eq!(unknown.unknown.count_ones(), 66 * 10);
     assert_eq!(unknown.frame.origin_m, [0.5, 0.0]);
     assert_eq!(unknown.cell_at(0, 0), CellIndex::new(5, 9));
+    let around = grid.cells_around([0.05, -0.05], 1.0);
+    assert_eq!(
+        (around.min, around.max),
+        (CellIndex::new(-10, -11), CellIndex::new(10, 9))
+    );
+}
+
+#[test]
+fn no_return_never_clears_beyond_the_scan_maximum() {
+    let mut grid = grid_with(0.1, 100, |s| s.no_return_clear_m = 4.0);
+    let mut short = scan(0.0, 0.0, vec![f64::INFINITY]);
+    short.max_range_m = 2.0;
+    grid.insert_scan(&Pose2::new(0.05, 0.05, 0.0), &short);
+    assert_eq!(grid.state(CellIndex::new(20, 0)), CellState::Free);
+    assert_eq!(grid.state(CellIndex::new(21, 0)), CellState::Unknown);
 }
 
 /// States of a rectangle of cells, drawn, with the layout in the message when they differ.
@@ -447,8 +462,8 @@ fn range_reading() -> impl Strategy<Value = f64> {
 }
 
 fn scan_at() -> impl Strategy<Value = (Pose2, LaserScan)> {
-    // Positions on a 1/64 m lattice: shifting them by whole dyadic cells is exact in f64, so the
-    // law can demand identical cells rather than identical up to rounding.
+    // Positions on a 1/64 m lattice, dyadic cells and the laser at the robot's origin: shifting
+    // is then exact in f64, so the law can demand identical cells, not identical up to rounding.
     (
         (-640i32..640, -640i32..640, -3.2f64..3.2),
         prop::collection::vec(range_reading(), 1..60),
@@ -493,6 +508,40 @@ proptest! {
                     let moved = CellIndex::new(x + shift_x, y + shift_y);
                     prop_assert_eq!(a.log_odds(CellIndex::new(x, y)), b.log_odds(moved));
                 }
+            }
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+
+    /// The region rasters agree with `state` cell by cell, across seams, and partition the cells.
+    #[test]
+    fn region_agrees_with_cell_states(
+        scans in prop::collection::vec(scan_at(), 1..4),
+        window_cells in 1u32..70,
+        corner in (-120i64..40, -120i64..40),
+        size in (1i64..140, 1i64..140),
+    ) {
+        let mut grid = grid_with(0.125, window_cells, |s| s.free_below = 0.35);
+        for (pose, laser) in &scans {
+            grid.insert_scan(pose, laser);
+        }
+        let min = CellIndex::new(corner.0, corner.1);
+        let max = CellIndex::new(corner.0 + size.0 - 1, corner.1 + size.1 - 1);
+        let raster = grid.region(min, max).expect("valid region");
+        let cells = (size.0 * size.1) as usize;
+        prop_assert_eq!(
+            raster.free.count_ones() + raster.occupied.count_ones() + raster.unknown.count_ones(),
+            cells
+        );
+        for row in 0..raster.frame.height {
+            for col in 0..raster.frame.width {
+                let cell = raster.cell_at(col, row);
+                prop_assert_eq!(raster.state(col, row), Some(grid.state(cell)));
+                let centre = raster.frame.cell_center_in_world(col, row);
+                prop_assert_eq!(grid.geometry().cell_of_point(centre), cell);
             }
         }
     }

@@ -51,8 +51,8 @@ impl OccupancyGrid {
     /// the end cell of a return takes a hit. Within one scan every cell is updated at most once,
     /// and a hit wins: a cell hit by any beam takes no miss from another. A range at or beyond the
     /// maximum (the scan's or `max_range_m`, whichever is shorter, infinity included) is a
-    /// no-return: it clears `no_return_clear_m` and marks nothing. NaN and negative ranges are
-    /// ignored: they are read errors, not evidence of free space.
+    /// no-return: it clears `no_return_clear_m` (at most that maximum) and marks nothing. NaN and
+    /// negative ranges are ignored: they are read errors, not evidence of free space.
     ///
     /// Beams are walked relative to the laser's cell, so the cells a scan touches shift exactly
     /// with the world, wherever the robot is. With `evict_far_windows` the windows beyond
@@ -82,23 +82,22 @@ impl OccupancyGrid {
             &mut self.scratch,
             &mut stats,
         );
-        let Some(local) = bounds else {
-            return stats;
-        };
-        mark(&mut self.scratch, start, local);
-        let (hits, misses) = apply(
-            &self.config,
-            &mut self.windows,
-            &self.scratch.flags,
-            base,
-            local,
-        );
-        stats.cells_hit = hits;
-        stats.cells_missed = misses;
-        stats.touched = Some(CellRect {
-            min: CellIndex::new(base.x + local.min.x, base.y + local.min.y),
-            max: CellIndex::new(base.x + local.max.x, base.y + local.max.y),
-        });
+        if let Some(local) = bounds {
+            mark(&mut self.scratch, start, local);
+            let (hits, misses) = apply(
+                &self.config,
+                &mut self.windows,
+                &self.scratch.flags,
+                base,
+                local,
+            );
+            stats.cells_hit = hits;
+            stats.cells_missed = misses;
+            stats.touched = Some(CellRect {
+                min: CellIndex::new(base.x + local.min.x, base.y + local.min.y),
+                max: CellIndex::new(base.x + local.max.x, base.y + local.max.y),
+            });
+        }
         if self.config.evict_far_windows {
             let keep_radius_m = self.config.keep_radius_m;
             stats.windows_dropped =
@@ -133,7 +132,8 @@ fn collect_ends(
             (range_m, true)
         } else {
             stats.beams_no_return += 1;
-            (config.no_return_clear_m, false)
+            // Never clear farther than the sensor could have seen.
+            (config.no_return_clear_m.min(max_range_m), false)
         };
         if !hit && length_m == 0.0 {
             continue;
@@ -156,20 +156,19 @@ fn mark(scratch: &mut ScanScratch, start: [f64; 2], local: CellRect) {
     let cells = width * local.height() as usize;
     scratch.flags.clear();
     scratch.flags.resize(cells, 0);
-    let index = |c: CellIndex| (c.y - local.min.y) as usize * width + (c.x - local.min.x) as usize;
+    // The laser's cell, (0, 0) in `local`'s frame; every walk starts there.
+    let first = (-local.min.y) as usize * width + (-local.min.x) as usize;
+    let strides = [1, width as isize];
+    let flags = &mut scratch.flags;
     for &(end, hit) in &scratch.ends {
-        let mut last = None;
-        for cell in CellRay::new(start, end) {
-            // In bounds: a beam's cells lie between its first and last cell, both in `local`.
-            if let Some(flag) = scratch.flags.get_mut(index(cell)) {
+        // In bounds: a beam's cells lie between its first and last cell, both in `local`.
+        let last = CellRay::new(start, end).walk_offsets(first, strides, |offset| {
+            if let Some(flag) = flags.get_mut(offset) {
                 *flag |= MISS;
             }
-            last = Some(cell);
-        }
-        if let (true, Some(cell)) = (hit, last) {
-            if let Some(flag) = scratch.flags.get_mut(index(cell)) {
-                *flag |= HIT;
-            }
+        });
+        if let (true, Some(flag)) = (hit, flags.get_mut(last)) {
+            *flag |= HIT;
         }
     }
 }
