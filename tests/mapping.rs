@@ -262,3 +262,97 @@ fn eviction_bounds_grid_memory_and_a_revisit_lays_no_second_corridor() {
     let summary = GraphSummary::of(&mapper.graph());
     assert_eq!((summary.junctions, summary.cycles), (0, 0), "{summary:?}");
 }
+
+mod random {
+    //! The merge laws on random worlds and random poses: scans from anywhere, through walls
+    //! included, so the skeleton changes in every way a scan can change it.
+
+    use proptest::prelude::*;
+
+    use super::laws::{assert_ids_stable, assert_merge_laws, snapshot};
+    use super::world::{config, frame, World};
+    use thinmap::geom::Pose2;
+    use thinmap::mapping::Mapper;
+
+    fn world_and_poses() -> impl Strategy<Value = (World, Vec<Pose2>)> {
+        let boxes =
+            prop::collection::vec((1.0..18.0f64, 1.0..12.0f64, 0.3..3.0f64, 0.3..3.0f64), 0..6);
+        let poses = prop::collection::vec((0.5..19.5f64, 0.5..13.5f64, -3.1..3.1f64), 5..25);
+        (boxes, poses).prop_map(|(boxes, poses)| {
+            let mut world = World::default().rect([0.0, 0.0], [20.0, 14.0]);
+            for (x, y, w, h) in boxes {
+                world = world.rect([x, y], [x + w, y + h]);
+            }
+            let poses = poses
+                .into_iter()
+                .map(|(x, y, t)| Pose2::new(x, y, t))
+                .collect();
+            (world, poses)
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+
+        #[test]
+        fn merge_laws_hold_for_any_scan_sequence((world, poses) in world_and_poses()) {
+            let mut mapper = Mapper::new(config(true));
+            for (i, &pose) in poses.iter().enumerate() {
+                let before = snapshot(&mapper);
+                let stats = mapper.process(&frame(&world, pose, i as f64), pose);
+                prop_assert_eq!(stats.merge.repairs, 0);
+                assert_merge_laws(&mapper);
+                assert_ids_stable(&before, &mapper, &stats);
+            }
+        }
+    }
+}
+
+mod report {
+    use std::time::Duration;
+
+    use thinmap::geom::RasterFrame;
+    use thinmap::mapping::{hausdorff_m, IncrementalVsBatch, ScanTiming};
+    use thinmap::thinning::BitGrid;
+    use thinmap::topology::{extract_graph, ClearanceMap, Graph};
+
+    fn graph_of(art: &str, origin_m: [f64; 2]) -> Graph {
+        let skeleton = BitGrid::from_ascii(art, "o");
+        let frame = RasterFrame {
+            width: skeleton.width(),
+            height: skeleton.height(),
+            resolution_m: 0.1,
+            origin_m,
+        };
+        let none = BitGrid::new(skeleton.width(), skeleton.height());
+        extract_graph(&skeleton, &frame, &ClearanceMap::from_obstacles(&none, 0.1))
+    }
+
+    #[test]
+    fn hausdorff_is_the_farthest_cell_from_the_other_graph() {
+        let line = graph_of("ooooo\n.....\n.....", [0.0, 0.0]);
+        let spur = graph_of("ooooo\n..o..\n..o..", [0.0, 0.0]);
+        assert_eq!(hausdorff_m(&line, &line), 0.0);
+        assert!((hausdorff_m(&line, &spur) - 0.2).abs() < 1e-9);
+        // Frames at different origins on the same lattice compare in world metres.
+        let moved = graph_of("ooooo", [0.3, 0.2]);
+        let comparison = IncrementalVsBatch::compare(&line, &moved);
+        assert!(
+            (comparison.hausdorff_m - 0.3).abs() < 1e-9,
+            "{comparison:?}"
+        );
+        assert!(comparison.cycle_rank_equal);
+        let ring = graph_of("ooo\no.o\nooo", [0.0, 0.0]);
+        assert!(!IncrementalVsBatch::compare(&line, &ring).cycle_rank_equal);
+    }
+
+    #[test]
+    fn percentiles_are_nearest_rank() {
+        let times: Vec<Duration> = (1..=100).rev().map(Duration::from_millis).collect();
+        let timing = ScanTiming::of(&times);
+        assert_eq!(timing.scans, 100);
+        assert!((timing.per_scan_ms_p50 - 50.0).abs() < 1e-9);
+        assert!((timing.per_scan_ms_p99 - 99.0).abs() < 1e-9);
+        assert_eq!(ScanTiming::of(&[]).per_scan_ms_p99, 0.0);
+    }
+}
