@@ -112,6 +112,15 @@ pub fn benches(c: &mut Criterion) {
         merge += stats.merge_time.as_secs_f64();
     }
     let timing = ScanTiming::of(mapper.scan_times());
+    let tenth = mapper.scan_times().len() / 10;
+    let (first, last) = (
+        ScanTiming::of(&mapper.scan_times()[..tenth]),
+        ScanTiming::of(&mapper.scan_times()[mapper.scan_times().len() - tenth..]),
+    );
+    eprintln!(
+        "mapping tour as the map grows: p50 {:.3} ms over the first tenth, {:.3} ms over the last",
+        first.per_scan_ms_p50, last.per_scan_ms_p50
+    );
     let n = frames.len() as f64;
     eprintln!(
         "mapping tour: {} scans, per scan p50 {:.3} ms, p99 {:.3} ms; mean thin {:.3} ms, \

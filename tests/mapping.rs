@@ -26,15 +26,16 @@ const RING_TOUR: [[f64; 2]; 6] = [
 #[test]
 fn a_loop_round_a_block_is_one_cycle_like_batch() {
     let world = ring_world();
-    let mapper = map_drive(
-        &world,
-        &drive(&RING_TOUR, 0.1),
-        config(false),
-        |m, stats| {
-            assert_eq!(stats.merge.repairs, 0);
-            let _ = m;
-        },
-    );
+    let poses = drive(&RING_TOUR, 0.1);
+    let closed_at = poses.len() - 20;
+    let (mut scan, mut flicker_after_close) = (0, 0);
+    let mapper = map_drive(&world, &poses, config(false), |_, stats| {
+        assert_eq!(stats.merge.repairs, 0);
+        scan += 1;
+        if scan > closed_at {
+            flicker_after_close += stats.merge.nodes_appeared() + stats.merge.nodes_vanished();
+        }
+    });
     assert_merge_laws(&mapper);
     let graph = mapper.graph();
     let batch = mapper.batch_graph().unwrap();
@@ -46,6 +47,8 @@ fn a_loop_round_a_block_is_one_cycle_like_batch() {
     );
     assert_eq!(graph.cycle_rank(), 1);
     assert!(comparison.cycle_rank_equal);
+    // Once the loop has closed, driving on re-derives its node in place: no flicker.
+    assert_eq!(flicker_after_close, 0, "nodes appeared or vanished");
     assert!(comparison.hausdorff_m <= 0.2, "{comparison:?}");
 }
 

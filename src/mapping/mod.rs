@@ -28,8 +28,8 @@
 //!
 //! Storage survives the grid's eviction: a window's skeleton is a sorted list of 16-bit cell
 //! offsets with a one-byte clearance each (3 bytes a skeleton cell, where the grid takes 2 bytes
-//! every cell), and edges are stored by their two end steps only (their cells are read back from
-//! the skeleton), so a long corridor costs one record. A window revisited after its grid was
+//! every cell), and an edge is stored by its two end steps and the bounding box of its cells in
+//! each window it crosses (its cells are read back from the skeleton when needed). A window revisited after its grid was
 //! dropped starts from unknown cells; the scans that see it again replace the skeleton where
 //! they reach, so a corridor is never laid twice.
 //!

@@ -26,6 +26,18 @@ pub struct MergeStats {
     pub repairs: usize,
 }
 
+impl MergeStats {
+    /// Nodes with a new id: appeared in this scan (the flicker count's births).
+    pub fn nodes_appeared(&self) -> usize {
+        self.nodes_added - self.nodes_kept_id
+    }
+
+    /// Removed nodes whose id no re-derived node took: vanished in this scan.
+    pub fn nodes_vanished(&self) -> usize {
+        self.nodes_removed - self.nodes_kept_id
+    }
+}
+
 /// A replaced node, offered for id reuse.
 struct Retired {
     id: u32,
@@ -56,7 +68,8 @@ pub(crate) fn retrace(
     for key in &keys {
         if let Some(index) = graph.index.get(key) {
             for &n in &index.nodes {
-                if graph.nodes[&n].cells.iter().any(|&c| dirty.contains(c)) {
+                let cells = graph.nodes.get(&n).map_or(&[][..], |node| &node.cells[..]);
+                if cells.iter().any(|&c| dirty.contains(c)) {
                     doomed_nodes.insert(n);
                 }
             }
@@ -67,11 +80,11 @@ pub(crate) fn retrace(
                         && r.min.y <= dirty.max.y
                         && dirty.min.y <= r.max.y
                 };
-                if graph.edges[&e]
-                    .windows
-                    .iter()
-                    .any(|(k, r)| k == key && meets(r))
-                {
+                let boxes = graph
+                    .edges
+                    .get(&e)
+                    .map_or(&[][..], |edge| &edge.windows[..]);
+                if boxes.iter().any(|(k, r)| k == key && meets(r)) {
                     doomed_edges.insert(e);
                 }
             }

@@ -52,6 +52,9 @@ pub enum MappingSettingsError {
     },
 }
 
+/// The most cells the zone and the margin may each add around a scan.
+const MAX_GROWTH_CELLS: f64 = 1024.0;
+
 /// Checked mapping settings.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MappingConfig {
@@ -101,12 +104,26 @@ impl TryFrom<MappingSettings> for MappingConfig {
                 format!("at most {MAX_STORE_WINDOW_CELLS} cells: the skeleton store packs a cell's place in its window in 16 bits")
             },
         )?;
-        check("influence_m", s.influence_m, s.influence_m >= 0.0, || {
-            "a length ≥ 0 metres".into()
-        })?;
-        check("margin_m", s.margin_m, s.margin_m >= 2.0 * cell_m, || {
-            format!("a length ≥ two cells ({} metres)", 2.0 * cell_m)
-        })?;
+        // At most 1024 cells each, so the thinned region (laser reach of at most 2048 cells,
+        // both added on every side) stays below the raster limit.
+        let most_m = MAX_GROWTH_CELLS * cell_m;
+        check(
+            "influence_m",
+            s.influence_m,
+            (0.0..=most_m).contains(&s.influence_m),
+            || format!("a length in [0, {most_m}] metres ({MAX_GROWTH_CELLS} cells)"),
+        )?;
+        check(
+            "margin_m",
+            s.margin_m,
+            (2.0 * cell_m..=most_m).contains(&s.margin_m),
+            || {
+                format!(
+                    "a length in [{}, {most_m}] metres (two to {MAX_GROWTH_CELLS} cells)",
+                    2.0 * cell_m
+                )
+            },
+        )?;
         check(
             "id_match_radius_m",
             s.id_match_radius_m,

@@ -96,11 +96,11 @@ impl SkeletonStore {
 
     /// Every skeleton cell, in window-key order.
     pub fn all_cells(&self) -> Vec<CellIndex> {
-        let mut keys: Vec<&WindowKey> = self.windows.keys().collect();
-        keys.sort_unstable();
-        keys.into_iter()
-            .flat_map(|&key| self.windows[&key].offsets.iter().map(move |&o| (key, o)))
-            .map(|(key, o)| self.cell_of(key, o))
+        let mut windows: Vec<(&WindowKey, &WindowSkeleton)> = self.windows.iter().collect();
+        windows.sort_unstable_by_key(|(key, _)| **key);
+        windows
+            .into_iter()
+            .flat_map(|(&key, w)| w.offsets.iter().map(move |&o| self.cell_of(key, o)))
             .collect()
     }
 
