@@ -6,6 +6,7 @@ use criterion::{criterion_group, criterion_main};
 mod carmen;
 mod features;
 mod grid;
+mod mapping;
 mod sim;
 mod thinning;
 mod topology;
@@ -17,6 +18,7 @@ criterion_group!(
     sim::benches,
     grid::benches,
     features::benches,
-    carmen::benches
+    carmen::benches,
+    mapping::benches
 );
 criterion_main!(benches);

@@ -3,6 +3,7 @@
 mod carmen;
 mod features;
 mod grid;
+mod mapping;
 mod sim;
 mod thinning;
 mod topology;
