@@ -1,6 +1,7 @@
 //! Files in and out: PGM images, and writing outputs safely.
 
 mod atomic;
+pub mod carmen;
 pub mod pgm;
 
 pub use atomic::write_atomically;

@@ -1,1 +1,10 @@
-//! Scenario files: which world, how the robot drives, sensor and mapping settings, checks.
+//! Scenario files: which world, where the robot starts, how it drives, its sensors; later
+//! sections (mapping settings, checks) join [`ScenarioSpec`] as further defaulted fields.
+
+mod error;
+mod scenario;
+mod spec;
+
+pub use error::ScenarioError;
+pub use scenario::Scenario;
+pub use spec::{ScenarioSpec, StartSpec};

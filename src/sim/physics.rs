@@ -1,0 +1,199 @@
+//! The rapier2d scene: the world's solids as fixed colliders, movables and the robot as
+//! kinematic bodies; ray casts for the laser and shape casts for the robot's motion.
+//!
+//! The physics runs in `f32`; poses stay `f64` outside this file.
+
+use rapier2d::parry::query::NonlinearRigidMotion;
+use rapier2d::prelude::*;
+
+use super::Robot;
+use crate::geom::Pose2;
+use crate::world::{Part, Solid, SolidKind, World};
+
+/// The physics side of a simulation.
+pub struct PhysicsScene {
+    world: PhysicsWorld,
+    robot_body: RigidBodyHandle,
+    robot_shape: Cuboid,
+    /// Kinematic bodies of the world's movables, in the world's order.
+    movers: Vec<RigidBodyHandle>,
+    /// What each collider is, by its `user_data`, for collision reports.
+    names: Vec<String>,
+}
+
+fn vec2(p: [f64; 2]) -> Vector {
+    Vector::new(p[0] as f32, p[1] as f32)
+}
+
+fn pose(p: &Pose2) -> Pose {
+    Pose::new(Vector::new(p.x as f32, p.y as f32), p.theta as f32)
+}
+
+fn collider(part: &Part) -> ColliderBuilder {
+    match part {
+        Part::Convex(ring) => {
+            ColliderBuilder::convex_polyline(ring.iter().map(|&p| vec2(p)).collect())
+                .unwrap_or_else(|| boundary(ring))
+        }
+        Part::Concave(ring) => boundary(ring),
+        Part::Circle { center_m, radius_m } => {
+            ColliderBuilder::ball(*radius_m as f32).translation(vec2(*center_m))
+        }
+    }
+}
+
+/// A closed polyline: rays and shape casts meet the outline, which is all the laser and the
+/// robot (that never starts inside a solid) can touch.
+fn boundary(ring: &[[f64; 2]]) -> ColliderBuilder {
+    let n = ring.len() as u32;
+    let indices = (0..n).map(|i| [i, (i + 1) % n]).collect();
+    ColliderBuilder::polyline(ring.iter().map(|&p| vec2(p)).collect(), Some(indices))
+}
+
+fn describe(solid: &Solid, index: usize) -> String {
+    if !solid.name.is_empty() {
+        return solid.name.clone();
+    }
+    let kind = match solid.kind {
+        SolidKind::Wall => "wall",
+        SolidKind::Box => "box",
+        SolidKind::Polygon => "polygon",
+        SolidKind::Circle => "circle",
+        SolidKind::Cells => "occupied cells",
+    };
+    format!("{kind} #{index}")
+}
+
+impl PhysicsScene {
+    /// Builds the scene with the robot at `start` and movables at time 0.
+    pub fn new(world: &World, robot: &Robot, start: &Pose2, dt_s: f64) -> PhysicsScene {
+        let mut physics = PhysicsWorld {
+            gravity: Vector::ZERO,
+            ..PhysicsWorld::default()
+        };
+        physics.integration_parameters.dt = dt_s as f32;
+        let mut names = Vec::new();
+        let ground = physics.insert_body(RigidBodyBuilder::fixed());
+        for (i, solid) in world.solids.iter().enumerate() {
+            names.push(describe(solid, i));
+            for part in &solid.parts {
+                let c = collider(part).user_data((names.len() - 1) as u128);
+                physics.insert_collider(c, Some(ground));
+            }
+        }
+        let mut movers = Vec::new();
+        for (i, movable) in world.movables.iter().enumerate() {
+            names.push(if movable.name.is_empty() {
+                format!("movable #{i}")
+            } else {
+                movable.name.clone()
+            });
+            let body = physics.insert_body(
+                RigidBodyBuilder::kinematic_position_based().pose(pose(&movable.pose_at(0.0))),
+            );
+            for part in &movable.rest.parts {
+                physics.insert_collider(
+                    collider(part).user_data((names.len() - 1) as u128),
+                    Some(body),
+                );
+            }
+            movers.push(body);
+        }
+        names.push("robot".to_owned());
+        let robot_shape = Cuboid::new(Vector::new(
+            robot.body_length_m as f32 / 2.0,
+            robot.body_width_m as f32 / 2.0,
+        ));
+        let robot_body =
+            physics.insert_body(RigidBodyBuilder::kinematic_position_based().pose(pose(start)));
+        physics.insert_collider(
+            ColliderBuilder::new(SharedShape::new(robot_shape))
+                .user_data((names.len() - 1) as u128),
+            Some(robot_body),
+        );
+        // One collision pass so the broad phase, which answers every query, holds every collider.
+        physics.detect_collisions(&(), &());
+        PhysicsScene {
+            world: physics,
+            robot_body,
+            robot_shape,
+            movers,
+            names,
+        }
+    }
+
+    /// Distances along rays from `origin` at `angles_rad` (world frame), ignoring the robot's
+    /// own body; `max_range_m` where nothing is hit within it.
+    pub fn cast_rays(
+        &self,
+        origin: [f64; 2],
+        angles_rad: impl Iterator<Item = f64>,
+        max_range_m: f64,
+        out: &mut Vec<f64>,
+    ) {
+        let query = self
+            .world
+            .query_pipeline_with_filter(QueryFilter::default().exclude_rigid_body(self.robot_body));
+        let o = vec2(origin);
+        for angle in angles_rad {
+            let (s, c) = angle.sin_cos();
+            let ray = Ray::new(o, Vector::new(c as f32, s as f32));
+            let range = match query.cast_ray(&ray, max_range_m as f32, true) {
+                Some((_, toi)) => (toi as f64).min(max_range_m),
+                None => max_range_m,
+            };
+            out.push(range);
+        }
+    }
+
+    /// Whether the robot, moving from `from` to `to` within one step (straight, turning
+    /// uniformly), would touch a collider: the name of the first one hit.
+    pub fn sweep_robot(&self, from: &Pose2, to: &Pose2) -> Option<&str> {
+        let query = self
+            .world
+            .query_pipeline_with_filter(QueryFilter::default().exclude_rigid_body(self.robot_body));
+        let dtheta = crate::geom::wrap_angle(to.theta - from.theta);
+        let motion = NonlinearRigidMotion::new(
+            pose(from),
+            Vector::ZERO,
+            Vector::new((to.x - from.x) as f32, (to.y - from.y) as f32),
+            dtheta as f32,
+        );
+        let (handle, _) =
+            query.cast_shape_nonlinear(&motion, &self.robot_shape, 0.0, 1.0, false)?;
+        self.name_of(handle)
+    }
+
+    /// The name of a collider the robot overlaps at `at`, if any.
+    pub fn robot_overlap(&self, at: &Pose2) -> Option<&str> {
+        let query = self
+            .world
+            .query_pipeline_with_filter(QueryFilter::default().exclude_rigid_body(self.robot_body));
+        let (handle, _) = query.intersect_shape(pose(at), &self.robot_shape).next()?;
+        self.name_of(handle)
+    }
+
+    fn name_of(&self, handle: ColliderHandle) -> Option<&str> {
+        let index = self.world.colliders.get(handle)?.user_data as usize;
+        self.names.get(index).map(String::as_str)
+    }
+
+    /// Moves the robot and the movables (to their poses at the step's end) and runs one
+    /// physics step, which also refreshes the broad phase the queries use.
+    pub fn step(&mut self, robot_at: &Pose2, movable_poses: impl Iterator<Item = Pose2>) {
+        if let Some(body) = self.world.bodies.get_mut(self.robot_body) {
+            body.set_next_kinematic_position(pose(robot_at));
+        }
+        for (handle, p) in self.movers.iter().zip(movable_poses) {
+            if let Some(body) = self.world.bodies.get_mut(*handle) {
+                body.set_next_kinematic_position(pose(&p));
+            }
+        }
+        self.world.step();
+    }
+
+    /// Whether the world has movables (else steps only move the robot).
+    pub fn has_movers(&self) -> bool {
+        !self.movers.is_empty()
+    }
+}
