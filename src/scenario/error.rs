@@ -3,10 +3,11 @@ use std::path::PathBuf;
 use crate::sim::{SettingsError, SimError};
 use crate::world::WorldError;
 
-/// Why a scenario could not be loaded or started. Every variant names the scenario file.
+/// Why a scenario could not be loaded or started. Every variant names the scenario file; the
+/// cause, where there is one, is the error's `source` (print the chain, as `{:#}` does).
 #[derive(Debug, thiserror::Error)]
 pub enum ScenarioError {
-    #[error("{}: cannot read scenario file: {source}", path.display())]
+    #[error("{}: cannot read scenario file", path.display())]
     Io {
         path: PathBuf,
         source: std::io::Error,
@@ -18,7 +19,7 @@ pub enum ScenarioError {
         column: usize,
         message: String,
     },
-    #[error("{}: {source}", path.display())]
+    #[error("{}", path.display())]
     Setting {
         path: PathBuf,
         source: SettingsError,
@@ -27,8 +28,8 @@ pub enum ScenarioError {
     NoWorld { path: PathBuf },
     #[error("{}: world `{}` is not a RON world file (.ron); map_server worlds (.yaml) are loaded by their own reader", path.display(), world.display())]
     UnsupportedWorld { path: PathBuf, world: PathBuf },
-    #[error("{}: world: {source}", path.display())]
+    #[error("{}: world", path.display())]
     World { path: PathBuf, source: WorldError },
-    #[error("{}: `start`: {source}", path.display())]
+    #[error("{}: `start`", path.display())]
     Start { path: PathBuf, source: SimError },
 }

@@ -4,7 +4,7 @@ use super::{ScenarioError, ScenarioSpec};
 use crate::geom::Pose2;
 use crate::sim::settings::in_range;
 use crate::sim::{DriveScript, Laser, Odometry, Robot, SettingsError, SimConfig, Simulation};
-use crate::world::World;
+use crate::world::{syntax_message, World};
 
 /// A loaded scenario: its spec (for the sections later stages read), its world and the
 /// validated simulation settings. The CLI may override the seed and duration before starting.
@@ -27,7 +27,7 @@ impl Scenario {
             path: path.to_owned(),
             line: e.span.start.line,
             column: e.span.start.col,
-            message: e.code.to_string(),
+            message: syntax_message(&text, &e),
         })?;
         Scenario::from_spec(spec, path)
     }

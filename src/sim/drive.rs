@@ -45,7 +45,7 @@ pub enum EndBehaviour {
 }
 
 /// The drive section of a scenario: the velocity steps run first, then the waypoints.
-#[derive(Clone, Debug, Default, Deserialize)]
+#[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct DriveSpec {
     /// Velocity steps (default: none).
@@ -55,12 +55,18 @@ pub struct DriveSpec {
     /// At the end: `Stop` or `Loop` (default: Stop).
     pub at_end: EndBehaviour,
     /// A waypoint counts as reached within this distance, metres (default: 0.1).
-    #[serde(default = "default_tolerance")]
     pub tolerance_m: f64,
 }
 
-fn default_tolerance() -> f64 {
-    0.1
+impl Default for DriveSpec {
+    fn default() -> Self {
+        Self {
+            script: Vec::new(),
+            waypoints: Vec::new(),
+            at_end: EndBehaviour::Stop,
+            tolerance_m: 0.1,
+        }
+    }
 }
 
 /// Heading error beyond which the robot turns on the spot instead of driving on (radians).

@@ -8,7 +8,7 @@ use rapier2d::prelude::*;
 
 use super::Robot;
 use crate::geom::Pose2;
-use crate::world::{Part, Solid, SolidKind, World};
+use crate::world::{Part, Segment, Solid, SolidKind, World};
 
 /// The physics side of a simulation.
 pub struct PhysicsScene {
@@ -29,25 +29,33 @@ fn pose(p: &Pose2) -> Pose {
     Pose::new(Vector::new(p.x as f32, p.y as f32), p.theta as f32)
 }
 
+/// A disc part (the only parts not collided by their outline).
 fn collider(part: &Part) -> ColliderBuilder {
     match part {
-        Part::Convex(ring) => {
-            ColliderBuilder::convex_polyline(ring.iter().map(|&p| vec2(p)).collect())
-                .unwrap_or_else(|| boundary(ring))
-        }
-        Part::Concave(ring) => boundary(ring),
         Part::Circle { center_m, radius_m } => {
             ColliderBuilder::ball(*radius_m as f32).translation(vec2(*center_m))
+        }
+        Part::Convex(ring) | Part::Concave(ring) => {
+            let n = ring.len() as u32;
+            ColliderBuilder::polyline(
+                ring.iter().map(|&p| vec2(p)).collect(),
+                Some((0..n).map(|i| [i, (i + 1) % n]).collect()),
+            )
         }
     }
 }
 
-/// A closed polyline: rays and shape casts meet the outline, which is all the laser and the
-/// robot (that never starts inside a solid) can touch.
-fn boundary(ring: &[[f64; 2]]) -> ColliderBuilder {
-    let n = ring.len() as u32;
-    let indices = (0..n).map(|i| [i, (i + 1) % n]).collect();
-    ColliderBuilder::polyline(ring.iter().map(|&p| vec2(p)).collect(), Some(indices))
+/// Segments as one polyline collider: the laser and the robot (which never starts inside a
+/// solid) only ever meet a solid's outline.
+fn segments_collider(segments: &[Segment]) -> ColliderBuilder {
+    let vertices = segments
+        .iter()
+        .flat_map(|s| [vec2(s.a), vec2(s.b)])
+        .collect();
+    let indices = (0..segments.len() as u32)
+        .map(|i| [2 * i, 2 * i + 1])
+        .collect();
+    ColliderBuilder::polyline(vertices, Some(indices))
 }
 
 fn describe(solid: &Solid, index: usize) -> String {
@@ -74,11 +82,29 @@ impl PhysicsScene {
         physics.integration_parameters.dt = dt_s as f32;
         let mut names = Vec::new();
         let ground = physics.insert_body(RigidBodyBuilder::fixed());
-        for (i, solid) in world.solids.iter().enumerate() {
+        // Static solids collide by the visible outline of their union (the world's truth), one
+        // polyline per solid: ray casts against segments are exact, where convex polygons would
+        // go through GJK and its tolerance. Circles stay exact discs.
+        let mut outlines: Vec<Vec<Segment>> = vec![Vec::new(); world.solids.len()];
+        for (segment, &owner) in world
+            .wall_segments()
+            .iter()
+            .zip(world.wall_segment_owners())
+        {
+            outlines[owner].push(*segment);
+        }
+        for (i, (solid, outline)) in world.solids.iter().zip(&outlines).enumerate() {
             names.push(describe(solid, i));
-            for part in &solid.parts {
-                let c = collider(part).user_data((names.len() - 1) as u128);
-                physics.insert_collider(c, Some(ground));
+            let user_data = (names.len() - 1) as u128;
+            if solid.kind == SolidKind::Circle {
+                for part in &solid.parts {
+                    physics.insert_collider(collider(part).user_data(user_data), Some(ground));
+                }
+            } else if !outline.is_empty() {
+                physics.insert_collider(
+                    segments_collider(outline).user_data(user_data),
+                    Some(ground),
+                );
             }
         }
         let mut movers = Vec::new();

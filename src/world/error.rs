@@ -4,7 +4,7 @@ use std::path::PathBuf;
 /// the file, e.g. `boxes[2].size`.
 #[derive(Debug, thiserror::Error)]
 pub enum WorldError {
-    #[error("{}: cannot read world file: {source}", path.display())]
+    #[error("{}: cannot read world file", path.display())]
     Io {
         path: PathBuf,
         source: std::io::Error,

@@ -19,7 +19,7 @@ impl World {
             path: path.to_owned(),
             line: e.span.start.line,
             column: e.span.start.col,
-            message: e.code.to_string(),
+            message: syntax_message(&text, &e),
         })?;
         World::from_spec(&spec, path)
     }
@@ -101,6 +101,26 @@ impl World {
             });
         }
         Ok(World::new(path.to_owned(), solids, movables))
+    }
+}
+
+/// A RON error's message with the text it points at, since serde's messages ("Expected
+/// float") do not say which field they were reading.
+pub(crate) fn syntax_message(text: &str, e: &ron::error::SpannedError) -> String {
+    let line = text
+        .lines()
+        .nth(e.span.start.line.saturating_sub(1))
+        .unwrap_or("");
+    let chars: Vec<char> = line.chars().collect();
+    let at = e.span.start.col.saturating_sub(1).min(chars.len());
+    let from = at.saturating_sub(40);
+    let to = (at + 20).min(chars.len());
+    let excerpt: String = chars[from..to].iter().collect();
+    let excerpt = excerpt.trim();
+    if excerpt.is_empty() {
+        e.code.to_string()
+    } else {
+        format!("{} (near `{excerpt}`)", e.code)
     }
 }
 

@@ -15,6 +15,7 @@ mod truth;
 mod world;
 
 pub use error::WorldError;
+pub(crate) use load::syntax_message;
 pub use movable::{Motion, Movable};
 pub use occupancy::{merge_rectangles, CellRect};
 pub use solid::{Part, Segment, Solid, SolidKind};

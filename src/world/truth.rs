@@ -65,8 +65,9 @@ fn keys(aabb: [f64; 4]) -> impl Iterator<Item = (i64, i64)> {
     (x0..=x1).flat_map(move |x| (y0..=y1).map(move |y| (x, y)))
 }
 
-/// The visible outline of the union of `solids`, as directed segments with solid on the left.
-pub fn union_outline(solids: &[Solid]) -> Vec<Segment> {
+/// The visible outline of the union of `solids`, as directed segments with solid on the left,
+/// each with the index of the solid it belongs to.
+pub fn union_outline(solids: &[Solid]) -> Vec<(usize, Segment)> {
     let index = Index::new(solids);
     let mut out = Vec::new();
     for (i, solid) in solids.iter().enumerate() {
@@ -98,20 +99,22 @@ pub fn union_outline(solids: &[Solid]) -> Vec<Segment> {
                 match (free, open) {
                     (true, None) => open = Some(t0),
                     (false, Some(start)) => {
-                        out.push(Segment {
+                        let piece = Segment {
                             a: seg.point_at(start),
                             b: seg.point_at(t0),
-                        });
+                        };
+                        out.push((i, piece));
                         open = None;
                     }
                     _ => {}
                 }
             }
             if let Some(start) = open {
-                out.push(Segment {
+                let piece = Segment {
                     a: seg.point_at(start),
                     b: seg.b,
-                });
+                };
+                out.push((i, piece));
             }
         }
     }
@@ -198,7 +201,7 @@ mod tests {
     fn t_junction_leaves_the_union_outline() {
         // A floor wall and a wall standing on it, overlapping by 0.1 m.
         let solids = [rect(0.0, -0.1, 10.0, 0.1), rect(4.9, 0.0, 5.1, 5.0)];
-        let outline = union_outline(&solids);
+        let outline: Vec<Segment> = union_outline(&solids).into_iter().map(|(_, s)| s).collect();
         let total: f64 = outline.iter().map(Segment::length_m).sum();
         // Floor: 10 + 10 − 0.2 + 0.2 + 0.2; stem: 4.9 + 4.9 + 0.2.
         assert!((total - (20.2 + 10.0)).abs() < 1e-9, "{total}");
@@ -217,7 +220,7 @@ mod tests {
     #[test]
     fn abutting_cells_merge() {
         let solids = [rect(0.0, 0.0, 1.0, 1.0), rect(1.0, 0.0, 2.0, 1.0)];
-        let outline = union_outline(&solids);
+        let outline: Vec<Segment> = union_outline(&solids).into_iter().map(|(_, s)| s).collect();
         let total: f64 = outline.iter().map(Segment::length_m).sum();
         assert!((total - 6.0).abs() < 1e-9);
         assert_eq!(corners(&outline).len(), 4);

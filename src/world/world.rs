@@ -17,19 +17,23 @@ pub struct World {
     pub solids: Vec<Solid>,
     pub movables: Vec<Movable>,
     wall_segments: Vec<Segment>,
+    /// For each wall segment, the index of the solid it belongs to.
+    wall_owners: Vec<usize>,
     corners: Vec<Corner>,
 }
 
 impl World {
     /// Builds a world and derives its truth (the outline of the static solids' union).
     pub fn new(source: PathBuf, solids: Vec<Solid>, movables: Vec<Movable>) -> World {
-        let wall_segments = union_outline(&solids);
+        let (wall_owners, wall_segments): (Vec<usize>, Vec<Segment>) =
+            union_outline(&solids).into_iter().unzip();
         let corners = corners(&wall_segments);
         World {
             source,
             solids,
             movables,
             wall_segments,
+            wall_owners,
             corners,
         }
     }
@@ -42,6 +46,11 @@ impl World {
     /// a laser can see. Movable objects are not included (see [`Movable::solid_at`]).
     pub fn wall_segments(&self) -> &[Segment] {
         &self.wall_segments
+    }
+
+    /// The index into [`World::solids`] of each wall segment's solid.
+    pub fn wall_segment_owners(&self) -> &[usize] {
+        &self.wall_owners
     }
 
     /// The corners of that outline, sorted by x then y.
