@@ -21,6 +21,9 @@ pub struct PhysicsScene {
     names: Vec<String>,
 }
 
+/// Slack of the free-step test around the swept body (metres), well above f32 rounding.
+const SWEEP_MARGIN_M: f32 = 0.01;
+
 fn vec2(p: [f64; 2]) -> Vector {
     Vector::new(p[0] as f32, p[1] as f32)
 }
@@ -178,6 +181,15 @@ impl PhysicsScene {
         let query = self
             .world
             .query_pipeline_with_filter(QueryFilter::default().exclude_rigid_body(self.robot_body));
+        // Most steps are far from everything: a disc that holds the body over the whole step
+        // touching nothing proves the step free, and is much cheaper than the exact cast.
+        let reach = self.robot_shape.half_extents.length()
+            + (to.x - from.x).hypot(to.y - from.y) as f32
+            + SWEEP_MARGIN_M;
+        let midway = Pose2::new((from.x + to.x) / 2.0, (from.y + to.y) / 2.0, 0.0);
+        query
+            .intersect_shape(pose(&midway), &Ball::new(reach))
+            .next()?;
         let dtheta = crate::geom::wrap_angle(to.theta - from.theta);
         let motion = NonlinearRigidMotion::new(
             pose(from),
