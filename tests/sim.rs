@@ -579,3 +579,33 @@ fn shipped_scenarios_load_and_name_their_objects() {
     assert!(!office.world.is_inside_solid_at([10.5, 5.0], 10.0));
     assert_eq!(door.pose_at(10.0), Pose2::new(1.0, 0.0, 0.0));
 }
+
+#[test]
+fn map_server_raster_becomes_a_world_of_merged_rectangles() {
+    let path = Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../shared/data/tb3_sandbox.pgm"
+    ));
+    let image = thinmap::io::pgm::read_pgm(path).unwrap();
+    // Trinary map: 0 occupied, 205 unknown, 254 free.
+    let occupied: Vec<bool> = image.pixels.iter().map(|&p| p < 50).collect();
+    let cells = occupied.iter().filter(|&&o| o).count();
+    let rects = assert_exact_cover(image.width, image.height, &occupied);
+    assert!(
+        cells > 500 && rects * 3 < cells,
+        "{rects} rectangles for {cells} cells"
+    );
+    let frame = RasterFrame {
+        width: image.width,
+        height: image.height,
+        resolution_m: 0.05,
+        origin_m: [-10.0, -10.0],
+    };
+    let world = World::from_occupancy(&frame, &occupied).unwrap();
+    assert_eq!(world.solids.len(), rects);
+    for (i, &o) in occupied.iter().enumerate().step_by(7) {
+        let c = frame.cell_center_in_world(i % image.width, i / image.width);
+        assert_eq!(world.is_inside_solid(c), o);
+    }
+    assert!(!world.wall_segments().is_empty() && world.wall_segments().len() < 4 * rects);
+}

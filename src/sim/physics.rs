@@ -32,20 +32,14 @@ fn pose(p: &Pose2) -> Pose {
     Pose::new(Vector::new(p.x as f32, p.y as f32), p.theta as f32)
 }
 
-/// A disc part (the only parts not collided by their outline).
-fn collider(part: &Part) -> ColliderBuilder {
-    match part {
+/// Disc colliders for the circle parts (the only parts not collided by their outline).
+fn discs(parts: &[Part]) -> impl Iterator<Item = ColliderBuilder> + '_ {
+    parts.iter().filter_map(|part| match part {
         Part::Circle { center_m, radius_m } => {
-            ColliderBuilder::ball(*radius_m as f32).translation(vec2(*center_m))
+            Some(ColliderBuilder::ball(*radius_m as f32).translation(vec2(*center_m)))
         }
-        Part::Convex(ring) | Part::Concave(ring) => {
-            let n = ring.len() as u32;
-            ColliderBuilder::polyline(
-                ring.iter().map(|&p| vec2(p)).collect(),
-                Some((0..n).map(|i| [i, (i + 1) % n]).collect()),
-            )
-        }
-    }
+        Part::Convex(_) | Part::Concave(_) => None,
+    })
 }
 
 /// Segments as one polyline collider: the laser and the robot (which never starts inside a
@@ -100,8 +94,8 @@ impl PhysicsScene {
             names.push(describe(solid, i));
             let user_data = (names.len() - 1) as u128;
             if solid.kind == SolidKind::Circle {
-                for part in &solid.parts {
-                    physics.insert_collider(collider(part).user_data(user_data), Some(ground));
+                for disc in discs(&solid.parts) {
+                    physics.insert_collider(disc.user_data(user_data), Some(ground));
                 }
             } else if !outline.is_empty() {
                 physics.insert_collider(
@@ -120,11 +114,15 @@ impl PhysicsScene {
             let body = physics.insert_body(
                 RigidBodyBuilder::kinematic_position_based().pose(pose(&movable.pose_at(0.0))),
             );
-            for part in &movable.rest.parts {
-                physics.insert_collider(
-                    collider(part).user_data((names.len() - 1) as u128),
-                    Some(body),
-                );
+            let user_data = (names.len() - 1) as u128;
+            let rest = &movable.rest;
+            if rest.kind == SolidKind::Circle {
+                for disc in discs(&rest.parts) {
+                    physics.insert_collider(disc.user_data(user_data), Some(body));
+                }
+            } else {
+                let c = segments_collider(&rest.boundary).user_data(user_data);
+                physics.insert_collider(c, Some(body));
             }
             movers.push(body);
         }

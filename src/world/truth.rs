@@ -148,14 +148,57 @@ fn cut_params(seg: &Segment, other: &Segment, cuts: &mut Vec<f64>) {
     }
 }
 
+fn snap_key(p: [f64; 2]) -> (i64, i64) {
+    (
+        (p[0] / SNAP_M).round() as i64,
+        (p[1] / SNAP_M).round() as i64,
+    )
+}
+
+/// Joins pieces that continue each other in a straight line (cells of a raster, a wall cut by
+/// a touching neighbour), so each straight stretch of wall is one segment.
+pub fn merge_collinear(pieces: Vec<(usize, Segment)>) -> Vec<(usize, Segment)> {
+    let mut starts: BTreeMap<(i64, i64), Vec<usize>> = BTreeMap::new();
+    for (i, (_, s)) in pieces.iter().enumerate() {
+        starts.entry(snap_key(s.a)).or_default().push(i);
+    }
+    let next_of = |i: usize| -> Option<usize> {
+        let [n] = starts.get(&snap_key(pieces[i].1.b))?.as_slice() else {
+            return None;
+        };
+        let (a, b) = (&pieces[i].1, &pieces[*n].1);
+        let (d0, d1) = (sub(a.b, a.a), sub(b.b, b.a));
+        let straight =
+            cross(d0, d1).abs() <= 1e-9 * a.length_m() * b.length_m() && dot(d0, d1) > 0.0;
+        straight.then_some(*n)
+    };
+    let next: Vec<Option<usize>> = (0..pieces.len()).map(next_of).collect();
+    let mut has_previous = vec![false; pieces.len()];
+    for &n in next.iter().flatten() {
+        has_previous[n] = true;
+    }
+    let mut used = vec![false; pieces.len()];
+    let mut out = Vec::new();
+    for head in 0..pieces.len() {
+        if used[head] || has_previous[head] {
+            continue;
+        }
+        used[head] = true;
+        let (owner, mut joined) = pieces[head];
+        let mut at = head;
+        while let Some(n) = next[at].filter(|&n| !used[n]) {
+            used[n] = true;
+            joined.b = pieces[n].1.b;
+            at = n;
+        }
+        out.push((owner, joined));
+    }
+    out
+}
+
 /// Corners of an outline: where one piece ends and the next begins with a change of direction.
 pub fn corners(outline: &[Segment]) -> Vec<Corner> {
-    let key = |p: [f64; 2]| {
-        (
-            (p[0] / SNAP_M).round() as i64,
-            (p[1] / SNAP_M).round() as i64,
-        )
-    };
+    let key = snap_key;
     let mut starts: BTreeMap<(i64, i64), Vec<usize>> = BTreeMap::new();
     for (i, s) in outline.iter().enumerate() {
         starts.entry(key(s.a)).or_default().push(i);
@@ -220,6 +263,7 @@ mod tests {
     #[test]
     fn abutting_cells_merge() {
         let solids = [rect(0.0, 0.0, 1.0, 1.0), rect(1.0, 0.0, 2.0, 1.0)];
+        assert_eq!(merge_collinear(union_outline(&solids)).len(), 4);
         let outline: Vec<Segment> = union_outline(&solids).into_iter().map(|(_, s)| s).collect();
         let total: f64 = outline.iter().map(Segment::length_m).sum();
         assert!((total - 6.0).abs() < 1e-9);

@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::truth::{corners, union_outline};
+use super::truth::{corners, merge_collinear, union_outline};
 use super::{Corner, Movable, Segment, Solid};
 
 /// No coordinate or size may exceed this (metres): a world is a few buildings, and the physics
@@ -26,7 +26,7 @@ impl World {
     /// Builds a world and derives its truth (the outline of the static solids' union).
     pub fn new(source: PathBuf, solids: Vec<Solid>, movables: Vec<Movable>) -> World {
         let (wall_owners, wall_segments): (Vec<usize>, Vec<Segment>) =
-            union_outline(&solids).into_iter().unzip();
+            merge_collinear(union_outline(&solids)).into_iter().unzip();
         let corners = corners(&wall_segments);
         World {
             source,
