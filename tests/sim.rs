@@ -102,7 +102,7 @@ fn room_range(origin: [f64; 2], angle: f64) -> f64 {
 
 #[test]
 fn ray_distances_in_a_box_room_are_exact_without_noise() {
-    let (_dir, s) = load(ROOM, &format!("start: (x: 5, y: 4, heading_deg: 30), laser: (noise: (enabled: false), mount: (0.16, 0.05, 10), max_range_m: 4), duration_s: 1"));
+    let (_dir, s) = load(ROOM, "start: (x: 5, y: 4, heading_deg: 30), laser: (noise: (enabled: false), mount: (0.16, 0.05, 10), max_range_m: 4), duration_s: 1");
     let mut sim = s.simulation().unwrap();
     let scan = sim.scan_now();
     assert_eq!(scan.ranges_m.len(), 361);

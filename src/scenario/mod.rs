@@ -2,9 +2,9 @@
 //! sections (mapping settings, checks) join [`ScenarioSpec`] as further defaulted fields.
 
 mod error;
-mod scenario;
+mod setup;
 mod spec;
 
 pub use error::ScenarioError;
-pub use scenario::Scenario;
+pub use setup::Scenario;
 pub use spec::{ScenarioSpec, StartSpec};

@@ -5,6 +5,7 @@
 //! [`World::corners`] and the named objects' outlines.
 
 mod error;
+mod geometry;
 mod load;
 mod movable;
 mod occupancy;
@@ -12,9 +13,9 @@ mod polygon;
 mod solid;
 mod spec;
 mod truth;
-mod world;
 
 pub use error::WorldError;
+pub use geometry::{World, MAX_COORDINATE_M};
 pub(crate) use load::syntax_message;
 pub use movable::{Motion, Movable};
 pub use occupancy::{merge_rectangles, CellRect};
@@ -23,4 +24,3 @@ pub use spec::{
     BoxSpec, CircleSpec, MotionSpec, MovableSpec, PolygonSpec, ShapeSpec, WallSpec, WorldSpec,
 };
 pub use truth::Corner;
-pub use world::{World, MAX_COORDINATE_M};

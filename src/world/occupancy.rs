@@ -46,7 +46,7 @@ pub fn merge_rectangles(
     height: usize,
     occupied: &[bool],
 ) -> Result<Vec<CellRect>, WorldError> {
-    let expected = width.checked_mul(height).unwrap_or(usize::MAX);
+    let expected = width.saturating_mul(height);
     if occupied.len() != expected {
         return Err(WorldError::OccupancySize {
             width,

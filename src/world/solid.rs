@@ -221,7 +221,7 @@ pub(super) fn wall(
     // Offset vertex (left, right) at point i: the mitre of the segments meeting there.
     let mut left = Vec::with_capacity(n);
     let mut right = Vec::with_capacity(n);
-    for i in 0..n {
+    for (i, &p) in points.iter().enumerate() {
         let before = if i > 0 {
             Some(i - 1)
         } else if closed {
@@ -247,7 +247,6 @@ pub(super) fn wall(
             }
             (None, None) => return Err(0),
         };
-        let p = points[i];
         let off = half * scale;
         left.push([p[0] + normal[0] * off, p[1] + normal[1] * off]);
         right.push([p[0] - normal[0] * off, p[1] - normal[1] * off]);
