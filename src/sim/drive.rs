@@ -76,7 +76,8 @@ const HEADING_GAIN: f64 = 2.5;
 /// Turn-rate limit of the follower (rad/s).
 const MAX_TURN_RATE_RAD_S: f64 = 2.0;
 
-/// A validated drive with its progress.
+/// A validated drive with its progress. The follower steers by the true pose (a perfectly
+/// localised robot), so a scenario's path does not depend on odometry noise or the seed.
 #[derive(Clone, Debug)]
 pub struct DriveScript {
     steps: Vec<VelocityStep>,
