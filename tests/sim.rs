@@ -609,3 +609,22 @@ fn map_server_raster_becomes_a_world_of_merged_rectangles() {
     }
     assert!(!world.wall_segments().is_empty() && world.wall_segments().len() < 4 * rects);
 }
+
+#[test]
+fn the_laser_sees_movables_where_their_script_puts_them() {
+    let world = ROOM.replace(
+        ")])",
+        r#")], movables: [(name: "panel", shape: Box(center: (7, 4), size: (0.2, 2)), motion: Slide(offset: (0, 3), start_s: 0, duration_s: 1))])"#,
+    );
+    let (_dir, s) = load(
+        &world,
+        "start: (x: 5, y: 4), laser: (mount: (0, 0, 0), noise: (enabled: false)), duration_s: 5",
+    );
+    let mut sim = s.simulation().unwrap();
+    let ahead = |sim: &mut Simulation| sim.scan_now().ranges_m[180];
+    assert!(close(ahead(&mut sim), 1.9, 2e-5));
+    for _ in 0..200 {
+        sim.step();
+    }
+    assert!(close(ahead(&mut sim), 4.9, 2e-5));
+}
