@@ -1,7 +1,7 @@
 //! World files: static geometry, named and movable objects, map_server maps; the ground truth.
 //!
-//! Plain geometry in `f64` metres (world frame: x right, y up). The simulator builds its
-//! colliders from [`Solid::parts`]; later checks read [`World::wall_segments`],
+//! Plain geometry in `f64` metres (world frame: x right, y up). The simulator collides with
+//! [`World::wall_segments`] (and discs for circles), the same truth later checks read with
 //! [`World::corners`] and the named objects' outlines.
 
 mod error;

@@ -23,7 +23,8 @@ impl Segment {
     }
 }
 
-/// One collider part: the simulator turns each into one rapier collider.
+/// One piece of a solid; the union of a solid's parts is the solid. Containment tests use
+/// the parts; the simulator collides by the outline of the solids' union, and circles as discs.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Part {
     /// A convex polygon, counter-clockwise.
