@@ -628,3 +628,18 @@ fn the_laser_sees_movables_where_their_script_puts_them() {
     }
     assert!(close(ahead(&mut sim), 4.9, 2e-5));
 }
+
+#[test]
+fn odometry_drifts_from_the_truth_with_noise_and_not_without() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/occlusion.ron");
+    let drift = |noise: bool| {
+        let mut s = Scenario::load(&path).unwrap();
+        s.spec.odometry.noise = noise;
+        s.config.odometry = thinmap::sim::Odometry::try_from(&s.spec.odometry).unwrap();
+        let last = s.simulation().unwrap().frames().last().unwrap();
+        let truth = last.truth.unwrap();
+        (last.odom.x - truth.x).hypot(last.odom.y - truth.y)
+    };
+    assert!(drift(false) < 1e-9);
+    assert!(drift(true) > 0.01, "{}", drift(true));
+}
