@@ -1,3 +1,11 @@
-//! Scenario files: which world, how the robot drives, sensor and mapping settings, checks.
+//! Scenario files: which world, where the robot starts, how it drives, its sensors; later
+//! sections (mapping settings, checks) join [`ScenarioSpec`] as further defaulted fields.
 
 pub mod check;
+mod error;
+mod setup;
+mod spec;
+
+pub use error::ScenarioError;
+pub use setup::Scenario;
+pub use spec::{ScenarioSpec, StartSpec};
