@@ -5,6 +5,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod graph;
+mod out_dir;
 mod run;
 mod sim;
 mod thin;

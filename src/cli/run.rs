@@ -1,21 +1,46 @@
+use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Context;
-use thinmap::scenario::Scenario;
+use thinmap::io::graph_json::GraphJson;
+use thinmap::scenario::{check, run_scenario, RunOptions, Scenario};
 
-use super::sim::simulate_to_log;
+use super::out_dir::OutDir;
 
 #[derive(Debug, clap::Args)]
 pub struct RunArgs {
     /// The scenario file (RON).
     pub scenario: PathBuf,
-    /// Output folder (default: out/<scenario name>).
+    /// Output folder for report.json and graph.json (default: out/<scenario name>).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Overrides the scenario's seed.
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Overrides the scenario's duration (seconds of robot time).
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Moves the whole world and the robot's start by DX,DY metres, so the world lands
+    /// differently on the grid's window seams.
+    #[arg(long, value_name = "DX,DY", allow_hyphen_values = true, value_parser = parse_shift)]
+    pub shift: Option<[f64; 2]>,
+}
+
+fn parse_shift(text: &str) -> Result<[f64; 2], String> {
+    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+    let [dx, dy] = parts[..] else {
+        return Err(format!(
+            "{text:?}: expected DX,DY in metres, e.g. 3.37,-7.91"
+        ));
+    };
+    let number = |s: &str| {
+        s.parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite() && v.abs() <= 1e4)
+            .ok_or_else(|| format!("{s:?}: expected a finite number of metres within ±10000"))
+    };
+    Ok([number(dx)?, number(dy)?])
 }
 
 pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
@@ -23,19 +48,65 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     if let Some(seed) = args.seed {
         scenario.config.seed = seed;
     }
-    let out = args.out.unwrap_or_else(|| {
+    if let Some(duration_s) = args.duration {
+        scenario.set_duration(duration_s)?;
+    }
+    let out_path = args.out.unwrap_or_else(|| {
         let stem = args
             .scenario
             .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "run".into());
+            .map_or_else(|| "run".into(), |s| s.to_string_lossy().into_owned());
         PathBuf::from("out").join(stem)
     });
-    std::fs::create_dir_all(&out)
-        .with_context(|| format!("{}: cannot create the output folder", out.display()))?;
-    let log = out.join("run.log");
-    let summary = simulate_to_log(&scenario, &log)?;
-    summary.print(&log);
-    println!("mapping is not built yet: `run` simulates and writes the sensor log only");
-    Ok(ExitCode::SUCCESS)
+    let out = OutDir::prepare(&out_path)?;
+    let options = RunOptions {
+        shift_m: args.shift.unwrap_or([0.0, 0.0]),
+    };
+    let output = run_scenario(&scenario, &options)?;
+
+    // graph.json carries the mapper's stable node ids, so runs can be compared node by node.
+    let stable: BTreeMap<u32, u32> = (output.graph.nodes.iter())
+        .zip(&output.node_ids)
+        .map(|(node, &id)| (node.id.0, id))
+        .collect();
+    let mut graph_json = GraphJson::from_graph(&output.graph);
+    for node in &mut graph_json.nodes {
+        node.id = stable[&node.id];
+    }
+    for edge in &mut graph_json.edges {
+        edge.from = stable[&edge.from];
+        edge.to = stable[&edge.to];
+    }
+    let report = &output.report;
+    let mut report_text =
+        serde_json::to_string_pretty(report).context("cannot encode the report")?;
+    report_text.push('\n');
+    // The report goes last: its presence says the run finished.
+    out.write("graph.json", graph_json.to_json_string().as_bytes())?;
+    out.write("report.json", report_text.as_bytes())?;
+
+    let t = &report.timing;
+    let g = &report.graph;
+    println!(
+        "{}: {} scans over {:.1} s of robot time in {:.2} s; per scan p50 {:.3} ms, p99 {:.3} ms",
+        scenario.path.display(),
+        t.scans,
+        t.sim_time_s,
+        t.wall_time_s,
+        t.per_scan_ms_p50,
+        t.per_scan_ms_p99
+    );
+    println!(
+        "graph: {} nodes ({} junctions, {} end points), {} edges, {} cycles; {} collisions",
+        g.nodes, g.junctions, g.end_points, g.edges, g.cycles, report.run.collisions
+    );
+    if !report.checks.is_empty() {
+        print!("{}", check::format_table(&report.checks));
+    }
+    println!("wrote {}", out.path().display());
+    Ok(if report.passed {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
 }

@@ -262,9 +262,7 @@ mod tests {
     use super::*;
 
     fn spec(text: &str) -> CheckSpec {
-        // Scenario files are read with `implicit_some`, so `graph: gvg` needs no `Some(..)`.
-        ron::Options::default()
-            .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
+        super::super::ron_options()
             .from_str(text)
             .expect("test check parses")
     }

@@ -1,5 +1,9 @@
 use std::path::PathBuf;
 
+use super::check::CheckError;
+use crate::features::FeatureSettingsError;
+use crate::io::map_server::MapServerError;
+use crate::mapping::MappingSettingsError;
 use crate::sim::{SettingsError, SimError};
 use crate::world::WorldError;
 
@@ -26,10 +30,27 @@ pub enum ScenarioError {
     },
     #[error("{}: `world` is not set, expected the path of a world file relative to the scenario", path.display())]
     NoWorld { path: PathBuf },
-    #[error("{}: world `{}` is not a RON world file (.ron); map_server worlds (.yaml) are loaded by their own reader", path.display(), world.display())]
+    #[error("{}: world `{}` is neither a RON world file (.ron) nor a map_server map (.yaml)", path.display(), world.display())]
     UnsupportedWorld { path: PathBuf, world: PathBuf },
     #[error("{}: world", path.display())]
     World { path: PathBuf, source: WorldError },
+    #[error("{}: world map", path.display())]
+    MapWorld {
+        path: PathBuf,
+        source: MapServerError,
+    },
+    #[error("{}: `mapping`", path.display())]
+    Mapping {
+        path: PathBuf,
+        source: MappingSettingsError,
+    },
+    #[error("{}: `features`", path.display())]
+    Features {
+        path: PathBuf,
+        source: FeatureSettingsError,
+    },
+    #[error("{}: `checks`", path.display())]
+    Check { path: PathBuf, source: CheckError },
     #[error("{}: `start`", path.display())]
     Start { path: PathBuf, source: SimError },
 }

@@ -3,9 +3,14 @@
 
 pub mod check;
 mod error;
+mod report;
+mod runner;
 mod setup;
 mod spec;
 
+pub use check::{Check, CheckOutcome, GraphKind};
 pub use error::ScenarioError;
-pub use setup::Scenario;
-pub use spec::{ScenarioSpec, StartSpec};
+pub use report::{Report, RunFacts, Timing};
+pub use runner::{batch_graph, run_scenario, RunOptions, RunOutput};
+pub use setup::{ron_options, Scenario};
+pub use spec::{PoseSourceSpec, ScenarioSpec, StartSpec};

@@ -1,7 +1,11 @@
 use std::path::{Path, PathBuf};
 
+use super::check::Check;
 use super::{ScenarioError, ScenarioSpec};
-use crate::geom::Pose2;
+use crate::features::FeatureParams;
+use crate::geom::{CellState, Pose2};
+use crate::io::map_server::load_map_server;
+use crate::mapping::MappingConfig;
 use crate::sim::settings::in_range;
 use crate::sim::{DriveScript, Laser, Odometry, Robot, SettingsError, SimConfig, Simulation};
 use crate::world::{syntax_message, World};
@@ -14,6 +18,15 @@ pub struct Scenario {
     pub spec: ScenarioSpec,
     pub world: World,
     pub config: SimConfig,
+    pub mapping: MappingConfig,
+    pub features: FeatureParams,
+    pub checks: Vec<Check>,
+}
+
+/// Scenario files are read with `implicit_some`, so optional fields take plain values
+/// (`graph: gvg`, not `graph: Some(gvg)`).
+pub fn ron_options() -> ron::Options {
+    ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
 }
 
 impl Scenario {
@@ -23,12 +36,15 @@ impl Scenario {
             path: path.to_owned(),
             source,
         })?;
-        let spec: ScenarioSpec = ron::from_str(&text).map_err(|e| ScenarioError::Syntax {
-            path: path.to_owned(),
-            line: e.span.start.line,
-            column: e.span.start.col,
-            message: syntax_message(&text, &e),
-        })?;
+        let spec: ScenarioSpec =
+            ron_options()
+                .from_str(&text)
+                .map_err(|e| ScenarioError::Syntax {
+                    path: path.to_owned(),
+                    line: e.span.start.line,
+                    column: e.span.start.col,
+                    message: syntax_message(&text, &e),
+                })?;
         Scenario::from_spec(spec, path)
     }
 
@@ -60,22 +76,36 @@ impl Scenario {
                 path: path.to_owned(),
             });
         }
-        let world_path = path.parent().unwrap_or(Path::new("")).join(&spec.world);
-        if world_path.extension().and_then(|e| e.to_str()) != Some("ron") {
-            return Err(ScenarioError::UnsupportedWorld {
+        let mapping = MappingConfig::try_from(spec.mapping.clone()).map_err(|source| {
+            ScenarioError::Mapping {
                 path: path.to_owned(),
-                world: world_path,
-            });
-        }
-        let world = World::load(&world_path).map_err(|source| ScenarioError::World {
-            path: path.to_owned(),
-            source,
+                source,
+            }
         })?;
+        let features =
+            FeatureParams::try_from(spec.features).map_err(|source| ScenarioError::Features {
+                path: path.to_owned(),
+                source,
+            })?;
+        let checks = spec
+            .checks
+            .iter()
+            .enumerate()
+            .map(|(i, c)| Check::validate(i, c))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|source| ScenarioError::Check {
+                path: path.to_owned(),
+                source,
+            })?;
+        let world = load_world(path, &spec.world)?;
         Ok(Scenario {
             path: path.to_owned(),
             spec,
             world,
             config,
+            mapping,
+            features,
+            checks,
         })
     }
 
@@ -95,6 +125,40 @@ impl Scenario {
             path: self.path.clone(),
             source,
         })
+    }
+}
+
+/// A RON world file, or a map_server map (`.yaml`) whose occupied cells become the solids.
+fn load_world(scenario: &Path, world: &str) -> Result<World, ScenarioError> {
+    let world_path = scenario.parent().unwrap_or(Path::new("")).join(world);
+    match world_path.extension().and_then(|e| e.to_str()) {
+        Some("ron") => World::load(&world_path).map_err(|source| ScenarioError::World {
+            path: scenario.to_owned(),
+            source,
+        }),
+        Some("yaml" | "yml") => {
+            let map = load_map_server(&world_path).map_err(|source| ScenarioError::MapWorld {
+                path: scenario.to_owned(),
+                source,
+            })?;
+            let occupied: Vec<bool> = map
+                .cells
+                .iter()
+                .map(|&c| c == CellState::Occupied)
+                .collect();
+            let mut world = World::from_occupancy(&map.frame, &occupied).map_err(|source| {
+                ScenarioError::World {
+                    path: scenario.to_owned(),
+                    source,
+                }
+            })?;
+            world.source = world_path;
+            Ok(world)
+        }
+        _ => Err(ScenarioError::UnsupportedWorld {
+            path: scenario.to_owned(),
+            world: world_path,
+        }),
     }
 }
 

@@ -1,5 +1,8 @@
 use serde::Deserialize;
 
+use super::check::CheckSpec;
+use crate::features::FeatureSettings;
+use crate::mapping::MappingSettings;
 use crate::sim::{DriveSpec, LaserSpec, OdometrySpec, RobotSpec};
 
 /// A scenario file (`scenarios/*.ron`). Every field has a default; add sections as fields.
@@ -24,6 +27,26 @@ pub struct ScenarioSpec {
     pub seed: u64,
     /// Physics time step, seconds (default: 0.01).
     pub physics_dt_s: f64,
+    /// Which pose the mapper places scans by (default: truth).
+    pub pose_source: PoseSourceSpec,
+    /// The mapping pipeline: grid, local thinning and merge (default: the paper's 10 cm cells in
+    /// 10 m windows; see `MappingSettings`).
+    pub mapping: MappingSettings,
+    /// Line and corner extraction thresholds (default: see `FeatureSettings`).
+    pub features: FeatureSettings,
+    /// What the run must show: each a metric, a graph and a bound (default: none).
+    pub checks: Vec<CheckSpec>,
+}
+
+/// The pose a run maps with.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PoseSourceSpec {
+    /// The simulator's true pose: mapping without localization error.
+    #[default]
+    Truth,
+    /// Odometry, which drifts: what a robot without localization would do.
+    Odometry,
 }
 
 impl Default for ScenarioSpec {
@@ -38,6 +61,10 @@ impl Default for ScenarioSpec {
             duration_s: 60.0,
             seed: 1,
             physics_dt_s: 0.01,
+            pose_source: PoseSourceSpec::default(),
+            mapping: MappingSettings::default(),
+            features: FeatureSettings::default(),
+            checks: Vec::new(),
         }
     }
 }

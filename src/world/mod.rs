@@ -10,6 +10,7 @@ mod load;
 mod movable;
 mod occupancy;
 mod polygon;
+mod shift;
 mod solid;
 mod spec;
 mod truth;

@@ -1,0 +1,47 @@
+//! `report.json`: what a run measured, deterministic for a scenario and seed except `timing`.
+
+use serde::Serialize;
+
+use super::check::CheckOutcome;
+use crate::mapping::{GraphSummary, IncrementalVsBatch, MemoryReport};
+
+/// The whole report, in the order it is written.
+#[derive(Clone, Debug, Serialize)]
+pub struct Report {
+    pub scenario: String,
+    pub seed: u64,
+    /// Whether every check passed (true when there are none).
+    pub passed: bool,
+    pub checks: Vec<CheckOutcome>,
+    /// Wall-clock figures: the only part that differs between two runs of one scenario and seed.
+    pub timing: Timing,
+    pub memory: MemoryReport,
+    pub incremental_vs_batch: IncrementalVsBatch,
+    pub graph: GraphSummary,
+    pub run: RunFacts,
+}
+
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Timing {
+    /// Scans mapped.
+    pub scans: usize,
+    /// Median insert + thin + graph + merge time of one scan, milliseconds.
+    pub per_scan_ms_p50: f64,
+    /// 99th percentile of the same, milliseconds.
+    pub per_scan_ms_p99: f64,
+    /// Robot time simulated, seconds.
+    pub sim_time_s: f64,
+    /// Wall time of simulation and mapping together, seconds.
+    pub wall_time_s: f64,
+}
+
+/// What happened in the run, apart from the map.
+#[derive(Clone, Debug, Serialize)]
+pub struct RunFacts {
+    /// The pose scans were mapped by: "truth" or "odometry".
+    pub pose_source: &'static str,
+    /// The world's offset from its file (`--shift`), metres.
+    pub shift_m: [f64; 2],
+    pub collisions: u64,
+    pub distance_m: f64,
+}
