@@ -1,11 +1,8 @@
 //! Files in and out: PGM images, and writing outputs safely.
 
 mod atomic;
-<<<<<<< HEAD
-pub mod carmen_read;
-=======
 pub mod carmen;
->>>>>>> sim
+pub mod carmen_read;
 pub mod pgm;
 
 pub use atomic::write_atomically;
