@@ -3,9 +3,9 @@
 
 pub mod check;
 mod error;
-mod scenario;
+mod setup;
 mod spec;
 
 pub use error::ScenarioError;
-pub use scenario::Scenario;
+pub use setup::Scenario;
 pub use spec::{ScenarioSpec, StartSpec};
