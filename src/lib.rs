@@ -16,6 +16,7 @@
 
 pub mod features;
 pub mod frame;
+pub mod gen;
 pub mod geom;
 pub mod grid;
 pub mod io;

@@ -1,6 +1,7 @@
 //! One integration test binary, a module per capability (as ripgrep does): one link, one run.
 
 mod carmen;
+mod gen;
 mod features;
 mod grid;
 mod sim;

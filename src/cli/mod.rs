@@ -4,6 +4,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod gen_world;
 mod graph;
 mod run;
 mod sim;
@@ -25,6 +26,8 @@ enum Command {
     Sim(sim::SimArgs),
     /// Thin the free space of a PGM image with Zhang-Suen.
     Thin(thin::ThinArgs),
+    /// Generate an office floor: a world file, a scenario touring it and its truth.
+    GenWorld(gen_world::GenWorldArgs),
     /// Turn a map's skeleton into a topological graph (JSON, SVG).
     Graph(graph::GraphArgs),
 }
@@ -35,5 +38,6 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Sim(args) => sim::run(args),
         Command::Thin(args) => thin::run(args),
         Command::Graph(args) => graph::run(args),
+        Command::GenWorld(args) => gen_world::run(args),
     }
 }

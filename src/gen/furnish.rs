@@ -1,0 +1,123 @@
+//! Furniture (axis-aligned boxes) and pillars (discs) in the rooms, clear of the tour, the walls,
+//! the indents and each other, so the free space between them is at least a robot wide.
+
+use rand::RngExt;
+use rand_chacha::ChaCha8Rng;
+
+use super::indent::indent_footprint;
+use super::layout::cm;
+use super::plan::{Furniture, Indent, Pillar, Room};
+use super::OUTER_WALL_THICKNESS_M;
+
+/// Free gap kept between furniture and walls, indents and other furniture (metres).
+const GAP_M: f64 = 0.5;
+/// Free gap kept between furniture and the tour's segments (metres): half the robot's diagonal
+/// and room for the follower's overshoot at turns.
+const TOUR_GAP_M: f64 = 0.7;
+/// Floor area per piece of furniture (square metres).
+const AREA_PER_PIECE_M2: f64 = 12.0;
+const MAX_PIECES: usize = 5;
+/// Rooms at least this large may have a pillar (square metres).
+const PILLAR_AREA_M2: f64 = 25.0;
+const TRIES: usize = 20;
+
+/// Kinds of furniture: name and ranges of the two sides (metres).
+const KINDS: [(&str, (f64, f64), (f64, f64)); 3] = [
+    ("desk", (1.2, 1.8), (0.6, 0.8)),
+    ("cabinet", (0.8, 1.4), (0.4, 0.6)),
+    ("table", (0.8, 1.2), (0.8, 1.2)),
+];
+
+fn overlaps(a: [f64; 4], b: [f64; 4], gap: f64) -> bool {
+    a[0] - gap < b[2] && b[0] < a[2] + gap && a[1] - gap < b[3] && b[1] < a[3] + gap
+}
+
+/// Furniture and pillars of every room.
+pub(super) fn furnish(
+    rooms: &[Room],
+    room_paths: &[Vec<[[f64; 2]; 2]>],
+    indents: &[Indent],
+    rng: &mut ChaCha8Rng,
+) -> (Vec<Furniture>, Vec<Pillar>) {
+    let mut furniture = Vec::new();
+    let mut pillars = Vec::new();
+    let footprints: Vec<[f64; 4]> = indents.iter().map(indent_footprint).collect();
+    for (r, room) in rooms.iter().enumerate() {
+        // Wall faces are at most the outer wall's half thickness inside the centre lines.
+        let inset = OUTER_WALL_THICKNESS_M / 2.0 + GAP_M;
+        let [x0, y0, x1, y1] = room.rect_m;
+        let inner = [x0 + inset, y0 + inset, x1 - inset, y1 - inset];
+        if inner[2] <= inner[0] || inner[3] <= inner[1] {
+            continue;
+        }
+        let mut taken: Vec<[f64; 4]> = footprints
+            .iter()
+            .copied()
+            .filter(|f| overlaps(*f, room.rect_m, 0.0))
+            .collect();
+        let path: Vec<[f64; 4]> = room_paths.get(r).map_or(Vec::new(), |p| {
+            p.iter()
+                .map(|[a, b]| [a[0].min(b[0]), a[1].min(b[1]), a[0].max(b[0]), a[1].max(b[1])])
+                .collect()
+        });
+        let free = |rect: [f64; 4], taken: &[[f64; 4]]| {
+            rect[0] >= inner[0]
+                && rect[1] >= inner[1]
+                && rect[2] <= inner[2]
+                && rect[3] <= inner[3]
+                && !path.iter().any(|p| overlaps(rect, *p, TOUR_GAP_M))
+                && !taken.iter().any(|t| overlaps(rect, *t, GAP_M))
+        };
+        let area = (x1 - x0) * (y1 - y0);
+        let pieces = ((area / AREA_PER_PIECE_M2) as usize).min(MAX_PIECES);
+        for piece in 0..pieces {
+            let (name, a, b) = KINDS[rng.random_range(0..KINDS.len())];
+            let mut size = [
+                cm(rng.random_range(a.0..=a.1)),
+                cm(rng.random_range(b.0..=b.1)),
+            ];
+            if rng.random::<bool>() {
+                size.swap(0, 1);
+            }
+            for _ in 0..TRIES {
+                let cx = cm(rng.random_range(inner[0]..=inner[2]));
+                let cy = cm(rng.random_range(inner[1]..=inner[3]));
+                let rect = [
+                    cx - size[0] / 2.0,
+                    cy - size[1] / 2.0,
+                    cx + size[0] / 2.0,
+                    cy + size[1] / 2.0,
+                ];
+                if free(rect, &taken) {
+                    taken.push(rect);
+                    furniture.push(Furniture {
+                        name: format!("{name}_{r}_{piece}"),
+                        room: r,
+                        center_m: [cx, cy],
+                        size_m: size,
+                    });
+                    break;
+                }
+            }
+        }
+        if area >= PILLAR_AREA_M2 && rng.random::<f64>() < 0.5 {
+            let radius = cm(rng.random_range(0.15..=0.3));
+            for _ in 0..TRIES {
+                let cx = cm(rng.random_range(inner[0]..=inner[2]));
+                let cy = cm(rng.random_range(inner[1]..=inner[3]));
+                let rect = [cx - radius, cy - radius, cx + radius, cy + radius];
+                if free(rect, &taken) {
+                    taken.push(rect);
+                    pillars.push(Pillar {
+                        name: format!("pillar_{r}"),
+                        room: r,
+                        center_m: [cx, cy],
+                        radius_m: radius,
+                    });
+                    break;
+                }
+            }
+        }
+    }
+    (furniture, pillars)
+}
