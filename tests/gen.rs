@@ -78,10 +78,7 @@ fn assert_tour_free(plan: &FloorPlan, world: &World) {
         for i in 0..=steps {
             let t = i as f64 / steps as f64;
             for off in [-0.25, 0.0, 0.25] {
-                let p = [
-                    at[0] + t * d[0] + off * n[0],
-                    at[1] + t * d[1] + off * n[1],
-                ];
+                let p = [at[0] + t * d[0] + off * n[0], at[1] + t * d[1] + off * n[1]];
                 assert!(
                     !index.solid_at(p),
                     "seed {}: tour segment {k} ({at:?} → {next:?}) meets a solid at {p:?}",
@@ -121,7 +118,11 @@ fn cli_writes_identical_files_for_the_same_seed() {
             .arg(dir.path().join("floor.ron"))
             .output()
             .unwrap();
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         contents.push(files.map(|f| std::fs::read(dir.path().join(f)).unwrap()));
     }
     assert_eq!(contents[0], contents[1]);
@@ -138,8 +139,12 @@ fn worlds_load_and_validate_for_many_seeds_and_sizes() {
             let plan = plan(size, seed);
             let world = load_world(dir.path(), &plan);
             let b = world.bounds();
-            assert!(b[0] >= -0.11 && b[2] <= size.0 + 0.11, "{size:?} {seed}: {b:?}");
-            assert!(!plan.rooms.is_empty() && !plan.indents.is_empty() || size.0 < 20.0);
+            assert!(
+                b[0] >= -0.11 && b[2] <= size.0 + 0.11,
+                "{size:?} {seed}: {b:?}"
+            );
+            assert!(!plan.rooms.is_empty());
+            assert!(!plan.indents.is_empty() || size.0 < 20.0, "{size:?} {seed}");
         }
     }
 }
@@ -203,21 +208,21 @@ fn truth_lists_rings_junctions_and_indent_depths() {
     // 40 m × 30 m: two horizontal corridors joined at both ends into a ring by vertical ones,
     // meeting at right-angle corners (degree 2, not junctions).
     assert_eq!(plan.corridors.len(), 4);
-    assert!(plan
-        .junctions
-        .iter()
-        .all(|j| j.kind == JunctionKind::Door));
+    assert!(plan.junctions.iter().all(|j| j.kind == JunctionKind::Door));
     assert!(plan.indents.len() >= 10, "{}", plan.indents.len());
     assert!(plan
         .indents
         .iter()
         .all(|i| i.depth_m == 0.15 || i.depth_m == 0.6));
-    let doors = plan
+    // Every door makes a tee on its corridor's centre line, or shares a crossing with the door
+    // facing it.
+    let door_branches: usize = plan
         .junctions
         .iter()
         .filter(|j| j.kind == JunctionKind::Door)
-        .count();
-    assert_eq!(doors, plan.doors.len());
+        .map(|j| j.degree - 2)
+        .sum();
+    assert_eq!(door_branches, plan.doors.len());
     // One corridor: no ring, so a room with two doors makes the loop.
     let narrow = FloorPlan::generate(&settings((30.0, 12.0)), 4).unwrap();
     assert_eq!(narrow.corridors.len(), 1);
@@ -238,11 +243,20 @@ fn plan_with_crossings() -> FloorPlan {
 fn settings_outside_their_bounds_are_refused() {
     let bad = |spec: GenSpec| GenSettings::try_from(&spec).unwrap_err();
     assert!(matches!(
-        bad(GenSpec { size_m: (0.0, 5.0), ..GenSpec::default() }),
-        GenError::OutOfRange { field: "size_m.0", .. }
+        bad(GenSpec {
+            size_m: (0.0, 5.0),
+            ..GenSpec::default()
+        }),
+        GenError::OutOfRange {
+            field: "size_m.0",
+            ..
+        }
     ));
     assert!(matches!(
-        bad(GenSpec { indent_depths_m: vec![0.2, 3.0], ..GenSpec::default() }),
+        bad(GenSpec {
+            indent_depths_m: vec![0.2, 3.0],
+            ..GenSpec::default()
+        }),
         GenError::IndentDepth { index: 1, .. }
     ));
     let s = GenSettings::try_from(&GenSpec {
@@ -294,7 +308,10 @@ fn cli_refuses_to_overwrite_and_refuses_bad_options() {
         (&["--seed", "1", "--size", "0x5"][..], "size_m.0"),
         (&["--seed", "1", "--rooms", "100000"][..], "rooms"),
         (&["--seed", "1", "--size", "forty"][..], "WIDTHxHEIGHT"),
-        (&["--seed", "1", "--indent-depths", "0.2,5"][..], "indent_depths_m[1]"),
+        (
+            &["--seed", "1", "--indent-depths", "0.2,5"][..],
+            "indent_depths_m[1]",
+        ),
     ] {
         let run = gen_world(args, &fresh);
         let stderr = String::from_utf8_lossy(&run.stderr);

@@ -1,8 +1,8 @@
 //! One integration test binary, a module per capability (as ripgrep does): one link, one run.
 
 mod carmen;
-mod gen;
 mod features;
+mod gen;
 mod grid;
 mod sim;
 mod thinning;

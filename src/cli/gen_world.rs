@@ -70,17 +70,18 @@ fn parse_depths(text: &str) -> Result<Depths, String> {
 
 /// `FILE.ron` → `FILE.<suffix>`.
 fn companion(out: &Path, suffix: &str) -> PathBuf {
-    let stem = out.file_stem().map_or_else(
-        || "world".to_owned(),
-        |s| s.to_string_lossy().into_owned(),
-    );
+    let stem = out
+        .file_stem()
+        .map_or_else(|| "world".to_owned(), |s| s.to_string_lossy().into_owned());
     out.with_file_name(format!("{stem}.{suffix}"))
 }
 
 /// Writes through a temporary file and a hard link, which fails if `path` exists: a file
 /// appearing meanwhile is not overwritten, and no half-written file is ever seen.
 fn write_new(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
-    let name = path.file_name().map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+    let name = path
+        .file_name()
+        .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
     let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
     let result = (|| -> std::io::Result<()> {
         let mut file = fs::File::create(&tmp)?;
@@ -103,7 +104,10 @@ pub fn run(args: GenWorldArgs) -> anyhow::Result<ExitCode> {
     let plan_path = companion(&args.out, "plan.json");
     for path in [&args.out, &scenario_path, &plan_path] {
         if path.exists() {
-            bail!("{}: already exists, expected a new file (nothing was written)", path.display());
+            bail!(
+                "{}: already exists, expected a new file (nothing was written)",
+                path.display()
+            );
         }
     }
     let spec = GenSpec {
@@ -147,7 +151,10 @@ pub fn run(args: GenWorldArgs) -> anyhow::Result<ExitCode> {
         .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
     let plan_json = serde_json::to_string_pretty(&plan).context("gen-world: plan as JSON")?;
     write_new(&args.out, plan.world_ron(&header).as_bytes())?;
-    write_new(&scenario_path, plan.scenario_ron(&world_name, &header).as_bytes())?;
+    write_new(
+        &scenario_path,
+        plan.scenario_ron(&world_name, &header).as_bytes(),
+    )?;
     write_new(&plan_path, (plan_json + "\n").as_bytes())?;
     println!(
         "wrote {} ({}), {} ({} waypoints, {:.0} m, {} s) and {}",

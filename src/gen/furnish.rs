@@ -21,11 +21,29 @@ const MAX_PIECES: usize = 5;
 const PILLAR_AREA_M2: f64 = 25.0;
 const TRIES: usize = 20;
 
-/// Kinds of furniture: name and ranges of the two sides (metres).
-const KINDS: [(&str, (f64, f64), (f64, f64)); 3] = [
-    ("desk", (1.2, 1.8), (0.6, 0.8)),
-    ("cabinet", (0.8, 1.4), (0.4, 0.6)),
-    ("table", (0.8, 1.2), (0.8, 1.2)),
+/// A kind of furniture: its name and the ranges of its two sides (metres).
+struct Kind {
+    name: &'static str,
+    long_m: (f64, f64),
+    short_m: (f64, f64),
+}
+
+const KINDS: [Kind; 3] = [
+    Kind {
+        name: "desk",
+        long_m: (1.2, 1.8),
+        short_m: (0.6, 0.8),
+    },
+    Kind {
+        name: "cabinet",
+        long_m: (0.8, 1.4),
+        short_m: (0.4, 0.6),
+    },
+    Kind {
+        name: "table",
+        long_m: (0.8, 1.2),
+        short_m: (0.8, 1.2),
+    },
 ];
 
 fn overlaps(a: [f64; 4], b: [f64; 4], gap: f64) -> bool {
@@ -57,7 +75,14 @@ pub(super) fn furnish(
             .collect();
         let path: Vec<[f64; 4]> = room_paths.get(r).map_or(Vec::new(), |p| {
             p.iter()
-                .map(|[a, b]| [a[0].min(b[0]), a[1].min(b[1]), a[0].max(b[0]), a[1].max(b[1])])
+                .map(|[a, b]| {
+                    [
+                        a[0].min(b[0]),
+                        a[1].min(b[1]),
+                        a[0].max(b[0]),
+                        a[1].max(b[1]),
+                    ]
+                })
                 .collect()
         });
         let free = |rect: [f64; 4], taken: &[[f64; 4]]| {
@@ -71,7 +96,8 @@ pub(super) fn furnish(
         let area = (x1 - x0) * (y1 - y0);
         let pieces = ((area / AREA_PER_PIECE_M2) as usize).min(MAX_PIECES);
         for piece in 0..pieces {
-            let (name, a, b) = KINDS[rng.random_range(0..KINDS.len())];
+            let kind = &KINDS[rng.random_range(0..KINDS.len())];
+            let (name, a, b) = (kind.name, kind.long_m, kind.short_m);
             let mut size = [
                 cm(rng.random_range(a.0..=a.1)),
                 cm(rng.random_range(b.0..=b.1)),

@@ -53,7 +53,13 @@ pub(super) fn room_counts(layout: &Layout, s: &GenSettings) -> Result<Vec<usize>
     while counts.iter().sum::<usize>() != wanted {
         let grow = counts.iter().sum::<usize>() < wanted;
         let pick = (0..counts.len())
-            .filter(|&i| if grow { counts[i] < caps[i] } else { counts[i] > 1 })
+            .filter(|&i| {
+                if grow {
+                    counts[i] < caps[i]
+                } else {
+                    counts[i] > 1
+                }
+            })
             .max_by(|&a, &b| {
                 let key = |i: usize| {
                     let r = ideal[i] - counts[i] as f64;
@@ -143,17 +149,7 @@ pub(super) fn place_rooms(
         }
     }
     ensure_a_loop(layout, &mut rooms, &mut doors, dw);
-    let junctions = doors
-        .iter()
-        .map(|d| {
-            let y = layout.corridors[d.corridor].centre_line_m[0][1];
-            Junction {
-                point_m: [d.center_m[0], y],
-                kind: JunctionKind::Door,
-                degree: 3,
-            }
-        })
-        .collect();
+    let junctions = door_junctions(layout, &doors);
     Placed {
         rooms,
         room_bands,
@@ -168,6 +164,43 @@ pub(super) struct Placed {
     pub room_bands: Vec<usize>,
     pub doors: Vec<Door>,
     pub junctions: Vec<Junction>,
+}
+
+/// Where doors' branches leave their corridors' centre lines: degree 3, or 4 where doors on
+/// opposite sides face each other within a door's width (one crossing, not two close tees).
+fn door_junctions(layout: &Layout, doors: &[Door]) -> Vec<Junction> {
+    let mut order: Vec<&Door> = doors.iter().collect();
+    order.sort_by(|a, b| {
+        a.corridor
+            .cmp(&b.corridor)
+            .then(a.center_m[0].total_cmp(&b.center_m[0]))
+    });
+    let mut out: Vec<(usize, f64, Junction)> = Vec::new();
+    for d in order {
+        let x = d.center_m[0];
+        if let Some((corridor, side, j)) = out.last_mut() {
+            let facing = *corridor == d.corridor && *side != d.into_room[1];
+            if facing && j.degree == 3 && (x - j.point_m[0]).abs() < d.width_m {
+                j.point_m[0] = (j.point_m[0] + x) / 2.0;
+                j.degree = 4;
+                continue;
+            }
+        }
+        let y = layout
+            .corridors
+            .get(d.corridor)
+            .map_or(d.center_m[1], |c| c.centre_line_m[0][1]);
+        out.push((
+            d.corridor,
+            d.into_room[1],
+            Junction {
+                point_m: [x, y],
+                kind: JunctionKind::Door,
+                degree: 3,
+            },
+        ));
+    }
+    out.into_iter().map(|(_, _, j)| j).collect()
 }
 
 /// Without a ring of corridors, the widest room that can take two doors gets a second one.

@@ -62,9 +62,11 @@ pub(super) fn build_tour(
             .filter(|(_, r)| r.corridor == corridor && !r.doors.is_empty())
             .map(|(i, r)| {
                 let xs: Vec<f64> = r.doors.iter().map(|&d| door_x(d)).collect();
-                let (lo, hi) = xs.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
-                    (a.min(x), b.max(x))
-                });
+                let (lo, hi) = xs
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+                        (a.min(x), b.max(x))
+                    });
                 if dir > 0.0 {
                     (i, lo, hi)
                 } else {
@@ -98,7 +100,11 @@ pub(super) fn build_tour(
             tour.room_paths[i] = path;
         }
         if k + 1 < layout.horizontal.len() {
-            let x_end = if dir > 0.0 { size_m[0] - c / 2.0 } else { c / 2.0 };
+            let x_end = if dir > 0.0 {
+                size_m[0] - c / 2.0
+            } else {
+                c / 2.0
+            };
             tour.push([x_end, yc]);
             tour.push([x_end, centre_y(k + 1)]);
         }

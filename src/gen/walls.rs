@@ -62,7 +62,12 @@ pub(super) fn build_walls(
             } else if let Some(i) = indent {
                 let half = i.width_m / 2.0 + t / 2.0;
                 let far = y + side * i.depth_m;
-                points.extend([[x - half, y], [x - half, far], [x + half, far], [x + half, y]]);
+                points.extend([
+                    [x - half, y],
+                    [x - half, far],
+                    [x + half, far],
+                    [x + half, y],
+                ]);
             }
         }
         points.push([band.extent[1] + t / 2.0, y]);
@@ -72,7 +77,10 @@ pub(super) fn build_walls(
         let [x0, y0, x1, y1] = *rect;
         walls.push(plain(vec![[x0, y0 - t / 2.0], [x0, y1 + t / 2.0]]));
         walls.push(plain(vec![[x1, y0 - t / 2.0], [x1, y1 + t / 2.0]]));
-        walls.push(plain(vec![[x0 - t / 2.0, *back_y], [x1 + t / 2.0, *back_y]]));
+        walls.push(plain(vec![
+            [x0 - t / 2.0, *back_y],
+            [x1 + t / 2.0, *back_y],
+        ]));
     }
     // A divider on the right of every room that has a neighbour in its band.
     for (i, room) in rooms.iter().enumerate() {
