@@ -5,6 +5,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 use std::process::Command;
 
+use proptest::prelude::*;
 use thinmap::gen::{FloorPlan, GenError, GenSettings, GenSpec, JunctionKind};
 use thinmap::scenario::Scenario;
 use thinmap::sim::SimEvent;
@@ -240,6 +241,43 @@ fn plan_with_crossings() -> FloorPlan {
 }
 
 #[test]
+fn indents_and_doors_are_where_the_truth_says() {
+    let dir = tempfile::tempdir().unwrap();
+    for seed in 0..10 {
+        let plan = plan((40.0, 30.0), seed);
+        let world = load_world(dir.path(), &plan);
+        let at = |p: [f64; 2], dir: [f64; 2], d: f64| [p[0] + dir[0] * d, p[1] + dir[1] * d];
+        for i in &plan.indents {
+            let (m, into) = (i.mouth_center_m, i.into_wall);
+            let along = [into[1].abs(), into[0].abs()];
+            // Free to its true depth and across its true width; solid just beyond.
+            assert!(
+                !world.is_inside_solid(at(m, into, i.depth_m - 0.01)),
+                "{i:?}"
+            );
+            assert!(
+                world.is_inside_solid(at(m, into, i.depth_m + 0.01)),
+                "{i:?}"
+            );
+            let inner = at(m, into, i.depth_m / 2.0);
+            assert!(!world.is_inside_solid(at(inner, along, i.width_m / 2.0 - 0.01)));
+            assert!(world.is_inside_solid(at(inner, along, i.width_m / 2.0 + 0.01)));
+            assert!(world.is_inside_solid(at(inner, along, -i.width_m / 2.0 - 0.01)));
+            // Beside the indent, the wall's face is at the mouth.
+            let beside = at(m, along, i.width_m / 2.0 + 0.15);
+            assert!(world.is_inside_solid(at(beside, into, 0.01)), "{i:?}");
+        }
+        for d in &plan.doors {
+            let along = [d.into_room[1].abs(), d.into_room[0].abs()];
+            assert!(!world.is_inside_solid(d.center_m));
+            assert!(!world.is_inside_solid(at(d.center_m, along, d.width_m / 2.0 - 0.01)));
+            assert!(world.is_inside_solid(at(d.center_m, along, d.width_m / 2.0 + 0.01)));
+            assert!(world.is_inside_solid(at(d.center_m, along, -d.width_m / 2.0 - 0.01)));
+        }
+    }
+}
+
+#[test]
 fn settings_outside_their_bounds_are_refused() {
     let bad = |spec: GenSpec| GenSettings::try_from(&spec).unwrap_err();
     assert!(matches!(
@@ -340,5 +378,48 @@ fn the_robot_drives_the_tour_without_a_collision() {
             .collect();
         assert!(collisions.is_empty(), "seed {seed}: {collisions:?}");
         assert!(sim.stats().distance_m > 10.0, "{:?}", sim.stats());
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    /// Any settings within their bounds give a world that loads, a free tour through every room
+    /// and, when rooms are asked for, exactly that many or a `Rooms` error.
+    #[test]
+    fn any_valid_settings_give_a_valid_floor(
+        seed in any::<u64>(),
+        w in 12.0..120.0f64,
+        h in 12.0..80.0f64,
+        corridor_width_m in 1.5..5.0f64,
+        door_width_m in 0.8..2.0f64,
+        rooms in proptest::option::of(0usize..200),
+    ) {
+        let spec = GenSpec {
+            size_m: (w, h),
+            rooms,
+            corridor_width_m,
+            door_width_m,
+            ..GenSpec::default()
+        };
+        let s = GenSettings::try_from(&spec).unwrap();
+        match FloorPlan::generate(&s, seed) {
+            Err(GenError::Rooms { min, max, .. }) => {
+                let k = rooms.unwrap_or(0);
+                prop_assert!(k < min || k > max);
+            }
+            Err(e) => prop_assert!(false, "{e}"),
+            Ok(plan) => {
+                if let Some(k) = rooms {
+                    prop_assert_eq!(plan.rooms.len(), k);
+                }
+                let dir = tempfile::tempdir().unwrap();
+                let world = load_world(dir.path(), &plan);
+                assert_tour_free(&plan, &world);
+                for (r, room) in plan.rooms.iter().enumerate() {
+                    prop_assert!(inside(room.rect_m, plan.tour_m[plan.room_visits[r]]));
+                }
+            }
+        }
     }
 }
