@@ -170,7 +170,7 @@ fn tours_stay_in_free_space_and_visit_every_room() {
 fn extreme_options_still_give_valid_worlds_and_free_tours() {
     let dir = tempfile::tempdir().unwrap();
     for (corridor_width_m, door_width_m, spacing) in [(1.5, 0.8, 1.0), (5.0, 2.0, 3.0)] {
-        for size_m in [(12.0, 12.0), (13.0, 40.0), (60.0, 14.0)] {
+        for size_m in [(12.0, 12.0), (12.0, 40.0), (13.0, 40.0), (60.0, 14.0)] {
             let spec = GenSpec {
                 size_m,
                 corridor_width_m,

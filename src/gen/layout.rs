@@ -5,7 +5,7 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
 use super::plan::{Axis, Corridor, Junction, JunctionKind};
-use super::settings::{GenSettings, MIN_ROOM_DEPTH_M};
+use super::settings::{GenSettings, MIN_ROOM_DEPTH_M, MIN_ROOM_WIDTH_M};
 
 /// Room bands are about this deep when the floor leaves the choice (metres).
 const TARGET_ROOM_DEPTH_M: f64 = 5.0;
@@ -53,6 +53,10 @@ pub(super) fn layout(s: &GenSettings, rng: &mut ChaCha8Rng) -> Layout {
     let (w, h, c) = (s.width_m, s.height_m, s.corridor_width_m);
     let unit = 2.0 * TARGET_ROOM_DEPTH_M + c;
     let mut m = ((h / unit).floor() as usize).max(1);
+    // A ring needs vertical corridors at both ends with rooms between them.
+    if w - 2.0 * c < MIN_ROOM_WIDTH_M {
+        m = 1;
+    }
     while m > 1 && (2 * m) as f64 * MIN_ROOM_DEPTH_M + m as f64 * c > h {
         m -= 1;
     }

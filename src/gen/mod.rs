@@ -22,7 +22,6 @@ pub use error::GenError;
 pub use plan::{
     Axis, Corridor, Door, FloorPlan, Furniture, Indent, Junction, JunctionKind, Pillar, Room, Wall,
 };
-pub use ron_text::metres;
 pub use settings::{
     GenSettings, GenSpec, MAX_INDENT_DEPTH_M, MAX_SIDE_M, MIN_INDENT_DEPTH_M, MIN_ROOM_DEPTH_M,
     MIN_ROOM_WIDTH_M, MIN_SIDE_M,

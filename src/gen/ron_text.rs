@@ -13,7 +13,7 @@ const DEFAULT_SPEED_M_S: f64 = 0.5;
 const TURN_ALLOWANCE_S: f64 = 3.0;
 
 /// A length in metres to the millimetre, without trailing zeros ("12.4", "3", "-0.05").
-pub fn metres(v: f64) -> String {
+fn metres(v: f64) -> String {
     let s = format!("{:.3}", v + 0.0);
     let s = s.trim_end_matches('0').trim_end_matches('.');
     if s == "-0" {
