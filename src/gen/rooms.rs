@@ -167,7 +167,7 @@ pub(super) struct Placed {
 }
 
 /// Where doors' branches leave their corridors' centre lines: degree 3, or 4 where doors on
-/// opposite sides face each other within a door's width (one crossing, not two close tees).
+/// opposite sides face each other within half a door's width (one crossing, not two close tees).
 fn door_junctions(layout: &Layout, doors: &[Door]) -> Vec<Junction> {
     let mut order: Vec<&Door> = doors.iter().collect();
     order.sort_by(|a, b| {
@@ -180,7 +180,7 @@ fn door_junctions(layout: &Layout, doors: &[Door]) -> Vec<Junction> {
         let x = d.center_m[0];
         if let Some((corridor, side, j)) = out.last_mut() {
             let facing = *corridor == d.corridor && *side != d.into_room[1];
-            if facing && j.degree == 3 && (x - j.point_m[0]).abs() < d.width_m {
+            if facing && j.degree == 3 && (x - j.point_m[0]).abs() < d.width_m / 2.0 {
                 j.point_m[0] = (j.point_m[0] + x) / 2.0;
                 j.degree = 4;
                 continue;
