@@ -56,13 +56,21 @@ impl Default for GenSpec {
 /// Validated settings (the room count is checked against the layout when generating).
 #[derive(Clone, Debug, PartialEq)]
 pub struct GenSettings {
+    /// Floor width along x, metres.
     pub width_m: f64,
+    /// Floor height along y, metres.
     pub height_m: f64,
+    /// Rooms asked for; `None` lets the layout choose.
     pub rooms: Option<usize>,
+    /// Corridor width between wall centre lines, metres.
     pub corridor_width_m: f64,
+    /// Free width of a door, metres.
     pub door_width_m: f64,
+    /// Depths indents are drawn from, metres (empty: no indents).
     pub indent_depths_m: Vec<f64>,
+    /// Mean spacing of indents along a room's corridor wall, metres.
     pub indent_spacing_m: f64,
+    /// Whether rooms get furniture and pillars.
     pub furniture: bool,
 }
 
