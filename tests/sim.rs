@@ -609,3 +609,37 @@ fn map_server_raster_becomes_a_world_of_merged_rectangles() {
     }
     assert!(!world.wall_segments().is_empty() && world.wall_segments().len() < 4 * rects);
 }
+
+#[test]
+fn the_laser_sees_movables_where_their_script_puts_them() {
+    let world = ROOM.replace(
+        ")])",
+        r#")], movables: [(name: "panel", shape: Box(center: (7, 4), size: (0.2, 2)), motion: Slide(offset: (0, 3), start_s: 0, duration_s: 1))])"#,
+    );
+    let (_dir, s) = load(
+        &world,
+        "start: (x: 5, y: 4), laser: (mount: (0, 0, 0), noise: (enabled: false)), duration_s: 5",
+    );
+    let mut sim = s.simulation().unwrap();
+    let ahead = |sim: &mut Simulation| sim.scan_now().ranges_m[180];
+    assert!(close(ahead(&mut sim), 1.9, 2e-5));
+    for _ in 0..200 {
+        sim.step();
+    }
+    assert!(close(ahead(&mut sim), 4.9, 2e-5));
+}
+
+#[test]
+fn odometry_drifts_from_the_truth_with_noise_and_not_without() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/occlusion.ron");
+    let drift = |noise: bool| {
+        let mut s = Scenario::load(&path).unwrap();
+        s.spec.odometry.noise = noise;
+        s.config.odometry = thinmap::sim::Odometry::try_from(&s.spec.odometry).unwrap();
+        let last = s.simulation().unwrap().frames().last().unwrap();
+        let truth = last.truth.unwrap();
+        (last.odom.x - truth.x).hypot(last.odom.y - truth.y)
+    };
+    assert!(drift(false) < 1e-9);
+    assert!(drift(true) > 0.01, "{}", drift(true));
+}
