@@ -2,6 +2,7 @@
 
 mod carmen;
 mod features;
+mod gen;
 mod grid;
 mod mapping;
 mod sim;
