@@ -5,6 +5,7 @@ mod features;
 mod gen;
 mod grid;
 mod mapping;
+mod run;
 mod sim;
 mod thinning;
 mod topology;

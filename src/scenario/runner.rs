@@ -41,6 +41,7 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
     let mut config = scenario.config.clone();
     config.start.x += options.shift_m[0];
     config.start.y += options.shift_m[1];
+    config.drive = config.drive.translated(options.shift_m);
     let mut sim =
         crate::sim::Simulation::new(world, config).map_err(|source| ScenarioError::Start {
             path: scenario.path.clone(),

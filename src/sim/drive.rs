@@ -221,3 +221,15 @@ mod tests {
         assert!(omega > 0.0);
     }
 }
+
+impl DriveScript {
+    /// The same script for a world moved by `offset_m`: waypoints move, velocity steps do not.
+    pub fn translated(&self, offset_m: [f64; 2]) -> DriveScript {
+        let mut moved = self.clone();
+        for w in &mut moved.waypoints {
+            w.x += offset_m[0];
+            w.y += offset_m[1];
+        }
+        moved
+    }
+}

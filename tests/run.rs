@@ -1,0 +1,248 @@
+//! Integration tests: `thinmap run` end to end — report, graph, checks, exit codes, shifts.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use serde_json::Value;
+use thinmap::scenario::{run_scenario, RunOptions, Scenario};
+use thinmap::topology::NodeKind;
+
+fn repo(path: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
+}
+
+fn thinmap(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_thinmap"))
+        .args(args)
+        .output()
+        .expect("the thinmap binary runs")
+}
+
+fn clean_scenario() -> PathBuf {
+    repo("tests/fixtures/scenarios/occlusion_clean.ron")
+}
+
+fn read_json(path: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(path).expect("output exists"))
+        .expect("output is JSON")
+}
+
+#[test]
+fn run_writes_a_report_and_a_graph_and_passes_its_checks() {
+    let out = tempfile::tempdir().unwrap();
+    let dir = out.path().join("o");
+    let result = thinmap(&[
+        "run",
+        clean_scenario().to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let stdout = String::from_utf8_lossy(&result.stdout);
+    assert_eq!(
+        result.status.code(),
+        Some(0),
+        "{stdout}{}",
+        String::from_utf8_lossy(&result.stderr)
+    );
+    assert!(
+        stdout.contains("cycle_rank") && stdout.contains("pass"),
+        "{stdout}"
+    );
+    let report = read_json(&dir.join("report.json"));
+    for key in [
+        "passed",
+        "checks",
+        "timing",
+        "memory",
+        "incremental_vs_batch",
+        "graph",
+    ] {
+        assert!(report.get(key).is_some(), "report.json lacks `{key}`");
+    }
+    for key in [
+        "scans",
+        "per_scan_ms_p50",
+        "per_scan_ms_p99",
+        "sim_time_s",
+        "wall_time_s",
+    ] {
+        assert!(report["timing"][key].is_number(), "timing.{key}");
+    }
+    for key in [
+        "windows_total",
+        "windows_with_grid_max",
+        "grid_bytes_peak",
+        "grid_bytes_full",
+        "topology_bytes",
+    ] {
+        assert!(report["memory"][key].is_u64(), "memory.{key}");
+    }
+    assert_eq!(report["passed"], Value::Bool(true));
+    assert_eq!(report["graph"]["cycles"], 1, "the loop around O");
+    assert_eq!(report["incremental_vs_batch"]["cycle_rank_equal"], true);
+    let graph = read_json(&dir.join("graph.json"));
+    let ids: Vec<u64> = graph["nodes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|n| n["id"].as_u64().unwrap())
+        .collect();
+    for edge in graph["edges"].as_array().unwrap() {
+        assert!(
+            ids.contains(&edge["from"].as_u64().unwrap())
+                && ids.contains(&edge["to"].as_u64().unwrap())
+        );
+    }
+}
+
+#[test]
+fn same_scenario_and_seed_give_identical_outputs_but_timing() {
+    let out = tempfile::tempdir().unwrap();
+    let runs: Vec<PathBuf> = (0..2).map(|i| out.path().join(format!("run{i}"))).collect();
+    for dir in &runs {
+        let result = thinmap(&[
+            "run",
+            "scenarios/occlusion.ron",
+            "--duration",
+            "8",
+            "--out",
+            dir.to_str().unwrap(),
+        ]);
+        assert!(result.status.code().is_some_and(|c| c <= 1));
+    }
+    let graph = |d: &PathBuf| std::fs::read(d.join("graph.json")).unwrap();
+    assert_eq!(
+        graph(&runs[0]),
+        graph(&runs[1]),
+        "graph.json differs between two runs"
+    );
+    let report = |d: &PathBuf| {
+        let mut r = read_json(&d.join("report.json"));
+        r.as_object_mut().unwrap().remove("timing");
+        r
+    };
+    assert_eq!(report(&runs[0]), report(&runs[1]));
+}
+
+#[test]
+fn a_failing_check_exits_one_after_running_every_check() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = dir.path().join("fail.ron");
+    let text = std::fs::read_to_string(clean_scenario()).unwrap()
+        .replace("\"../../../worlds/occlusion.ron\"", &format!("{:?}", repo("worlds/occlusion.ron")))
+        .replace("(metric: cycle_rank, bound: Equal(1)),", "(metric: junctions, bound: AtLeast(1000)), (metric: cycle_rank, bound: Equal(1)), (metric: boundary_edges, graph: gvg, bound: AtLeast(4)),");
+    std::fs::write(&scenario, text).unwrap();
+    let out = dir.path().join("o");
+    let result = thinmap(&[
+        "run",
+        scenario.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let stdout = String::from_utf8_lossy(&result.stdout);
+    assert_eq!(result.status.code(), Some(1), "{stdout}");
+    assert!(stdout.contains("FAIL"), "{stdout}");
+    let report = read_json(&out.join("report.json"));
+    let checks = report["checks"].as_array().unwrap();
+    assert_eq!(checks.len(), 4, "every check runs");
+    assert_eq!(report["passed"], false);
+    let passed: Vec<bool> = checks
+        .iter()
+        .map(|c| c["passed"].as_bool().unwrap())
+        .collect();
+    assert_eq!(passed, [false, true, false, true]);
+    assert_eq!(
+        checks[2]["measured"],
+        Value::Null,
+        "a metric the run cannot measure fails, unmeasured"
+    );
+}
+
+#[test]
+fn out_never_overwrites_what_the_user_had() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("precious.txt");
+    std::fs::write(&file, "mine").unwrap();
+    let result = thinmap(&[
+        "run",
+        clean_scenario().to_str().unwrap(),
+        "--out",
+        file.to_str().unwrap(),
+    ]);
+    assert_eq!(result.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&result.stderr).contains("precious.txt"));
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "mine");
+    let result = thinmap(&[
+        "run",
+        clean_scenario().to_str().unwrap(),
+        "--out",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert_eq!(
+        result.status.code(),
+        Some(2),
+        "a foreign non-empty folder is refused"
+    );
+    assert!(!dir.path().join("report.json").exists());
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "mine");
+}
+
+#[test]
+fn bad_shift_and_bad_checks_exit_two() {
+    let result = thinmap(&["run", clean_scenario().to_str().unwrap(), "--shift", "1,x"]);
+    assert_eq!(result.status.code(), Some(2));
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = dir.path().join("bad.ron");
+    std::fs::write(
+        &scenario,
+        "(world: \"w.ron\", checks: [(metric: loop_around, bound: Equal(1))])",
+    )
+    .unwrap();
+    std::fs::write(dir.path().join("w.ron"), "()").unwrap();
+    let result = thinmap(&["run", scenario.to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert_eq!(result.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("bad.ron") && stderr.contains("`object` is required"),
+        "{stderr}"
+    );
+}
+
+/// Shifting the world moves the graph with it: same counts, junctions within 0.3 m.
+#[test]
+fn shifted_worlds_give_the_same_graph_moved() {
+    let scenario = Scenario::load(&clean_scenario()).unwrap();
+    let base = run_scenario(&scenario, &RunOptions::default()).unwrap();
+    let junctions = |g: &thinmap::topology::Graph| -> Vec<[f64; 2]> {
+        g.nodes
+            .iter()
+            .filter(|n| n.kind == NodeKind::Junction)
+            .map(|n| n.position_m)
+            .collect()
+    };
+    for shift in [[3.37, -7.91], [0.05, 0.05], [-12.34, 5.67], [10.0, 10.0]] {
+        let moved = run_scenario(&scenario, &RunOptions { shift_m: shift }).unwrap();
+        assert_eq!(
+            base.graph.edges.len(),
+            moved.graph.edges.len(),
+            "edges at shift {shift:?}"
+        );
+        assert_eq!(
+            base.graph.cycle_rank(),
+            moved.graph.cycle_rank(),
+            "cycles at shift {shift:?}"
+        );
+        let (a, b) = (junctions(&base.graph), junctions(&moved.graph));
+        assert_eq!(a.len(), b.len(), "junctions at shift {shift:?}");
+        for p in &a {
+            let nearest = b
+                .iter()
+                .map(|q| (q[0] - shift[0] - p[0]).hypot(q[1] - shift[1] - p[1]))
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                nearest <= 0.3,
+                "junction {p:?} moved by {nearest} m at shift {shift:?}"
+            );
+        }
+    }
+}
