@@ -359,3 +359,49 @@ mod report {
         assert_eq!(ScanTiming::of(&[]).per_scan_ms_p99, 0.0);
     }
 }
+
+#[test]
+fn a_big_loop_driven_twice_with_eviction_stays_one_loop() {
+    // A 2 m corridor round a 46 m × 26 m block: on each lap the far side of the loop leaves the
+    // robot's 20 m neighbourhood and drops its grid, and is mapped again from empty cells. Each
+    // lap ends 20 m into the next, so the start is seen again in full.
+    let world = World::default()
+        .rect([0.0, 0.0], [50.0, 30.0])
+        .rect([2.0, 2.0], [48.0, 28.0]);
+    let lap = [
+        [1.0, 1.0],
+        [49.0, 1.0],
+        [49.0, 29.0],
+        [1.0, 29.0],
+        [1.0, 1.0],
+        [20.0, 1.0],
+    ];
+    let poses = drive(&lap, 0.2);
+    let mut mapper = thinmap::mapping::Mapper::new(config(true));
+    let mut summaries = Vec::new();
+    for round in 0..2 {
+        for (i, &pose) in poses.iter().enumerate() {
+            let stats = mapper.process(&world::frame(&world, pose, i as f64), pose);
+            assert_eq!(stats.merge.repairs, 0, "round {round}, scan {i}");
+        }
+        assert_merge_laws(&mapper);
+        summaries.push(GraphSummary::of(&mapper.graph()));
+    }
+    let memory = mapper.memory();
+    eprintln!("{summaries:?} {memory:?}");
+    assert!(memory.windows_with_grid_max < memory.windows_total);
+    assert_eq!(summaries[0], summaries[1], "the second lap changes nothing");
+    // One loop, neither cut nor laid twice. (Ahead of the final pose, in the window being seen
+    // again, free cells between a grazed wall's sparse hits are skeleton bits of their own
+    // until a nearer scan closes the wall: isolated nodes, no cycle.)
+    assert_eq!(summaries[1].cycles, 1, "{summaries:?}");
+    assert_eq!(summaries[1].junctions, 0, "{summaries:?}");
+    let band = thinmap::grid::CellRect {
+        min: thinmap::grid::CellIndex::new(50, 0),
+        max: thinmap::grid::CellIndex::new(200, 19),
+    };
+    assert!(
+        laws::max_cells_per_column(&mapper, band) <= 2,
+        "one corridor line"
+    );
+}

@@ -4,14 +4,18 @@ use std::time::{Duration, Instant};
 
 use crate::frame::SensorFrame;
 use crate::geom::Pose2;
-use crate::grid::{CellIndex, CellRect, GridError, InsertStats, OccupancyGrid};
+use crate::grid::{
+    CellIndex, CellRect, GridError, InsertStats, LocalRaster, OccupancyGrid, WindowKey,
+};
 use crate::thinning::{BitGrid, Thinner};
 use crate::topology::{extract_graph, ClearanceMap, Graph};
 
 use super::export::export;
+use super::fast_hash::FastSet;
 use super::global_graph::{GlobalGraph, GlobalNode};
 use super::report::MemoryReport;
 use super::retrace::{retrace, MergeStats};
+use super::revisit::{fill_rect, untrusted};
 use super::skeleton_store::SkeletonStore;
 use super::view::SkeletonView;
 use super::MappingConfig;
@@ -65,6 +69,8 @@ pub struct Mapper {
     scan_times: Vec<Duration>,
     windows_with_grid_max: usize,
     grid_bytes_peak: usize,
+    /// Windows whose grid was dropped at least once.
+    dropped: FastSet<WindowKey>,
 }
 
 impl Mapper {
@@ -78,6 +84,7 @@ impl Mapper {
             scan_times: Vec::new(),
             windows_with_grid_max: 0,
             grid_bytes_peak: 0,
+            dropped: FastSet::default(),
             config,
         }
     }
@@ -101,6 +108,16 @@ impl Mapper {
         let memory = self.grid.memory();
         self.windows_with_grid_max = self.windows_with_grid_max.max(memory.windows_with_grid);
         self.grid_bytes_peak = self.grid_bytes_peak.max(memory.grid_bytes);
+        if stats.insert.windows_dropped > 0 {
+            // Rare (once per window and departure): note which windows have lost their grid.
+            self.dropped.extend(
+                self.grid
+                    .windows()
+                    .into_iter()
+                    .filter(|w| w.drops > 0)
+                    .map(|w| w.key),
+            );
+        }
         stats.insert_time = started.elapsed();
         if let Some(touched) = stats.insert.touched {
             // Only a region beyond MAX_RASTER_CELLS fails, which the settings' bounds exclude.
@@ -130,15 +147,20 @@ impl Mapper {
 
         let started = Instant::now();
         let clearance = ClearanceMap::from_obstacles(&raster.occupied, cell_m);
-        let mut dense = BitGrid::new(skeleton.width(), skeleton.height());
+        let (width, height) = (skeleton.width(), skeleton.height());
+        let mut replace = BitGrid::new(width, height);
+        fill_rect(&mut replace, region, zone);
+        self.distrust_revisited(&raster, &clearance, region, &mut replace);
+        let mut dense = BitGrid::new(width, height);
         self.store.fill(region, &mut dense);
-        overwrite(&mut dense, &skeleton, region, zone);
+        overwrite(&mut dense, &skeleton, &replace);
         stats.graph_time = started.elapsed();
 
         let started = Instant::now();
-        self.store.replace_zone(zone, region, &skeleton, |c, r| {
-            clearance.distance_sq_cells(c, r)
-        });
+        self.store
+            .replace_zone(zone, region, &skeleton, &replace, |c, r| {
+                clearance.distance_sq_cells(c, r)
+            });
         let view = SkeletonView {
             dense: &dense,
             rect: region,
@@ -156,6 +178,54 @@ impl Mapper {
         stats.dirty = Some(dirty);
         stats.region = Some(region);
         Ok(())
+    }
+
+    /// Clears from `replace` the cells of windows whose grid was dropped and is being mapped
+    /// again where the new grid has not yet seen enough around them (see `revisit`).
+    fn distrust_revisited(
+        &self,
+        raster: &LocalRaster,
+        clearance: &ClearanceMap,
+        region: CellRect,
+        replace: &mut BitGrid,
+    ) {
+        let keys: Vec<WindowKey> = self
+            .store
+            .window_keys_over(region)
+            .into_iter()
+            .filter(|k| self.dropped.contains(k))
+            .collect();
+        if keys.is_empty() {
+            return;
+        }
+        let cell_m = self.config.grid.geometry.cell_m();
+        let near = untrusted(raster, clearance, self.config.revisit_distrust_m / cell_m);
+        let mut revisited = BitGrid::new(replace.width(), replace.height());
+        let geometry = self.config.grid.geometry;
+        let n = geometry.window_cells() as i64;
+        for key in keys {
+            let first = geometry.first_cell(key);
+            let last = CellIndex::new(first.x + n - 1, first.y + n - 1);
+            fill_rect(
+                &mut revisited,
+                region,
+                CellRect {
+                    min: first,
+                    max: last,
+                },
+            );
+        }
+        for row in 0..replace.height() {
+            let (near, revisited) = (near.row_words(row), revisited.row_words(row));
+            for ((word, &f), &r) in replace
+                .row_words_mut(row)
+                .iter_mut()
+                .zip(near)
+                .zip(revisited)
+            {
+                *word &= !(f & r);
+            }
+        }
     }
 
     /// The global graph on the raster bounding its skeleton, and each node's stable id.
@@ -226,24 +296,12 @@ impl Mapper {
     }
 }
 
-/// Copies the cells of `zone` from `source` into `target`, both covering `raster` in image order.
-fn overwrite(target: &mut BitGrid, source: &BitGrid, raster: CellRect, zone: CellRect) {
-    let (c0, c1) = (
-        (zone.min.x - raster.min.x) as usize,
-        (zone.max.x - raster.min.x) as usize,
-    );
-    let (r0, r1) = (
-        (raster.max.y - zone.max.y) as usize,
-        (raster.max.y - zone.min.y) as usize,
-    );
-    for row in r0..=r1 {
-        let from = source.row_words(row);
-        let to = target.row_words_mut(row);
-        for w in c0 / 64..=c1 / 64 {
-            let lo = (c0.max(64 * w) - 64 * w) as u32;
-            let hi = (c1.min(64 * w + 63) - 64 * w) as u32;
-            let mask = (u64::MAX >> (63 - hi)) & (u64::MAX << lo);
-            to[w] = (to[w] & !mask) | (from[w] & mask);
+/// Copies into `target` the cells of `source` set in `replace`; all three cover one raster.
+fn overwrite(target: &mut BitGrid, source: &BitGrid, replace: &BitGrid) {
+    for row in 0..target.height() {
+        let (from, mask) = (source.row_words(row), replace.row_words(row));
+        for ((to, &f), &m) in target.row_words_mut(row).iter_mut().zip(from).zip(mask) {
+            *to = (*to & !m) | (f & m);
         }
     }
 }

@@ -30,8 +30,9 @@
 //! offsets with a one-byte clearance each (3 bytes a skeleton cell, where the grid takes 2 bytes
 //! every cell), and an edge is stored by its two end steps and the bounding box of its cells in
 //! each window it crosses (its cells are read back from the skeleton when needed). A window revisited after its grid was
-//! dropped starts from unknown cells; the scans that see it again replace the skeleton where
-//! they reach, so a corridor is never laid twice.
+//! dropped starts from unknown cells; there a scan rewrites the skeleton only where the new grid
+//! has seen all around (see `revisit`), so the old skeleton stands until the new one can replace
+//! it, and a corridor is neither cut nor laid twice.
 //!
 //! Per-scan cost depends on the region (the laser's reach) and on the length of the chains that
 //! cross the zone's border (each is walked out to its nodes), not on the size of the map.
@@ -42,6 +43,7 @@ mod global_graph;
 mod mapper;
 mod report;
 mod retrace;
+mod revisit;
 mod settings;
 mod skeleton_store;
 mod view;

@@ -114,14 +114,16 @@ impl SkeletonStore {
         self.windows.len() * per_window + self.cell_count() * 3
     }
 
-    /// Replaces the skeleton inside `zone` by the set cells of `skeleton` there. `skeleton`
-    /// covers `raster` (image order: row 0 is `raster.max.y`), which must contain `zone`;
-    /// `clearance_sq_cells(col, row)` gives each new cell's squared clearance in cells².
+    /// Replaces the skeleton at the cells of `zone` set in `replace` by the set cells of
+    /// `skeleton` there. Both grids cover `raster` (image order: row 0 is `raster.max.y`),
+    /// which must contain `zone`; `clearance_sq_cells(col, row)` gives each new cell's squared
+    /// clearance in cells².
     pub fn replace_zone(
         &mut self,
         zone: CellRect,
         raster: CellRect,
         skeleton: &BitGrid,
+        replace: &BitGrid,
         clearance_sq_cells: impl Fn(usize, usize) -> Option<u64>,
     ) {
         let n = self.geometry.window_cells() as i64;
@@ -145,7 +147,7 @@ impl SkeletonStore {
                 let row = (raster.max.y - y) as usize;
                 for x in lo.x..=hi.x {
                     let col = (x - raster.min.x) as usize;
-                    if skeleton.get(col, row) {
+                    if skeleton.get(col, row) && replace.get(col, row) {
                         let half_cells = clearance_sq_cells(col, row)
                             .map_or(CLEARANCE_SATURATED, |d2| {
                                 ((d2 as f64).sqrt() * 2.0).round().min(254.0) as u8
@@ -164,7 +166,11 @@ impl SkeletonStore {
                 .filter(|&(o, _)| {
                     let cell =
                         CellIndex::new(first.x + i64::from(o) % n, first.y + i64::from(o) / n);
-                    !part.contains(cell)
+                    let (col, row) = (
+                        (cell.x - raster.min.x) as usize,
+                        (raster.max.y - cell.y) as usize,
+                    );
+                    !(part.contains(cell) && replace.get(col, row))
                 })
                 .collect();
             merged.extend(fresh);
