@@ -294,8 +294,40 @@ mod random {
         })
     }
 
+    /// A 60 m floor and poses anywhere on it: windows drop their grids and are seen again.
+    fn long_world_and_poses() -> impl Strategy<Value = (World, Vec<Pose2>)> {
+        let boxes = prop::collection::vec(
+            (1.0..58.0f64, 1.0..12.0f64, 0.3..3.0f64, 0.3..3.0f64),
+            0..10,
+        );
+        let poses = prop::collection::vec((0.5..59.5f64, 0.5..13.5f64, -3.1..3.1f64), 5..30);
+        (boxes, poses).prop_map(|(boxes, poses)| {
+            let mut world = World::default().rect([0.0, 0.0], [60.0, 14.0]);
+            for (x, y, w, h) in boxes {
+                world = world.rect([x, y], [x + w, y + h]);
+            }
+            let poses = poses
+                .into_iter()
+                .map(|(x, y, t)| Pose2::new(x, y, t))
+                .collect();
+            (world, poses)
+        })
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+
+        #[test]
+        fn merge_laws_hold_across_evictions_and_revisits((world, poses) in long_world_and_poses()) {
+            let mut mapper = Mapper::new(config(true));
+            for (i, &pose) in poses.iter().enumerate() {
+                let before = snapshot(&mapper);
+                let stats = mapper.process(&frame(&world, pose, i as f64), pose);
+                prop_assert_eq!(stats.merge.repairs, 0);
+                assert_merge_laws(&mapper);
+                assert_ids_stable(&before, &mapper, &stats);
+            }
+        }
 
         #[test]
         fn merge_laws_hold_for_any_scan_sequence((world, poses) in world_and_poses()) {
