@@ -437,3 +437,27 @@ fn a_big_loop_driven_twice_with_eviction_stays_one_loop() {
         "one corridor line"
     );
 }
+
+#[test]
+fn the_simulated_office_tour_maps_like_batch_from_truth_and_keeps_the_laws_from_odometry() {
+    let path = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/office.ron"));
+    let scenario = thinmap::scenario::Scenario::load(path).unwrap();
+    let frames: Vec<_> = scenario.simulation().unwrap().frames().collect();
+    let mut from_truth = thinmap::mapping::Mapper::new(config(false));
+    let mut from_odometry = thinmap::mapping::Mapper::new(config(true));
+    for frame in &frames {
+        let truth = frame.truth.unwrap();
+        assert_eq!(from_truth.process(frame, truth).merge.repairs, 0);
+        assert_eq!(from_odometry.process(frame, frame.odom).merge.repairs, 0);
+    }
+    assert_merge_laws(&from_truth);
+    assert_merge_laws(&from_odometry);
+    let graph = from_truth.graph();
+    let comparison = IncrementalVsBatch::compare(&graph, &from_truth.batch_graph().unwrap());
+    eprintln!(
+        "{} scans {:?} {comparison:?}",
+        frames.len(),
+        GraphSummary::of(&graph)
+    );
+    assert!(comparison.cycle_rank_equal, "{comparison:?}");
+}
