@@ -15,7 +15,7 @@ use super::fast_hash::FastSet;
 use super::global_graph::{GlobalGraph, GlobalNode};
 use super::report::MemoryReport;
 use super::retrace::{retrace, MergeStats};
-use super::revisit::{fill_rect, untrusted};
+use super::revisit::{distrust, fill_rect};
 use super::skeleton_store::SkeletonStore;
 use super::view::SkeletonView;
 use super::MappingConfig;
@@ -148,11 +148,17 @@ impl Mapper {
         let started = Instant::now();
         let clearance = ClearanceMap::from_obstacles(&raster.occupied, cell_m);
         let (width, height) = (skeleton.width(), skeleton.height());
-        let mut replace = BitGrid::new(width, height);
-        fill_rect(&mut replace, region, zone);
-        self.distrust_revisited(&raster, &clearance, region, &mut replace);
         let mut dense = BitGrid::new(width, height);
         self.store.fill(region, &mut dense);
+        let mut replace = BitGrid::new(width, height);
+        fill_rect(&mut replace, region, zone);
+        self.distrust_revisited(
+            &raster,
+            &clearance,
+            region,
+            [&dense, &skeleton],
+            &mut replace,
+        );
         overwrite(&mut dense, &skeleton, &replace);
         stats.graph_time = started.elapsed();
 
@@ -181,50 +187,51 @@ impl Mapper {
     }
 
     /// Clears from `replace` the cells of windows whose grid was dropped and is being mapped
-    /// again where the new grid has not yet seen enough around them (see `revisit`).
+    /// again where the new grid has not yet seen enough around them (see `revisit`). Only cells
+    /// on the old or the new skeleton (`skeletons`) matter: elsewhere nothing is replaced anyway.
     fn distrust_revisited(
         &self,
         raster: &LocalRaster,
         clearance: &ClearanceMap,
         region: CellRect,
+        skeletons: [&BitGrid; 2],
         replace: &mut BitGrid,
     ) {
-        let keys: Vec<WindowKey> = self
-            .store
-            .window_keys_over(region)
-            .into_iter()
-            .filter(|k| self.dropped.contains(k))
-            .collect();
-        if keys.is_empty() {
-            return;
-        }
-        let cell_m = self.config.grid.geometry.cell_m();
-        let near = untrusted(raster, clearance, self.config.revisit_distrust_m / cell_m);
-        let mut revisited = BitGrid::new(replace.width(), replace.height());
         let geometry = self.config.grid.geometry;
         let n = geometry.window_cells() as i64;
-        for key in keys {
-            let first = geometry.first_cell(key);
-            let last = CellIndex::new(first.x + n - 1, first.y + n - 1);
-            fill_rect(
-                &mut revisited,
-                region,
-                CellRect {
-                    min: first,
-                    max: last,
-                },
-            );
-        }
-        for row in 0..replace.height() {
-            let (near, revisited) = (near.row_words(row), revisited.row_words(row));
-            for ((word, &f), &r) in replace
-                .row_words_mut(row)
-                .iter_mut()
-                .zip(near)
-                .zip(revisited)
-            {
-                *word &= !(f & r);
+        let mut candidates = BitGrid::new(replace.width(), replace.height());
+        let mut any = false;
+        for key in self.store.window_keys_over(region) {
+            if self.dropped.contains(&key) {
+                let first = geometry.first_cell(key);
+                let last = CellIndex::new(first.x + n - 1, first.y + n - 1);
+                fill_rect(
+                    &mut candidates,
+                    region,
+                    CellRect {
+                        min: first,
+                        max: last,
+                    },
+                );
+                any = true;
             }
+        }
+        if !any {
+            return;
+        }
+        for row in 0..candidates.height() {
+            let (old, new, zone) = (
+                skeletons[0].row_words(row),
+                skeletons[1].row_words(row),
+                replace.row_words(row),
+            );
+            for (w, word) in candidates.row_words_mut(row).iter_mut().enumerate() {
+                *word &= (old[w] | new[w]) & zone[w];
+            }
+        }
+        if candidates.count_ones() > 0 {
+            let slack_cells = self.config.revisit_distrust_m / geometry.cell_m();
+            distrust(raster, clearance, slack_cells, &candidates, replace);
         }
     }
 

@@ -75,14 +75,16 @@ pub(crate) fn dilate(grid: &mut BitGrid, steps: usize) {
     }
 }
 
-/// The cells of `raster` a scan may not rewrite in a revisited window: those whose nearest
-/// frontier lies within twice their clearance (`clearance`, to occupied cells) plus
-/// `slack_cells`.
-pub(crate) fn untrusted(
+/// Clears from `replace` the cells of `candidates` a scan may not rewrite in a revisited
+/// window: those whose nearest frontier lies within twice their clearance (`clearance`, to
+/// occupied cells) plus `slack_cells`. All grids cover `raster`'s cells.
+pub(crate) fn distrust(
     raster: &LocalRaster,
     clearance: &ClearanceMap,
     slack_cells: f64,
-) -> BitGrid {
+    candidates: &BitGrid,
+    replace: &mut BitGrid,
+) {
     let mut walls = raster.occupied.clone();
     dilate(&mut walls, 2);
     let mut near_free = raster.free.clone();
@@ -94,15 +96,21 @@ pub(crate) fn untrusted(
             *word &= f & !w;
         }
     }
+    if frontier.count_ones() == 0 {
+        return;
+    }
     let to_frontier = ClearanceMap::from_obstacles(&frontier, raster.frame.resolution_m);
-    BitGrid::from_fn(frontier.width(), frontier.height(), |col, row| {
-        to_frontier.distance_sq_cells(col, row).is_some_and(|f2| {
+    for (col, row) in candidates.iter_ones() {
+        let near = to_frontier.distance_sq_cells(col, row).is_some_and(|f2| {
             let wall = clearance
                 .distance_sq_cells(col, row)
                 .map_or(f64::INFINITY, |b2| (b2 as f64).sqrt());
             (f2 as f64).sqrt() <= 2.0 * wall + slack_cells
-        })
-    })
+        });
+        if near {
+            replace.set(col, row, false);
+        }
+    }
 }
 
 #[cfg(test)]
