@@ -46,6 +46,7 @@ mod retrace;
 mod revisit;
 mod settings;
 mod skeleton_store;
+mod tracer;
 mod view;
 
 pub use global_graph::GlobalNode;

@@ -1,0 +1,280 @@
+//! The tracer of the merge: nodes from the patched skeleton, with ids taken over from the nodes
+//! they replace, and edges walked along it out to the nearest nodes.
+
+use std::collections::{BTreeSet, VecDeque};
+
+use crate::grid::CellIndex;
+use crate::topology::NodeKind;
+
+use super::fast_hash::FastSet;
+use super::global_graph::{GlobalGraph, GlobalNode};
+use super::retrace::{retire, MergeStats, Retired};
+use super::skeleton_store::SkeletonStore;
+use super::view::{row_major_key, SkeletonView};
+
+pub(super) struct Tracer<'g, 'v> {
+    pub(super) graph: &'g mut GlobalGraph,
+    pub(super) view: &'v SkeletonView<'v>,
+    pub(super) store: &'v SkeletonStore,
+    pub(super) retired: Vec<Retired>,
+    pub(super) id_match_radius_m: f64,
+    pub(super) stats: MergeStats,
+    pub(super) to_trace: BTreeSet<u32>,
+    /// Chain cells walked in this merge.
+    pub(super) visited: FastSet<CellIndex>,
+}
+
+impl Tracer<'_, '_> {
+    /// A node on `cells`, taking the id of a retired node of the same kind at the same anchor,
+    /// else the nearest within the match radius, else a fresh one.
+    pub(super) fn add_node(&mut self, mut cells: Vec<CellIndex>, kind: NodeKind) {
+        cells.sort_unstable_by_key(|&c| row_major_key(c));
+        let geometry = self.graph.geometry;
+        let n = cells.len() as f64;
+        let sum = cells
+            .iter()
+            .map(|&c| geometry.cell_center(c))
+            .fold([0.0, 0.0], |s, p| [s[0] + p[0], s[1] + p[1]]);
+        let position_m = [sum[0] / n, sum[1] / n];
+        let distance = |p: [f64; 2]| (p[0] - position_m[0]).hypot(p[1] - position_m[1]);
+        let nearest = cells.iter().copied().min_by(|&a, &b| {
+            distance(geometry.cell_center(a)).total_cmp(&distance(geometry.cell_center(b)))
+        });
+        let clearance_m = nearest
+            .and_then(|c| self.store.clearance_m(c))
+            .unwrap_or(f64::NAN);
+        let anchor = cells[0];
+        let same_place = self
+            .retired
+            .iter()
+            .position(|r| !r.taken && r.kind == kind && r.anchor == anchor);
+        let near = || {
+            self.retired
+                .iter()
+                .enumerate()
+                .filter(|(_, r)| !r.taken && r.kind == kind)
+                .map(|(i, r)| (i, distance(r.position_m)))
+                .filter(|&(_, d)| d <= self.id_match_radius_m)
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .map(|(i, _)| i)
+        };
+        let id = match same_place.or_else(near) {
+            Some(i) => {
+                self.retired[i].taken = true;
+                self.stats.nodes_kept_id += 1;
+                self.retired[i].id
+            }
+            None => {
+                let id = self.graph.next_node_id;
+                self.graph.next_node_id += 1;
+                id
+            }
+        };
+        self.stats.nodes_added += 1;
+        self.graph.insert_node(GlobalNode {
+            id,
+            kind,
+            cells,
+            position_m,
+            clearance_m,
+            edges: Vec::new(),
+        });
+        self.to_trace.insert(id);
+    }
+
+    /// The junction nodes of the cluster of cells of degree ≥ 3 that holds `start`, as
+    /// `extract_graph` forms them: 8-connected junction cells, plus each degree-2 cell both of
+    /// whose links go into the cluster, split into parts the links connect.
+    pub(super) fn add_junctions(&mut self, start: CellIndex, seen: &mut FastSet<CellIndex>) {
+        let view = self.view;
+        let mut cluster = flood(start, seen, |c| {
+            view.touching(c).filter(|&j| view.degree(j) >= 3).collect()
+        });
+        // A surviving node here means the dirty zone missed a change: take it in.
+        let stale: BTreeSet<u32> = cluster
+            .iter()
+            .filter_map(|c| self.graph.node_at.get(c).copied())
+            .collect();
+        if !stale.is_empty() {
+            self.stats.repairs += 1;
+            let mut stubs = BTreeSet::new();
+            retire(
+                self.graph,
+                &stale,
+                BTreeSet::new(),
+                &mut self.retired,
+                &mut stubs,
+                &mut self.stats,
+            );
+            self.to_trace.extend(stubs);
+            for n in &stale {
+                self.to_trace.remove(n);
+            }
+        }
+        let mut in_cluster: FastSet<CellIndex> = cluster.iter().copied().collect();
+        let mut k = 0;
+        while k < cluster.len() {
+            let linked: Vec<CellIndex> = view.linked(cluster[k]).collect();
+            for j in linked {
+                if !in_cluster.contains(&j)
+                    && view.degree(j) == 2
+                    && view.linked(j).all(|l| in_cluster.contains(&l))
+                {
+                    in_cluster.insert(j);
+                    cluster.push(j);
+                }
+            }
+            k += 1;
+        }
+        cluster.sort_unstable_by_key(|&c| row_major_key(c));
+        let mut split_seen = FastSet::default();
+        for &cell in &cluster {
+            if !split_seen.contains(&cell) {
+                let part = flood(cell, &mut split_seen, |c| {
+                    view.linked(c).filter(|j| in_cluster.contains(j)).collect()
+                });
+                self.add_node(part, NodeKind::Junction);
+            }
+        }
+    }
+
+    /// Traces every edge leaving node `id` that is not in the graph yet, and the links inside it
+    /// beyond a spanning tree of its cells (self-loops round holes smaller than the node).
+    pub(super) fn trace_from(&mut self, id: u32) {
+        let Some(cells) = self.graph.nodes.get(&id).map(|n| n.cells.clone()) else {
+            return;
+        };
+        for &a in &cells {
+            let nexts: Vec<CellIndex> = self.view.linked(a).collect();
+            for n in nexts {
+                if self.graph.has_half_edge(id, a, n) {
+                    continue;
+                }
+                match self.graph.node_at.get(&n).copied() {
+                    Some(other) if other == id => {}
+                    Some(other) => {
+                        self.graph.insert_edge(id, other, &[a, n]);
+                        self.stats.edges_added += 1;
+                    }
+                    None => {
+                        let path = self.walk(a, n);
+                        let last = path[path.len() - 1];
+                        if let Some(&to) = self.graph.node_at.get(&last) {
+                            // An edge still entering `to` this way is this chain's stale copy.
+                            let stale = self.graph.edge_at_half(to, last, path[path.len() - 2]);
+                            if let Some(stale) = stale {
+                                self.stats.repairs += 1;
+                                self.graph.remove_edge(stale);
+                            }
+                            self.graph.insert_edge(id, to, &path);
+                            self.stats.edges_added += 1;
+                        }
+                    }
+                }
+            }
+        }
+        if cells.len() < 3 {
+            return;
+        }
+        let local = |c: CellIndex| cells.iter().position(|&m| m == c);
+        let mut parent = vec![usize::MAX; cells.len()];
+        parent[0] = 0;
+        let mut queue = VecDeque::from([0]);
+        while let Some(k) = queue.pop_front() {
+            for j in self.view.linked(cells[k]).filter_map(local) {
+                if parent[j] == usize::MAX {
+                    parent[j] = k;
+                    queue.push_back(j);
+                }
+            }
+        }
+        for (k, &cell) in cells.iter().enumerate() {
+            let linked: Vec<usize> = self.view.linked(cell).filter_map(local).collect();
+            for j in linked {
+                if k < j
+                    && parent[j] != k
+                    && parent[k] != j
+                    && !self.graph.has_half_edge(id, cell, cells[j])
+                {
+                    self.graph.insert_edge(id, id, &[cell, cells[j]]);
+                    self.stats.edges_added += 1;
+                }
+            }
+        }
+    }
+
+    /// Walks the chain from node cell `start` through `next` to a node cell: the path, both
+    /// node cells included. A chain cell whose degree is not 2 becomes a node (a repair).
+    fn walk(&mut self, start: CellIndex, next: CellIndex) -> Vec<CellIndex> {
+        let mut path = vec![start];
+        let (mut previous, mut current) = (start, next);
+        while !self.graph.node_at.contains_key(&current) {
+            let links: Vec<CellIndex> = self.view.linked(current).collect();
+            let following = links.iter().copied().find(|&j| j != previous);
+            if links.len() != 2 || following.is_none() {
+                self.stats.repairs += 1;
+                let kind = match links.len() {
+                    0 => NodeKind::Isolated,
+                    1 => NodeKind::End,
+                    _ => NodeKind::Junction,
+                };
+                self.add_node(vec![current], kind);
+                break;
+            }
+            self.visited.insert(current);
+            path.push(current);
+            if let Some(following) = following {
+                (previous, current) = (current, following);
+            }
+        }
+        path.push(current);
+        path
+    }
+
+    /// The anchor (first cell in row-major order) of the ring of degree-2 cells through `start`,
+    /// or `None` (a repair) when the chain meets a node or a cell of another degree.
+    pub(super) fn ring_anchor(&mut self, start: CellIndex) -> Option<CellIndex> {
+        let mut anchor = start;
+        let first = self.view.linked(start).next()?;
+        let (mut previous, mut current) = (start, first);
+        self.visited.insert(start);
+        while current != start {
+            let links: Vec<CellIndex> = self.view.linked(current).collect();
+            if links.len() != 2 || self.graph.node_at.contains_key(&current) {
+                self.stats.repairs += 1;
+                return None;
+            }
+            self.visited.insert(current);
+            if row_major_key(current) < row_major_key(anchor) {
+                anchor = current;
+            }
+            let following = if links[0] == previous {
+                links[1]
+            } else {
+                links[0]
+            };
+            (previous, current) = (current, following);
+        }
+        Some(anchor)
+    }
+}
+
+/// Breadth-first flood from `start` over `next(c)`, marking `seen`; the cells reached.
+fn flood(
+    start: CellIndex,
+    seen: &mut FastSet<CellIndex>,
+    next: impl Fn(CellIndex) -> Vec<CellIndex>,
+) -> Vec<CellIndex> {
+    let mut queue = VecDeque::from([start]);
+    seen.insert(start);
+    let mut reached = Vec::new();
+    while let Some(c) = queue.pop_front() {
+        reached.push(c);
+        for j in next(c) {
+            if seen.insert(j) {
+                queue.push_back(j);
+            }
+        }
+    }
+    reached
+}
