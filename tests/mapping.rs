@@ -294,8 +294,40 @@ mod random {
         })
     }
 
+    /// A 60 m floor and poses anywhere on it: windows drop their grids and are seen again.
+    fn long_world_and_poses() -> impl Strategy<Value = (World, Vec<Pose2>)> {
+        let boxes = prop::collection::vec(
+            (1.0..58.0f64, 1.0..12.0f64, 0.3..3.0f64, 0.3..3.0f64),
+            0..10,
+        );
+        let poses = prop::collection::vec((0.5..59.5f64, 0.5..13.5f64, -3.1..3.1f64), 5..30);
+        (boxes, poses).prop_map(|(boxes, poses)| {
+            let mut world = World::default().rect([0.0, 0.0], [60.0, 14.0]);
+            for (x, y, w, h) in boxes {
+                world = world.rect([x, y], [x + w, y + h]);
+            }
+            let poses = poses
+                .into_iter()
+                .map(|(x, y, t)| Pose2::new(x, y, t))
+                .collect();
+            (world, poses)
+        })
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+
+        #[test]
+        fn merge_laws_hold_across_evictions_and_revisits((world, poses) in long_world_and_poses()) {
+            let mut mapper = Mapper::new(config(true));
+            for (i, &pose) in poses.iter().enumerate() {
+                let before = snapshot(&mapper);
+                let stats = mapper.process(&frame(&world, pose, i as f64), pose);
+                prop_assert_eq!(stats.merge.repairs, 0);
+                assert_merge_laws(&mapper);
+                assert_ids_stable(&before, &mapper, &stats);
+            }
+        }
 
         #[test]
         fn merge_laws_hold_for_any_scan_sequence((world, poses) in world_and_poses()) {
@@ -358,4 +390,74 @@ mod report {
         assert!((timing.per_scan_ms_p99 - 99.0).abs() < 1e-9);
         assert_eq!(ScanTiming::of(&[]).per_scan_ms_p99, 0.0);
     }
+}
+
+#[test]
+fn a_big_loop_driven_twice_with_eviction_stays_one_loop() {
+    // A 2 m corridor round a 46 m × 26 m block: on each lap the far side of the loop leaves the
+    // robot's 20 m neighbourhood and drops its grid, and is mapped again from empty cells. Each
+    // lap ends 20 m into the next, so the start is seen again in full.
+    let world = World::default()
+        .rect([0.0, 0.0], [50.0, 30.0])
+        .rect([2.0, 2.0], [48.0, 28.0]);
+    let lap = [
+        [1.0, 1.0],
+        [49.0, 1.0],
+        [49.0, 29.0],
+        [1.0, 29.0],
+        [1.0, 1.0],
+        [20.0, 1.0],
+    ];
+    let poses = drive(&lap, 0.2);
+    let mut mapper = thinmap::mapping::Mapper::new(config(true));
+    let mut summaries = Vec::new();
+    for round in 0..2 {
+        for (i, &pose) in poses.iter().enumerate() {
+            let stats = mapper.process(&world::frame(&world, pose, i as f64), pose);
+            assert_eq!(stats.merge.repairs, 0, "round {round}, scan {i}");
+        }
+        assert_merge_laws(&mapper);
+        summaries.push(GraphSummary::of(&mapper.graph()));
+    }
+    let memory = mapper.memory();
+    eprintln!("{summaries:?} {memory:?}");
+    assert!(memory.windows_with_grid_max < memory.windows_total);
+    assert_eq!(summaries[0], summaries[1], "the second lap changes nothing");
+    // One loop, neither cut nor laid twice. (Ahead of the final pose, in the window being seen
+    // again, free cells between a grazed wall's sparse hits are skeleton bits of their own
+    // until a nearer scan closes the wall: isolated nodes, no cycle.)
+    assert_eq!(summaries[1].cycles, 1, "{summaries:?}");
+    assert_eq!(summaries[1].junctions, 0, "{summaries:?}");
+    let band = thinmap::grid::CellRect {
+        min: thinmap::grid::CellIndex::new(50, 0),
+        max: thinmap::grid::CellIndex::new(200, 19),
+    };
+    assert!(
+        laws::max_cells_per_column(&mapper, band) <= 2,
+        "one corridor line"
+    );
+}
+
+#[test]
+fn the_simulated_office_tour_maps_like_batch_from_truth_and_keeps_the_laws_from_odometry() {
+    let path = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/office.ron"));
+    let scenario = thinmap::scenario::Scenario::load(path).unwrap();
+    let frames: Vec<_> = scenario.simulation().unwrap().frames().collect();
+    let mut from_truth = thinmap::mapping::Mapper::new(config(false));
+    let mut from_odometry = thinmap::mapping::Mapper::new(config(true));
+    for frame in &frames {
+        let truth = frame.truth.unwrap();
+        assert_eq!(from_truth.process(frame, truth).merge.repairs, 0);
+        assert_eq!(from_odometry.process(frame, frame.odom).merge.repairs, 0);
+    }
+    assert_merge_laws(&from_truth);
+    assert_merge_laws(&from_odometry);
+    let graph = from_truth.graph();
+    let comparison = IncrementalVsBatch::compare(&graph, &from_truth.batch_graph().unwrap());
+    eprintln!(
+        "{} scans {:?} {comparison:?}",
+        frames.len(),
+        GraphSummary::of(&graph)
+    );
+    assert!(comparison.cycle_rank_equal, "{comparison:?}");
 }
