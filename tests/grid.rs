@@ -238,6 +238,28 @@ fn region_errors_name_the_region() {
     );
 }
 
+/// A dropout in front of a known wall must not clear the unknown space behind it (with the
+/// setting off it does: the test would catch the stop being lost either way).
+#[test]
+fn no_return_stops_at_a_known_wall() {
+    for stops in [true, false] {
+        let mut grid = grid_with(0.1, 100, |s| s.no_return_stops_at_occupied = stops);
+        let pose = Pose2::new(0.05, 0.05, 0.0);
+        // A wall 2 m ahead, seen once; then the same beam drops out.
+        grid.insert_scan(&pose, &scan(0.0, 0.0, vec![2.0]));
+        assert_eq!(grid.state(CellIndex::new(20, 0)), CellState::Occupied);
+        grid.insert_scan(&pose, &scan(0.0, 0.0, vec![f64::INFINITY]));
+        assert_eq!(grid.state(CellIndex::new(10, 0)), CellState::Free);
+        let behind = grid.state(CellIndex::new(30, 0));
+        if stops {
+            assert_eq!(behind, CellState::Unknown, "cleared through a known wall");
+            assert_eq!(grid.state(CellIndex::new(20, 0)), CellState::Occupied);
+        } else {
+            assert_eq!(behind, CellState::Free);
+        }
+    }
+}
+
 #[test]
 fn no_return_never_clears_beyond_the_scan_maximum() {
     let mut grid = grid_with(0.1, 100, |s| s.no_return_clear_m = 4.0);

@@ -156,7 +156,7 @@ pub fn run(args: GenWorldArgs) -> anyhow::Result<ExitCode> {
         plan.scenario_ron(&world_name, &header).as_bytes(),
     )?;
     write_new(&plan_path, (plan_json + "\n").as_bytes())?;
-    println!(
+    say!(
         "wrote {} ({}), {} ({} waypoints, {:.0} m, {} s) and {}",
         args.out.display(),
         header[1].split(';').next().unwrap_or(""),

@@ -44,7 +44,7 @@ pub fn run(args: GraphArgs) -> anyhow::Result<ExitCode> {
         write_atomically(svg_path, svg.as_bytes())
             .with_context(|| format!("cannot write {}", svg_path.display()))?;
     }
-    println!(
+    say!(
         "{} nodes ({} junctions, {} ends, {} isolated, {} rings), {} edges, cycle rank {}",
         graph.nodes.len(),
         graph.count_kind(NodeKind::Junction),

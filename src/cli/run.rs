@@ -87,7 +87,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
 
     let t = &report.timing;
     let g = &report.graph;
-    println!(
+    say!(
         "{}: {} scans over {:.1} s of robot time in {:.2} s; per scan p50 {:.3} ms, p99 {:.3} ms",
         scenario.path.display(),
         t.scans,
@@ -96,14 +96,19 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         t.per_scan_ms_p50,
         t.per_scan_ms_p99
     );
-    println!(
+    say!(
         "graph: {} nodes ({} junctions, {} end points), {} edges, {} cycles; {} collisions",
-        g.nodes, g.junctions, g.end_points, g.edges, g.cycles, report.run.collisions
+        g.nodes,
+        g.junctions,
+        g.end_points,
+        g.edges,
+        g.cycles,
+        report.run.collisions
     );
     if !report.checks.is_empty() {
-        print!("{}", check::format_table(&report.checks));
+        say!("{}", check::format_table(&report.checks).trim_end());
     }
-    println!("wrote {}", out.path().display());
+    say!("wrote {}", out.path().display());
     Ok(if report.passed {
         ExitCode::SUCCESS
     } else {

@@ -52,21 +52,21 @@ impl Summary {
         } else {
             f64::INFINITY
         };
-        println!(
+        say!(
             "simulated {:.1} s of robot time in {:.2} s ({:.0}× real time): {} scans, {} odometry updates, {:.1} m driven",
             s.sim_time_s, self.wall_time_s, factor, s.scans, s.odometry_updates, s.distance_m
         );
-        println!(
+        say!(
             "wrote {} ({:.1} MB)",
             log.display(),
             self.log_bytes as f64 / 1e6
         );
         if self.collisions.is_empty() {
-            println!("collisions: none");
+            say!("collisions: none");
         } else {
-            println!("collisions: {}", self.collisions.len());
+            say!("collisions: {}", self.collisions.len());
             for c in &self.collisions {
-                println!("  {c}");
+                say!("  {c}");
             }
         }
     }

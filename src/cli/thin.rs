@@ -41,7 +41,7 @@ pub fn run(args: ThinArgs) -> anyhow::Result<ExitCode> {
             .collect();
         times_ms.sort_by(f64::total_cmp);
         let median_ms = times_ms[times_ms.len() / 2];
-        println!("thinning_median_ms={median_ms:.3}");
+        say!("thinning_median_ms={median_ms:.3}");
     }
 
     write_atomically(&args.output, &pgm::encode_bitgrid(&skeleton))

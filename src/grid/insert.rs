@@ -30,6 +30,8 @@ pub struct InsertStats {
 
 const MISS: u8 = 1;
 const HIT: u8 = 2;
+/// The cell was occupied before this scan: a no-return beam stops there.
+const BLOCKS: u8 = 4;
 
 /// Positions farther from the origin than this many cells are rejected: far beyond any map, and
 /// well inside the range where `f64` cell coordinates still have sub-cell precision.
@@ -83,7 +85,11 @@ impl OccupancyGrid {
             &mut stats,
         );
         if let Some(local) = bounds {
-            mark(&mut self.scratch, start, local);
+            mark(&mut self.scratch, start, local, |flags| {
+                if self.config.no_return_stops_at_occupied {
+                    flag_occupied(&self.config, &self.windows, flags, base, local);
+                }
+            });
             let (hits, misses) = apply(
                 &self.config,
                 &mut self.windows,
@@ -151,24 +157,84 @@ fn collect_ends(
 }
 
 /// Walks every beam, flagging traversed cells as missed and the end cells of returns as hit.
-fn mark(scratch: &mut ScanScratch, start: [f64; 2], local: CellRect) {
+///
+/// Returns are walked first, then no-returns, which stop at the first cell flagged `BLOCKS`
+/// (by `flag_blocking`, from the map before this scan) or hit by this scan: a beam that met
+/// nothing cannot have passed a wall it would have returned from, so a dropout in front of a
+/// known wall does not clear the unknown space behind it.
+fn mark(
+    scratch: &mut ScanScratch,
+    start: [f64; 2],
+    local: CellRect,
+    flag_blocking: impl FnOnce(&mut [u8]),
+) {
     let width = local.width() as usize;
     let cells = width * local.height() as usize;
     scratch.flags.clear();
     scratch.flags.resize(cells, 0);
+    flag_blocking(&mut scratch.flags);
     // The laser's cell, (0, 0) in `local`'s frame; every walk starts there.
     let first = (-local.min.y) as usize * width + (-local.min.x) as usize;
     let strides = [1, width as isize];
     let flags = &mut scratch.flags;
-    for &(end, hit) in &scratch.ends {
+    for &(end, _) in scratch.ends.iter().filter(|(_, hit)| *hit) {
         // In bounds: a beam's cells lie between its first and last cell, both in `local`.
         let last = CellRay::new(start, end).walk_offsets(first, strides, |offset| {
             if let Some(flag) = flags.get_mut(offset) {
                 *flag |= MISS;
             }
         });
-        if let (true, Some(flag)) = (hit, flags.get_mut(last)) {
+        if let Some(flag) = flags.get_mut(last) {
             *flag |= HIT;
+        }
+    }
+    for &(end, _) in scratch.ends.iter().filter(|(_, hit)| !*hit) {
+        let mut blocked = false;
+        CellRay::new(start, end).walk_offsets(first, strides, |offset| {
+            if let Some(flag) = flags.get_mut(offset) {
+                blocked |= *flag & (BLOCKS | HIT) != 0;
+                if !blocked {
+                    *flag |= MISS;
+                }
+            }
+        });
+    }
+}
+
+/// Flags the cells of `local` that the map holds occupied before this scan.
+fn flag_occupied(
+    config: &GridConfig,
+    windows: &HashMap<WindowKey, Window>,
+    flags: &mut [u8],
+    base: CellIndex,
+    local: CellRect,
+) {
+    let geometry = &config.geometry;
+    let window_cells = geometry.window_cells() as i64;
+    let width = local.width() as usize;
+    for (row, row_flags) in flags.chunks_exact_mut(width).enumerate() {
+        let y = base.y + local.min.y + row as i64;
+        let x_first = base.x + local.min.x;
+        let mut col = 0;
+        while col < width {
+            let x = x_first + col as i64;
+            let span = ((window_cells - x.rem_euclid(window_cells)) as usize).min(width - col);
+            let first = CellIndex::new(x, y);
+            if let Some(cells) = windows
+                .get(&geometry.window_of(first))
+                .and_then(|w| w.cells())
+            {
+                let offset = geometry.offset_in_window(first);
+                for (flag, &value) in row_flags[col..col + span]
+                    .iter_mut()
+                    .zip(&cells[offset..offset + span])
+                {
+                    if config.model.state(value) == crate::geom::CellState::Occupied {
+                        *flag |= BLOCKS;
+                    }
+                }
+            }
+            col += span;
         }
     }
 }

@@ -29,6 +29,11 @@ pub struct GridSettings {
     /// How far a no-return beam clears free space, metres, at most the scan's maximum range; it
     /// marks nothing (default: 4.0).
     pub no_return_clear_m: f64,
+    /// Whether a no-return beam's clearing stops at the first cell the map already holds
+    /// occupied (or this scan hits): a beam that met nothing cannot have passed a wall it would
+    /// have returned from. Off, an LMS200 dropout in front of a wall clears a line of unknown
+    /// space behind it, which thinning turns into spurious branches and cycles (default: true).
+    pub no_return_stops_at_occupied: bool,
     /// Returns at or beyond this range are treated as no-returns, metres; the scan's own maximum
     /// applies too, whichever is shorter (default: 8.0, just under the LMS200's 8.192 m).
     pub max_range_m: f64,
@@ -51,6 +56,7 @@ impl Default for GridSettings {
             free_below: 0.45,
             occupied_above: 0.55,
             no_return_clear_m: 4.0,
+            no_return_stops_at_occupied: true,
             max_range_m: 8.0,
             evict_far_windows: true,
             keep_radius_m: 20.0,
@@ -66,6 +72,7 @@ pub struct GridConfig {
     pub no_return_clear_m: f64,
     pub max_range_m: f64,
     pub evict_far_windows: bool,
+    pub no_return_stops_at_occupied: bool,
     pub keep_radius_m: f64,
     /// The settings these were checked from, for reports.
     pub settings: GridSettings,
@@ -163,6 +170,7 @@ impl TryFrom<GridSettings> for GridConfig {
             no_return_clear_m: s.no_return_clear_m,
             max_range_m: s.max_range_m,
             evict_far_windows: s.evict_far_windows,
+            no_return_stops_at_occupied: s.no_return_stops_at_occupied,
             keep_radius_m: s.keep_radius_m,
             settings: s,
         })
