@@ -3,6 +3,7 @@
 mod atomic;
 pub mod graph_json;
 pub mod map_server;
+pub mod mcap_out;
 pub mod pgm;
 
 pub use atomic::write_atomically;
