@@ -35,7 +35,9 @@ pub enum McapOutError {
         topic: &'static str,
         source: mcap::McapError,
     },
-    #[error("message time {time_s} s on {topic} is not a finite time ≥ 0 that fits in u64 nanoseconds")]
+    #[error(
+        "message time {time_s} s on {topic} is not a finite time ≥ 0 that fits in u64 nanoseconds"
+    )]
     Time { topic: &'static str, time_s: f64 },
 }
 
@@ -65,7 +67,9 @@ impl<W: Write + Seek> RunRecorder<W> {
         let mut channels = [(0, 0); 4];
         for (slot, (topic, name)) in channels.iter_mut().zip(TOPICS) {
             let data = schema(name).unwrap_or_default();
-            let schema_id = writer.add_schema(name, "jsonschema", &data).map_err(error)?;
+            let schema_id = writer
+                .add_schema(name, "jsonschema", &data)
+                .map_err(error)?;
             let id = writer
                 .add_channel(schema_id, topic, "json", &BTreeMap::new())
                 .map_err(error)?;
@@ -87,7 +91,13 @@ impl<W: Write + Seek> RunRecorder<W> {
         let (ranges, intensities): (Vec<f64>, Vec<f64>) = scan
             .ranges_m
             .iter()
-            .map(|&r| if scan.is_return(r) { (r, 1.0) } else { (0.0, 0.0) })
+            .map(|&r| {
+                if scan.is_return(r) {
+                    (r, 1.0)
+                } else {
+                    (0.0, 0.0)
+                }
+            })
             .unzip();
         let last = scan.beam_angle_rad(scan.ranges_m.len().saturating_sub(1));
         let message = json!({
@@ -119,9 +129,7 @@ impl<W: Write + Seek> RunRecorder<W> {
                 data.extend([c.0, c.1, c.2, 255, occupancy as u8]);
             }
         }
-        let field = |name: &str, offset: usize, kind: u8| {
-            json!({ "name": name, "offset": offset, "type": kind })
-        };
+        let field = |name: &str, offset: usize, kind: u8| json!({ "name": name, "offset": offset, "type": kind });
         let message = json!({
             "timestamp": stamp(time_s),
             "frame_id": WORLD_FRAME,
@@ -186,7 +194,11 @@ impl<W: Write + Seek> RunRecorder<W> {
             let spheres: Vec<Value> = corners
                 .iter()
                 .map(|c| {
-                    let size = if c.kind == CornerKind::Concave { 0.12 } else { 0.08 };
+                    let size = if c.kind == CornerKind::Concave {
+                        0.12
+                    } else {
+                        0.08
+                    };
                     sphere(c.position_m, size, colour::CORNER)
                 })
                 .collect();

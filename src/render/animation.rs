@@ -59,12 +59,16 @@ impl BuildAnimation {
 
     /// The view every frame is drawn in.
     pub fn view(&self) -> View {
-        let bounds = self.snapshots.iter().filter_map(MapFigure::bounds_m).reduce(|a, b| {
-            [
-                [a[0][0].min(b[0][0]), a[0][1].min(b[0][1])],
-                [a[1][0].max(b[1][0]), a[1][1].max(b[1][1])],
-            ]
-        });
+        let bounds = self
+            .snapshots
+            .iter()
+            .filter_map(MapFigure::bounds_m)
+            .reduce(|a, b| {
+                [
+                    [a[0][0].min(b[0][0]), a[0][1].min(b[0][1])],
+                    [a[1][0].max(b[1][0]), a[1][1].max(b[1][1])],
+                ]
+            });
         View::fit(bounds.unwrap_or([[0.0; 2], [1.0; 2]]), &self.limits)
     }
 
@@ -87,7 +91,10 @@ impl BuildAnimation {
         let figures: Vec<&MapFigure> = if chosen.is_empty() {
             blank.iter().collect()
         } else {
-            chosen.iter().filter_map(|&i| self.snapshots.get(i)).collect()
+            chosen
+                .iter()
+                .filter_map(|&i| self.snapshots.get(i))
+                .collect()
         };
         let last = figures.len() - 1;
         for (i, figure) in figures.into_iter().enumerate() {

@@ -86,7 +86,10 @@ impl Canvas {
                 fill,
                 stroke,
             } => {
-                let (r, half) = (*radius_px, stroke.map_or(0.0, |s| s.width_px.max(1.0) / 2.0));
+                let (r, half) = (
+                    *radius_px,
+                    stroke.map_or(0.0, |s| s.width_px.max(1.0) / 2.0),
+                );
                 self.cover(*centre_px, *centre_px, r + half, |d2| {
                     let d = d2.sqrt();
                     match (stroke, fill) {
@@ -124,8 +127,16 @@ impl Canvas {
             return;
         }
         let rows = cells.len() / columns;
-        let xs = Self::span(origin_px[0], origin_px[0] + columns as f64 * cell_px, self.width_px);
-        let ys = Self::span(origin_px[1], origin_px[1] + rows as f64 * cell_px, self.height_px);
+        let xs = Self::span(
+            origin_px[0],
+            origin_px[0] + columns as f64 * cell_px,
+            self.width_px,
+        );
+        let ys = Self::span(
+            origin_px[1],
+            origin_px[1] + rows as f64 * cell_px,
+            self.height_px,
+        );
         let col_of: Vec<usize> = xs
             .clone()
             .map(|x| (((x as f64 + 0.5 - origin_px[0]) / cell_px) as usize).min(columns - 1))
@@ -143,8 +154,16 @@ impl Canvas {
     /// Colours the pixels around the segment `a`–`b` within `reach` px for which `paint`, given
     /// the squared distance of the pixel centre to the segment, says so.
     fn cover(&mut self, a: [f64; 2], b: [f64; 2], reach: f64, paint: impl Fn(f64) -> Option<Rgb>) {
-        let xs = Self::span(a[0].min(b[0]) - reach, a[0].max(b[0]) + reach + 1.0, self.width_px);
-        let ys = Self::span(a[1].min(b[1]) - reach, a[1].max(b[1]) + reach + 1.0, self.height_px);
+        let xs = Self::span(
+            a[0].min(b[0]) - reach,
+            a[0].max(b[0]) + reach + 1.0,
+            self.width_px,
+        );
+        let ys = Self::span(
+            a[1].min(b[1]) - reach,
+            a[1].max(b[1]) + reach + 1.0,
+            self.height_px,
+        );
         let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
         let len2 = dx * dx + dy * dy;
         for y in ys {
@@ -190,7 +209,12 @@ impl Canvas {
             let mut s = 0.0;
             while s < length {
                 let in_dash = phase < dash;
-                let step = (if in_dash { dash - phase } else { period - phase }).min(length - s);
+                let step = (if in_dash {
+                    dash - phase
+                } else {
+                    period - phase
+                })
+                .min(length - s);
                 if in_dash {
                     self.segment(at(s), at(s + step), stroke);
                 }

@@ -223,7 +223,9 @@ impl MapFigure {
             let r = self.robot_radius_m;
             points.extend([[pose.x - r, pose.y - r], [pose.x + r, pose.y + r]]);
         }
-        let finite = points.into_iter().filter(|p| p[0].is_finite() && p[1].is_finite());
+        let finite = points
+            .into_iter()
+            .filter(|p| p[0].is_finite() && p[1].is_finite());
         finite.fold(None, |acc, p| {
             let [lo, hi] = acc.unwrap_or([p, p]);
             Some([

@@ -117,7 +117,10 @@ impl MapFigure {
         let mut legend: Vec<(Swatch, String)> = Vec::new();
         if let Some(raster) = &self.raster {
             let f = &raster.frame;
-            let top_left = [f.origin_m[0], f.origin_m[1] + f.height as f64 * f.resolution_m];
+            let top_left = [
+                f.origin_m[0],
+                f.origin_m[1] + f.height as f64 * f.resolution_m,
+            ];
             let cells = (0..f.width * f.height)
                 .map(|i| match raster.cells.get(i) {
                     Some(crate::geom::CellState::Free) => colour::FREE,
@@ -369,7 +372,12 @@ fn scale_bar(scene: &mut Scene, view: &View, y: f64) {
     for x in [x0, x1] {
         scene.line([x, y - 5.0], [x, y + 5.0], Stroke::solid(colour::INK, 1.0));
     }
-    scene.text([x1 + 8.0, y], TEXT_PX, Anchor::Start, &format!("{} m", number(length_m)));
+    scene.text(
+        [x1 + 8.0, y],
+        TEXT_PX,
+        Anchor::Start,
+        &format!("{} m", number(length_m)),
+    );
 }
 
 /// A length as few digits as it needs.

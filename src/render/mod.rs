@@ -11,6 +11,7 @@ mod error;
 mod figure;
 mod font;
 mod map_scene;
+mod plot;
 mod scene;
 mod scene_svg;
 
@@ -18,4 +19,7 @@ pub use animation::BuildAnimation;
 pub use canvas::Canvas;
 pub use figure::{CornerMark, GraphLayer, MapFigure, MapRaster, Mark, MarkKind, Overlay};
 pub use map_scene::{FigureLimits, View};
+pub use plot::{
+    indent_study_plot, timing_plot, IndentSample, MarkerShape, Plot, Series, SeriesStyle,
+};
 pub use scene::{Anchor, Item, Scene, Stroke};

@@ -122,7 +122,13 @@ fn item_svg(out: &mut String, item: &Item) -> Result<(), RenderError> {
 fn points(points_px: &[[f64; 2]]) -> String {
     let mut out = String::with_capacity(points_px.len() * 14);
     for (i, p) in points_px.iter().enumerate() {
-        let _ = write!(out, "{}{:.2},{:.2}", if i > 0 { " " } else { "" }, p[0], p[1]);
+        let _ = write!(
+            out,
+            "{}{:.2},{:.2}",
+            if i > 0 { " " } else { "" },
+            p[0],
+            p[1]
+        );
     }
     out
 }

@@ -105,7 +105,10 @@ fn color(description: &str) -> Value {
 }
 
 fn point3() -> Value {
-    xyz("foxglove.Point3", "A point representing a position in 3D space")
+    xyz(
+        "foxglove.Point3",
+        "A point representing a position in 3D space",
+    )
 }
 
 fn one_of(title: &str, description: &str, cases: &[(&str, u32)]) -> Value {
@@ -200,7 +203,12 @@ fn scene_update() -> Value {
         object(title, description, extra)
     };
     let colors = || array(color("A color in RGBA format"), "Per-vertex colors");
-    let indices = || array(json!({ "type": "integer", "minimum": 0 }), "Indices into `points`");
+    let indices = || {
+        array(
+            json!({ "type": "integer", "minimum": 0 }),
+            "Indices into `points`",
+        )
+    };
     let sized = |title: &str, description: &str| {
         posed(
             title,
