@@ -2,6 +2,7 @@
 
 mod features;
 mod grid;
+mod render;
 mod sim;
 mod thinning;
 mod topology;
