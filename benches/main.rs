@@ -5,6 +5,7 @@ use criterion::{criterion_group, criterion_main};
 
 mod features;
 mod grid;
+mod render;
 mod sim;
 mod thinning;
 mod topology;
@@ -15,6 +16,7 @@ criterion_group!(
     topology::benches,
     sim::benches,
     grid::benches,
-    features::benches
+    features::benches,
+    render::benches
 );
 criterion_main!(benches);

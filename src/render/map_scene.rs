@@ -23,7 +23,7 @@ const MIN_IMAGE_PX: usize = 200;
 pub struct FigureLimits {
     /// The map's longer side at most (px; default 1600).
     pub max_side_px: usize,
-    /// The map's shorter side at least, unless that breaks `max_side_px` (px; default 200).
+    /// The map's shorter side at least, unless that breaks `max_side_px` (px; default 400).
     pub min_side_px: usize,
 }
 
@@ -31,7 +31,7 @@ impl Default for FigureLimits {
     fn default() -> Self {
         Self {
             max_side_px: 1600,
-            min_side_px: 200,
+            min_side_px: 400,
         }
     }
 }
