@@ -29,7 +29,8 @@ fn room_figure() -> MapFigure {
     };
     let wall = |c: usize, r: usize| c == 0 || r == 0 || c == w - 1 || r == h - 1;
     let pillar = |c: usize, r: usize| {
-        (50..60).contains(&c) && (35..45).contains(&r) || (20..26).contains(&c) && (20..60).contains(&r)
+        (50..60).contains(&c) && (35..45).contains(&r)
+            || (20..26).contains(&c) && (20..60).contains(&r)
     };
     let occupied = BitGrid::from_fn(w, h, |c, r| wall(c, r) || pillar(c, r));
     let free = BitGrid::from_fn(w, h, |c, r| !wall(c, r) && !pillar(c, r) && c < 100);
@@ -83,7 +84,12 @@ fn map_png_shows_walls_skeleton_and_cells_in_their_colours() {
     let figure = room_figure();
     let limits = FigureLimits::default();
     let image = decode_png(&figure.to_png(&limits).unwrap());
-    assert!(image.0 >= 200 && image.1 >= 200, "{} × {}", image.0, image.1);
+    assert!(
+        image.0 >= 200 && image.1 >= 200,
+        "{} × {}",
+        image.0,
+        image.1
+    );
     let view = figure.view(&limits);
     assert!(image.0 as f64 >= view.map_px()[0] && image.0 <= 1600 + 100);
     // Midway along the bottom wall, away from the seams and the reference grid's dashes.
@@ -96,7 +102,10 @@ fn map_png_shows_walls_skeleton_and_cells_in_their_colours() {
         .flat_map(|e| e.windows(2))
         .max_by(|a, b| length(a).total_cmp(&length(b)))
         .expect("the room has edges");
-    let mid = [(segment[0][0] + segment[1][0]) / 2.0, (segment[0][1] + segment[1][1]) / 2.0];
+    let mid = [
+        (segment[0][0] + segment[1][0]) / 2.0,
+        (segment[0][1] + segment[1][1]) / 2.0,
+    ];
     assert_eq!(pixel_at(&image, view.to_px(mid)), colour::EDGE);
     // Unknown beyond x = 5 m, occupied in the pillar, free in the open.
     assert_eq!(pixel_at(&image, view.to_px([5.43, 2.37])), colour::UNKNOWN);
@@ -125,7 +134,10 @@ fn re_kinded_marks_and_overlays_are_drawn_in_their_own_colours() {
     let limits = FigureLimits::default();
     let image = decode_png(&figure.to_png(&limits).unwrap());
     let view = figure.view(&limits);
-    assert_eq!(pixel_at(&image, view.to_px([4.5, 3.5])), colour::FRONTIER_END);
+    assert_eq!(
+        pixel_at(&image, view.to_px([4.5, 3.5])),
+        colour::FRONTIER_END
+    );
     assert_eq!(pixel_at(&image, view.to_px([1.1, 3.3])), colour::OVERLAY);
 }
 
@@ -168,8 +180,18 @@ fn map_svg_is_well_formed_and_has_every_element() {
         .filter(|n| n.has_tag_name("text"))
         .filter_map(|n| n.text())
         .collect();
-    for expected in ["edge", "true wall", "window seam", "1 m grid", "robot", "junction"] {
-        assert!(labels.contains(&expected), "legend lacks {expected}: {labels:?}");
+    for expected in [
+        "edge",
+        "true wall",
+        "window seam",
+        "1 m grid",
+        "robot",
+        "junction",
+    ] {
+        assert!(
+            labels.contains(&expected),
+            "legend lacks {expected}: {labels:?}"
+        );
     }
     assert!(labels.iter().any(|l| l.ends_with(" m")), "scale bar label");
 }
@@ -205,7 +227,10 @@ fn animation_has_a_frame_every_k_scans_and_is_bounded() {
     assert!(w >= 200 && h >= 200 && w <= 800);
     animation.max_frames = 3;
     assert_eq!(count_gif_frames(&animation.to_gif().unwrap()).2, 3);
-    assert_eq!(count_gif_frames(&BuildAnimation::new(3).to_gif().unwrap()).2, 1);
+    assert_eq!(
+        count_gif_frames(&BuildAnimation::new(3).to_gif().unwrap()).2,
+        1
+    );
 }
 
 #[test]
@@ -233,7 +258,11 @@ fn plots_render_to_png_and_well_formed_svg() {
         let texts: Vec<&str> = doc.descendants().filter_map(|n| n.text()).collect();
         assert!(texts.contains(&plot.x_label.as_str()) && texts.contains(&plot.y_label.as_str()));
         for series in &plot.series {
-            assert!(texts.contains(&series.label.as_str()), "legend lacks {}", series.label);
+            assert!(
+                texts.contains(&series.label.as_str()),
+                "legend lacks {}",
+                series.label
+            );
         }
     }
 }
@@ -256,12 +285,16 @@ fn record_run() -> Vec<u8> {
         let pose = Pose2::new(1.0 + i as f64 * 0.1, 1.0, 0.1 * i as f64);
         recorder.tf(t, "world", "robot", &pose).unwrap();
         recorder.tf(t, "world", "robot_true", &pose).unwrap();
-        recorder.scan(t, "robot", &scan.robot_from_laser, &scan).unwrap();
+        recorder
+            .scan(t, "robot", &scan.robot_from_laser, &scan)
+            .unwrap();
         if i % 5 == 0 {
             recorder.map(t, &raster).unwrap();
         }
         if i % 10 == 0 {
-            recorder.topology(t, &figure.graph, &figure.corners).unwrap();
+            recorder
+                .topology(t, &figure.graph, &figure.corners)
+                .unwrap();
         }
     }
     recorder.finish().unwrap().into_inner()
@@ -275,7 +308,10 @@ fn mcap_round_trip_has_the_four_topics_with_foxglove_schemas() {
         let message = message.unwrap();
         let channel = &message.channel;
         let schema = channel.schema.as_ref().expect("every channel has a schema");
-        let expected = TOPICS.iter().find(|(t, _)| *t == channel.topic).expect("known topic");
+        let expected = TOPICS
+            .iter()
+            .find(|(t, _)| *t == channel.topic)
+            .expect("known topic");
         assert_eq!(schema.name, expected.1);
         assert_eq!(schema.encoding, "jsonschema");
         assert_eq!(channel.message_encoding, "json");
@@ -300,7 +336,10 @@ fn mcap_round_trip_has_the_four_topics_with_foxglove_schemas() {
         if channel.topic != "/topology" {
             let stamp = &body["timestamp"];
             let sec = stamp["sec"].as_u64().unwrap();
-            assert_eq!(sec * 1_000_000_000 + stamp["nsec"].as_u64().unwrap(), message.log_time);
+            assert_eq!(
+                sec * 1_000_000_000 + stamp["nsec"].as_u64().unwrap(),
+                message.log_time
+            );
         }
         *counts.entry(channel.topic.clone()).or_default() += 1;
     }
@@ -317,6 +356,8 @@ fn mcap_round_trip_has_the_four_topics_with_foxglove_schemas() {
 #[test]
 fn mcap_rejects_negative_times() {
     let mut recorder = RunRecorder::new(Cursor::new(Vec::new())).unwrap();
-    let err = recorder.tf(-1.0, "world", "robot", &Pose2::IDENTITY).unwrap_err();
+    let err = recorder
+        .tf(-1.0, "world", "robot", &Pose2::IDENTITY)
+        .unwrap_err();
     assert!(err.to_string().contains("/tf"), "{err}");
 }
