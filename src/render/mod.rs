@@ -1,8 +1,6 @@
-//! Figures: the map and its graph as SVG.
-
-mod svg;
-
-pub use svg::{graph_svg, RenderError};
+//! Figures, animation and plots. Everything is drawn through one layer: a [`Scene`] (a display
+//! list in pixels) that [`Canvas`] rasterizes to PNG and [`Scene::to_svg`] writes as SVG, in the
+//! colours of [`colour`].
 
 mod animation;
 mod canvas;
@@ -14,12 +12,15 @@ mod map_scene;
 mod plot;
 mod scene;
 mod scene_svg;
+mod svg;
 
 pub use animation::BuildAnimation;
 pub use canvas::Canvas;
+pub use error::RenderError;
 pub use figure::{CornerMark, GraphLayer, MapFigure, MapRaster, Mark, MarkKind, Overlay};
 pub use map_scene::{FigureLimits, View};
 pub use plot::{
     indent_study_plot, timing_plot, IndentSample, MarkerShape, Plot, Series, SeriesStyle,
 };
 pub use scene::{Anchor, Item, Scene, Stroke};
+pub use svg::{graph_figure, graph_svg};
