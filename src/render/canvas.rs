@@ -123,10 +123,10 @@ impl Canvas {
     }
 
     fn raster(&mut self, origin_px: [f64; 2], cell_px: f64, columns: usize, cells: &[Rgb]) {
-        if columns == 0 || cell_px <= 0.0 {
+        let rows = cells.len().checked_div(columns).unwrap_or(0);
+        if rows == 0 || cell_px.is_nan() || cell_px <= 0.0 {
             return;
         }
-        let rows = cells.len() / columns;
         let xs = Self::span(
             origin_px[0],
             origin_px[0] + columns as f64 * cell_px,
