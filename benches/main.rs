@@ -7,6 +7,7 @@ mod carmen;
 mod features;
 mod grid;
 mod mapping;
+mod render;
 mod sim;
 mod thinning;
 mod topology;
@@ -19,6 +20,7 @@ criterion_group!(
     grid::benches,
     features::benches,
     carmen::benches,
-    mapping::benches
+    mapping::benches,
+    render::benches
 );
 criterion_main!(benches);

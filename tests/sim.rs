@@ -338,11 +338,11 @@ fn collisions_reach_the_log_and_the_terminal() {
     ]);
     assert!(out.status.success());
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        stdout.contains("collisions: 1") && stdout.contains("mapping is not built yet"),
-        "{stdout}"
-    );
-    assert!(run_dir.join("run.log").exists());
+    assert!(stdout.contains("; 1 collisions"), "{stdout}");
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(run_dir.join("report.json")).unwrap())
+            .unwrap();
+    assert_eq!(report["run"]["collisions"], 1);
 }
 
 /// Runs `thinmap sim` on a bad scenario or world: exit 2, a message with every `needles`, no panic.

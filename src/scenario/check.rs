@@ -47,6 +47,8 @@ pub enum Metric {
     LoopAround,
     /// Hausdorff distance between the incremental graph and the batch thinning of the final grid, m.
     HausdorffToBatchM,
+    /// 1 when the incremental graph's cycle rank equals the batch thinning's, else 0.
+    CycleRankEqualsBatch,
     CornerPrecision,
     CornerRecall,
     LandmarkDuplicates,

@@ -86,6 +86,7 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
             Metric::EndPoints => summary.end_points as f64,
             Metric::Cycles | Metric::CycleRank => summary.cycles as f64,
             Metric::HausdorffToBatchM => incremental_vs_batch.hausdorff_m,
+            Metric::CycleRankEqualsBatch => f64::from(u8::from(incremental_vs_batch.cycle_rank_equal)),
             Metric::PerScanMsP50 => timing.per_scan_ms_p50,
             Metric::PerScanMsP99 => timing.per_scan_ms_p99,
             Metric::TopologyToGridRatio if memory.grid_bytes_full > 0 => {
