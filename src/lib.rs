@@ -24,4 +24,5 @@ pub mod scenario;
 pub mod sim;
 pub mod thinning;
 pub mod topology;
+pub mod truth;
 pub mod world;

@@ -5,3 +5,4 @@ mod grid;
 mod sim;
 mod thinning;
 mod topology;
+mod truth;

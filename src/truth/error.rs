@@ -1,0 +1,52 @@
+//! Errors of the truth stage.
+
+use thiserror::Error;
+
+#[derive(Debug, Error)]
+pub enum TruthError {
+    /// A setting out of its bounds.
+    #[error("truth setting `{field}` = {value} is out of bounds: expected {expected}")]
+    Setting {
+        field: &'static str,
+        value: f64,
+        expected: &'static str,
+    },
+    /// A wall segment coordinate that is not finite or too large for the Voronoi input.
+    #[error(
+        "wall segment {segment}: coordinate {value_m} m cannot be a Voronoi input: \
+         expected a finite value within ±{bound_m} m"
+    )]
+    Coordinate {
+        segment: usize,
+        value_m: f64,
+        bound_m: f64,
+    },
+    /// The Voronoi construction failed (boostvoronoi reports crossing segments this way).
+    #[error(
+        "Voronoi diagram of {segments} wall segments failed (segments must meet only at \
+         their end points): {source}"
+    )]
+    Voronoi {
+        segments: usize,
+        #[source]
+        source: boostvoronoi::BvError,
+    },
+    /// A raster that does not cover the frame it is given with.
+    #[error(
+        "{what} raster is {width} × {height} cells: expected the frame's {expected_width} × \
+         {expected_height}"
+    )]
+    RasterSize {
+        what: &'static str,
+        width: usize,
+        height: usize,
+        expected_width: usize,
+        expected_height: usize,
+    },
+    /// No static solid or movable object has the name a check asks for.
+    #[error("no object named {name:?} in the world (a loop-around check names one)")]
+    NoObject { name: String },
+    /// The named object is too thin to hold a point strictly inside it.
+    #[error("object {name:?} has no point strictly inside its outline to wind around")]
+    NoInterior { name: String },
+}
