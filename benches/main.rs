@@ -8,6 +8,7 @@ mod grid;
 mod sim;
 mod thinning;
 mod topology;
+mod truth;
 
 criterion_group!(
     benches,
@@ -15,6 +16,7 @@ criterion_group!(
     topology::benches,
     sim::benches,
     grid::benches,
-    features::benches
+    features::benches,
+    truth::benches
 );
 criterion_main!(benches);

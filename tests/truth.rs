@@ -14,6 +14,8 @@ use thinmap::world::{Solid, SolidKind, World};
 
 pub const GOLDEN: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/golden/thinning");
 pub const CELL_M: f64 = 0.05;
+/// The goldens have no scale of their own: 0.1 m cells make corridor_indents a corridor 2 m wide.
+pub const GOLDEN_CELL_M: f64 = 0.1;
 
 pub fn frame_of(grid: &BitGrid) -> RasterFrame {
     RasterFrame {
@@ -35,12 +37,19 @@ pub fn golden(name: &str) -> BitGrid {
 
 /// The graph of `skeleton`, clearance to the cells that are not `free`.
 pub fn skeleton_graph(skeleton: &BitGrid, free: &BitGrid) -> Graph {
-    let frame = frame_of(skeleton);
+    let frame = golden_frame(skeleton);
     extract_graph(
         skeleton,
         &frame,
-        &ClearanceMap::from_obstacles(&complement(free), CELL_M),
+        &ClearanceMap::from_obstacles(&complement(free), GOLDEN_CELL_M),
     )
+}
+
+pub fn golden_frame(grid: &BitGrid) -> RasterFrame {
+    RasterFrame {
+        resolution_m: GOLDEN_CELL_M,
+        ..frame_of(grid)
+    }
 }
 
 /// A world of axis-aligned boxes given as (x0, y0, x1, y1).

@@ -9,13 +9,17 @@
 //! (dynamicvoronoi's test: two different stretches of wall), and of the two it is the one nearer
 //! the bisector: its distance to the other's obstacle exceeds its own by less ("stability"), ties
 //! going to the first cell in row-major order so that a bisector between two rows of cells takes
-//! one row, not two.
+//! one row, not two. A diagonal bisector is still a staircase two cells thick, which is then
+//! thinned as dynamicvoronoi thins its diagram: cells are deleted one at a time, in row-major
+//! order and until nothing changes, where that keeps 8-connectivity (Yokoi's connectivity number
+//! is 1) and the cell is no end (it has two or more neighbours). So no branch is removed; a
+//! parallel thinning (Zhang-Suen) would erase two-cell-thick diagonals altogether.
 //!
 //! Obstacles are told apart by their nearest cells, not by connected components of occupied
 //! cells: a room's walls are one component, and labels by component would give it no GVD at all,
 //! where the medial axis (and dynamicvoronoi) has the room's diagonals and spine. Unlike
-//! dynamicvoronoi, cells right next to a wall may be on the GVD (no `sqdist > 2` rule), so its
-//! branches run into corners as the GVG's do, ending at clearance one cell: boundary edges.
+//! dynamicvoronoi, cells right next to a wall may be on the GVD (no `sqdist > 1` or `> 2` rules),
+//! so its branches run into corners as the GVG's do, ending at clearance one cell: boundary edges.
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -76,9 +80,6 @@ pub fn grid_gvd(obstacles: &BitGrid, frame: &RasterFrame) -> Result<GridGvd, Tru
                     continue;
                 }
                 let (d_own, d_other) = (sq((col, row), own), sq((nc, nr), other));
-                if d_own <= 1 && d_other <= 1 {
-                    continue; // both touch the wall: a wall's own corner, not a bisector
-                }
                 // How much farther each cell is from the other's obstacle than from its own.
                 let stability_own = sq((col, row), other) as i64 - d_own as i64;
                 let stability_other = sq((nc, nr), own) as i64 - d_other as i64;
@@ -93,6 +94,7 @@ pub fn grid_gvd(obstacles: &BitGrid, frame: &RasterFrame) -> Result<GridGvd, Tru
             }
         }
     }
+    thin_sequentially(&mut gvd);
     let clearance = ClearanceMap::from_obstacles(obstacles, frame.resolution_m);
     let graph = extract_graph(&gvd, frame, &clearance);
     Ok(GridGvd {
@@ -149,4 +151,32 @@ fn brushfire(obstacles: &BitGrid) -> Vec<u32> {
         }
     }
     nearest
+}
+
+/// Sequential thinning of a thin set to one cell's width (see the module doc).
+fn thin_sequentially(grid: &mut BitGrid) {
+    // Neighbours counter-clockwise from east: E, NE, N, NW, W, SW, S, SE.
+    const RING: [(isize, isize); 8] = [(1, 0), (1, -1), (0, -1), (-1, -1), (-1, 0), (-1, 1), (0, 1), (1, 1)];
+    loop {
+        let mut changed = false;
+        let cells: Vec<(usize, usize)> = grid.iter_ones().collect();
+        for (col, row) in cells {
+            let x = RING.map(|(dc, dr)| grid.get_signed(col as isize + dc, row as isize + dr));
+            if x.iter().filter(|&&v| v).count() < 2 {
+                continue;
+            }
+            let empty = |k: usize| !x[k % 8];
+            let yokoi: usize = [0, 2, 4, 6]
+                .iter()
+                .map(|&k| usize::from(empty(k)) - usize::from(empty(k) && empty(k + 1) && empty(k + 2)))
+                .sum();
+            if yokoi == 1 {
+                grid.set(col, row, false);
+                changed = true;
+            }
+        }
+        if !changed {
+            return;
+        }
+    }
 }

@@ -17,6 +17,8 @@
 //! the thinning graph on the same ground. Node and edge cells are the frame cells the curves pass
 //! through (unlike a skeleton graph, two edges may share a cell near a junction).
 
+use std::collections::BTreeMap;
+
 use boostvoronoi::prelude::{Builder, Diagram, SourceCategory};
 use boostvoronoi::BvError;
 
@@ -87,7 +89,65 @@ fn quantize(segments: &[[[f64; 2]; 2]]) -> Result<Vec<[i32; 4]>, TruthError> {
     }
     lines.sort_unstable();
     lines.dedup();
-    Ok(lines)
+    Ok(merge_collinear(lines))
+}
+
+/// Joins segments that continue each other in a straight line through a point no other segment
+/// touches. Outlines of merged solids are cut wherever solids meet, and the bisector of two
+/// collinear pieces is the perpendicular at their common point: a Voronoi edge from the middle
+/// of a flat wall that the medial axis does not have.
+fn merge_collinear(lines: Vec<[i32; 4]>) -> Vec<[i32; 4]> {
+    let ends = |l: &[i32; 4]| [(l[0], l[1]), (l[2], l[3])];
+    let mut at: BTreeMap<(i32, i32), Vec<usize>> = BTreeMap::new();
+    for (i, l) in lines.iter().enumerate() {
+        for p in ends(l) {
+            at.entry(p).or_default().push(i);
+        }
+    }
+    let far_end = |i: usize, p: (i32, i32)| {
+        let [a, b] = ends(&lines[i]);
+        if a == p { b } else { a }
+    };
+    let is_joint = |p: (i32, i32), members: &[usize]| {
+        let [s, t] = members else { return false };
+        let (q, r) = (far_end(*s, p), far_end(*t, p));
+        let (u, v) = (
+            [i64::from(q.0 - p.0), i64::from(q.1 - p.1)],
+            [i64::from(r.0 - p.0), i64::from(r.1 - p.1)],
+        );
+        u[0] * v[1] - u[1] * v[0] == 0 && u[0] * v[0] + u[1] * v[1] < 0
+    };
+    let joints: std::collections::BTreeSet<(i32, i32)> = at
+        .iter()
+        .filter(|(p, m)| is_joint(**p, m))
+        .map(|(p, _)| *p)
+        .collect();
+    let mut used = vec![false; lines.len()];
+    let mut out = Vec::with_capacity(lines.len());
+    for start in 0..lines.len() {
+        if used[start] {
+            continue;
+        }
+        used[start] = true;
+        // Walk both ways through joints to the chain's two ends.
+        let mut tips = ends(&lines[start]);
+        for tip in &mut tips {
+            let mut came_by = start;
+            while joints.contains(tip) {
+                let Some(&next) = at[tip].iter().find(|&&j| j != came_by) else { break };
+                if used[next] {
+                    break;
+                }
+                used[next] = true;
+                *tip = far_end(next, *tip);
+                came_by = next;
+            }
+        }
+        let [a, b] = tips;
+        out.push(if a <= b { [a.0, a.1, b.0, b.1] } else { [b.0, b.1, a.0, a.1] });
+    }
+    out.sort_unstable();
+    out
 }
 
 fn pieces_of(

@@ -29,7 +29,7 @@ pub fn prune_indent_branches(
     let mut current = graph.clone();
     loop {
         let (removed_nodes, removed_edges) = indent_tips(&current, settings, unknown);
-        if removed_edges.is_empty() {
+        if !removed_edges.contains(&true) {
             return Ok(current);
         }
         current = rebuild(&current, &removed_nodes, &removed_edges);
