@@ -12,7 +12,7 @@
 //! one row, not two. A diagonal bisector is still a staircase two cells thick, which is then
 //! thinned as dynamicvoronoi thins its diagram: cells are deleted one at a time, in row-major
 //! order and until nothing changes, where that keeps 8-connectivity (Yokoi's connectivity number
-//! is 1) and the cell is no end (it has two or more neighbours). So no branch is removed; a
+//! is 1) and the cell is no end (an end has one neighbour, or two that touch: a staircase's tip). So no branch is removed; a
 //! parallel thinning (Zhang-Suen) would erase two-cell-thick diagonals altogether.
 //!
 //! Obstacles are told apart by their nearest cells, not by connected components of occupied
@@ -162,7 +162,17 @@ fn thin_sequentially(grid: &mut BitGrid) {
         let cells: Vec<(usize, usize)> = grid.iter_ones().collect();
         for (col, row) in cells {
             let x = RING.map(|(dc, dr)| grid.get_signed(col as isize + dc, row as isize + dr));
-            if x.iter().filter(|&&v| v).count() < 2 {
+            let neighbours: Vec<usize> = (0..8).filter(|&k| x[k]).collect();
+            // An end: one neighbour, or two that touch each other (the tip of a staircase).
+            let tip = match neighbours[..] {
+                [_] => true,
+                [a, b] => {
+                    let (pa, pb) = (RING[a], RING[b]);
+                    (pa.0 - pb.0).abs() <= 1 && (pa.1 - pb.1).abs() <= 1
+                }
+                _ => false,
+            };
+            if neighbours.is_empty() || tip {
                 continue;
             }
             let empty = |k: usize| !x[k % 8];
