@@ -45,7 +45,11 @@ pub fn benches(c: &mut Criterion) {
     };
     let mut group = c.benchmark_group("truth");
     group.bench_function(BenchmarkId::new("gvg", "room_12x8m"), |b| {
-        b.iter(|| world.gvg(black_box(&frame), &GvgSettings::default()).unwrap())
+        b.iter(|| {
+            world
+                .gvg(black_box(&frame), &GvgSettings::default())
+                .unwrap()
+        })
     });
     let free = read_pgm(&PathBuf::from(GOLDEN).join("office_200.in.pgm"))
         .unwrap()

@@ -32,7 +32,9 @@ pub fn complement(grid: &BitGrid) -> BitGrid {
 
 /// A golden image's set cells (`NAME.in.pgm`: free space; `NAME.zs.pgm`: OpenCV's skeleton).
 pub fn golden(name: &str) -> BitGrid {
-    read_pgm(&PathBuf::from(GOLDEN).join(name)).unwrap().threshold(128)
+    read_pgm(&PathBuf::from(GOLDEN).join(name))
+        .unwrap()
+        .threshold(128)
 }
 
 /// The graph of `skeleton`, clearance to the cells that are not `free`.

@@ -24,7 +24,11 @@ struct Chain {
 /// follow image order of their positions (top row first, then x); edges run from the lower id,
 /// sorted by (from, to, polyline). Node and edge cells are the cells of `frame` their points fall
 /// in (edges sampled every half cell), without the cells of the edge's own nodes.
-pub(super) fn graph_of_pieces(positions: &[[f64; 2]], pieces: &[Piece], frame: &RasterFrame) -> Graph {
+pub(super) fn graph_of_pieces(
+    positions: &[[f64; 2]],
+    pieces: &[Piece],
+    frame: &RasterFrame,
+) -> Graph {
     let mut incident: Vec<Vec<(usize, bool)>> = vec![Vec::new(); positions.len()];
     for (p, piece) in pieces.iter().enumerate() {
         incident[piece.ends[0]].push((p, false));
@@ -33,7 +37,9 @@ pub(super) fn graph_of_pieces(positions: &[[f64; 2]], pieces: &[Piece], frame: &
     let key = |v: usize| (-positions[v][1], positions[v][0], v);
     let order = |a: &usize, b: &usize| {
         let (ka, kb) = (key(*a), key(*b));
-        ka.0.total_cmp(&kb.0).then(ka.1.total_cmp(&kb.1)).then(ka.2.cmp(&kb.2))
+        ka.0.total_cmp(&kb.0)
+            .then(ka.1.total_cmp(&kb.1))
+            .then(ka.2.cmp(&kb.2))
     };
     let mut node_vertices: Vec<usize> = (0..positions.len())
         .filter(|&v| !incident[v].is_empty() && incident[v].len() != 2)
@@ -48,7 +54,9 @@ pub(super) fn graph_of_pieces(positions: &[[f64; 2]], pieces: &[Piece], frame: &
     for &v in &node_vertices {
         for &(p, backwards) in &incident[v] {
             if !used[p] {
-                chains.push(walk(v, p, backwards, pieces, &incident, &is_node, &mut used));
+                chains.push(walk(
+                    v, p, backwards, pieces, &incident, &is_node, &mut used,
+                ));
             }
         }
     }
@@ -81,9 +89,19 @@ pub(super) fn graph_of_pieces(positions: &[[f64; 2]], pieces: &[Piece], frame: &
         node_vertices.push(start);
         kinds.push(NodeKind::Ring);
         let (q, backwards) = incident[start][0];
-        chains.push(walk(start, q, backwards, pieces, &incident, &is_node, &mut used));
+        chains.push(walk(
+            start, q, backwards, pieces, &incident, &is_node, &mut used,
+        ));
     }
-    assemble(positions, pieces, &node_vertices, &kinds, chains, frame, order)
+    assemble(
+        positions,
+        pieces,
+        &node_vertices,
+        &kinds,
+        chains,
+        frame,
+        order,
+    )
 }
 
 fn walk(
@@ -101,7 +119,9 @@ fn walk(
     let mut at = end_of(first, first_backwards);
     let mut came_by = first;
     while !is_node[at] {
-        let Some(&(next, backwards)) = incident[at].iter().find(|&&(q, _)| q != came_by && !used[q])
+        let Some(&(next, backwards)) = incident[at]
+            .iter()
+            .find(|&&(q, _)| q != came_by && !used[q])
         else {
             break;
         };
@@ -116,6 +136,9 @@ fn walk(
         pieces: chain,
     }
 }
+
+/// A chain ready to be an edge: (from id, to id, polyline, pieces in order).
+type Oriented = (u32, u32, Vec<[f64; 2]>, Vec<(usize, bool)>);
 
 fn assemble(
     positions: &[[f64; 2]],
@@ -150,7 +173,7 @@ fn assemble(
         });
     }
     let step_m = frame.resolution_m / 2.0;
-    let mut oriented: Vec<(u32, u32, Vec<[f64; 2]>, Vec<(usize, bool)>)> = chains
+    let mut oriented: Vec<Oriented> = chains
         .into_iter()
         .map(|chain| {
             let (from, to) = (id_of_vertex[chain.from], id_of_vertex[chain.to]);
@@ -165,7 +188,11 @@ fn assemble(
             }
         })
         .collect();
-    oriented.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.cmp(&b.1)).then(lexicographic(&a.2, &b.2)));
+    oriented.sort_by(|a, b| {
+        a.0.cmp(&b.0)
+            .then(a.1.cmp(&b.1))
+            .then(lexicographic(&a.2, &b.2))
+    });
     let edges = oriented
         .into_iter()
         .enumerate()

@@ -161,7 +161,11 @@ pub(super) fn touches(unknown: &BitGrid, node: &crate::topology::Node) -> bool {
     })
 }
 
-pub(super) fn check_size(what: &'static str, grid: &BitGrid, graph: &Graph) -> Result<(), TruthError> {
+pub(super) fn check_size(
+    what: &'static str,
+    grid: &BitGrid,
+    graph: &Graph,
+) -> Result<(), TruthError> {
     let frame = &graph.frame;
     if (grid.width(), grid.height()) == (frame.width, frame.height) {
         Ok(())

@@ -156,7 +156,16 @@ fn brushfire(obstacles: &BitGrid) -> Vec<u32> {
 /// Sequential thinning of a thin set to one cell's width (see the module doc).
 fn thin_sequentially(grid: &mut BitGrid) {
     // Neighbours counter-clockwise from east: E, NE, N, NW, W, SW, S, SE.
-    const RING: [(isize, isize); 8] = [(1, 0), (1, -1), (0, -1), (-1, -1), (-1, 0), (-1, 1), (0, 1), (1, 1)];
+    const RING: [(isize, isize); 8] = [
+        (1, 0),
+        (1, -1),
+        (0, -1),
+        (-1, -1),
+        (-1, 0),
+        (-1, 1),
+        (0, 1),
+        (1, 1),
+    ];
     loop {
         let mut changed = false;
         let cells: Vec<(usize, usize)> = grid.iter_ones().collect();
@@ -178,7 +187,9 @@ fn thin_sequentially(grid: &mut BitGrid) {
             let empty = |k: usize| !x[k % 8];
             let yokoi: usize = [0, 2, 4, 6]
                 .iter()
-                .map(|&k| usize::from(empty(k)) - usize::from(empty(k) && empty(k + 1) && empty(k + 2)))
+                .map(|&k| {
+                    usize::from(empty(k)) - usize::from(empty(k) && empty(k + 1) && empty(k + 2))
+                })
                 .sum();
             if yokoi == 1 {
                 grid.set(col, row, false);

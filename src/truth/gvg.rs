@@ -62,7 +62,8 @@ impl World {
     /// The GVG of this world's static walls ([`World::wall_segments`]) on `frame`: free space is
     /// what no static solid or movable object (at time 0) covers.
     pub fn gvg(&self, frame: &RasterFrame, settings: &GvgSettings) -> Result<Graph, TruthError> {
-        let segments: Vec<[[f64; 2]; 2]> = self.wall_segments().iter().map(|s| [s.a, s.b]).collect();
+        let segments: Vec<[[f64; 2]; 2]> =
+            self.wall_segments().iter().map(|s| [s.a, s.b]).collect();
         gvg_of_segments(&segments, |p| !self.is_inside_solid(p), frame, settings)
     }
 }
@@ -84,7 +85,11 @@ fn quantize(segments: &[[[f64; 2]; 2]]) -> Result<Vec<[i32; 4]>, TruthError> {
         }
         if q[..2] != q[2..] {
             // One direction per segment, so reversed duplicates meet in the dedup.
-            lines.push(if (q[0], q[1]) <= (q[2], q[3]) { q } else { [q[2], q[3], q[0], q[1]] });
+            lines.push(if (q[0], q[1]) <= (q[2], q[3]) {
+                q
+            } else {
+                [q[2], q[3], q[0], q[1]]
+            });
         }
     }
     lines.sort_unstable();
@@ -106,7 +111,11 @@ fn merge_collinear(lines: Vec<[i32; 4]>) -> Vec<[i32; 4]> {
     }
     let far_end = |i: usize, p: (i32, i32)| {
         let [a, b] = ends(&lines[i]);
-        if a == p { b } else { a }
+        if a == p {
+            b
+        } else {
+            a
+        }
     };
     let is_joint = |p: (i32, i32), members: &[usize]| {
         let [s, t] = members else { return false };
@@ -134,7 +143,9 @@ fn merge_collinear(lines: Vec<[i32; 4]>) -> Vec<[i32; 4]> {
         for tip in &mut tips {
             let mut came_by = start;
             while joints.contains(tip) {
-                let Some(&next) = at[tip].iter().find(|&&j| j != came_by) else { break };
+                let Some(&next) = at[tip].iter().find(|&&j| j != came_by) else {
+                    break;
+                };
                 if used[next] {
                     break;
                 }
@@ -144,7 +155,11 @@ fn merge_collinear(lines: Vec<[i32; 4]>) -> Vec<[i32; 4]> {
             }
         }
         let [a, b] = tips;
-        out.push(if a <= b { [a.0, a.1, b.0, b.1] } else { [b.0, b.1, a.0, a.1] });
+        out.push(if a <= b {
+            [a.0, a.1, b.0, b.1]
+        } else {
+            [b.0, b.1, a.0, a.1]
+        });
     }
     out.sort_unstable();
     out
@@ -202,12 +217,15 @@ fn pieces_of(
         if !edge.is_primary() || exterior[v0] || exterior[v1] {
             continue;
         }
-        let (Some(own), Some(other)) = (site_of(edge.cell()?)?, site_of(diagram.edge_get_cell(twin)?)?)
-        else {
+        let (Some(own), Some(other)) = (
+            site_of(edge.cell()?)?,
+            site_of(diagram.edge_get_cell(twin)?)?,
+        ) else {
             continue;
         };
         let points = match (own, other) {
-            (Site::Point(focus), Site::Segment(a, b)) | (Site::Segment(a, b), Site::Point(focus))
+            (Site::Point(focus), Site::Segment(a, b))
+            | (Site::Segment(a, b), Site::Point(focus))
                 if edge.is_curved() =>
             {
                 parabola_arc(focus, a, b, p0, p1, settings.arc_tolerance_m())
@@ -237,7 +255,9 @@ fn pieces_of(
 fn middle(points: &[[f64; 2]]) -> [f64; 2] {
     let k = points.len() / 2;
     match (points.get(k.saturating_sub(1)), points.get(k)) {
-        (Some(a), Some(b)) if points.len() % 2 == 0 => [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0],
+        (Some(a), Some(b)) if points.len().is_multiple_of(2) => {
+            [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0]
+        }
         (_, Some(b)) => *b,
         _ => [f64::NAN, f64::NAN],
     }
@@ -248,7 +268,10 @@ fn middle(points: &[[f64; 2]]) -> [f64; 2] {
 /// sites, so the flood stays in the face it starts in.
 fn unbounded_face(
     diagram: &Diagram,
-    ends: &[(Option<boostvoronoi::prelude::VertexIndex>, Option<boostvoronoi::prelude::VertexIndex>)],
+    ends: &[(
+        Option<boostvoronoi::prelude::VertexIndex>,
+        Option<boostvoronoi::prelude::VertexIndex>,
+    )],
 ) -> Result<Vec<bool>, BvError> {
     let n = diagram.vertices().len();
     let mut out_edges: Vec<Vec<usize>> = vec![Vec::new(); n];

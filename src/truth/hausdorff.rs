@@ -86,7 +86,12 @@ impl<'a> SegmentIndex<'a> {
         for (i, s) in segments.iter().enumerate() {
             let (x0, x1) = (key(s[0][0].min(s[1][0])), key(s[0][0].max(s[1][0])));
             let (y0, y1) = (key(s[0][1].min(s[1][1])), key(s[0][1].max(s[1][1])));
-            bounds = [bounds[0].min(x0), bounds[1].min(y0), bounds[2].max(x1), bounds[3].max(y1)];
+            bounds = [
+                bounds[0].min(x0),
+                bounds[1].min(y0),
+                bounds[2].max(x1),
+                bounds[3].max(y1),
+            ];
             for x in x0..=x1 {
                 for y in y0..=y1 {
                     buckets.entry((x, y)).or_default().push(i);
@@ -108,11 +113,16 @@ impl<'a> SegmentIndex<'a> {
             (p[0] / self.bucket_m).floor() as i64,
             (p[1] / self.bucket_m).floor() as i64,
         );
-        let reach = [kx - self.bounds[0], ky - self.bounds[1], self.bounds[2] - kx, self.bounds[3] - ky]
-            .into_iter()
-            .map(i64::abs)
-            .max()
-            .unwrap_or(0);
+        let reach = [
+            kx - self.bounds[0],
+            ky - self.bounds[1],
+            self.bounds[2] - kx,
+            self.bounds[3] - ky,
+        ]
+        .into_iter()
+        .map(i64::abs)
+        .max()
+        .unwrap_or(0);
         let mut best = f64::INFINITY;
         for ring in 0..=reach {
             if ring > MAX_RING {

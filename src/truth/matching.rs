@@ -25,7 +25,9 @@ pub fn match_junctions(
 ) -> Result<JunctionMatch, TruthError> {
     let (ours, theirs) = (junctions(graph), junctions(reference));
     let position = |g: &Graph, ids: &[NodeId]| -> Vec<[f64; 2]> {
-        ids.iter().map(|n| g.nodes[n.0 as usize].position_m).collect()
+        ids.iter()
+            .map(|n| g.nodes[n.0 as usize].position_m)
+            .collect()
     };
     let pairs: Vec<(NodeId, NodeId, f64)> = greedy_match(
         &position(graph, &ours),
@@ -35,7 +37,13 @@ pub fn match_junctions(
     .into_iter()
     .map(|(a, b, d)| (ours[a], theirs[b], d))
     .collect();
-    let rate = |n: usize| if n == 0 { 1.0 } else { pairs.len() as f64 / n as f64 };
+    let rate = |n: usize| {
+        if n == 0 {
+            1.0
+        } else {
+            pairs.len() as f64 / n as f64
+        }
+    };
     Ok(JunctionMatch {
         precision: rate(ours.len()),
         recall: rate(theirs.len()),

@@ -56,7 +56,7 @@ pub(super) fn parabola_arc(
         n = [-n[0], -n[1]];
         h_f = -h_f;
     }
-    if !(length > 0.0) || h_f <= 1e-12 {
+    if length.is_nan() || length <= 0.0 || h_f <= 1e-12 {
         return vec![from, to];
     }
     let s_f = dot(rel(focus), u);

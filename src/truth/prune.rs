@@ -88,11 +88,17 @@ fn rebuild(graph: &Graph, removed_nodes: &[bool], removed_edges: &[bool]) -> Gra
         .zip(removed_nodes)
         .map(|(n, &gone)| (!gone).then(|| n.clone()))
         .collect();
-    for v in 0..nodes.len() {
-        let Some(node) = nodes[v].clone() else { continue };
+    for slot in nodes.iter_mut() {
+        let Some(node) = slot.clone() else {
+            continue;
+        };
         let id = node.id;
         let around: Vec<usize> = (0..edges.len())
-            .filter(|&e| edges[e].as_ref().is_some_and(|e| e.from == id || e.to == id))
+            .filter(|&e| {
+                edges[e]
+                    .as_ref()
+                    .is_some_and(|e| e.from == id || e.to == id)
+            })
             .collect();
         let degree: usize = around
             .iter()
@@ -103,10 +109,12 @@ fn rebuild(graph: &Graph, removed_nodes: &[bool], removed_edges: &[bool]) -> Gra
             continue;
         }
         if let [e1, e2] = around[..] {
-            let (Some(a), Some(b)) = (edges[e1].take(), edges[e2].take()) else { continue };
+            let (Some(a), Some(b)) = (edges[e1].take(), edges[e2].take()) else {
+                continue;
+            };
             edges[e1] = Some(join(&node, a, b));
-            nodes[v] = None;
-        } else if let Some(n) = nodes[v].as_mut() {
+            *slot = None;
+        } else if let Some(n) = slot.as_mut() {
             n.kind = NodeKind::Ring; // its one edge is a self-loop
         }
     }
@@ -164,7 +172,10 @@ fn compact(graph: &Graph, nodes: Vec<Option<Node>>, edges: Vec<Option<Edge>>) ->
         .into_iter()
         .flatten()
         .map(|mut e| {
-            (e.from, e.to) = (NodeId(new_id[e.from.0 as usize]), NodeId(new_id[e.to.0 as usize]));
+            (e.from, e.to) = (
+                NodeId(new_id[e.from.0 as usize]),
+                NodeId(new_id[e.to.0 as usize]),
+            );
             if e.from > e.to {
                 std::mem::swap(&mut e.from, &mut e.to);
                 e.cells.reverse();

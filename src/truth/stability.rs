@@ -57,7 +57,10 @@ pub fn stability(steps: &[StabilityStep], tolerance_m: f64) -> Result<Stability,
         let (before, after) = (&pair[0], &pair[1]);
         let mut counts = (0, 0);
         for junction in [false, true] {
-            let (a, b) = (topological(before.graph, junction), topological(after.graph, junction));
+            let (a, b) = (
+                topological(before.graph, junction),
+                topological(after.graph, junction),
+            );
             let matched = greedy_match(&a, &b, tolerance_m)?;
             let (mut seen_a, mut seen_b) = (vec![false; a.len()], vec![false; b.len()]);
             for &(i, j, _) in &matched {

@@ -80,9 +80,11 @@ pub fn loop_around_object(
     world: &World,
     name: &str,
 ) -> Result<Option<LoopAround>, TruthError> {
-    let outline = world.object_outline(name).ok_or_else(|| TruthError::NoObject {
-        name: name.to_string(),
-    })?;
+    let outline = world
+        .object_outline(name)
+        .ok_or_else(|| TruthError::NoObject {
+            name: name.to_string(),
+        })?;
     // Solid lies on the left of each outline segment: probe just left of a segment's middle.
     let inside = outline
         .iter()
@@ -106,7 +108,10 @@ fn swept_angle(points: &[[f64; 2]], p: [f64; 2]) -> f64 {
     points
         .windows(2)
         .map(|w| {
-            let (a, b) = ([w[0][0] - p[0], w[0][1] - p[1]], [w[1][0] - p[0], w[1][1] - p[1]]);
+            let (a, b) = (
+                [w[0][0] - p[0], w[0][1] - p[1]],
+                [w[1][0] - p[0], w[1][1] - p[1]],
+            );
             (a[0] * b[1] - a[1] * b[0]).atan2(a[0] * b[0] + a[1] * b[1])
         })
         .sum()

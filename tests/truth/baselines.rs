@@ -23,7 +23,11 @@ fn gvg_of_a_rectangular_room_runs_into_its_four_corners() {
         .map(|&e| {
             let edge = &g.edges[e.0 as usize];
             let (a, b) = (&g.nodes[edge.from.0 as usize], &g.nodes[edge.to.0 as usize]);
-            if a.clearance_m < b.clearance_m { a.position_m } else { b.position_m }
+            if a.clearance_m < b.clearance_m {
+                a.position_m
+            } else {
+                b.position_m
+            }
         })
         .collect();
     corners.sort_by(|p, q| p.partial_cmp(q).unwrap());
@@ -52,20 +56,32 @@ fn corridor_with_indent(depth_m: f64) -> thinmap::world::World {
 fn gvg_grows_weak_and_indent_meet_points_at_a_shallow_indent_and_pruning_removes_them() {
     let frame = frame_over(-0.2, -0.2, 10.2, 2.6);
     let settings = ClaimSettings::default();
-    let plain = corridor_with_indent(0.0).gvg(&frame, &GvgSettings::default()).unwrap();
-    let indented = corridor_with_indent(0.2).gvg(&frame, &GvgSettings::default()).unwrap();
+    let plain = corridor_with_indent(0.0)
+        .gvg(&frame, &GvgSettings::default())
+        .unwrap();
+    let indented = corridor_with_indent(0.2)
+        .gvg(&frame, &GvgSettings::default())
+        .unwrap();
     let counts = |g| ClaimCounts::of(g, &settings, None).unwrap();
     let (a, b) = (counts(&plain), counts(&indented));
-    eprintln!("{a:?}\n{b:?}");
     // Without the indent: the corridor's two ends, each two corners and a weak meet point.
-    assert_eq!((a.boundary_edges, a.weak_meet_points, a.indent_meet_points), (4, 2, 0));
+    assert_eq!(
+        (a.boundary_edges, a.weak_meet_points, a.indent_meet_points),
+        (4, 2, 0)
+    );
     // The indent adds two corners whose edges meet in a weak meet point in the indent's mouth,
     // hung off a new junction on the spine: both are indent meet points.
-    assert_eq!((b.boundary_edges, b.weak_meet_points, b.indent_meet_points), (6, 3, 2));
+    assert_eq!(
+        (b.boundary_edges, b.weak_meet_points, b.indent_meet_points),
+        (6, 3, 2)
+    );
     assert_eq!(b.junctions, 4);
     let pruned = prune_indent_branches(&indented, &settings, None).unwrap();
     let c = counts(&pruned);
-    assert_eq!((c.boundary_edges, c.weak_meet_points, c.indent_meet_points), (4, 2, 0));
+    assert_eq!(
+        (c.boundary_edges, c.weak_meet_points, c.indent_meet_points),
+        (4, 2, 0)
+    );
     assert_eq!(c.junctions, 2);
 }
 
@@ -83,7 +99,9 @@ fn gvg_loops_around_a_box_in_a_room() {
     let frame = frame_over(-0.2, -0.2, 6.2, 4.2);
     let g = world.gvg(&frame, &GvgSettings::default()).unwrap();
     assert_eq!(g.cycle_rank(), 1);
-    let around = loop_around_object(&g, &world, "O").unwrap().expect("a loop around O");
+    let around = loop_around_object(&g, &world, "O")
+        .unwrap()
+        .expect("a loop around O");
     assert_eq!(around.winding.abs(), 1);
     assert_eq!(loop_around(&g, [0.3, 0.3]), None);
     assert!(matches!(
@@ -112,7 +130,10 @@ fn gvg_refuses_coordinates_it_cannot_represent() {
         &GvgSettings::default(),
     )
     .unwrap_err();
-    assert!(matches!(err, TruthError::Coordinate { segment: 0, .. }), "{err}");
+    assert!(
+        matches!(err, TruthError::Coordinate { segment: 0, .. }),
+        "{err}"
+    );
 }
 
 #[test]

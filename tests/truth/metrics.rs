@@ -3,9 +3,9 @@
 use thinmap::thinning::BitGrid;
 use thinmap::topology::{extract_graph, ClearanceMap, Graph, NodeKind};
 use thinmap::truth::{
-    boundary_edges, frontier_end_points, hausdorff_m, indent_meet_points, junctions,
-    loop_around, match_junctions, min_clearance_m, prune_indent_branches, stability,
-    weak_meet_points, ClaimCounts, ClaimSettings, ClaimSpec, StabilityStep, TruthError,
+    boundary_edges, frontier_end_points, hausdorff_m, indent_meet_points, junctions, loop_around,
+    match_junctions, min_clearance_m, prune_indent_branches, stability, weak_meet_points,
+    ClaimCounts, ClaimSettings, ClaimSpec, StabilityStep, TruthError,
 };
 
 use super::{frame_of, CELL_M};
@@ -122,7 +122,9 @@ fn a_weak_meet_point_is_made_by_boundary_edges() {
 /// A corridor 41 cells long with its spine on row 2 and a stub of `stub` cells down from the
 /// middle, in a box `height` cells high.
 fn corridor_with_stub(stub: usize, height: usize) -> Art {
-    walled(41, height, |c, r| (r == 2 && c > 0 && c < 40) || (c == 20 && r > 2 && r <= 2 + stub))
+    walled(41, height, |c, r| {
+        (r == 2 && c > 0 && c < 40) || (c == 20 && r > 2 && r <= 2 + stub)
+    })
 }
 
 #[test]
@@ -145,7 +147,12 @@ fn frontier_end_points_touch_unknown_space() {
         #.......#
         #########
     ");
-    assert_eq!(frontier_end_points(&a.graph, Some(&a.unknown)).unwrap().len(), 1);
+    assert_eq!(
+        frontier_end_points(&a.graph, Some(&a.unknown))
+            .unwrap()
+            .len(),
+        1
+    );
     assert!(frontier_end_points(&a.graph, None).unwrap().is_empty());
     let b = art("
         #########
@@ -154,7 +161,9 @@ fn frontier_end_points_touch_unknown_space() {
         #.......#
         #########
     ");
-    assert!(frontier_end_points(&b.graph, Some(&b.unknown)).unwrap().is_empty());
+    assert!(frontier_end_points(&b.graph, Some(&b.unknown))
+        .unwrap()
+        .is_empty());
     let wrong = BitGrid::new(3, 3);
     assert!(matches!(
         frontier_end_points(&b.graph, Some(&wrong)),
@@ -177,7 +186,10 @@ const RING: &str = "
 fn cycles_count_holes() {
     let ring = art(RING);
     let counts = ClaimCounts::of(&ring.graph, &defaults(), None).unwrap();
-    assert_eq!((counts.cycles, counts.junctions, counts.boundary_edges), (1, 0, 0));
+    assert_eq!(
+        (counts.cycles, counts.junctions, counts.boundary_edges),
+        (1, 0, 0)
+    );
     let line = art("
         #######
         #.....#
@@ -185,7 +197,12 @@ fn cycles_count_holes() {
         #.....#
         #######
     ");
-    assert_eq!(ClaimCounts::of(&line.graph, &defaults(), None).unwrap().cycles, 0);
+    assert_eq!(
+        ClaimCounts::of(&line.graph, &defaults(), None)
+            .unwrap()
+            .cycles,
+        0
+    );
 }
 
 #[test]
@@ -240,7 +257,10 @@ const T_SHIFTED: &str = "
 fn junction_matching_finds_junctions_within_the_tolerance() {
     let (t, shifted) = (art(T), art(T_SHIFTED));
     let same = match_junctions(&t.graph, &t.graph, 0.01).unwrap();
-    assert_eq!((same.precision, same.recall, same.pairs.len()), (1.0, 1.0, 1));
+    assert_eq!(
+        (same.precision, same.recall, same.pairs.len()),
+        (1.0, 1.0, 1)
+    );
     // Two cells (0.1 m) away: missed at 0.05 m, found at 0.15 m.
     let near = match_junctions(&shifted.graph, &t.graph, 0.05).unwrap();
     assert_eq!((near.precision, near.recall), (0.0, 0.0));
@@ -263,7 +283,10 @@ fn hausdorff_is_zero_on_itself_and_the_shift_on_a_shifted_copy() {
         #.#
         ###
     ");
-    assert_eq!(hausdorff_m(&t.graph, &empty.graph, 0.01).unwrap().a_to_b_m, f64::INFINITY);
+    assert_eq!(
+        hausdorff_m(&t.graph, &empty.graph, 0.01).unwrap().a_to_b_m,
+        f64::INFINITY
+    );
 }
 
 #[test]
@@ -280,23 +303,37 @@ fn stability_counts_flicker_in_known_space_only() {
         ###############
     ");
     let steady = [t.graph.clone(), t.graph.clone(), t.graph.clone()];
-    let steps: Vec<StabilityStep> =
-        steady.iter().map(|graph| StabilityStep { graph, known: None }).collect();
+    let steps: Vec<StabilityStep> = steady
+        .iter()
+        .map(|graph| StabilityStep { graph, known: None })
+        .collect();
     assert_eq!(stability(&steps, 0.05).unwrap().flicker(), 0);
     // T → bar → T: the junction and the stem's end vanish (the bar's ends stay), then return.
     let flicker = [t.graph.clone(), bar.graph.clone(), t.graph.clone()];
-    let steps: Vec<StabilityStep> =
-        flicker.iter().map(|graph| StabilityStep { graph, known: None }).collect();
+    let steps: Vec<StabilityStep> = flicker
+        .iter()
+        .map(|graph| StabilityStep { graph, known: None })
+        .collect();
     let s = stability(&steps, 0.05).unwrap();
     assert_eq!(s.per_step, vec![(0, 0), (0, 2), (2, 0)]);
     // The stem's area not yet known at the bar's step: its nodes appearing is not flicker.
     let unseen = BitGrid::from_fn(15, 8, |_, r| r < 3);
     let steps = [
-        StabilityStep { graph: &bar.graph, known: Some(&unseen) },
-        StabilityStep { graph: &t.graph, known: None },
+        StabilityStep {
+            graph: &bar.graph,
+            known: Some(&unseen),
+        },
+        StabilityStep {
+            graph: &t.graph,
+            known: None,
+        },
     ];
     let s = stability(&steps, 0.05).unwrap();
-    assert_eq!(s.per_step, vec![(0, 0), (1, 0)], "only the junction on the known bar");
+    assert_eq!(
+        s.per_step,
+        vec![(0, 0), (1, 0)],
+        "only the junction on the known bar"
+    );
 }
 
 #[test]
@@ -312,7 +349,10 @@ fn pruning_removes_indent_branches_and_nothing_else() {
     assert!((pruned.edges[0].length_m - 38.0 * CELL_M).abs() < 1e-9);
     // A long branch stays.
     let long = corridor_with_stub(14, 20);
-    assert_eq!(prune_indent_branches(&long.graph, &defaults(), None).unwrap(), long.graph);
+    assert_eq!(
+        prune_indent_branches(&long.graph, &defaults(), None).unwrap(),
+        long.graph
+    );
     // A frontier end is an exit, not an indent: it stays.
     let mut picture = String::new();
     for row in 0..22 {
@@ -364,7 +404,12 @@ fn settings_name_the_field_out_of_bounds() {
     assert!(parsed.is_err(), "unknown fields are refused");
     let counts = ClaimCounts::default();
     let json = serde_json::to_value(counts).unwrap();
-    let keys: Vec<&str> = json.as_object().unwrap().keys().map(String::as_str).collect();
+    let keys: Vec<&str> = json
+        .as_object()
+        .unwrap()
+        .keys()
+        .map(String::as_str)
+        .collect();
     assert_eq!(
         keys,
         [
