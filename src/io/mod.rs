@@ -1,6 +1,7 @@
 //! Files in and out: PGM images, map_server maps, graph JSON, and writing outputs safely.
 
 mod atomic;
+pub mod carmen;
 pub mod graph_json;
 pub mod map_server;
 pub mod pgm;
