@@ -60,11 +60,13 @@ pub fn gvg_of_segments(
 
 impl World {
     /// The GVG of this world's static walls ([`World::wall_segments`]) on `frame`: free space is
-    /// what no static solid or movable object (at time 0) covers.
+    /// what no static solid covers. Movable objects are neither walls nor solids here, as
+    /// `wall_segments` leaves them out; a GVG of the world at some time would add their outlines.
     pub fn gvg(&self, frame: &RasterFrame, settings: &GvgSettings) -> Result<Graph, TruthError> {
         let segments: Vec<[[f64; 2]; 2]> =
             self.wall_segments().iter().map(|s| [s.a, s.b]).collect();
-        gvg_of_segments(&segments, |p| !self.is_inside_solid(p), frame, settings)
+        let is_free = |p| !self.solids.iter().any(|s| s.contains(p));
+        gvg_of_segments(&segments, is_free, frame, settings)
     }
 }
 
