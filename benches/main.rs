@@ -11,6 +11,7 @@ mod render;
 mod sim;
 mod thinning;
 mod topology;
+mod truth;
 
 criterion_group!(
     benches,
@@ -21,6 +22,7 @@ criterion_group!(
     features::benches,
     carmen::benches,
     mapping::benches,
-    render::benches
+    render::benches,
+    truth::benches
 );
 criterion_main!(benches);

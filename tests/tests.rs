@@ -10,3 +10,4 @@ mod run;
 mod sim;
 mod thinning;
 mod topology;
+mod truth;
