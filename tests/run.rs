@@ -80,6 +80,24 @@ fn run_writes_a_report_and_a_graph_and_passes_its_checks() {
     assert_eq!(report["passed"], Value::Bool(true));
     assert_eq!(report["graph"]["cycles"], 1, "the loop around O");
     assert_eq!(report["incremental_vs_batch"]["cycle_rank_equal"], true);
+    for graph in ["thinning", "pruned", "gvg", "grid_gvd"] {
+        for key in [
+            "boundary_edges",
+            "weak_meet_points",
+            "indent_meet_points",
+            "frontier_end_points",
+            "junctions",
+            "cycles",
+        ] {
+            assert!(
+                report["claims"][graph][key].is_u64(),
+                "claims.{graph}.{key}"
+            );
+        }
+    }
+    // The GVG of the room around "O": a bisector into each of the room's four corners.
+    assert!(report["claims"]["gvg"]["boundary_edges"].as_u64() >= Some(4));
+    assert_eq!(report["claims"]["gvg"]["cycles"], 1);
     let graph = read_json(&dir.join("graph.json"));
     let ids: Vec<u64> = graph["nodes"]
         .as_array()
@@ -130,7 +148,7 @@ fn a_failing_check_exits_one_after_running_every_check() {
     let scenario = dir.path().join("fail.ron");
     let text = std::fs::read_to_string(clean_scenario()).unwrap()
         .replace("\"../../../worlds/occlusion.ron\"", &format!("{:?}", repo("worlds/occlusion.ron")))
-        .replace("(metric: cycle_rank, bound: Equal(1)),", "(metric: junctions, bound: AtLeast(1000)), (metric: cycle_rank, bound: Equal(1)), (metric: boundary_edges, graph: gvg, bound: AtLeast(4)),");
+        .replace("(metric: cycle_rank, bound: Equal(1)),", "(metric: junctions, bound: AtLeast(1000)), (metric: cycle_rank, bound: Equal(1)), (metric: boundary_edges, graph: gvg, bound: AtLeast(4)), (metric: scans_to_follow_change, bound: AtMost(10)), (metric: loop_around, graph: pruned, object: \"O\", bound: Equal(1)),");
     std::fs::write(&scenario, text).unwrap();
     let out = dir.path().join("o");
     let result = thinmap(&[
@@ -144,18 +162,21 @@ fn a_failing_check_exits_one_after_running_every_check() {
     assert!(stdout.contains("FAIL"), "{stdout}");
     let report = read_json(&out.join("report.json"));
     let checks = report["checks"].as_array().unwrap();
-    assert_eq!(checks.len(), 4, "every check runs");
+    assert_eq!(checks.len(), 6, "every check runs");
     assert_eq!(report["passed"], false);
     let passed: Vec<bool> = checks
         .iter()
         .map(|c| c["passed"].as_bool().unwrap())
         .collect();
-    assert_eq!(passed, [false, true, false, true]);
+    assert_eq!(passed, [false, true, true, false, true, true]);
+    assert_eq!(checks[2]["graph"], "gvg");
+    assert_eq!(checks[2]["measured"], 4.0, "the room's four corners");
     assert_eq!(
-        checks[2]["measured"],
+        checks[3]["measured"],
         Value::Null,
-        "a metric the run cannot measure fails, unmeasured"
+        "a metric the run cannot measure (no object moves) fails, unmeasured"
     );
+    assert_eq!(checks[4]["name"], "loop_around(O)");
 }
 
 #[test]
@@ -206,6 +227,29 @@ fn bad_shift_and_bad_checks_exit_two() {
         stderr.contains("bad.ron") && stderr.contains("`object` is required"),
         "{stderr}"
     );
+    for (text, expected) in [
+        (
+            "(world: \"w.ron\", checks: [(metric: loop_around, object: \"P\", bound: Equal(1))])",
+            "names object \"P\", which the world does not have",
+        ),
+        (
+            "(world: \"w.ron\", claims: (indent_tolerance_m: -1))",
+            "indent_tolerance_m",
+        ),
+        (
+            "(world: \"w.ron\", gvg: (arc_tolerance_m: 0))",
+            "arc_tolerance_m",
+        ),
+    ] {
+        std::fs::write(&scenario, text).unwrap();
+        let result = thinmap(&["run", scenario.to_str().unwrap()]);
+        let stderr = String::from_utf8_lossy(&result.stderr);
+        assert_eq!(result.status.code(), Some(2), "{stderr}");
+        assert!(
+            stderr.contains("bad.ron") && stderr.contains(expected),
+            "{text}: {stderr}"
+        );
+    }
 }
 
 /// Shifting the world moves the graph with it: same counts, junctions within 0.3 m.

@@ -5,6 +5,7 @@ use crate::features::FeatureSettingsError;
 use crate::io::map_server::MapServerError;
 use crate::mapping::MappingSettingsError;
 use crate::sim::{SettingsError, SimError};
+use crate::truth::TruthError;
 use crate::world::WorldError;
 
 /// Why a scenario could not be loaded or started. Every variant names the scenario file; the
@@ -49,8 +50,20 @@ pub enum ScenarioError {
         path: PathBuf,
         source: FeatureSettingsError,
     },
+    #[error("{}: `{section}`", path.display())]
+    Truth {
+        path: PathBuf,
+        section: &'static str,
+        source: TruthError,
+    },
     #[error("{}: `checks`", path.display())]
     Check { path: PathBuf, source: CheckError },
+    #[error("{}: `checks`: check {index} names object {name:?}, which the world does not have", path.display())]
+    NoObject {
+        path: PathBuf,
+        index: usize,
+        name: String,
+    },
     #[error("{}: `start`", path.display())]
     Start { path: PathBuf, source: SimError },
 }

@@ -3,6 +3,7 @@
 
 pub mod check;
 mod error;
+mod graphs;
 mod report;
 mod runner;
 mod setup;
@@ -10,7 +11,8 @@ mod spec;
 
 pub use check::{Check, CheckOutcome, GraphKind};
 pub use error::ScenarioError;
-pub use report::{Report, RunFacts, Timing};
-pub use runner::{batch_graph, run_scenario, RunOptions, RunOutput};
+pub use graphs::{Claims, RunGraphs};
+pub use report::{Report, RunFacts, StabilityReport, Timing};
+pub use runner::{batch_graph, batch_graph_of, full_raster, run_scenario, RunOptions, RunOutput};
 pub use setup::{ron_options, Scenario};
 pub use spec::{PoseSourceSpec, ScenarioSpec, StartSpec};

@@ -3,6 +3,7 @@
 use serde::Serialize;
 
 use super::check::CheckOutcome;
+use super::graphs::Claims;
 use crate::mapping::{GraphSummary, IncrementalVsBatch, MemoryReport};
 
 /// The whole report, in the order it is written.
@@ -18,7 +19,21 @@ pub struct Report {
     pub memory: MemoryReport,
     pub incremental_vs_batch: IncrementalVsBatch,
     pub graph: GraphSummary,
+    /// Claim counts of the thinning graph, the pruned one and both baselines (null when nothing
+    /// was mapped).
+    pub claims: Option<Claims>,
+    pub stability: StabilityReport,
     pub run: RunFacts,
+}
+
+/// Topological stability: node appearances and disappearances in space already known, between
+/// snapshots of the global graph taken every `snapshot_every_scans` scans.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct StabilityReport {
+    pub snapshot_every_scans: usize,
+    pub snapshots: usize,
+    pub appearances: usize,
+    pub disappearances: usize,
 }
 
 #[derive(Clone, Copy, Debug, Serialize)]

@@ -2,14 +2,16 @@
 
 use std::time::Instant;
 
-use super::check::Metric;
-use super::report::{Report, RunFacts, Timing};
+use super::check::{Check, Metric};
+use super::graphs::{known_on, RunGraphs};
+use super::report::{Report, RunFacts, StabilityReport, Timing};
 use super::{PoseSourceSpec, Scenario, ScenarioError};
-use crate::grid::{CellIndex, CellRect, OccupancyGrid};
+use crate::grid::{CellIndex, CellRect, LocalRaster, OccupancyGrid};
 use crate::mapping::{GraphSummary, IncrementalVsBatch, Mapper, ScanTiming};
 use crate::sim::SimEvent;
-use crate::thinning::Thinner;
+use crate::thinning::{BitGrid, Thinner};
 use crate::topology::{extract_graph, ClearanceMap, Graph};
+use crate::truth::{loop_around_object, stability, StabilityStep};
 
 /// How a run differs from its scenario file.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -26,6 +28,10 @@ pub struct RunOutput {
     pub node_ids: Vec<u32>,
     /// Thinning of the final full grid, once.
     pub batch: Graph,
+    /// The graphs measured side by side; `None` when nothing was mapped.
+    pub graphs: Option<RunGraphs>,
+    /// The final grid with every window (no eviction); `None` when nothing was mapped.
+    pub raster: Option<LocalRaster>,
 }
 
 /// Runs a scenario to its end. Errors are the scenario's (a start pose in collision).
@@ -53,6 +59,9 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
     let mut full_config = scenario.mapping.grid.clone();
     full_config.evict_far_windows = false;
     let mut full_grid = OccupancyGrid::new(full_config);
+    let every = scenario.spec.snapshot_every_scans;
+    let mut snapshots: Vec<(Graph, Option<BitGrid>)> = Vec::new();
+    let mut scans = 0usize;
     for event in sim.by_ref() {
         let SimEvent::Scan { frame, .. } = event else {
             continue;
@@ -63,15 +72,61 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         };
         mapper.process(&frame, world_from_robot);
         full_grid.insert_scan(&world_from_robot, &frame.scan);
+        scans += 1;
+        if every > 0 && scans.is_multiple_of(every) {
+            let graph = mapper.graph();
+            let known = known_on(mapper.grid(), &graph.frame);
+            snapshots.push((graph, known));
+        }
     }
     let stats = sim.stats().clone();
 
     let (graph, node_ids) = mapper.graph_with_ids();
-    let batch = batch_graph(&full_grid);
+    let raster = full_raster(&full_grid);
+    let batch = raster
+        .as_ref()
+        .map_or_else(|| batch_graph(&full_grid), batch_graph_of);
     let scan_timing = ScanTiming::of(mapper.scan_times());
     let memory = mapper.memory();
     let incremental_vs_batch = IncrementalVsBatch::compare(&graph, &batch);
     let summary = GraphSummary::of(&graph);
+    let truth_error = |source| ScenarioError::Truth {
+        path: scenario.path.clone(),
+        section: "claims",
+        source,
+    };
+    let graphs = match &raster {
+        Some(raster) => Some(
+            RunGraphs::new(
+                graph.clone(),
+                &full_grid,
+                raster,
+                world,
+                &scenario.claims,
+                &scenario.gvg,
+            )
+            .map_err(truth_error)?,
+        ),
+        None => None,
+    };
+    let claims = match &graphs {
+        Some(g) => Some(g.claims(&scenario.claims).map_err(truth_error)?),
+        None => None,
+    };
+    let steps: Vec<StabilityStep> = snapshots
+        .iter()
+        .map(|(graph, known)| StabilityStep {
+            graph,
+            known: known.as_ref(),
+        })
+        .collect();
+    let stability = stability(&steps, scenario.spec.stability_tolerance_m).map_err(truth_error)?;
+    let stability = StabilityReport {
+        snapshot_every_scans: every,
+        snapshots: snapshots.len(),
+        appearances: stability.appearances,
+        disappearances: stability.disappearances,
+    };
     let timing = Timing {
         scans: scan_timing.scans,
         per_scan_ms_p50: scan_timing.per_scan_ms_p50,
@@ -80,17 +135,39 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         wall_time_s: started.elapsed().as_secs_f64(),
     };
 
-    let measure = |metric: Metric| -> Option<f64> {
-        Some(match metric {
-            Metric::Junctions => summary.junctions as f64,
-            Metric::EndPoints => summary.end_points as f64,
-            Metric::Cycles | Metric::CycleRank => summary.cycles as f64,
+    let measure = |check: &Check| -> Option<f64> {
+        let count = |n: usize| Some(n as f64);
+        if let Some(kind) = check.graph {
+            let claim = claims.as_ref()?.get(kind)?;
+            let graph = graphs.as_ref()?.get(kind)?;
+            return match check.metric {
+                Metric::BoundaryEdges => count(claim.boundary_edges),
+                Metric::WeakMeetPoints => count(claim.weak_meet_points),
+                Metric::IndentMeetPoints => count(claim.indent_meet_points),
+                Metric::FrontierEndPoints => count(claim.frontier_end_points),
+                Metric::Junctions => count(claim.junctions),
+                Metric::EndPoints => count(graph.degrees().iter().filter(|&&d| d == 1).count()),
+                Metric::Cycles | Metric::CycleRank => count(claim.cycles),
+                Metric::LoopAround => {
+                    let name = check.object.as_deref()?;
+                    let around = loop_around_object(graph, world, name).ok()?;
+                    Some(f64::from(u8::from(around.is_some())))
+                }
+                _ => None,
+            };
+        }
+        Some(match check.metric {
             Metric::HausdorffToBatchM => incremental_vs_batch.hausdorff_m,
-            Metric::CycleRankEqualsBatch => f64::from(u8::from(incremental_vs_batch.cycle_rank_equal)),
+            Metric::CycleRankEqualsBatch => {
+                f64::from(u8::from(incremental_vs_batch.cycle_rank_equal))
+            }
             Metric::PerScanMsP50 => timing.per_scan_ms_p50,
             Metric::PerScanMsP99 => timing.per_scan_ms_p99,
             Metric::TopologyToGridRatio if memory.grid_bytes_full > 0 => {
                 memory.topology_bytes as f64 / memory.grid_bytes_full as f64
+            }
+            Metric::Flicker if stability.snapshots > 1 => {
+                (stability.appearances + stability.disappearances) as f64
             }
             _ => return None,
         })
@@ -98,11 +175,7 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
     let checks: Vec<_> = scenario
         .checks
         .iter()
-        .map(|check| {
-            // Graph metrics measured so far are of the thinning graph only.
-            let on_thinning = check.graph.is_none_or(|g| g == super::GraphKind::Thinning);
-            check.judge(on_thinning.then(|| measure(check.metric)).flatten())
-        })
+        .map(|check| check.judge(measure(check)))
         .collect();
 
     let report = Report {
@@ -114,6 +187,8 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         memory,
         incremental_vs_batch,
         graph: summary,
+        claims,
+        stability,
         run: RunFacts {
             pose_source: match scenario.spec.pose_source {
                 PoseSourceSpec::Truth => "truth",
@@ -129,11 +204,14 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         graph,
         node_ids,
         batch,
+        graphs,
+        raster,
     })
 }
 
-/// Thins the free space of every window of `grid` at once and extracts its graph.
-pub fn batch_graph(grid: &OccupancyGrid) -> Graph {
+/// The free and occupied cells of every window of `grid` that holds its cells, as one raster;
+/// `None` while the grid is empty.
+pub fn full_raster(grid: &OccupancyGrid) -> Option<LocalRaster> {
     let geometry = grid.geometry();
     let n = geometry.window_cells() as i64;
     let mut bounds: Option<CellRect> = None;
@@ -143,25 +221,31 @@ pub fn batch_graph(grid: &OccupancyGrid) -> Graph {
         rect.include(first);
         rect.include(CellIndex::new(first.x + n - 1, first.y + n - 1));
     }
-    let empty = || Graph {
-        frame: crate::geom::RasterFrame {
-            width: 0,
-            height: 0,
-            resolution_m: geometry.cell_m(),
-            origin_m: [0.0, 0.0],
-        },
-        nodes: Vec::new(),
-        edges: Vec::new(),
-    };
-    let Some(bounds) = bounds else {
-        return empty();
-    };
     // Windows are bounded by the world's extent limit, so the region fits MAX_RASTER_CELLS.
-    let Ok(raster) = grid.region(bounds.min, bounds.max) else {
-        return empty();
-    };
+    grid.region(bounds?.min, bounds?.max).ok()
+}
+
+/// Thins the free space of a raster at once and extracts its graph.
+pub fn batch_graph_of(raster: &LocalRaster) -> Graph {
     let mut skeleton = raster.free.clone();
     Thinner::new().thin_in_place(&mut skeleton);
-    let clearance = ClearanceMap::from_obstacles(&raster.occupied, geometry.cell_m());
+    let clearance = ClearanceMap::from_obstacles(&raster.occupied, raster.frame.resolution_m);
     extract_graph(&skeleton, &raster.frame, &clearance)
+}
+
+/// Thins the free space of every window of `grid` at once and extracts its graph.
+pub fn batch_graph(grid: &OccupancyGrid) -> Graph {
+    match full_raster(grid) {
+        Some(raster) => batch_graph_of(&raster),
+        None => Graph {
+            frame: crate::geom::RasterFrame {
+                width: 0,
+                height: 0,
+                resolution_m: grid.geometry().cell_m(),
+                origin_m: [0.0, 0.0],
+            },
+            nodes: Vec::new(),
+            edges: Vec::new(),
+        },
+    }
 }

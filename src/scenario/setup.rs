@@ -8,6 +8,7 @@ use crate::io::map_server::load_map_server;
 use crate::mapping::MappingConfig;
 use crate::sim::settings::in_range;
 use crate::sim::{DriveScript, Laser, Odometry, Robot, SettingsError, SimConfig, Simulation};
+use crate::truth::{ClaimSettings, GvgSettings, TruthError};
 use crate::world::{syntax_message, World};
 
 /// A loaded scenario: its spec (for the sections later stages read), its world and the
@@ -20,6 +21,8 @@ pub struct Scenario {
     pub config: SimConfig,
     pub mapping: MappingConfig,
     pub features: FeatureParams,
+    pub claims: ClaimSettings,
+    pub gvg: GvgSettings,
     pub checks: Vec<Check>,
 }
 
@@ -71,6 +74,13 @@ impl Scenario {
             dt_s: in_range("physics_dt_s", spec.physics_dt_s, 1e-4, 0.1).map_err(setting)?,
             seed: spec.seed,
         };
+        in_range(
+            "stability_tolerance_m",
+            spec.stability_tolerance_m,
+            1e-3,
+            100.0,
+        )
+        .map_err(setting)?;
         if spec.world.is_empty() {
             return Err(ScenarioError::NoWorld {
                 path: path.to_owned(),
@@ -97,7 +107,27 @@ impl Scenario {
                 path: path.to_owned(),
                 source,
             })?;
+        let truth = |section| {
+            move |source: TruthError| ScenarioError::Truth {
+                path: path.to_owned(),
+                section,
+                source,
+            }
+        };
+        let claims = ClaimSettings::try_from(spec.claims.clone()).map_err(truth("claims"))?;
+        let gvg = GvgSettings::try_from(spec.gvg.clone()).map_err(truth("gvg"))?;
         let world = load_world(path, &spec.world)?;
+        for (index, check) in checks.iter().enumerate() {
+            if let Some(name) = &check.object {
+                if world.object_outline(name).is_none() {
+                    return Err(ScenarioError::NoObject {
+                        path: path.to_owned(),
+                        index,
+                        name: name.clone(),
+                    });
+                }
+            }
+        }
         Ok(Scenario {
             path: path.to_owned(),
             spec,
@@ -105,6 +135,8 @@ impl Scenario {
             config,
             mapping,
             features,
+            claims,
+            gvg,
             checks,
         })
     }

@@ -4,6 +4,7 @@ use super::check::CheckSpec;
 use crate::features::FeatureSettings;
 use crate::mapping::MappingSettings;
 use crate::sim::{DriveSpec, LaserSpec, OdometrySpec, RobotSpec};
+use crate::truth::{ClaimSpec, GvgSpec};
 
 /// A scenario file (`scenarios/*.ron`). Every field has a default; add sections as fields.
 #[derive(Clone, Debug, Deserialize)]
@@ -34,6 +35,15 @@ pub struct ScenarioSpec {
     pub mapping: MappingSettings,
     /// Line and corner extraction thresholds (default: see `FeatureSettings`).
     pub features: FeatureSettings,
+    /// The tolerances of the claim metrics, δ and τ (default: see `ClaimSpec`).
+    pub claims: ClaimSpec,
+    /// How the GVG baseline of the true walls is drawn (default: see `GvgSpec`).
+    pub gvg: GvgSpec,
+    /// Scans between the snapshots of the global graph that stability (flicker) is measured on;
+    /// 0 takes none (default: 10).
+    pub snapshot_every_scans: usize,
+    /// Nodes of consecutive snapshots within this distance are the same node (m) (default: 0.3).
+    pub stability_tolerance_m: f64,
     /// What the run must show: each a metric, a graph and a bound (default: none).
     pub checks: Vec<CheckSpec>,
 }
@@ -64,6 +74,10 @@ impl Default for ScenarioSpec {
             pose_source: PoseSourceSpec::default(),
             mapping: MappingSettings::default(),
             features: FeatureSettings::default(),
+            claims: ClaimSpec::default(),
+            gvg: GvgSpec::default(),
+            snapshot_every_scans: 10,
+            stability_tolerance_m: 0.3,
             checks: Vec::new(),
         }
     }

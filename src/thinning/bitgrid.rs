@@ -130,6 +130,24 @@ impl BitGrid {
         &self.words
     }
 
+    /// Flips every cell of the grid (the padding past `width` stays zero).
+    pub fn invert(&mut self) {
+        let tail = self.width % 64;
+        let last_mask = if tail == 0 {
+            u64::MAX
+        } else {
+            (1u64 << tail) - 1
+        };
+        for row in self.words.chunks_mut(self.words_per_row.max(1)) {
+            for w in row.iter_mut() {
+                *w = !*w;
+            }
+            if let Some(last) = row.last_mut() {
+                *last &= last_mask;
+            }
+        }
+    }
+
     pub fn count_ones(&self) -> usize {
         self.words.iter().map(|w| w.count_ones() as usize).sum()
     }
@@ -189,5 +207,14 @@ mod tests {
         assert_eq!(g.words_per_row(), 3);
         assert_eq!(g.row_words(2)[2], 1 << 1);
         assert_eq!(g.iter_ones().collect::<Vec<_>>(), vec![(129, 2)]);
+    }
+
+    #[test]
+    fn invert_flips_cells_and_keeps_the_padding_zero() {
+        let mut g = BitGrid::from_fn(130, 2, |c, r| c == 5 && r == 1);
+        g.invert();
+        assert_eq!(g.count_ones(), 130 * 2 - 1);
+        assert!(!g.get(5, 1) && g.get(129, 0));
+        assert_eq!(g.row_words(0)[2], 0b11, "bits past the width stay zero");
     }
 }
