@@ -64,7 +64,7 @@ fn room_figure() -> MapFigure {
     }
 }
 
-fn decode_png(bytes: &[u8]) -> (usize, usize, Vec<u8>) {
+pub(crate) fn decode_png(bytes: &[u8]) -> (usize, usize, Vec<u8>) {
     let decoder = png::Decoder::new(Cursor::new(bytes));
     let mut reader = decoder.read_info().expect("PNG header");
     let mut pixels = vec![0; reader.output_buffer_size().expect("buffer size")];
@@ -73,7 +73,7 @@ fn decode_png(bytes: &[u8]) -> (usize, usize, Vec<u8>) {
     (info.width as usize, info.height as usize, pixels)
 }
 
-fn pixel_at(image: &(usize, usize, Vec<u8>), p: [f64; 2]) -> colour::Rgb {
+pub(crate) fn pixel_at(image: &(usize, usize, Vec<u8>), p: [f64; 2]) -> colour::Rgb {
     let (x, y) = (p[0] as usize, p[1] as usize);
     let i = 3 * (y * image.0 + x);
     colour::Rgb(image.2[i], image.2[i + 1], image.2[i + 2])
@@ -196,7 +196,7 @@ fn map_svg_is_well_formed_and_has_every_element() {
     assert!(labels.iter().any(|l| l.ends_with(" m")), "scale bar label");
 }
 
-fn count_gif_frames(bytes: &[u8]) -> (u16, u16, usize) {
+pub(crate) fn count_gif_frames(bytes: &[u8]) -> (u16, u16, usize) {
     let mut decoder = gif::DecodeOptions::new()
         .read_info(Cursor::new(bytes))
         .expect("GIF header");

@@ -265,7 +265,14 @@ fn shifted_worlds_give_the_same_graph_moved() {
             .collect()
     };
     for shift in [[3.37, -7.91], [0.05, 0.05], [-12.34, 5.67], [10.0, 10.0]] {
-        let moved = run_scenario(&scenario, &RunOptions { shift_m: shift }).unwrap();
+        let moved = run_scenario(
+            &scenario,
+            &RunOptions {
+                shift_m: shift,
+                ..RunOptions::default()
+            },
+        )
+        .unwrap();
         assert_eq!(
             base.graph.edges.len(),
             moved.graph.edges.len(),
@@ -289,4 +296,93 @@ fn shifted_worlds_give_the_same_graph_moved() {
             );
         }
     }
+}
+
+/// `--frames 10` on the occlusion scenario: map.png shows the walls and the skeleton in their
+/// colours, map.svg is XML, build.gif has a frame every 10 scans and the final map, run.mcap
+/// holds the four topics.
+#[test]
+fn a_run_draws_its_map_animates_its_build_and_records_for_foxglove() {
+    use crate::render::{count_gif_frames, decode_png, pixel_at};
+    use thinmap::render::{colour, FigureLimits, View};
+
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    let result = thinmap(&[
+        "run",
+        clean_scenario().to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--frames",
+        "10",
+        "--overlay",
+        "gvg",
+    ]);
+    assert_eq!(result.status.code(), Some(0), "{result:?}");
+
+    // The same run through the library gives the figure's geometry, to find pixels by metres.
+    let scenario = Scenario::load(&clean_scenario()).unwrap();
+    let options = RunOptions {
+        record: Some(thinmap::scenario::RecordOptions {
+            overlay: Some(thinmap::scenario::GraphKind::Gvg),
+            ..Default::default()
+        }),
+        ..RunOptions::default()
+    };
+    let run = run_scenario(&scenario, &options).unwrap();
+    let figure = run.recorded.expect("recorded").figure;
+    let png = std::fs::read(out.join("map.png")).unwrap();
+    assert!(
+        png == figure.to_png(&FigureLimits::default()).unwrap(),
+        "the CLI draws the library's figure"
+    );
+    let image = decode_png(&png);
+    assert!(image.0 >= 200 && image.1 >= 200, "{}×{}", image.0, image.1);
+    let view = View::fit(figure.bounds_m().unwrap(), &FigureLimits::default());
+    // The room's south wall (occlusion.ron) and the middle of the longest edge.
+    let wall = figure
+        .walls_m
+        .iter()
+        .find(|w| w[0][1] == w[1][1] && w[0][1] < 0.5)
+        .unwrap();
+    let wall_mid = [(wall[0][0] + wall[1][0]) / 2.0, wall[0][1]];
+    assert_eq!(pixel_at(&image, view.to_px(wall_mid)), colour::WALL);
+    let edge = run
+        .graph
+        .edges
+        .iter()
+        .max_by(|a, b| a.length_m.total_cmp(&b.length_m))
+        .unwrap();
+    let on_edge = edge.polyline_m[edge.polyline_m.len() / 2];
+    assert_eq!(pixel_at(&image, view.to_px(on_edge)), colour::EDGE);
+
+    let svg = std::fs::read_to_string(out.join("map.svg")).unwrap();
+    roxmltree::Document::parse(&svg).expect("map.svg is well-formed XML");
+    assert!(svg.contains("gvg"), "the overlay is in the legend");
+
+    let scans = read_json(&out.join("report.json"))["timing"]["scans"]
+        .as_u64()
+        .unwrap() as usize;
+    let (_, _, frames) = count_gif_frames(&std::fs::read(out.join("build.gif")).unwrap());
+    assert_eq!(
+        frames,
+        scans.div_ceil(10) + 1,
+        "a frame every 10 scans, then the final map"
+    );
+
+    let mcap = std::fs::read(out.join("run.mcap")).unwrap();
+    let mut counts = std::collections::BTreeMap::<String, usize>::new();
+    for message in mcap::MessageStream::new(&mcap).unwrap() {
+        *counts
+            .entry(message.unwrap().channel.topic.clone())
+            .or_default() += 1;
+    }
+    assert_eq!(counts["/scan"], scans);
+    assert_eq!(
+        counts["/tf"],
+        2 * scans,
+        "odometry-or-truth pose and the true pose"
+    );
+    assert_eq!(counts["/map"], scans.div_ceil(25) + 1);
+    assert_eq!(counts["/topology"], scans.div_ceil(25) + 1);
 }

@@ -4,7 +4,10 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use thinmap::io::graph_json::GraphJson;
-use thinmap::scenario::{check, run_scenario, RunOptions, Scenario};
+use thinmap::render::FigureLimits;
+use thinmap::scenario::{
+    check, run_scenario, GraphKind, RecordOptions, Recorded, RunOptions, Scenario,
+};
 
 use super::out_dir::OutDir;
 
@@ -25,6 +28,33 @@ pub struct RunArgs {
     /// differently on the grid's window seams.
     #[arg(long, value_name = "DX,DY", allow_hyphen_values = true, value_parser = parse_shift)]
     pub shift: Option<[f64; 2]>,
+    /// Writes build.gif, the animation of the incremental build, with a frame every K scans.
+    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
+    pub frames: Option<u64>,
+    /// Draws a baseline graph over map.png and map.svg.
+    #[arg(long, value_enum)]
+    pub overlay: Option<OverlayArg>,
+    /// Skips run.mcap (a long run's recording is large: every scan and a map every 25 scans).
+    #[arg(long)]
+    pub no_mcap: bool,
+}
+
+/// The graphs `--overlay` can draw.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub enum OverlayArg {
+    Gvg,
+    GridGvd,
+    Pruned,
+}
+
+impl From<OverlayArg> for GraphKind {
+    fn from(arg: OverlayArg) -> Self {
+        match arg {
+            OverlayArg::Gvg => GraphKind::Gvg,
+            OverlayArg::GridGvd => GraphKind::GridGvd,
+            OverlayArg::Pruned => GraphKind::Pruned,
+        }
+    }
 }
 
 fn parse_shift(text: &str) -> Result<[f64; 2], String> {
@@ -61,6 +91,12 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     let out = OutDir::prepare(&out_path)?;
     let options = RunOptions {
         shift_m: args.shift.unwrap_or([0.0, 0.0]),
+        record: Some(RecordOptions {
+            mcap: !args.no_mcap,
+            frames_every_scans: args.frames.map(|k| k as usize),
+            overlay: args.overlay.map(GraphKind::from),
+            ..RecordOptions::default()
+        }),
     };
     let output = run_scenario(&scenario, &options)?;
 
@@ -83,6 +119,9 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     report_text.push('\n');
     // The report goes last: its presence says the run finished.
     out.write("graph.json", graph_json.to_json_string().as_bytes())?;
+    if let Some(recorded) = &output.recorded {
+        write_recorded(&out, recorded)?;
+    }
     out.write("report.json", report_text.as_bytes())?;
 
     let t = &report.timing;
@@ -114,4 +153,27 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     } else {
         ExitCode::from(1)
     })
+}
+
+/// map.png, map.svg, build.gif (with `--frames`) and run.mcap, each written atomically.
+pub fn write_recorded(out: &OutDir, recorded: &Recorded) -> anyhow::Result<()> {
+    let limits = FigureLimits::default();
+    let png = recorded
+        .figure
+        .to_png(&limits)
+        .context("cannot draw map.png")?;
+    out.write("map.png", &png)?;
+    let svg = recorded
+        .figure
+        .to_svg(&limits)
+        .context("cannot draw map.svg")?;
+    out.write("map.svg", svg.as_bytes())?;
+    if let Some(animation) = &recorded.animation {
+        let gif = animation.to_gif().context("cannot draw build.gif")?;
+        out.write("build.gif", &gif)?;
+    }
+    if let Some(mcap) = &recorded.mcap {
+        out.write("run.mcap", mcap)?;
+    }
+    Ok(())
 }

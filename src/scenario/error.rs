@@ -3,6 +3,7 @@ use std::path::PathBuf;
 use super::check::CheckError;
 use crate::features::FeatureSettingsError;
 use crate::io::map_server::MapServerError;
+use crate::io::mcap_out::McapOutError;
 use crate::mapping::MappingSettingsError;
 use crate::sim::{SettingsError, SimError};
 use crate::truth::TruthError;
@@ -64,6 +65,8 @@ pub enum ScenarioError {
         index: usize,
         name: String,
     },
+    #[error("{}: recording the run", path.display())]
+    Record { path: PathBuf, source: McapOutError },
     #[error("{}: `start`", path.display())]
     Start { path: PathBuf, source: SimError },
 }

@@ -4,6 +4,7 @@
 pub mod check;
 mod error;
 mod graphs;
+mod record;
 mod report;
 mod runner;
 mod setup;
@@ -12,6 +13,7 @@ mod spec;
 pub use check::{Check, CheckOutcome, GraphKind};
 pub use error::ScenarioError;
 pub use graphs::{Claims, RunGraphs};
+pub use record::{RecordOptions, Recorded, Recording};
 pub use report::{Report, RunFacts, StabilityReport, Timing};
 pub use runner::{batch_graph, batch_graph_of, full_raster, run_scenario, RunOptions, RunOutput};
 pub use setup::{ron_options, Scenario};

@@ -4,6 +4,7 @@ use std::time::Instant;
 
 use super::check::{Check, Metric};
 use super::graphs::{known_on, RunGraphs};
+use super::record::{RecordOptions, Recorded, Recording};
 use super::report::{Report, RunFacts, StabilityReport, Timing};
 use super::{PoseSourceSpec, Scenario, ScenarioError};
 use crate::grid::{CellIndex, CellRect, LocalRaster, OccupancyGrid};
@@ -14,10 +15,12 @@ use crate::topology::{extract_graph, ClearanceMap, Graph};
 use crate::truth::{loop_around_object, stability, StabilityStep};
 
 /// How a run differs from its scenario file.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct RunOptions {
     /// Moves the world and the start by this much, metres.
     pub shift_m: [f64; 2],
+    /// What to record besides the report; `None` records nothing (the suite's tests).
+    pub record: Option<RecordOptions>,
 }
 
 /// Everything a run produced.
@@ -32,6 +35,8 @@ pub struct RunOutput {
     pub graphs: Option<RunGraphs>,
     /// The final grid with every window (no eviction); `None` when nothing was mapped.
     pub raster: Option<LocalRaster>,
+    /// The figure, animation and MCAP recording, when asked for.
+    pub recorded: Option<Recorded>,
 }
 
 /// Runs a scenario to its end. Errors are the scenario's (a start pose in collision).
@@ -62,6 +67,16 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
     let every = scenario.spec.snapshot_every_scans;
     let mut snapshots: Vec<(Graph, Option<BitGrid>)> = Vec::new();
     let mut scans = 0usize;
+    let record_error = |source| ScenarioError::Record {
+        path: scenario.path.clone(),
+        source,
+    };
+    let walls: Vec<[[f64; 2]; 2]> = world.wall_segments().iter().map(|s| [s.a, s.b]).collect();
+    let seam_m = scenario.mapping.grid.geometry.window_m();
+    let mut recording = match &options.record {
+        Some(record) => Some(Recording::new(record.clone(), walls, seam_m).map_err(record_error)?),
+        None => None,
+    };
     for event in sim.by_ref() {
         let SimEvent::Scan { frame, .. } = event else {
             continue;
@@ -72,6 +87,11 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         };
         mapper.process(&frame, world_from_robot);
         full_grid.insert_scan(&world_from_robot, &frame.scan);
+        if let Some(recording) = &mut recording {
+            recording
+                .on_scan(&frame, &world_from_robot, &full_grid, || mapper.graph())
+                .map_err(record_error)?;
+        }
         scans += 1;
         if every > 0 && scans.is_multiple_of(every) {
             let graph = mapper.graph();
@@ -199,6 +219,22 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
             distance_m: stats.distance_m,
         },
     };
+    let recorded = match recording {
+        Some(recording) => {
+            let overlay = options
+                .record
+                .as_ref()
+                .and_then(|r| r.overlay)
+                .and_then(|kind| graphs.as_ref()?.get(kind));
+            let title = scenario.path.display().to_string();
+            Some(
+                recording
+                    .finish(title, &graph, &full_grid, raster.as_ref(), overlay)
+                    .map_err(record_error)?,
+            )
+        }
+        None => None,
+    };
     Ok(RunOutput {
         report,
         graph,
@@ -206,6 +242,7 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         batch,
         graphs,
         raster,
+        recorded,
     })
 }
 
