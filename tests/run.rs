@@ -148,7 +148,7 @@ fn a_failing_check_exits_one_after_running_every_check() {
     let scenario = dir.path().join("fail.ron");
     let text = std::fs::read_to_string(clean_scenario()).unwrap()
         .replace("\"../../../worlds/occlusion.ron\"", &format!("{:?}", repo("worlds/occlusion.ron")))
-        .replace("(metric: cycle_rank, bound: Equal(1)),", "(metric: junctions, bound: AtLeast(1000)), (metric: cycle_rank, bound: Equal(1)), (metric: boundary_edges, graph: gvg, bound: AtLeast(4)), (metric: scans_to_follow_change, bound: AtMost(10)), (metric: loop_around, graph: pruned, object: \"O\", bound: Equal(1)),");
+        .replace("(metric: cycle_rank, bound: Equal(1)),", "(metric: junctions, bound: AtLeast(1000)), (metric: cycle_rank, bound: Equal(1)), (metric: boundary_edges, graph: gvg, bound: AtLeast(4)), (metric: scans_to_follow_change, object: \"O\", bound: AtMost(10)), (metric: loop_around, graph: pruned, object: \"O\", bound: Equal(1)),");
     std::fs::write(&scenario, text).unwrap();
     let out = dir.path().join("o");
     let result = thinmap(&[
@@ -174,7 +174,7 @@ fn a_failing_check_exits_one_after_running_every_check() {
     assert_eq!(
         checks[3]["measured"],
         Value::Null,
-        "a metric the run cannot measure (no object moves) fails, unmeasured"
+        "a metric the run cannot measure (O never moves) fails, unmeasured"
     );
     assert_eq!(checks[4]["name"], "loop_around(O)");
 }
@@ -385,4 +385,29 @@ fn a_run_draws_its_map_animates_its_build_and_records_for_foxglove() {
     );
     assert_eq!(counts["/map"], scans.div_ceil(25) + 1);
     assert_eq!(counts["/topology"], scans.div_ceil(25) + 1);
+}
+
+/// The dynamic-door check can fail: a door that closes in the shadow of "O" is never seen, the
+/// loop stays, and `scans_to_follow_change` is not measured.
+#[test]
+fn a_change_in_the_shadow_of_an_object_is_not_followed() {
+    let dir = tempfile::tempdir().unwrap();
+    let world = std::fs::read_to_string(repo("worlds/dynamic_door.ron"))
+        .unwrap()
+        .replace(
+            "Box(center: (11.95, 4), size: (3.9, 0.2))",
+            "Box(center: (5, 9.85), size: (0.2, 3.3))",
+        )
+        .replace("Slide(offset: (-4.0, 0)", "Slide(offset: (0, -3.6)");
+    std::fs::write(dir.path().join("north_door.ron"), world).unwrap();
+    let scenario = std::fs::read_to_string(repo("scenarios/dynamic_door.ron"))
+        .unwrap()
+        .replace("../worlds/dynamic_door.ron", "north_door.ron");
+    let path = dir.path().join("north.ron");
+    std::fs::write(&path, scenario).unwrap();
+    let run = run_scenario(&Scenario::load(&path).unwrap(), &RunOptions::default()).unwrap();
+    let follow = &run.report.checks[0];
+    assert_eq!(follow.name, "scans_to_follow_change(door)");
+    assert_eq!((follow.measured, follow.passed), (None, false));
+    assert_eq!(run.report.graph.cycles, 1, "the loop around O stays");
 }

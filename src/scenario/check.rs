@@ -59,7 +59,9 @@ pub enum Metric {
     TopologyToGridRatio,
     /// Node appearances and disappearances in areas already seen.
     Flicker,
-    /// Scans after an environment change until the graph shows it (the dynamic scenarios).
+    /// Scans from the end of a named movable object's motion until the graph shows it: the first
+    /// snapshot from which the cycle rank differs, through the end of the run, from the last
+    /// snapshot before the motion began. Not measured when it never does.
     ScansToFollowChange,
 }
 
@@ -153,9 +155,12 @@ pub struct Check {
 pub enum CheckError {
     #[error("check {index} (`{metric}`): `graph` does not apply to a run metric")]
     GraphOnRunMetric { index: usize, metric: String },
-    #[error("check {index} (`loop_around`): `object` is required, the name of a world object")]
-    MissingObject { index: usize },
-    #[error("check {index} (`{metric}`): `object` applies only to `loop_around`")]
+    #[error("check {index} (`{metric}`): `object` is required, the name of a world object")]
+    MissingObject { index: usize, metric: String },
+    #[error(
+        "check {index} (`{metric}`): `object` applies only to `loop_around` and \
+         `scans_to_follow_change`"
+    )]
     ObjectOnOtherMetric { index: usize, metric: String },
     #[error(
         "check {index} (`{metric}`): bound values must be finite, with Between(lo, hi) lo <= hi"
@@ -172,8 +177,10 @@ impl Check {
             (false, Some(_)) => return Err(CheckError::GraphOnRunMetric { index, metric }),
         };
         match (spec.metric, &spec.object) {
-            (Metric::LoopAround, None) => return Err(CheckError::MissingObject { index }),
-            (Metric::LoopAround, Some(_)) | (_, None) => {}
+            (Metric::LoopAround | Metric::ScansToFollowChange, None) => {
+                return Err(CheckError::MissingObject { index, metric })
+            }
+            (Metric::LoopAround | Metric::ScansToFollowChange, Some(_)) | (_, None) => {}
             (_, Some(_)) => return Err(CheckError::ObjectOnOtherMetric { index, metric }),
         }
         let values = spec.bound.values();
@@ -301,7 +308,10 @@ mod tests {
     #[test]
     fn loop_around_needs_an_object_and_bounds_must_be_sane() {
         let err = Check::validate(0, &spec("(metric: loop_around, bound: Equal(1))"));
-        assert_eq!(err, Err(CheckError::MissingObject { index: 0 }));
+        assert!(matches!(
+            err,
+            Err(CheckError::MissingObject { index: 0, .. })
+        ));
         let err = Check::validate(
             0,
             &spec("(metric: junctions, object: \"O\", bound: Equal(1))"),

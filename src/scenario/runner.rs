@@ -65,7 +65,7 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
     full_config.evict_far_windows = false;
     let mut full_grid = OccupancyGrid::new(full_config);
     let every = scenario.spec.snapshot_every_scans;
-    let mut snapshots: Vec<(Graph, Option<BitGrid>)> = Vec::new();
+    let mut snapshots: Vec<Snapshot> = Vec::new();
     let mut scans = 0usize;
     let record_error = |source| ScenarioError::Record {
         path: scenario.path.clone(),
@@ -96,7 +96,12 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         if every > 0 && scans.is_multiple_of(every) {
             let graph = mapper.graph();
             let known = known_on(mapper.grid(), &graph.frame);
-            snapshots.push((graph, known));
+            snapshots.push(Snapshot {
+                scans,
+                time_s: frame.time_s,
+                graph,
+                known,
+            });
         }
     }
     let stats = sim.stats().clone();
@@ -135,9 +140,9 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
     };
     let steps: Vec<StabilityStep> = snapshots
         .iter()
-        .map(|(graph, known)| StabilityStep {
-            graph,
-            known: known.as_ref(),
+        .map(|s| StabilityStep {
+            graph: &s.graph,
+            known: s.known.as_ref(),
         })
         .collect();
     let stability = stability(&steps, scenario.spec.stability_tolerance_m).map_err(truth_error)?;
@@ -188,6 +193,13 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
             }
             Metric::Flicker if stability.snapshots > 1 => {
                 (stability.appearances + stability.disappearances) as f64
+            }
+            Metric::ScansToFollowChange => {
+                let object = world
+                    .movables
+                    .iter()
+                    .find(|m| Some(&m.name) == check.object.as_ref())?;
+                scans_to_follow_change(&snapshots, object.motion.active_interval_s()?)? as f64
             }
             _ => return None,
         })
@@ -244,6 +256,41 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         raster,
         recorded,
     })
+}
+
+/// The global graph every `snapshot_every_scans` scans.
+struct Snapshot {
+    /// Scans mapped so far.
+    scans: usize,
+    time_s: f64,
+    graph: Graph,
+    /// Known cells on the graph's frame.
+    known: Option<BitGrid>,
+}
+
+/// See [`Metric::ScansToFollowChange`]: scans from the first snapshot after the motion ends to
+/// the first snapshot after its start from which the cycle rank stays changed.
+fn scans_to_follow_change(snapshots: &[Snapshot], (start_s, end_s): (f64, f64)) -> Option<usize> {
+    let before = snapshots
+        .iter()
+        .rfind(|s| s.time_s <= start_s)?
+        .graph
+        .cycle_rank();
+    let mut follows = None;
+    for (i, s) in snapshots
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| s.time_s > start_s)
+    {
+        match (s.graph.cycle_rank() != before, follows) {
+            (true, None) => follows = Some(i),
+            (false, _) => follows = None,
+            (true, Some(_)) => {}
+        }
+    }
+    let shown = &snapshots[follows?];
+    let ended_at = snapshots.iter().find(|s| s.time_s >= end_s)?.scans;
+    Some(shown.scans.saturating_sub(ended_at))
 }
 
 /// The free and occupied cells of every window of `grid` that holds its cells, as one raster;

@@ -46,6 +46,23 @@ impl Movable {
 }
 
 impl Motion {
+    /// When a one-off motion (slide, swing) moves, seconds; `None` for a loop, which never ends.
+    pub fn active_interval_s(&self) -> Option<(f64, f64)> {
+        match self {
+            Motion::Slide {
+                start_s,
+                duration_s,
+                ..
+            }
+            | Motion::Swing {
+                start_s,
+                duration_s,
+                ..
+            } => Some((*start_s, start_s + duration_s)),
+            Motion::Loop { .. } => None,
+        }
+    }
+
     pub fn pose_at(&self, time_s: f64) -> Pose2 {
         match self {
             Motion::Slide {
