@@ -127,13 +127,15 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     let t = &report.timing;
     let g = &report.graph;
     say!(
-        "{}: {} scans over {:.1} s of robot time in {:.2} s; per scan p50 {:.3} ms, p99 {:.3} ms",
+        "{}: {} scans over {:.1} s of robot time in {:.2} s; per scan p50 {:.3} ms, p99 {:.3} ms; peak RSS {}",
         scenario.path.display(),
         t.scans,
         t.sim_time_s,
         t.wall_time_s,
         t.per_scan_ms_p50,
-        t.per_scan_ms_p99
+        t.per_scan_ms_p99,
+        t.peak_rss_mib
+            .map_or_else(|| "unknown".to_owned(), |m| format!("{m:.0} MiB"))
     );
     say!(
         "graph: {} nodes ({} junctions, {} end points), {} edges, {} cycles; {} collisions",

@@ -14,7 +14,7 @@ pub use check::{Check, CheckOutcome, GraphKind};
 pub use error::ScenarioError;
 pub use graphs::{Claims, RunGraphs};
 pub use record::{RecordOptions, Recorded, Recording};
-pub use report::{Report, RunFacts, StabilityReport, Timing};
+pub use report::{peak_rss_mib, Report, RunFacts, StabilityReport, Timing};
 pub use runner::{batch_graph, batch_graph_of, full_raster, run_scenario, RunOptions, RunOutput};
 pub use setup::{ron_options, Scenario};
 pub use spec::{PoseSourceSpec, ScenarioSpec, StartSpec};

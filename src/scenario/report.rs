@@ -48,6 +48,16 @@ pub struct Timing {
     pub sim_time_s: f64,
     /// Wall time of simulation and mapping together, seconds.
     pub wall_time_s: f64,
+    /// The process's peak resident memory so far, MiB (Linux's VmHWM; null elsewhere).
+    pub peak_rss_mib: Option<f64>,
+}
+
+/// The process's peak resident set size (VmHWM in /proc/self/status), MiB.
+pub fn peak_rss_mib() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib / 1024.0)
 }
 
 /// What happened in the run, apart from the map.

@@ -5,7 +5,7 @@ use std::time::Instant;
 use super::check::{Check, Metric};
 use super::graphs::{known_on, RunGraphs};
 use super::record::{RecordOptions, Recorded, Recording};
-use super::report::{Report, RunFacts, StabilityReport, Timing};
+use super::report::{peak_rss_mib, Report, RunFacts, StabilityReport, Timing};
 use super::{PoseSourceSpec, Scenario, ScenarioError};
 use crate::grid::{CellIndex, CellRect, LocalRaster, OccupancyGrid};
 use crate::mapping::{GraphSummary, IncrementalVsBatch, Mapper, ScanTiming};
@@ -158,6 +158,7 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         per_scan_ms_p99: scan_timing.per_scan_ms_p99,
         sim_time_s: stats.sim_time_s,
         wall_time_s: started.elapsed().as_secs_f64(),
+        peak_rss_mib: peak_rss_mib(),
     };
 
     let measure = |check: &Check| -> Option<f64> {
