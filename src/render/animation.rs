@@ -37,7 +37,7 @@ impl BuildAnimation {
 
     /// Whether the scan with this index (from 0) gets a frame.
     pub fn wants(&self, scan_index: usize) -> bool {
-        scan_index % self.every_scans == 0
+        scan_index.is_multiple_of(self.every_scans)
     }
 
     /// Takes a snapshot after scan `scan_index` if it wants one; `figure` is only built then.

@@ -178,6 +178,18 @@ impl DriveScript {
     }
 }
 
+impl DriveScript {
+    /// The same script for a world moved by `offset_m`: waypoints move, velocity steps do not.
+    pub fn translated(&self, offset_m: [f64; 2]) -> DriveScript {
+        let mut moved = self.clone();
+        for w in &mut moved.waypoints {
+            w.x += offset_m[0];
+            w.y += offset_m[1];
+        }
+        moved
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -219,17 +231,5 @@ mod tests {
         let (v, omega) = d.command(0.0, &Pose2::IDENTITY);
         assert_eq!(v, 0.0);
         assert!(omega > 0.0);
-    }
-}
-
-impl DriveScript {
-    /// The same script for a world moved by `offset_m`: waypoints move, velocity steps do not.
-    pub fn translated(&self, offset_m: [f64; 2]) -> DriveScript {
-        let mut moved = self.clone();
-        for w in &mut moved.waypoints {
-            w.x += offset_m[0];
-            w.y += offset_m[1];
-        }
-        moved
     }
 }
