@@ -1,4 +1,3 @@
-use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -65,18 +64,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     let output = run_scenario(&scenario, &options)?;
 
     // graph.json carries the mapper's stable node ids, so runs can be compared node by node.
-    let stable: BTreeMap<u32, u32> = (output.graph.nodes.iter())
-        .zip(&output.node_ids)
-        .map(|(node, &id)| (node.id.0, id))
-        .collect();
-    let mut graph_json = GraphJson::from_graph(&output.graph);
-    for node in &mut graph_json.nodes {
-        node.id = stable[&node.id];
-    }
-    for edge in &mut graph_json.edges {
-        edge.from = stable[&edge.from];
-        edge.to = stable[&edge.to];
-    }
+    let graph_json = GraphJson::from_graph_with_ids(&output.graph, &output.node_ids);
     let report = &output.report;
     let mut report_text =
         serde_json::to_string_pretty(report).context("cannot encode the report")?;

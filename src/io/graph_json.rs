@@ -12,6 +12,7 @@
 //! ([`ROUNDING_M`]) so the bytes are the same on every machine. A clearance is `null` where it is
 //! infinite (a map with no obstacle).
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
@@ -112,6 +113,26 @@ impl GraphJson {
                 })
                 .collect(),
         }
+    }
+
+    /// As [`from_graph`](Self::from_graph), node `i` of `graph.nodes` numbered `node_ids[i]`: the
+    /// mapper's stable ids, so that runs can be compared node by node. A node without one keeps
+    /// its graph id.
+    pub fn from_graph_with_ids(graph: &Graph, node_ids: &[u32]) -> Self {
+        let stable: BTreeMap<u32, u32> = (graph.nodes.iter())
+            .zip(node_ids)
+            .map(|(node, &id)| (node.id.0, id))
+            .collect();
+        let renumber = |id: u32| stable.get(&id).copied().unwrap_or(id);
+        let mut json = Self::from_graph(graph);
+        for node in &mut json.nodes {
+            node.id = renumber(node.id);
+        }
+        for edge in &mut json.edges {
+            edge.from = renumber(edge.from);
+            edge.to = renumber(edge.to);
+        }
+        json
     }
 
     /// The file's text: a header line, then one node or edge a line.

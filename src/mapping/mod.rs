@@ -37,6 +37,7 @@
 //! Per-scan cost depends on the region (the laser's reach) and on the length of the chains that
 //! cross the zone's border (each is walked out to its nodes), not on the size of the map.
 
+mod batch;
 mod export;
 mod fast_hash;
 mod global_graph;
@@ -44,14 +45,17 @@ mod mapper;
 mod report;
 mod retrace;
 mod revisit;
+mod run;
 mod settings;
 mod skeleton_store;
 mod tracer;
 mod view;
 
+pub use batch::batch_graph;
 pub use global_graph::GlobalNode;
 pub use mapper::{Mapper, ScanStats};
 pub use report::{hausdorff_m, GraphSummary, IncrementalVsBatch, MemoryReport, ScanTiming};
 pub use retrace::MergeStats;
+pub use run::{map_frames, MapRun};
 pub use settings::{MappingConfig, MappingSettings, MappingSettingsError};
 pub use skeleton_store::MAX_STORE_WINDOW_CELLS;

@@ -11,6 +11,6 @@ mod spec;
 pub use check::{Check, CheckOutcome, GraphKind};
 pub use error::ScenarioError;
 pub use report::{Report, RunFacts, Timing};
-pub use runner::{batch_graph, run_scenario, RunOptions, RunOutput};
+pub use runner::{run_scenario, RunOptions, RunOutput};
 pub use setup::{ron_options, Scenario};
 pub use spec::{PoseSourceSpec, ScenarioSpec, StartSpec};

@@ -1,15 +1,14 @@
 //! Running a scenario: simulate, map every scan, compare with batch thinning, judge the checks.
 
+use std::convert::Infallible;
 use std::time::Instant;
 
 use super::check::Metric;
 use super::report::{Report, RunFacts, Timing};
 use super::{PoseSourceSpec, Scenario, ScenarioError};
-use crate::grid::{CellIndex, CellRect, OccupancyGrid};
-use crate::mapping::{GraphSummary, IncrementalVsBatch, Mapper, ScanTiming};
+use crate::mapping::{map_frames, MapRun};
 use crate::sim::SimEvent;
-use crate::thinning::Thinner;
-use crate::topology::{extract_graph, ClearanceMap, Graph};
+use crate::topology::Graph;
 
 /// How a run differs from its scenario file.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -48,30 +47,28 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
             source,
         })?;
 
-    let mut mapper = Mapper::new(scenario.mapping.clone());
-    // The batch comparison needs every cell of the final map, which the mapper may have dropped.
-    let mut full_config = scenario.mapping.grid.clone();
-    full_config.evict_far_windows = false;
-    let mut full_grid = OccupancyGrid::new(full_config);
-    for event in sim.by_ref() {
-        let SimEvent::Scan { frame, .. } = event else {
-            continue;
-        };
-        let world_from_robot = match scenario.spec.pose_source {
-            PoseSourceSpec::Truth => frame.truth.unwrap_or(frame.odom),
-            PoseSourceSpec::Odometry => frame.odom,
-        };
-        mapper.process(&frame, world_from_robot);
-        full_grid.insert_scan(&world_from_robot, &frame.scan);
-    }
+    let pose_source = scenario.spec.pose_source;
+    let frames = sim.by_ref().filter_map(|event| match event {
+        SimEvent::Scan { frame, .. } => {
+            let world_from_robot = match pose_source {
+                PoseSourceSpec::Truth => frame.truth.unwrap_or(frame.odom),
+                PoseSourceSpec::Odometry => frame.odom,
+            };
+            Some(Ok::<_, Infallible>((frame, world_from_robot)))
+        }
+        _ => None,
+    });
+    let Ok(mapped) = map_frames(frames, scenario.mapping.clone());
     let stats = sim.stats().clone();
-
-    let (graph, node_ids) = mapper.graph_with_ids();
-    let batch = batch_graph(&full_grid);
-    let scan_timing = ScanTiming::of(mapper.scan_times());
-    let memory = mapper.memory();
-    let incremental_vs_batch = IncrementalVsBatch::compare(&graph, &batch);
-    let summary = GraphSummary::of(&graph);
+    let MapRun {
+        graph,
+        node_ids,
+        batch,
+        scan_timing,
+        memory,
+        incremental_vs_batch,
+        summary,
+    } = mapped;
     let timing = Timing {
         scans: scan_timing.scans,
         per_scan_ms_p50: scan_timing.per_scan_ms_p50,
@@ -86,7 +83,9 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
             Metric::EndPoints => summary.end_points as f64,
             Metric::Cycles | Metric::CycleRank => summary.cycles as f64,
             Metric::HausdorffToBatchM => incremental_vs_batch.hausdorff_m,
-            Metric::CycleRankEqualsBatch => f64::from(u8::from(incremental_vs_batch.cycle_rank_equal)),
+            Metric::CycleRankEqualsBatch => {
+                f64::from(u8::from(incremental_vs_batch.cycle_rank_equal))
+            }
             Metric::PerScanMsP50 => timing.per_scan_ms_p50,
             Metric::PerScanMsP99 => timing.per_scan_ms_p99,
             Metric::TopologyToGridRatio if memory.grid_bytes_full > 0 => {
@@ -130,38 +129,4 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         node_ids,
         batch,
     })
-}
-
-/// Thins the free space of every window of `grid` at once and extracts its graph.
-pub fn batch_graph(grid: &OccupancyGrid) -> Graph {
-    let geometry = grid.geometry();
-    let n = geometry.window_cells() as i64;
-    let mut bounds: Option<CellRect> = None;
-    for info in grid.windows().into_iter().filter(|w| w.has_grid) {
-        let first = geometry.first_cell(info.key);
-        let rect = bounds.get_or_insert(CellRect::of_cell(first));
-        rect.include(first);
-        rect.include(CellIndex::new(first.x + n - 1, first.y + n - 1));
-    }
-    let empty = || Graph {
-        frame: crate::geom::RasterFrame {
-            width: 0,
-            height: 0,
-            resolution_m: geometry.cell_m(),
-            origin_m: [0.0, 0.0],
-        },
-        nodes: Vec::new(),
-        edges: Vec::new(),
-    };
-    let Some(bounds) = bounds else {
-        return empty();
-    };
-    // Windows are bounded by the world's extent limit, so the region fits MAX_RASTER_CELLS.
-    let Ok(raster) = grid.region(bounds.min, bounds.max) else {
-        return empty();
-    };
-    let mut skeleton = raster.free.clone();
-    Thinner::new().thin_in_place(&mut skeleton);
-    let clearance = ClearanceMap::from_obstacles(&raster.occupied, geometry.cell_m());
-    extract_graph(&skeleton, &raster.frame, &clearance)
 }

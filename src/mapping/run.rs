@@ -1,0 +1,53 @@
+//! The frame-consuming loop shared by `thinmap run` (simulated frames) and `thinmap replay`
+//! (frames read from a log): map every frame, keep a full grid for the batch comparison, and
+//! measure what the reports give.
+
+use super::batch::batch_graph;
+use super::{GraphSummary, IncrementalVsBatch, Mapper, MappingConfig, MemoryReport, ScanTiming};
+use crate::frame::SensorFrame;
+use crate::geom::Pose2;
+use crate::grid::OccupancyGrid;
+use crate::topology::Graph;
+
+/// What mapping a stream of frames produced.
+#[derive(Clone, Debug)]
+pub struct MapRun {
+    /// The incremental global graph, and each node's stable id (in `graph.nodes` order).
+    pub graph: Graph,
+    pub node_ids: Vec<u32>,
+    /// Thinning of the final full grid, once.
+    pub batch: Graph,
+    pub scan_timing: ScanTiming,
+    pub memory: MemoryReport,
+    pub incremental_vs_batch: IncrementalVsBatch,
+    pub summary: GraphSummary,
+}
+
+/// Maps every frame at its `world_from_robot` pose, in order. The stream may fail (a log's
+/// malformed line): its first error ends the run and is returned.
+pub fn map_frames<E>(
+    frames: impl IntoIterator<Item = Result<(SensorFrame, Pose2), E>>,
+    config: MappingConfig,
+) -> Result<MapRun, E> {
+    // The batch comparison needs every cell of the final map, which the mapper may have dropped.
+    let mut full_config = config.grid.clone();
+    full_config.evict_far_windows = false;
+    let mut full_grid = OccupancyGrid::new(full_config);
+    let mut mapper = Mapper::new(config);
+    for item in frames {
+        let (frame, world_from_robot) = item?;
+        mapper.process(&frame, world_from_robot);
+        full_grid.insert_scan(&world_from_robot, &frame.scan);
+    }
+    let (graph, node_ids) = mapper.graph_with_ids();
+    let batch = batch_graph(&full_grid);
+    Ok(MapRun {
+        scan_timing: ScanTiming::of(mapper.scan_times()),
+        memory: mapper.memory(),
+        incremental_vs_batch: IncrementalVsBatch::compare(&graph, &batch),
+        summary: GraphSummary::of(&graph),
+        graph,
+        node_ids,
+        batch,
+    })
+}
