@@ -2,8 +2,12 @@
 //! (metres, radians, seconds), the format real robots' logs use, so `thinmap replay` reads
 //! simulated and recorded runs alike.
 //!
-//! Numbers are written with a fixed number of decimals by [`push_fixed`], not by `{}`: the
-//! same values give the same bytes, and a run's log is byte-identical for a seed.
+//! What a replay maps with (ranges, beam angles, the maximum range, poses, timestamps) is written
+//! exactly by [`push_exact`]: the shortest decimal that reads back as the same `f64`, so a replay
+//! of a simulated log maps the very frames the simulation mapped (rounding ranges to millimetres
+//! moves a beam's end cell wherever it lies within half a millimetre of a cell border). Other
+//! numbers have a fixed number of decimals ([`push_fixed`]). Both give the same bytes for the
+//! same values on every machine, so a run's log is byte-identical for a seed.
 
 use crate::frame::LaserScan;
 use crate::geom::Pose2;
@@ -114,18 +118,15 @@ impl CarmenWriter {
         let s = l.scan;
         self.buf.extend_from_slice(b"ROBOTLASER1 ");
         self.int(LASER_TYPE_SICK_LMS as u64);
-        self.num(s.start_angle_rad, 6);
-        self.num(
-            s.angle_step_rad * s.ranges_m.len().saturating_sub(1) as f64,
-            6,
-        );
-        self.num(s.angle_step_rad, 6);
-        self.num(s.max_range_m, 3);
+        self.exact(s.start_angle_rad);
+        self.exact(s.angle_step_rad * s.ranges_m.len().saturating_sub(1) as f64);
+        self.exact(s.angle_step_rad);
+        self.exact(s.max_range_m);
         self.num(l.accuracy_m, 3);
         self.buf.extend_from_slice(b" 0 ");
         self.int(s.ranges_m.len() as u64);
         for &r in &s.ranges_m {
-            self.num(if s.is_return(r) { r } else { s.max_range_m }, 3);
+            self.exact(if s.is_return(r) { r } else { s.max_range_m });
         }
         self.buf.extend_from_slice(b" 0");
         self.pose(&l.odom.compose(&s.robot_from_laser));
@@ -144,9 +145,14 @@ impl CarmenWriter {
     }
 
     fn pose(&mut self, p: &Pose2) {
-        self.num(p.x, 6);
-        self.num(p.y, 6);
-        self.num(p.theta, 6);
+        self.exact(p.x);
+        self.exact(p.y);
+        self.exact(p.theta);
+    }
+
+    fn exact(&mut self, value: f64) {
+        self.buf.push(b' ');
+        push_exact(&mut self.buf, value);
     }
 
     fn num(&mut self, value: f64, decimals: u32) {
@@ -160,11 +166,23 @@ impl CarmenWriter {
 
     /// ` timestamp host logger_timestamp\n`.
     fn tail(&mut self, time_s: f64) {
-        self.num(time_s, 6);
+        self.exact(time_s);
         self.buf.push(b' ');
         self.buf.extend_from_slice(HOST.as_bytes());
-        self.num(time_s, 6);
+        self.exact(time_s);
         self.buf.push(b'\n');
+    }
+}
+
+/// Appends `value` as the shortest decimal that parses back to the same `f64` (Rust's `{}`:
+/// never an exponent, the same digits on every platform); non-finite values as `nan`.
+pub fn push_exact(buf: &mut Vec<u8>, value: f64) {
+    use std::io::Write as _;
+    if value.is_finite() {
+        // Writing into a Vec cannot fail.
+        let _ = write!(buf, "{value}");
+    } else {
+        buf.extend_from_slice(b"nan");
     }
 }
 
@@ -234,12 +252,35 @@ mod tests {
     }
 
     #[test]
+    fn exact_numbers_read_back_as_the_same_f64() {
+        for v in [
+            0.1 + 0.2,
+            -1.0 / 3.0,
+            8.192,
+            1e-7,
+            123456.789e10,
+            -0.0,
+            f64::MIN_POSITIVE,
+        ] {
+            let mut b = Vec::new();
+            push_exact(&mut b, v);
+            let text = String::from_utf8(b).unwrap();
+            assert!(!text.contains('e'), "{text}");
+            assert_eq!(
+                text.parse::<f64>().unwrap().to_bits(),
+                v.to_bits(),
+                "{text}"
+            );
+        }
+    }
+
+    #[test]
     fn odom_line_has_its_fields() {
         let mut w = CarmenWriter::new();
         w.odom(1.25, &Pose2::new(1.0, -2.0, 0.5), 0.3, -0.1, 0.0);
         assert_eq!(
             String::from_utf8(w.into_bytes()).unwrap(),
-            "ODOM 1.000000 -2.000000 0.500000 0.300000 -0.100000 0.000000 1.250000 thinmap 1.250000\n"
+            "ODOM 1 -2 0.5 0.300000 -0.100000 0.000000 1.25 thinmap 1.25\n"
         );
     }
 }

@@ -8,7 +8,9 @@ use crate::geom::Pose2;
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum PoseSource {
-    /// The pose written in the scan line: SLAM-corrected in a corrected log, odometry in a raw one.
+    /// The best pose the log gives for the scan: the simulator's TRUEPOS where the log has one
+    /// (a simulated log, whose scan lines carry odometry as a raw log's do), else the pose written
+    /// in the scan line: SLAM-corrected in a corrected log, odometry in a raw one.
     #[default]
     Logged,
     /// The ODOM stream at the scan's time, or the scan line's odometry fields where the log has
@@ -20,7 +22,7 @@ impl PoseSource {
     /// The robot's pose in the world by this source: `world_from_robot`.
     pub fn world_from_robot(self, frame: &SensorFrame) -> Pose2 {
         match self {
-            PoseSource::Logged => frame.corrected.unwrap_or(frame.odom),
+            PoseSource::Logged => frame.truth.or(frame.corrected).unwrap_or(frame.odom),
             PoseSource::Odometry => frame.odom,
         }
     }
