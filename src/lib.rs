@@ -22,6 +22,7 @@ pub mod grid;
 pub mod io;
 pub mod mapping;
 pub mod render;
+pub mod replay;
 pub mod scenario;
 pub mod sim;
 pub mod thinning;

@@ -15,6 +15,7 @@ macro_rules! say {
 mod gen_world;
 mod graph;
 mod out_dir;
+mod replay;
 mod run;
 mod sim;
 mod thin;
@@ -31,6 +32,8 @@ pub struct Cli {
 enum Command {
     /// Simulate a scenario and map it.
     Run(run::RunArgs),
+    /// Map a CARMEN log (real robots' or `thinmap sim`'s) as `run` maps a simulation.
+    Replay(replay::ReplayArgs),
     /// Simulate a scenario and write its sensor stream as a CARMEN log.
     Sim(sim::SimArgs),
     /// Thin the free space of a PGM image with Zhang-Suen.
@@ -44,6 +47,7 @@ enum Command {
 pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
         Command::Run(args) => run::run(args),
+        Command::Replay(args) => replay::run(args),
         Command::Sim(args) => sim::run(args),
         Command::Thin(args) => thin::run(args),
         Command::Graph(args) => graph::run(args),

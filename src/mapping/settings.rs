@@ -76,6 +76,17 @@ impl MappingConfig {
     pub fn region_half_side_m(&self) -> f64 {
         self.grid.max_range_m + self.influence_m + self.margin_m
     }
+
+    /// The settings these were checked from, for reports.
+    pub fn settings(&self) -> MappingSettings {
+        MappingSettings {
+            grid: self.grid.settings.clone(),
+            influence_m: self.influence_m,
+            margin_m: self.margin_m,
+            id_match_radius_m: self.id_match_radius_m,
+            revisit_distrust_m: self.revisit_distrust_m,
+        }
+    }
 }
 
 fn check(

@@ -1,0 +1,139 @@
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::Context;
+use thinmap::io::carmen_read::{LogOptions, LogSettings, PoseSource};
+use thinmap::io::graph_json::GraphJson;
+use thinmap::mapping::MappingConfig;
+use thinmap::replay::{
+    default_mapping_settings, load_mapping_settings, replay_log, with_overrides, ReplayOutput,
+};
+
+use super::out_dir::OutDir;
+
+#[derive(Debug, clap::Args)]
+pub struct ReplayArgs {
+    /// The CARMEN log, plain or gzip-compressed (told by its content).
+    pub log: PathBuf,
+    /// Output folder for report.json and graph.json (default: out/<log name>).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Which pose places each scan: `logged` (the scan line's pose, SLAM-corrected in a
+    /// corrected log; a simulated log's TRUEPOS) or `odometry` (the ODOM stream at the scan's
+    /// time, else the scan line's odometry fields).
+    #[arg(long, value_enum, default_value = "logged")]
+    pub poses: Poses,
+    /// Degrees: the first beam's angle for FLASER lines of 180 or 360 readings over 180°, which
+    /// leave it open (181 and 361 readings always span -90..+90) (default: -90, CARMEN's own
+    /// reader's choice, which fits the Intel corrected poses best).
+    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
+    pub first_beam_angle: Option<f64>,
+    /// Metres: readings at or beyond this are no-returns (they clear free space up to the grid's
+    /// `no_return_clear_m` and mark nothing); the log's own maximum applies where shorter.
+    /// Overrides the settings file; the keep radius grows to match
+    /// (default: 20, see `thinmap::replay::DEFAULT_MAX_RANGE_M`).
+    #[arg(long, value_name = "M")]
+    pub max_range: Option<f64>,
+    /// Metres: the side of a grid cell; overrides the settings file (default: 0.1).
+    #[arg(long, value_name = "M")]
+    pub cell_size: Option<f64>,
+    /// A RON file of mapping settings: a scenario's `mapping` section (`MappingSettings`), whose
+    /// missing fields take the scenario defaults, 8 m maximum range included (default: the
+    /// scenario defaults with a 20 m maximum range).
+    #[arg(long, value_name = "FILE.ron")]
+    pub settings: Option<PathBuf>,
+    /// Skip malformed lines and count them in report.json (`log.skipped_malformed`) instead of
+    /// stopping at the first with its file and line number.
+    #[arg(long)]
+    pub lenient: bool,
+}
+
+/// `--poses`, as the command line spells it.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub enum Poses {
+    Logged,
+    Odometry,
+}
+
+pub fn run(args: ReplayArgs) -> anyhow::Result<ExitCode> {
+    let log_settings = LogSettings {
+        poses: match args.poses {
+            Poses::Logged => PoseSource::Logged,
+            Poses::Odometry => PoseSource::Odometry,
+        },
+        first_beam_angle_deg: args
+            .first_beam_angle
+            .unwrap_or(LogSettings::default().first_beam_angle_deg),
+        lenient: args.lenient,
+        ..LogSettings::default()
+    };
+    let options = LogOptions::try_from(log_settings).context("--first-beam-angle")?;
+    let mapping = match &args.settings {
+        Some(path) => with_overrides(load_mapping_settings(path)?, args.max_range, args.cell_size),
+        None => with_overrides(default_mapping_settings(), args.max_range, args.cell_size),
+    };
+    let mapping = MappingConfig::try_from(mapping)
+        .context("mapping settings (--settings, --max-range, --cell-size)")?;
+    let out_path = args.out.unwrap_or_else(|| default_out(&args.log));
+    let out = OutDir::prepare(&out_path)?;
+
+    let output = replay_log(&args.log, options, mapping)?;
+    write_outputs(&out, &output)?;
+
+    let r = &output.report;
+    let (t, g) = (&r.timing, &r.graph);
+    let factor = t
+        .real_time_factor
+        .map_or("unknown (no log duration)".to_owned(), |f| {
+            format!("{f:.0}×")
+        });
+    say!(
+        "{}: {} scans in {:.2} s; per scan p50 {:.3} ms, p99 {:.3} ms; real-time factor {factor}",
+        args.log.display(),
+        t.scans,
+        t.wall_time_s,
+        t.per_scan_ms_p50,
+        t.per_scan_ms_p99,
+    );
+    say!(
+        "graph: {} nodes ({} junctions, {} end points), {} edges, {} cycles",
+        g.nodes,
+        g.junctions,
+        g.end_points,
+        g.edges,
+        g.cycles
+    );
+    if r.log.skipped_malformed > 0 {
+        say!(
+            "skipped {} malformed lines (the first on line {})",
+            r.log.skipped_malformed,
+            r.log.first_malformed_line.unwrap_or(0)
+        );
+    }
+    say!("wrote {}", out.path().display());
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `out/<log name without .gz, .log, .clf>`.
+fn default_out(log: &Path) -> PathBuf {
+    let name = log
+        .file_name()
+        .map_or_else(|| "replay".into(), |s| s.to_string_lossy().into_owned());
+    let mut stem = name.as_str();
+    for ext in [".gz", ".log", ".clf"] {
+        stem = stem.strip_suffix(ext).unwrap_or(stem);
+    }
+    PathBuf::from("out").join(if stem.is_empty() { "replay" } else { stem })
+}
+
+/// Every output file of a replay, in one place so that figures can join them.
+fn write_outputs(out: &OutDir, output: &ReplayOutput) -> anyhow::Result<()> {
+    let graph_json = GraphJson::from_graph_with_ids(&output.map.graph, &output.map.node_ids);
+    let mut report_text =
+        serde_json::to_string_pretty(&output.report).context("cannot encode the report")?;
+    report_text.push('\n');
+    // The report goes last: its presence says the replay finished.
+    out.write("graph.json", graph_json.to_json_string().as_bytes())?;
+    out.write("report.json", report_text.as_bytes())?;
+    Ok(())
+}

@@ -1,0 +1,223 @@
+//! Replaying a CARMEN log: its scans, as [`SensorFrame`](crate::frame::SensorFrame)s, through the
+//! same mapping loop as `thinmap run` ([`map_frames`]), and a report of what it took.
+//!
+//! The log is streamed: one line is read at a time and each scan is mapped as it comes, so a
+//! long log needs no more memory than its map.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use serde::Serialize;
+
+use crate::io::carmen_read::{CarmenError, CarmenReader, LaserParams, LogOptions, PoseSource};
+use crate::mapping::{
+    map_frames, GraphSummary, IncrementalVsBatch, MapRun, MappingConfig, MappingSettings,
+    MemoryReport,
+};
+use crate::scenario::ron_options;
+use crate::world::syntax_message;
+
+/// Metres: the default longest range mapped (`--max-range`); longer readings are no-returns.
+/// The LMS200 logs write no-returns at 81.83 or 81.91 m and read up to about 50 m, but beyond
+/// 20 m the Intel log's readings are few (0.2 %) and mostly spurious, and at 1° steps their
+/// beams are more than three 10 cm cells apart, too sparse to close a wall; every metre of
+/// range also grows the square thinned around each scan. 20 m covers the longest corridor of
+/// either building from its middle.
+pub const DEFAULT_MAX_RANGE_M: f64 = 20.0;
+
+/// The mapping settings a replay starts from without a settings file: the scenario defaults
+/// (0.1 m cells in 10 m windows) with [`DEFAULT_MAX_RANGE_M`], and a keep radius that covers
+/// the region thinned around each scan.
+pub fn default_mapping_settings() -> MappingSettings {
+    with_overrides(MappingSettings::default(), Some(DEFAULT_MAX_RANGE_M), None)
+}
+
+/// `settings` with the command line's maximum range and cell size where given. The grid's
+/// `keep_radius_m` is then raised, where smaller, to the reach the mapper needs for that range
+/// (√2 · (max_range_m + influence_m + margin_m)), so a longer range is never refused for it.
+pub fn with_overrides(
+    mut settings: MappingSettings,
+    max_range_m: Option<f64>,
+    cell_m: Option<f64>,
+) -> MappingSettings {
+    if let Some(m) = max_range_m {
+        settings.grid.max_range_m = m;
+    }
+    if let Some(m) = cell_m {
+        settings.grid.cell_m = m;
+    }
+    let reach_m = std::f64::consts::SQRT_2
+        * (settings.grid.max_range_m + settings.influence_m + settings.margin_m);
+    if reach_m.is_finite() && settings.grid.keep_radius_m < reach_m {
+        settings.grid.keep_radius_m = reach_m;
+    }
+    settings
+}
+
+/// Why a settings file could not be read.
+#[derive(Debug, thiserror::Error)]
+pub enum SettingsFileError {
+    #[error("{}: cannot read settings file", path.display())]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{}:{line}:{column}: {message}", path.display())]
+    Syntax {
+        path: PathBuf,
+        line: usize,
+        column: usize,
+        message: String,
+    },
+}
+
+/// Reads a RON file holding [`MappingSettings`] (every field optional), with the scenario files'
+/// RON options and error messages.
+pub fn load_mapping_settings(path: &Path) -> Result<MappingSettings, SettingsFileError> {
+    let text = std::fs::read_to_string(path).map_err(|source| SettingsFileError::Io {
+        path: path.to_owned(),
+        source,
+    })?;
+    ron_options()
+        .from_str(&text)
+        .map_err(|e| SettingsFileError::Syntax {
+            path: path.to_owned(),
+            line: e.span.start.line,
+            column: e.span.start.col,
+            message: syntax_message(&text, &e),
+        })
+}
+
+/// `report.json` of a replay: deterministic for a log and its settings except `timing`.
+#[derive(Clone, Debug, Serialize)]
+pub struct ReplayReport {
+    pub log: LogFacts,
+    pub replay: ReplayFacts,
+    /// Wall-clock figures: the only part that differs between two replays of one log.
+    pub timing: ReplayTiming,
+    pub memory: MemoryReport,
+    pub incremental_vs_batch: IncrementalVsBatch,
+    pub graph: GraphSummary,
+    /// The mapping settings used, after the command line's overrides.
+    pub settings: MappingSettings,
+}
+
+/// What the reader saw in the log.
+#[derive(Clone, Debug, Serialize)]
+pub struct LogFacts {
+    pub path: String,
+    /// Lines read, blank and comment lines included.
+    pub lines: u64,
+    /// Scan lines (FLASER, ROBOTLASER1) read; every one is mapped.
+    pub scans: usize,
+    pub odom_lines: usize,
+    pub truepos_lines: usize,
+    pub param_lines: usize,
+    pub comment_lines: usize,
+    /// Lines of types the reader does not map from (NEFF, RLASER, SYNC…), by type.
+    pub skipped: BTreeMap<String, usize>,
+    /// Malformed lines skipped (`--lenient`; without it the first one is an error).
+    pub skipped_malformed: usize,
+    /// The first of them, for a look at the file.
+    pub first_malformed_line: Option<u64>,
+    /// The front laser's PARAM lines, as far as the log gave them.
+    pub laser: LaserParams,
+}
+
+/// How the log was read.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct ReplayFacts {
+    pub poses: PoseSource,
+    /// The first beam's angle for FLASER lines of 180 or 360 readings, degrees.
+    pub first_beam_angle_deg: f64,
+    /// The longest range mapped, metres: the settings' (`grid.max_range_m`); a scan's own
+    /// maximum applies where shorter.
+    pub max_range_m: f64,
+    pub lenient: bool,
+}
+
+/// Wall-clock figures of a replay.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct ReplayTiming {
+    /// Scans mapped.
+    pub scans: usize,
+    /// Median insert + thin + graph + merge time of one scan, milliseconds.
+    pub per_scan_ms_p50: f64,
+    /// 99th percentile of the same, milliseconds.
+    pub per_scan_ms_p99: f64,
+    /// From the first scan's timestamp to the last's, seconds; null when that is not positive
+    /// (corrected logs may carry only zeros).
+    pub log_duration_s: Option<f64>,
+    /// Reading, mapping and the batch comparison together, seconds.
+    pub wall_time_s: f64,
+    /// `log_duration_s / wall_time_s`: how much faster than the robot the replay ran; null
+    /// where either is unknown or zero.
+    pub real_time_factor: Option<f64>,
+}
+
+/// Everything a replay produced.
+pub struct ReplayOutput {
+    pub report: ReplayReport,
+    pub map: MapRun,
+}
+
+/// Replays the log at `path`: every scan is mapped at the pose `options.poses` picks.
+pub fn replay_log(
+    path: &Path,
+    options: LogOptions,
+    mapping: MappingConfig,
+) -> Result<ReplayOutput, CarmenError> {
+    let started = Instant::now();
+    let settings = mapping.settings();
+    let mut reader = CarmenReader::open(path, options)?;
+    let poses = options.poses;
+    let frames = reader.by_ref().map(|frame| {
+        frame.map(|frame| {
+            let world_from_robot = poses.world_from_robot(&frame);
+            (frame, world_from_robot)
+        })
+    });
+    let map = map_frames(frames, mapping)?;
+    let wall_time_s = started.elapsed().as_secs_f64();
+    let summary = reader.into_summary();
+    let log_duration_s = summary.duration_s();
+    let real_time_factor = log_duration_s
+        .filter(|_| wall_time_s > 0.0)
+        .map(|d| d / wall_time_s);
+    let report = ReplayReport {
+        log: LogFacts {
+            path: path.display().to_string(),
+            lines: summary.lines,
+            scans: summary.scans,
+            odom_lines: summary.odom_lines,
+            truepos_lines: summary.truepos_lines,
+            param_lines: summary.param_lines,
+            comment_lines: summary.comment_lines,
+            skipped: summary.skipped,
+            skipped_malformed: summary.malformed_lines,
+            first_malformed_line: summary.first_malformed_line,
+            laser: summary.laser,
+        },
+        replay: ReplayFacts {
+            poses,
+            // Rounded to 1e-9° so that −90° reads back as written, not as −90.00000000000001.
+            first_beam_angle_deg: (options.first_beam_angle_rad.to_degrees() * 1e9).round() / 1e9,
+            max_range_m: settings.grid.max_range_m,
+            lenient: options.lenient,
+        },
+        timing: ReplayTiming {
+            scans: map.scan_timing.scans,
+            per_scan_ms_p50: map.scan_timing.per_scan_ms_p50,
+            per_scan_ms_p99: map.scan_timing.per_scan_ms_p99,
+            log_duration_s,
+            wall_time_s,
+            real_time_factor,
+        },
+        memory: map.memory,
+        incremental_vs_batch: map.incremental_vs_batch,
+        graph: map.summary,
+        settings,
+    };
+    Ok(ReplayOutput { report, map })
+}
