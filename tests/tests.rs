@@ -6,6 +6,7 @@ mod gen;
 mod grid;
 mod mapping;
 mod render;
+mod replay;
 mod run;
 mod sim;
 mod thinning;
