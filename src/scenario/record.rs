@@ -115,7 +115,7 @@ impl Recording {
         let want_frame = self.animation.as_ref().is_some_and(|a| a.wants(index));
         let current = (want_frame || (want_map && self.mcap.is_some())).then(|| {
             let graph = graph();
-            let raster = super::runner::full_raster(grid);
+            let raster = crate::mapping::full_raster(grid);
             (graph, raster)
         });
         if let Some(mcap) = &mut self.mcap {

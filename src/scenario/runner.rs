@@ -7,11 +7,11 @@ use super::graphs::{known_on, RunGraphs};
 use super::record::{RecordOptions, Recorded, Recording};
 use super::report::{peak_rss_mib, Report, RunFacts, StabilityReport, Timing};
 use super::{PoseSourceSpec, Scenario, ScenarioError};
-use crate::grid::{CellIndex, CellRect, LocalRaster, OccupancyGrid};
-use crate::mapping::{GraphSummary, IncrementalVsBatch, Mapper, ScanTiming};
+use crate::grid::LocalRaster;
+use crate::mapping::{map_frames, MapRun};
 use crate::sim::SimEvent;
-use crate::thinning::{BitGrid, Thinner};
-use crate::topology::{extract_graph, ClearanceMap, Graph};
+use crate::thinning::BitGrid;
+use crate::topology::Graph;
 use crate::truth::{loop_around_object, stability, StabilityStep};
 
 /// How a run differs from its scenario file.
@@ -59,11 +59,6 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
             source,
         })?;
 
-    let mut mapper = Mapper::new(scenario.mapping.clone());
-    // The batch comparison needs every cell of the final map, which the mapper may have dropped.
-    let mut full_config = scenario.mapping.grid.clone();
-    full_config.evict_far_windows = false;
-    let mut full_grid = OccupancyGrid::new(full_config);
     let every = scenario.spec.snapshot_every_scans;
     let mut snapshots: Vec<Snapshot> = Vec::new();
     let mut scans = 0usize;
@@ -77,44 +72,52 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         Some(record) => Some(Recording::new(record.clone(), walls, seam_m).map_err(record_error)?),
         None => None,
     };
-    for event in sim.by_ref() {
-        let SimEvent::Scan { frame, .. } = event else {
-            continue;
-        };
-        let world_from_robot = match scenario.spec.pose_source {
-            PoseSourceSpec::Truth => frame.truth.unwrap_or(frame.odom),
-            PoseSourceSpec::Odometry => frame.odom,
-        };
-        mapper.process(&frame, world_from_robot);
-        full_grid.insert_scan(&world_from_robot, &frame.scan);
-        if let Some(recording) = &mut recording {
-            recording
-                .on_scan(&frame, &world_from_robot, &full_grid, || mapper.graph())
-                .map_err(record_error)?;
+    let pose_source = scenario.spec.pose_source;
+    let frames = sim.by_ref().filter_map(|event| match event {
+        SimEvent::Scan { frame, .. } => {
+            let world_from_robot = match pose_source {
+                PoseSourceSpec::Truth => frame.truth.unwrap_or(frame.odom),
+                PoseSourceSpec::Odometry => frame.odom,
+            };
+            Some(Ok((frame, world_from_robot)))
         }
-        scans += 1;
-        if every > 0 && scans.is_multiple_of(every) {
-            let graph = mapper.graph();
-            let known = known_on(mapper.grid(), &graph.frame);
-            snapshots.push(Snapshot {
-                scans,
-                time_s: frame.time_s,
-                graph,
-                known,
-            });
-        }
-    }
+        _ => None,
+    });
+    let mapped = map_frames(
+        frames,
+        scenario.mapping.clone(),
+        |frame, world_from_robot, mapper, full_grid| {
+            if let Some(recording) = &mut recording {
+                recording
+                    .on_scan(frame, world_from_robot, full_grid, || mapper.graph())
+                    .map_err(record_error)?;
+            }
+            scans += 1;
+            if every > 0 && scans.is_multiple_of(every) {
+                let graph = mapper.graph();
+                let known = known_on(mapper.grid(), &graph.frame);
+                snapshots.push(Snapshot {
+                    scans,
+                    time_s: frame.time_s,
+                    graph,
+                    known,
+                });
+            }
+            Ok(())
+        },
+    )?;
     let stats = sim.stats().clone();
-
-    let (graph, node_ids) = mapper.graph_with_ids();
-    let raster = full_raster(&full_grid);
-    let batch = raster
-        .as_ref()
-        .map_or_else(|| batch_graph(&full_grid), batch_graph_of);
-    let scan_timing = ScanTiming::of(mapper.scan_times());
-    let memory = mapper.memory();
-    let incremental_vs_batch = IncrementalVsBatch::compare(&graph, &batch);
-    let summary = GraphSummary::of(&graph);
+    let MapRun {
+        graph,
+        node_ids,
+        batch,
+        scan_timing,
+        memory,
+        incremental_vs_batch,
+        summary,
+        full_grid,
+        raster,
+    } = mapped;
     let truth_error = |source| ScenarioError::Truth {
         path: scenario.path.clone(),
         section: "claims",
@@ -292,45 +295,4 @@ fn scans_to_follow_change(snapshots: &[Snapshot], (start_s, end_s): (f64, f64)) 
     let shown = &snapshots[follows?];
     let ended_at = snapshots.iter().find(|s| s.time_s >= end_s)?.scans;
     Some(shown.scans.saturating_sub(ended_at))
-}
-
-/// The free and occupied cells of every window of `grid` that holds its cells, as one raster;
-/// `None` while the grid is empty.
-pub fn full_raster(grid: &OccupancyGrid) -> Option<LocalRaster> {
-    let geometry = grid.geometry();
-    let n = geometry.window_cells() as i64;
-    let mut bounds: Option<CellRect> = None;
-    for info in grid.windows().into_iter().filter(|w| w.has_grid) {
-        let first = geometry.first_cell(info.key);
-        let rect = bounds.get_or_insert(CellRect::of_cell(first));
-        rect.include(first);
-        rect.include(CellIndex::new(first.x + n - 1, first.y + n - 1));
-    }
-    // Windows are bounded by the world's extent limit, so the region fits MAX_RASTER_CELLS.
-    grid.region(bounds?.min, bounds?.max).ok()
-}
-
-/// Thins the free space of a raster at once and extracts its graph.
-pub fn batch_graph_of(raster: &LocalRaster) -> Graph {
-    let mut skeleton = raster.free.clone();
-    Thinner::new().thin_in_place(&mut skeleton);
-    let clearance = ClearanceMap::from_obstacles(&raster.occupied, raster.frame.resolution_m);
-    extract_graph(&skeleton, &raster.frame, &clearance)
-}
-
-/// Thins the free space of every window of `grid` at once and extracts its graph.
-pub fn batch_graph(grid: &OccupancyGrid) -> Graph {
-    match full_raster(grid) {
-        Some(raster) => batch_graph_of(&raster),
-        None => Graph {
-            frame: crate::geom::RasterFrame {
-                width: 0,
-                height: 0,
-                resolution_m: grid.geometry().cell_m(),
-                origin_m: [0.0, 0.0],
-            },
-            nodes: Vec::new(),
-            edges: Vec::new(),
-        },
-    }
 }

@@ -1,0 +1,47 @@
+//! The batch baseline: thinning a whole grid once, to compare the incremental map against.
+
+use crate::geom::RasterFrame;
+use crate::grid::{CellIndex, CellRect, LocalRaster, OccupancyGrid};
+use crate::thinning::Thinner;
+use crate::topology::{extract_graph, ClearanceMap, Graph};
+
+/// The cells of every window of `grid` that holds its cells, as one raster; `None` while the
+/// grid is empty.
+pub fn full_raster(grid: &OccupancyGrid) -> Option<LocalRaster> {
+    let geometry = grid.geometry();
+    let n = geometry.window_cells() as i64;
+    let mut bounds: Option<CellRect> = None;
+    for info in grid.windows().into_iter().filter(|w| w.has_grid) {
+        let first = geometry.first_cell(info.key);
+        let rect = bounds.get_or_insert(CellRect::of_cell(first));
+        rect.include(first);
+        rect.include(CellIndex::new(first.x + n - 1, first.y + n - 1));
+    }
+    // Windows are bounded by the world's extent limit, so the region fits MAX_RASTER_CELLS.
+    grid.region(bounds?.min, bounds?.max).ok()
+}
+
+/// Thins the free space of a raster at once and extracts its graph.
+pub fn batch_graph_of(raster: &LocalRaster) -> Graph {
+    let mut skeleton = raster.free.clone();
+    Thinner::new().thin_in_place(&mut skeleton);
+    let clearance = ClearanceMap::from_obstacles(&raster.occupied, raster.frame.resolution_m);
+    extract_graph(&skeleton, &raster.frame, &clearance)
+}
+
+/// Thins the free space of every window of `grid` at once and extracts its graph.
+pub fn batch_graph(grid: &OccupancyGrid) -> Graph {
+    match full_raster(grid) {
+        Some(raster) => batch_graph_of(&raster),
+        None => Graph {
+            frame: RasterFrame {
+                width: 0,
+                height: 0,
+                resolution_m: grid.geometry().cell_m(),
+                origin_m: [0.0, 0.0],
+            },
+            nodes: Vec::new(),
+            edges: Vec::new(),
+        },
+    }
+}
