@@ -8,6 +8,7 @@ mod mapping;
 mod render;
 mod run;
 mod sim;
+mod suite;
 mod thinning;
 mod topology;
 mod truth;
