@@ -24,6 +24,7 @@ pub mod mapping;
 pub mod render;
 pub mod scenario;
 pub mod sim;
+pub mod study;
 pub mod thinning;
 pub mod topology;
 pub mod truth;

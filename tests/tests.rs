@@ -8,6 +8,7 @@ mod mapping;
 mod render;
 mod run;
 mod sim;
+mod study;
 mod suite;
 mod thinning;
 mod topology;

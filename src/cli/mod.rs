@@ -17,6 +17,7 @@ mod graph;
 mod out_dir;
 mod run;
 mod sim;
+mod study;
 mod thin;
 
 /// A test bench for thinning-based topological robot maps.
@@ -39,6 +40,8 @@ enum Command {
     GenWorld(gen_world::GenWorldArgs),
     /// Turn a map's skeleton into a topological graph (JSON, SVG).
     Graph(graph::GraphArgs),
+    /// Run a study: a family of worlds built in code, measured side by side.
+    Study(study::StudyArgs),
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
@@ -48,5 +51,6 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Thin(args) => thin::run(args),
         Command::Graph(args) => graph::run(args),
         Command::GenWorld(args) => gen_world::run(args),
+        Command::Study(args) => study::run(args),
     }
 }

@@ -53,6 +53,22 @@ impl Scenario {
 
     /// Validates a spec; `path` names the file in errors and anchors the world's path.
     pub fn from_spec(spec: ScenarioSpec, path: &Path) -> Result<Scenario, ScenarioError> {
+        if spec.world.is_empty() {
+            return Err(ScenarioError::NoWorld {
+                path: path.to_owned(),
+            });
+        }
+        let world = load_world(path, &spec.world)?;
+        Scenario::with_world(spec, path, world)
+    }
+
+    /// Validates a spec that runs in `world`, built in code (the spec's `world` is not read);
+    /// `path` names the scenario in errors.
+    pub fn with_world(
+        spec: ScenarioSpec,
+        path: &Path,
+        world: World,
+    ) -> Result<Scenario, ScenarioError> {
         let setting = |source: SettingsError| ScenarioError::Setting {
             path: path.to_owned(),
             source,
@@ -81,11 +97,6 @@ impl Scenario {
             100.0,
         )
         .map_err(setting)?;
-        if spec.world.is_empty() {
-            return Err(ScenarioError::NoWorld {
-                path: path.to_owned(),
-            });
-        }
         let mapping = MappingConfig::try_from(spec.mapping.clone()).map_err(|source| {
             ScenarioError::Mapping {
                 path: path.to_owned(),
@@ -116,7 +127,6 @@ impl Scenario {
         };
         let claims = ClaimSettings::try_from(spec.claims.clone()).map_err(truth("claims"))?;
         let gvg = GvgSettings::try_from(spec.gvg.clone()).map_err(truth("gvg"))?;
-        let world = load_world(path, &spec.world)?;
         for (index, check) in checks.iter().enumerate() {
             if let Some(name) = &check.object {
                 if world.object_outline(name).is_none() {

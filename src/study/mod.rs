@@ -1,0 +1,9 @@
+//! Studies: families of small worlds built in code, each measured the way a scenario is, to
+//! show where a claim holds and where it stops holding.
+
+mod indents;
+
+pub use indents::{
+    indent_world, run_indent_study, smallest_branching_depth, IndentCase, IndentResult,
+    IndentStudy, StudyError, CORRIDOR_LENGTH_M, CORRIDOR_WIDTH_M,
+};
