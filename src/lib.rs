@@ -25,6 +25,7 @@ pub mod render;
 pub mod replay;
 pub mod scenario;
 pub mod sim;
+pub mod study;
 pub mod thinning;
 pub mod topology;
 pub mod truth;

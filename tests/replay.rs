@@ -188,7 +188,8 @@ fn a_simulated_log_replays_to_the_graph_run_maps() {
         ]
         .concat(),
     );
-    assert!(run.status.success(), "{}", text(&run));
+    // 30 s of the tour fails the office checks (they are about the whole tour): exit 1, not 2.
+    assert!(matches!(run.status.code(), Some(0 | 1)), "{}", text(&run));
     // The scenario's mapping settings are the defaults: an empty settings file.
     let settings = dir.path().join("mapping.ron");
     std::fs::write(&settings, "()\n").unwrap();

@@ -9,6 +9,8 @@ mod render;
 mod replay;
 mod run;
 mod sim;
+mod study;
+mod suite;
 mod thinning;
 mod topology;
 mod truth;
