@@ -332,9 +332,8 @@ fn split_and_merge_finds_the_papers_lines_on_a_clean_room() {
         assert!(paper.lines.len() >= 3);
         assert_eq!(paper.lines.len(), baseline.lines.len(), "{pose:?}");
         for (a, b) in paper.lines.iter().zip(&baseline.lines) {
-            // The paper's eq. (3) keeps the first point past a corner in a line when the slope
-            // across the corner is within ε_s: one point, at most ε_d from the true end, which
-            // tilts the paper's line a little.
+            // A point at a vertex lies on both walls, and the two extractors may give it to
+            // different sides: one point, at most ε_d from the true end.
             assert!(
                 wrap_angle(a.normal_rad - b.normal_rad).abs() < 2_f64.to_radians(),
                 "{a:?} {b:?}"
@@ -404,6 +403,14 @@ fn with_lms200_noise_corners_stay_true_and_close() {
     }
 }
 
+/// How far a corner extracted from a clean scan of the L room may lie from its vertex (metres)
+/// and α from its bisector (degrees), for the paper's extractor and split-and-merge. Measured by
+/// `sweep_worst_clean_corner_errors` over 107,352 poses: 2.8 mm and 0.092° (paper), 5.1 mm and
+/// 0.135° (split-and-merge, whose vertex point may go to the wrong side). Before the paper's
+/// segmentation moved the first point past a corner back to its wall, the paper's worst case was
+/// 2.1 cm and 2.03° (the seed in `features.proptest-regressions`).
+const CLEAN_CORNER_BOUNDS: [(f64, f64); 2] = [(0.004, 0.15), (0.006, 0.15)];
+
 /// Poses inside the L room's lower part, any heading.
 fn room_pose() -> impl Strategy<Value = Pose2> {
     (-1.5..5.5_f64, -1.5..0.5_f64, -PI..PI).prop_map(|(x, y, theta)| Pose2::new(x, y, theta))
@@ -447,12 +454,7 @@ proptest! {
     fn every_corner_is_a_true_vertex(pose in room_pose()) {
         let truth = true_corners(&L_VERTICES);
         let scan = lms200(&polygon(&L_VERTICES), pose);
-        // The paper's eq. (3) may keep the first point past a corner in a line, which tilts it:
-        // on clean scans, up to about 2 cm and 1.7° at the corner. Split-and-merge's lines stay
-        // within 2 mm and 0.05°.
-        for (extractor, tolerance_m, tolerance_deg) in
-            [(Extractor::Paper, 0.025, 2.0), (Extractor::SplitMerge, 0.0025, 0.1)]
-        {
+        for (extractor, (tolerance_m, tolerance_deg)) in BOTH.into_iter().zip(CLEAN_CORNER_BOUNDS) {
             for c in extractor.extract(&scan, &intersection_params()).corners {
                 let c = c.transformed(&pose);
                 let matched = truth.iter().any(|(p, alpha, kind)| {
@@ -463,5 +465,53 @@ proptest! {
                 prop_assert!(matched, "{:?}: {:?} from {:?}", extractor, c, pose);
             }
         }
+    }
+}
+
+/// The sweep `CLEAN_CORNER_BOUNDS` comes from: every 0.1 m of the room's lower part, every 5° of
+/// heading. Slow in a debug build: `cargo test --release --test tests sweep -- --ignored`.
+#[test]
+#[ignore]
+fn sweep_worst_clean_corner_errors() {
+    let truth = true_corners(&L_VERTICES);
+    let room = polygon(&L_VERTICES);
+    for (extractor, (bound_m, bound_deg)) in BOTH.into_iter().zip(CLEAN_CORNER_BOUNDS) {
+        let (mut worst_m, mut worst_deg, mut n) = (0.0_f64, 0.0_f64, 0);
+        let mut worst_pose = Pose2::IDENTITY;
+        for ix in 0..=70 {
+            for iy in 0..=20 {
+                for it in 0..72 {
+                    let pose = Pose2::new(
+                        -1.5 + 0.1 * ix as f64,
+                        -1.5 + 0.1 * iy as f64,
+                        -PI + it as f64 * 5_f64.to_radians() + 0.013,
+                    );
+                    let scan = lms200(&room, pose);
+                    for c in extractor.extract(&scan, &intersection_params()).corners {
+                        let c = c.transformed(&pose);
+                        let Some((p, alpha, _)) = truth
+                            .iter()
+                            .filter(|(_, _, k)| *k == c.kind)
+                            .min_by(|a, b| {
+                                dist(a.0, c.point_m()).total_cmp(&dist(b.0, c.point_m()))
+                            })
+                        else {
+                            continue;
+                        };
+                        n += 1;
+                        let e_deg = wrap_angle(alpha - c.alpha_rad).abs().to_degrees();
+                        worst_m = worst_m.max(dist(*p, c.point_m()));
+                        if e_deg > worst_deg {
+                            worst_deg = e_deg;
+                            worst_pose = pose;
+                        }
+                    }
+                }
+            }
+        }
+        println!(
+            "{extractor:?}: {n} corners, worst {worst_m:.4} m, {worst_deg:.3}° at {worst_pose:?}"
+        );
+        assert!(worst_m < bound_m && worst_deg < bound_deg, "{extractor:?}");
     }
 }

@@ -1,5 +1,6 @@
 use std::ops::Range;
 
+use super::line::NormalForm;
 use super::{FeatureParams, ScanPoints};
 
 /// The most slopes the running mean can hold: `slope_window` is validated to at most 64.
@@ -23,12 +24,22 @@ const MAX_WINDOW: usize = 63;
 /// A point that coincides with its predecessor has no slope; it stays in the segment and adds
 /// nothing to the mean.
 ///
-/// Taken literally, eq. (3) judges a point by its incoming slope only: the first point past a
-/// corner joins the line before it when the slope across the corner is within ε_s (typically when
-/// the next wall is seen at a grazing angle and its first point lies far from the vertex). That
-/// point tilts the line; on clean ray-cast rooms corners move by up to about 2 cm and 1.7°, where
-/// split-and-merge stays within 2 mm (see `tests/features.rs`). This is kept as the paper's method.
+/// Taken literally, eq. (3) judges a point by its incoming slope only, so the first point past a
+/// corner joins the line before it when the slope across the corner is within ε_s: when that line
+/// is sparse near the vertex (seen at a grazing angle) and the next wall dense. Such a point lies
+/// off its line by up to a beam spacing, and on a short line it tilts the fit: on clean ray-cast
+/// rooms, corners 2 cm and 2° off. So where eq. (3) ends a segment, its last point moves to the
+/// next segment when it lies closer to that segment's line than to the line of the rest of its
+/// own (see [`reassign_corner_points`]). Eq. (3) lets at most one point past a corner (the second
+/// one's slope is across the corner), so one look back is enough.
 pub fn segment_by_slope(points: &ScanPoints, params: &FeatureParams) -> Vec<Range<usize>> {
+    let mut segments = slope_runs(points, params);
+    reassign_corner_points(points, params, &mut segments);
+    segments
+}
+
+/// Eqs. (1)-(4) as written: runs of points, each point judged by its incoming slope.
+fn slope_runs(points: &ScanPoints, params: &FeatureParams) -> Vec<Range<usize>> {
     let mut segments = Vec::new();
     if points.is_empty() {
         return segments;
@@ -81,6 +92,39 @@ pub fn segment_by_slope(points: &ScanPoints, params: &FeatureParams) -> Vec<Rang
     segments
 }
 
+/// Moves the last point of a segment ended by eq. (3) to the next segment when its distance to
+/// the next segment's total-least-squares line is smaller than to the line of its own segment's
+/// other points. Boundaries made by eq. (4) (a gap, a no-return) are left alone: the points on
+/// either side are not neighbours.
+fn reassign_corner_points(
+    points: &ScanPoints,
+    params: &FeatureParams,
+    segments: &mut [Range<usize>],
+) {
+    for k in 1..segments.len() {
+        let boundary = segments[k].start;
+        let (left, right) = (segments[k - 1].clone(), segments[k].clone());
+        if left.len() < 3 || right.len() < 2 || !points.joined(boundary, params.point_gap_m) {
+            continue;
+        }
+        let last = boundary - 1;
+        let (Some(own), Some(next), Some(&p)) = (
+            points
+                .points_m
+                .get(left.start..last)
+                .and_then(NormalForm::fit),
+            points.points_m.get(right).and_then(NormalForm::fit),
+            points.points_m.get(last),
+        ) else {
+            continue;
+        };
+        if next.offset_m(p).abs() < own.offset_m(p).abs() {
+            segments[k - 1].end = last;
+            segments[k].start = last;
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -101,6 +145,19 @@ mod tests {
             segment_by_slope(&points(p), &FeatureParams::default()),
             vec![0..10, 10..19]
         );
+    }
+
+    #[test]
+    fn the_first_point_past_a_corner_goes_to_the_next_wall() {
+        // x = 2 run upward every 0.1 m to y = −0.2, then y = 0 run in −x every 0.02 m from
+        // x = 1.97. The slope into (1.97, 0) is 8.5° off the first wall, within ε_s: eq. (3)
+        // alone would keep that point on the first wall.
+        let mut p: Vec<[f64; 2]> = (0..9).map(|i| [2.0, -1.0 + 0.1 * i as f64]).collect();
+        p.extend((0..20).map(|i| [1.97 - 0.02 * i as f64, 0.0]));
+        let p = points(p);
+        let params = FeatureParams::default();
+        assert_eq!(slope_runs(&p, &params), vec![0..10, 10..29]);
+        assert_eq!(segment_by_slope(&p, &params), vec![0..9, 9..29]);
     }
 
     #[test]
