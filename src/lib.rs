@@ -19,6 +19,7 @@ pub mod frame;
 pub mod gen;
 pub mod geom;
 pub mod grid;
+pub mod hybrid;
 pub mod io;
 pub mod mapping;
 pub mod render;

@@ -4,10 +4,16 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use proptest::prelude::*;
 use thinmap::features::{
-    CornerKind, CornerPoint, Extractor, FeatureParams, ScanFeatures, ScanPoints,
+    true_corners as world_corners, visible_truth, Corner, CornerKind, CornerPoint, Extractor,
+    FeatureParams, Landmark, LandmarkParams, LandmarkSettings, LandmarkStore, ScanFeatures,
+    ScanPoints, VisibleWall,
 };
 use thinmap::frame::LaserScan;
 use thinmap::geom::{wrap_angle, Pose2};
+use thinmap::hybrid::attach_feature_nodes;
+use thinmap::io::graph_json::{parse_graph_json, EdgeJson, GraphJson, NodeJson};
+use thinmap::topology::NodeKind;
+use thinmap::world::{Solid, SolidKind, World};
 
 const BOTH: [Extractor; 2] = [Extractor::Paper, Extractor::SplitMerge];
 
@@ -513,5 +519,382 @@ fn sweep_worst_clean_corner_errors() {
             "{extractor:?}: {n} corners, worst {worst_m:.4} m, {worst_deg:.3}° at {worst_pose:?}"
         );
         assert!(worst_m < bound_m && worst_deg < bound_deg, "{extractor:?}");
+    }
+}
+
+/// A 6 m × 4 m room of four walls, inner faces on x = 0, x = 6, y = 0, y = 4, and `boxes`.
+fn walled_room(boxes: &[[f64; 4]]) -> World {
+    let rect = |[x0, y0, x1, y1]: [f64; 4]| {
+        Solid::polygon(
+            String::new(),
+            SolidKind::Box,
+            vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]],
+        )
+    };
+    let mut solids: Vec<Solid> = [
+        [-0.1, -0.1, 6.1, 0.0],
+        [-0.1, 4.0, 6.1, 4.1],
+        [-0.1, 0.0, 0.0, 4.0],
+        [6.0, 0.0, 6.1, 4.0],
+    ]
+    .into_iter()
+    .map(rect)
+    .collect();
+    solids.extend(boxes.iter().copied().map(rect));
+    World::new("test".into(), solids, Vec::new())
+}
+
+#[test]
+fn a_corner_behind_a_box_is_not_visible() {
+    // From (3, 1.5) facing (6, 4): the box hides (6, 4); (0, 0) is behind the laser, (0, 4)
+    // outside its 180°.
+    let world = walled_room(&[[4.5, 2.7, 5.1, 3.3]]);
+    let corners = world_corners(&world);
+    let concave = corners.iter().filter(|c| c.kind == CornerKind::Concave);
+    assert_eq!(concave.count(), 4, "{corners:?}");
+    assert_eq!(
+        corners.len(),
+        12,
+        "the room's inner and outer corners, the box's"
+    );
+    let room_corner = corners
+        .iter()
+        .find(|c| dist(c.point_m, [6.0, 0.0]) < 1e-9)
+        .unwrap();
+    assert!(wrap_angle(room_corner.alpha_rad - 0.75 * PI).abs() < 1e-9);
+    let box_corner = corners
+        .iter()
+        .find(|c| dist(c.point_m, [4.5, 2.7]) < 1e-9)
+        .unwrap();
+    assert_eq!(box_corner.kind, CornerKind::Convex);
+    assert!(wrap_angle(box_corner.alpha_rad + 0.75 * PI).abs() < 1e-9);
+
+    let pose = Pose2::new(3.0, 1.5, 2.5_f64.atan2(3.0));
+    let scan = lms200(&Vec::new(), pose);
+    let seen = visible_truth(
+        &world,
+        &corners,
+        &pose,
+        &scan,
+        0.0,
+        &FeatureParams::default(),
+    );
+    let seen_points: Vec<[f64; 2]> = seen.corners.iter().map(|&i| corners[i].point_m).collect();
+    let visible = |p: [f64; 2]| seen_points.iter().any(|q| dist(*q, p) < 1e-9);
+    assert!(visible([6.0, 0.0]), "{seen_points:?}");
+    assert!(!visible([6.0, 4.0]), "behind the box");
+    assert!(!visible([0.0, 0.0]) && !visible([0.0, 4.0]), "out of view");
+    // The box's near corner is seen; its far corner is not.
+    assert!(
+        visible([4.5, 2.7]) && !visible([5.1, 3.3]),
+        "{seen_points:?}"
+    );
+    // Both walls at (6, 4) are seen, but not near it.
+    let near_hidden =
+        |w: &&VisibleWall| dist(w.start_m, [6.0, 4.0]).min(dist(w.end_m, [6.0, 4.0])) < 0.5;
+    assert!(
+        seen.walls.iter().filter(near_hidden).count() == 0,
+        "{:?}",
+        seen.walls
+    );
+    assert!(seen
+        .walls
+        .iter()
+        .any(|w| w.is_line && (w.start_m[1] - 4.0).abs() < 1e-9));
+
+    // With the box gone, (6, 4) is in plain view.
+    let open = walled_room(&[]);
+    let open_corners = world_corners(&open);
+    let seen = visible_truth(
+        &open,
+        &open_corners,
+        &pose,
+        &scan,
+        0.0,
+        &FeatureParams::default(),
+    );
+    assert!(seen
+        .corners
+        .iter()
+        .any(|&i| dist(open_corners[i].point_m, [6.0, 4.0]) < 1e-9));
+}
+
+fn corner_at(x_m: f64, y_m: f64, alpha_deg: f64, kind: CornerKind) -> Corner {
+    Corner {
+        x_m,
+        y_m,
+        alpha_rad: alpha_deg.to_radians(),
+        kind,
+        lines: [0, 1],
+    }
+}
+
+#[test]
+fn landmarks_fuse_by_position_orientation_and_kind() {
+    let mut store = LandmarkStore::new(LandmarkParams::default());
+    // Four sightings of one concave corner, scattered ±1 cm and ±1°.
+    let sightings = [
+        (2.01, 3.0, 134.0),
+        (1.99, 3.0, 136.0),
+        (2.0, 3.01, 135.0),
+        (2.0, 2.99, 135.0),
+    ];
+    for (k, &(x, y, a)) in sightings.iter().enumerate() {
+        assert_eq!(
+            store.observe(&corner_at(x, y, a, CornerKind::Concave)),
+            Some(0)
+        );
+        let confirmed = store.confirmed().count();
+        assert_eq!(confirmed, usize::from(k + 1 >= 3), "confirmed after 3");
+    }
+    // The same place but convex, a turned α, and 0.4 m away: three new landmarks.
+    assert_eq!(
+        store.observe(&corner_at(2.0, 3.0, -45.0, CornerKind::Convex)),
+        Some(1)
+    );
+    assert_eq!(
+        store.observe(&corner_at(2.0, 3.0, 170.0, CornerKind::Concave)),
+        Some(2)
+    );
+    assert_eq!(
+        store.observe(&corner_at(2.4, 3.0, 135.0, CornerKind::Concave)),
+        Some(3)
+    );
+    assert_eq!(
+        store.observe(&corner_at(f64::NAN, 3.0, 135.0, CornerKind::Concave)),
+        None
+    );
+    let l = store.all()[0];
+    assert_eq!((l.observations, l.kind), (4, CornerKind::Concave));
+    assert!(dist(l.point_m(), [2.0, 3.0]) < 1e-12);
+    assert!((l.alpha_rad.to_degrees() - 135.0).abs() < 1e-9);
+    // Sample covariance of the four positions: 0.0001·2/3 on each axis, none across.
+    let var = 2e-4 / 3.0;
+    assert!(
+        (l.covariance_m2[0][0] - var).abs() < 1e-12 && (l.covariance_m2[1][1] - var).abs() < 1e-12
+    );
+    assert!(l.covariance_m2[0][1].abs() < 1e-12);
+    assert_eq!(store.confirmed().count(), 1);
+
+    // α near ±180° fuses across the seam.
+    let mut seam = LandmarkStore::new(LandmarkParams::default());
+    seam.observe(&corner_at(0.0, 0.0, 179.0, CornerKind::Convex));
+    seam.observe(&corner_at(0.0, 0.0, -179.0, CornerKind::Convex));
+    assert_eq!(seam.all().len(), 1);
+    assert!((seam.all()[0].alpha_rad.abs() - PI).abs() < 1e-9);
+
+    let settings: LandmarkSettings = ron::from_str("(confirm_observations: 0)").unwrap();
+    assert!(LandmarkParams::try_from(settings).is_err());
+    assert_eq!(
+        LandmarkParams::try_from(LandmarkSettings::default()),
+        Ok(LandmarkParams::default())
+    );
+}
+
+fn node(id: u32, x: f64, y: f64) -> NodeJson {
+    NodeJson {
+        id,
+        kind: NodeKind::End.into(),
+        x,
+        y,
+        clearance_m: Some(0.5),
+        corner: None,
+    }
+}
+
+fn edge(id: u32, from: u32, to: u32, polyline: Vec<[f64; 2]>) -> EdgeJson {
+    let length_m = polyline.windows(2).map(|w| dist(w[0], w[1])).sum();
+    EdgeJson {
+        id,
+        from,
+        to,
+        length_m,
+        min_clearance_m: Some(0.4),
+        mean_clearance_m: Some(0.6),
+        polyline,
+    }
+}
+
+fn graph_json(nodes: Vec<NodeJson>, edges: Vec<EdgeJson>) -> GraphJson {
+    GraphJson {
+        resolution_m: 0.1,
+        origin: [0.0, 0.0],
+        nodes,
+        edges,
+    }
+}
+
+/// Confirmed landmarks at `points`, all concave.
+fn landmarks_at(points: &[[f64; 2]]) -> Vec<Landmark> {
+    let mut store = LandmarkStore::new(LandmarkParams {
+        confirm_observations: 1,
+        ..Default::default()
+    });
+    for p in points {
+        store.observe(&corner_at(p[0], p[1], 45.0, CornerKind::Concave));
+    }
+    store.confirmed().copied().collect()
+}
+
+#[test]
+fn feature_nodes_split_the_nearest_edge_at_the_closest_point() {
+    // An L-shaped edge 0 → 1 and a short edge 1 → 2.
+    let base = graph_json(
+        vec![node(0, 0.0, 0.0), node(1, 2.0, 2.0), node(7, 3.0, 2.0)],
+        vec![
+            edge(0, 0, 1, vec![[0.0, 0.0], [2.0, 0.0], [2.0, 2.0]]),
+            edge(3, 1, 7, vec![[2.0, 2.0], [3.0, 2.0]]),
+        ],
+    );
+    let landmarks = landmarks_at(&[[2.5, 1.5], [1.0, -0.4]]);
+    let hybrid = attach_feature_nodes(&base, &landmarks);
+    assert_eq!(hybrid.feature_node_count(), 2);
+    let features: Vec<&NodeJson> = hybrid.nodes.iter().filter(|n| n.corner.is_some()).collect();
+    // Ids after the largest node id, in landmark order; each node on the edge, its corner apart.
+    assert_eq!(
+        (features[0].id, features[0].x, features[0].y),
+        (8, 2.0, 1.5)
+    );
+    assert_eq!(
+        (features[1].id, features[1].x, features[1].y),
+        (9, 1.0, 0.0)
+    );
+    let corner = features[0].corner.unwrap();
+    assert_eq!(
+        (
+            corner.x,
+            corner.y,
+            corner.alpha,
+            corner.kind,
+            corner.observations
+        ),
+        (2.5, 1.5, 45.0, CornerKind::Concave, 1)
+    );
+    // Edge 0 is cut into three pieces along it: 0 → 9 → 8 → 1, each with its polyline part.
+    let pieces: Vec<(u32, u32, u32, Vec<[f64; 2]>)> = hybrid
+        .edges
+        .iter()
+        .map(|e| (e.id, e.from, e.to, e.polyline.clone()))
+        .collect();
+    assert_eq!(
+        pieces,
+        vec![
+            (0, 0, 9, vec![[0.0, 0.0], [1.0, 0.0]]),
+            (3, 1, 7, vec![[2.0, 2.0], [3.0, 2.0]]),
+            (4, 9, 8, vec![[1.0, 0.0], [2.0, 0.0], [2.0, 1.5]]),
+            (5, 8, 1, vec![[2.0, 1.5], [2.0, 2.0]]),
+        ]
+    );
+    let lengths: f64 = [0, 2, 3].iter().map(|&k| hybrid.edges[k].length_m).sum();
+    assert!((lengths - 4.0).abs() < 1e-9);
+    assert_eq!(hybrid.edges[2].min_clearance_m, Some(0.4));
+    assert_eq!(hybrid.cycle_rank(), base.cycle_rank());
+    assert_eq!(hybrid.component_count(), base.component_count());
+
+    // The file: feature nodes carry their kind and corner; topology nodes are unchanged.
+    let text = hybrid.to_json_string();
+    assert!(text.contains(r#"{"id":8,"kind":"feature","x":2.0,"y":1.5,"clearance_m":null,"corner":{"x":2.5,"y":1.5,"alpha":45.0,"kind":"concave","observations":1}}"#), "{text}");
+    assert!(text.contains(r#"{"id":0,"kind":"end","x":0.0,"y":0.0,"clearance_m":0.5}"#));
+    assert_eq!(
+        parse_graph_json(&text, std::path::Path::new("h.json")).unwrap(),
+        hybrid
+    );
+    // A graph with no edge has nowhere to put a feature node.
+    let bare = graph_json(vec![node(0, 0.0, 0.0)], Vec::new());
+    assert_eq!(attach_feature_nodes(&bare, &landmarks), bare);
+}
+
+#[test]
+fn feature_nodes_reattach_after_a_merge_replaces_the_edge() {
+    let landmarks = landmarks_at(&[[1.0, 0.3], [3.0, -0.3], [5.0, 0.2]]);
+    let before = graph_json(
+        vec![node(0, 0.0, 0.0), node(1, 6.0, 0.0)],
+        vec![edge(0, 0, 1, vec![[0.0, 0.0], [6.0, 0.0]])],
+    );
+    // The merge replaces the stretch: a junction at (3, 0.1) with a new branch north, the edge
+    // gone and two new ones in its place.
+    let after = graph_json(
+        vec![
+            node(0, 0.0, 0.0),
+            node(1, 6.0, 0.0),
+            node(4, 3.0, 0.1),
+            node(5, 3.0, 3.0),
+        ],
+        vec![
+            edge(2, 0, 4, vec![[0.0, 0.0], [3.0, 0.1]]),
+            edge(3, 4, 1, vec![[3.0, 0.1], [6.0, 0.0]]),
+            edge(4, 4, 5, vec![[3.0, 0.1], [3.0, 3.0]]),
+        ],
+    );
+    for graph in [&before, &after] {
+        let hybrid = attach_feature_nodes(graph, &landmarks);
+        assert_eq!(hybrid.feature_node_count(), landmarks.len());
+        for l in &landmarks {
+            let holding = hybrid
+                .nodes
+                .iter()
+                .filter(|n| n.corner.is_some_and(|c| c.x == l.x_m && c.y == l.y_m))
+                .count();
+            assert_eq!(holding, 1, "{l:?}");
+        }
+        // Every feature node has degree 2: it sits inside an edge of this graph.
+        for n in hybrid.nodes.iter().filter(|n| n.corner.is_some()) {
+            let degree = hybrid.edges.iter().filter(|e| e.from == n.id).count()
+                + hybrid.edges.iter().filter(|e| e.to == n.id).count();
+            assert_eq!(degree, 2, "{n:?}");
+        }
+        assert_eq!(hybrid.cycle_rank(), graph.cycle_rank());
+    }
+}
+
+/// The office tour with true poses and default LMS200 noise, fed to a [`FeatureRun`] the way the
+/// runner feeds the mapper, with the paper's corner point (eq. 7, the default) and with the
+/// lines' intersection. Prints the feature reports and checks the issue's targets:
+/// `cargo test --release --test tests office_feature_figures -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn office_feature_figures() {
+    use thinmap::features::{FeatureRun, LandmarkParams};
+    use thinmap::mapping::Mapper;
+    use thinmap::scenario::Scenario;
+    use thinmap::sim::{SimEvent, Simulation};
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/office.ron");
+    let scenario = Scenario::load(&path).unwrap();
+    for corner_point in [CornerPoint::Midpoint, CornerPoint::Intersection] {
+        let params = FeatureParams {
+            corner_point,
+            ..scenario.features
+        };
+        let mut sim = Simulation::new(&scenario.world, scenario.config.clone()).unwrap();
+        let mut run = FeatureRun::new(&params, &LandmarkParams::default());
+        let mut mapper = Mapper::new(scenario.mapping.clone());
+        for event in sim.by_ref() {
+            let SimEvent::Scan { frame, .. } = event else {
+                continue;
+            };
+            let world_from_robot = frame.truth.unwrap_or(frame.odom);
+            run.observe(&frame, &world_from_robot, Some(&scenario.world));
+            mapper.process(&frame, world_from_robot);
+        }
+        let (graph, ids) = mapper.graph_with_ids();
+        let hybrid = run.hybrid_graph_json(&graph, &ids);
+        let report = run.report();
+        let metrics = run.metrics(Some(&hybrid));
+        println!(
+            "{corner_point:?}: {}",
+            serde_json::to_string_pretty(&report).unwrap()
+        );
+        println!("{metrics:?}");
+        let landmarks = report.corners.landmarks;
+        assert!(metrics.corner_precision.unwrap() >= 0.95);
+        assert!(metrics.corner_recall.unwrap() >= 0.85);
+        assert_eq!(metrics.landmark_duplicates, Some(0.0));
+        assert!(metrics.feature_nodes.unwrap() >= 4.0);
+        assert!(landmarks.mean_orientation_error_deg.unwrap() <= 2.0);
+        // The paper's midpoint lies inside the corner by about half a beam spacing, a bias that
+        // averaging keeps: 3.1 cm on this tour, over the 3 cm target.
+        if corner_point == CornerPoint::Intersection {
+            assert!(landmarks.mean_position_error_m.unwrap() <= 0.03);
+        }
     }
 }

@@ -11,11 +11,20 @@
 //! see [`NodeKind`]. Nodes and edges in id order, one to a line; every length and coordinate rounded to 0.1 mm
 //! ([`ROUNDING_M`]) so the bytes are the same on every machine. A clearance is `null` where it is
 //! infinite (a map with no obstacle).
+//!
+//! A hybrid map (see [`crate::hybrid`]) adds feature nodes, optional for readers:
+//! `{"id", "kind": "feature", "x", "y", "clearance_m": null, "corner": {"x", "y", "alpha",
+//! "kind", "observations"}}`, placed on a topological edge; `x`, `y` is the node on the edge and
+//! `corner` the landmark it stands for, `alpha` in degrees, `kind` `"concave"` or `"convex"`. The
+//! edge it splits is replaced by its pieces, each an edge to or from the feature node with its part
+//! of the original polyline. A feature node's clearance is not measured (`null`).
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use crate::features::CornerKind;
 use crate::topology::{component_count, Graph, NodeId, NodeKind};
 
 /// The step every length in the file is rounded to (m).
@@ -33,10 +42,53 @@ pub struct GraphJson {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct NodeJson {
     pub id: u32,
-    pub kind: NodeKind,
+    pub kind: NodeJsonKind,
     pub x: f64,
     pub y: f64,
     pub clearance_m: Option<f64>,
+    /// The corner a feature node stands for; absent on topology nodes.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub corner: Option<CornerJson>,
+}
+
+/// A node's kind in the file: a topology node's [`NodeKind`], or a feature node. Kept apart from
+/// [`NodeKind`] so the topology never has to handle feature nodes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NodeJsonKind {
+    End,
+    Junction,
+    Isolated,
+    Ring,
+    /// A node of the hybrid map standing for a corner landmark.
+    Feature,
+}
+
+impl From<NodeKind> for NodeJsonKind {
+    fn from(kind: NodeKind) -> Self {
+        match kind {
+            NodeKind::End => Self::End,
+            NodeKind::Junction => Self::Junction,
+            NodeKind::Isolated => Self::Isolated,
+            NodeKind::Ring => Self::Ring,
+        }
+    }
+}
+
+impl PartialEq<NodeKind> for NodeJsonKind {
+    fn eq(&self, other: &NodeKind) -> bool {
+        *self == Self::from(*other)
+    }
+}
+
+/// A corner landmark as a feature node holds it: world metres, `alpha` in degrees.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CornerJson {
+    pub x: f64,
+    pub y: f64,
+    pub alpha: f64,
+    pub kind: CornerKind,
+    pub observations: u32,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -66,7 +118,7 @@ pub enum GraphJsonError {
     },
 }
 
-fn round_m(value: f64) -> f64 {
+pub(crate) fn round_m(value: f64) -> f64 {
     let rounded = (value / ROUNDING_M).round() * ROUNDING_M;
     // Print 0.3, not 0.30000000000000004, and never -0.
     let rounded: f64 = format!("{rounded:.4}").parse().unwrap_or(rounded);
@@ -92,10 +144,11 @@ impl GraphJson {
                 .iter()
                 .map(|n| NodeJson {
                     id: n.id.0,
-                    kind: n.kind,
+                    kind: n.kind.into(),
                     x: round_m(n.position_m[0]),
                     y: round_m(n.position_m[1]),
                     clearance_m: finite_m(n.clearance_m),
+                    corner: None,
                 })
                 .collect(),
             edges: graph
@@ -112,6 +165,28 @@ impl GraphJson {
                 })
                 .collect(),
         }
+    }
+
+    /// As [`GraphJson::from_graph`], with node `i` renamed `ids[i]` (the mapper's stable ids).
+    /// A node without an entry in `ids` keeps its index.
+    pub fn from_graph_with_ids(graph: &Graph, ids: &[u32]) -> Self {
+        let mut json = Self::from_graph(graph);
+        let stable = |index: u32| ids.get(index as usize).copied().unwrap_or(index);
+        for node in &mut json.nodes {
+            node.id = stable(node.id);
+        }
+        for edge in &mut json.edges {
+            edge.from = stable(edge.from);
+            edge.to = stable(edge.to);
+        }
+        json
+    }
+
+    pub fn feature_node_count(&self) -> usize {
+        self.nodes
+            .iter()
+            .filter(|n| n.kind == NodeJsonKind::Feature)
+            .count()
     }
 
     /// The file's text: a header line, then one node or edge a line.
@@ -132,9 +207,16 @@ impl GraphJson {
         )
     }
 
-    /// Connected components, counting an isolated node as one.
+    /// Connected components, counting an isolated node as one. Ids need not be dense (stable
+    /// ids, feature nodes): they are looked up, and an edge to an unknown id is ignored.
     pub fn component_count(&self) -> usize {
-        let ends = self.edges.iter().map(|e| (NodeId(e.from), NodeId(e.to)));
+        let index: BTreeMap<u32, u32> = (self.nodes.iter().enumerate())
+            .map(|(i, n)| (n.id, i as u32))
+            .collect();
+        let ends = self.edges.iter().filter_map(|e| {
+            let (from, to) = (index.get(&e.from)?, index.get(&e.to)?);
+            Some((NodeId(*from), NodeId(*to)))
+        });
         component_count(self.nodes.len(), ends)
     }
 
@@ -188,10 +270,11 @@ mod tests {
             origin: [-10.0, -10.0],
             nodes: vec![NodeJson {
                 id: 0,
-                kind: NodeKind::Isolated,
+                kind: NodeKind::Isolated.into(),
                 x: 1.0,
                 y: 2.0,
                 clearance_m: None,
+                corner: None,
             }],
             edges: vec![],
         };

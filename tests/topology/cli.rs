@@ -181,7 +181,7 @@ fn map_server_rows_flip_into_world_y() {
     let node = &graph.nodes[0];
     assert_eq!(
         (node.kind, node.x, node.y),
-        (NodeKind::Isolated, 1.25, 3.25)
+        (NodeKind::Isolated.into(), 1.25, 3.25)
     );
     assert_eq!(node.clearance_m, Some(0.5));
 }
