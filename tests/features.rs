@@ -5,10 +5,10 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use proptest::prelude::*;
 use thinmap::features::{
     true_corners as world_corners, visible_truth, Corner, CornerKind, CornerPoint, Extractor,
-    FeatureParams, Landmark, LandmarkParams, LandmarkSettings, LandmarkStore, ScanFeatures,
-    ScanPoints, VisibleWall,
+    FeatureParams, FeatureRun, Landmark, LandmarkParams, LandmarkSettings, LandmarkStore,
+    ScanFeatures, ScanPoints, VisibleWall,
 };
-use thinmap::frame::LaserScan;
+use thinmap::frame::{LaserScan, SensorFrame};
 use thinmap::geom::{wrap_angle, Pose2};
 use thinmap::hybrid::attach_feature_nodes;
 use thinmap::io::graph_json::{parse_graph_json, EdgeJson, GraphJson, NodeJson};
@@ -847,6 +847,67 @@ fn feature_nodes_reattach_after_a_merge_replaces_the_edge() {
     }
 }
 
+fn frame_at(scan: LaserScan, pose: Pose2, time_s: f64) -> SensorFrame {
+    SensorFrame {
+        time_s,
+        scan,
+        odom: pose,
+        truth: Some(pose),
+        corrected: None,
+    }
+}
+
+#[test]
+fn a_feature_run_on_clean_scans_finds_what_it_sees_and_survives_degenerate_ones() {
+    let world = walled_room(&[[4.5, 2.7, 5.1, 3.3]]);
+    let walls: Walls = world.wall_segments().iter().map(|s| [s.a, s.b]).collect();
+    let params = intersection_params();
+    let mut run = FeatureRun::new(&params, &LandmarkParams::default());
+    let poses: Vec<Pose2> = (0..10)
+        .map(|k| Pose2::new(1.0 + 0.3 * k as f64, 1.2, 0.4 + 0.2 * k as f64))
+        .collect();
+    for (k, pose) in poses.iter().enumerate() {
+        let frame = frame_at(lms200(&walls, *pose), *pose, k as f64);
+        run.observe(&frame, pose, Some(&world));
+    }
+    let report = run.report();
+    let per_scan = report.corners.per_scan;
+    assert_eq!(per_scan.precision, Some(1.0), "{report:?}");
+    assert!(per_scan.recall.unwrap() >= 0.9, "{report:?}");
+    assert!(per_scan.mean_position_error_m.unwrap() < 0.005);
+    assert!(report.lines.paper.true_pos.unwrap() >= 0.9, "{report:?}");
+    assert!(report.lines.paper.false_pos.unwrap() <= 0.1, "{report:?}");
+    let landmarks = report.corners.landmarks;
+    assert_eq!(landmarks.duplicates, Some(0));
+    assert_eq!(landmarks.matched, Some(landmarks.count));
+    assert!(landmarks.count >= 3 && landmarks.true_visible >= Some(landmarks.count));
+    assert!(report.features.scans_per_s.is_some());
+
+    // Degenerate frames add scans but no corners, and nothing panics.
+    let good = lms200(&walls, poses[0]);
+    let with = |f: &dyn Fn(&mut LaserScan)| {
+        let mut scan = good.clone();
+        f(&mut scan);
+        scan
+    };
+    let before = run.landmarks().to_vec();
+    for scan in [
+        with(&|s| s.ranges_m.clear()),
+        with(&|s| s.ranges_m.iter_mut().for_each(|r| *r = f64::INFINITY)),
+        with(&|s| s.ranges_m.truncate(1)),
+        with(&|s| s.angle_step_rad = 0.0),
+        with(&|s| s.angle_step_rad = f64::NAN),
+        with(&|s| s.ranges_m.iter_mut().for_each(|r| *r = f64::NAN)),
+    ] {
+        run.observe(&frame_at(scan, poses[0], 20.0), &poses[0], Some(&world));
+    }
+    let nan_pose = Pose2::new(f64::NAN, 0.0, 0.0);
+    run.observe(&frame_at(good, nan_pose, 21.0), &nan_pose, Some(&world));
+    assert_eq!(run.landmarks(), &before[..]);
+    let after = run.report().corners.per_scan;
+    assert_eq!(after.precision, per_scan.precision);
+}
+
 /// The office tour with true poses and default LMS200 noise, fed to a [`FeatureRun`] the way the
 /// runner feeds the mapper, with the paper's corner point (eq. 7, the default) and with the
 /// lines' intersection. Prints the feature reports and checks the targets:
@@ -854,7 +915,6 @@ fn feature_nodes_reattach_after_a_merge_replaces_the_edge() {
 #[test]
 #[ignore]
 fn office_feature_figures() {
-    use thinmap::features::{FeatureRun, LandmarkParams};
     use thinmap::mapping::Mapper;
     use thinmap::scenario::Scenario;
     use thinmap::sim::{SimEvent, Simulation};

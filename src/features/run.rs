@@ -57,7 +57,8 @@ impl FeatureRun {
     /// `truth`, scores both against what the scan sees, from the frame's true pose when it has one
     /// (so the scores measure the extractors, not the pose), else from `world_from_robot`.
     ///
-    /// `truth` must be the same world on every call of a run.
+    /// `truth` must be the same world on every call of a run. A frame whose scoring pose is not
+    /// finite is not scored.
     pub fn observe(
         &mut self,
         frame: &SensorFrame,
@@ -78,15 +79,18 @@ impl FeatureRun {
             self.store.observe(&corner.transformed(&world_from_laser));
         }
 
-        let Some(world) = truth else { return };
-        let corners = self
-            .truth_corners
-            .get_or_insert_with(|| true_corners(world));
-        self.ever_seen.resize(corners.len(), false);
         let true_from_laser = frame
             .truth
             .unwrap_or(*world_from_robot)
             .compose(&scan.robot_from_laser);
+        // A pose that is not finite places nothing: such a scan has no truth to be scored by.
+        let Some(world) = truth.filter(|_| true_from_laser.is_finite()) else {
+            return;
+        };
+        let corners = self
+            .truth_corners
+            .get_or_insert_with(|| true_corners(world));
+        self.ever_seen.resize(corners.len(), false);
         let seen = visible_truth(
             world,
             corners,
