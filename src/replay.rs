@@ -10,12 +10,15 @@ use std::time::Instant;
 
 use serde::Serialize;
 
+use crate::features::{FeatureParams, FeatureReport, FeatureRun, LandmarkParams};
 use crate::io::carmen_read::{CarmenError, CarmenReader, LaserParams, LogOptions, PoseSource};
+use crate::io::graph_json::{GraphJson, NodeJsonKind};
 use crate::io::mcap_out::McapOutError;
 use crate::mapping::{
     map_frames, GraphSummary, IncrementalVsBatch, MapRun, MappingConfig, MappingSettings,
     MemoryReport,
 };
+use crate::render::CornerMark;
 use crate::scenario::{ron_options, RecordOptions, Recorded, Recording};
 use crate::world::syntax_message;
 
@@ -100,6 +103,10 @@ pub struct ReplayReport {
     pub memory: MemoryReport,
     pub incremental_vs_batch: IncrementalVsBatch,
     pub graph: GraphSummary,
+    /// `corners`, `lines` and `features` as in a run's report; with no truth, only the
+    /// landmarks' count and the extractors' speed (wall-clock, like `timing`).
+    #[serde(flatten)]
+    pub features: FeatureReport,
     /// The mapping settings used, after the command line's overrides.
     pub settings: MappingSettings,
 }
@@ -161,6 +168,8 @@ pub struct ReplayTiming {
 pub struct ReplayOutput {
     pub report: ReplayReport,
     pub map: MapRun,
+    /// `map.graph` as graph.json has it: stable ids and feature nodes.
+    pub graph_json: GraphJson,
     /// The figure and the MCAP recording, when asked for.
     pub recorded: Option<Recorded>,
 }
@@ -194,6 +203,8 @@ pub fn replay_log(
         Some(record) => Some(Recording::new(record, Vec::new(), seam_m).map_err(record_error)?),
         None => None,
     };
+    // Corners need no truth: real data gets landmarks and feature nodes too, unscored.
+    let mut features = FeatureRun::new(&FeatureParams::default(), &LandmarkParams::default());
     let mut reader = CarmenReader::open(path, options)?;
     let poses = options.poses;
     let frames = reader.by_ref().map(|frame| {
@@ -205,18 +216,45 @@ pub fn replay_log(
     let map = map_frames(
         frames,
         mapping,
-        |frame, world_from_robot, mapper, full_grid| match &mut recording {
-            Some(recording) => recording
-                .on_scan(frame, world_from_robot, full_grid, || mapper.graph())
-                .map_err(record_error),
-            None => Ok(()),
+        |frame, world_from_robot, mapper, full_grid| {
+            features.observe(frame, world_from_robot, None);
+            match &mut recording {
+                Some(recording) => recording
+                    .on_scan(frame, world_from_robot, full_grid, || mapper.graph())
+                    .map_err(record_error),
+                None => Ok(()),
+            }
         },
     )?;
+    let graph_json = features.hybrid_graph_json(&map.graph, &map.node_ids);
+    let corners: Vec<CornerMark> = features
+        .confirmed_landmarks()
+        .iter()
+        .map(|l| CornerMark {
+            position_m: [l.x_m, l.y_m],
+            alpha_rad: l.alpha_rad,
+            kind: l.kind,
+        })
+        .collect();
+    let feature_nodes_m: Vec<[f64; 2]> = graph_json
+        .nodes
+        .iter()
+        .filter(|n| n.kind == NodeJsonKind::Feature)
+        .map(|n| [n.x, n.y])
+        .collect();
     let title = path.display().to_string();
     let recorded = match recording {
         Some(recording) => Some(
             recording
-                .finish(title, &map.graph, &map.full_grid, map.raster.as_ref(), None)
+                .finish(
+                    title,
+                    &map.graph,
+                    &map.full_grid,
+                    map.raster.as_ref(),
+                    None,
+                    corners,
+                    &feature_nodes_m,
+                )
                 .map_err(record_error)?,
         ),
         None => None,
@@ -259,11 +297,13 @@ pub fn replay_log(
         memory: map.memory,
         incremental_vs_batch: map.incremental_vs_batch,
         graph: map.summary,
+        features: features.report(),
         settings,
     };
     Ok(ReplayOutput {
         report,
         map,
+        graph_json,
         recorded,
     })
 }

@@ -115,7 +115,17 @@ fn the_first_200_intel_scans_map_deterministically() {
         .iter()
         .map(|n| n["id"].as_u64().unwrap())
         .collect();
-    assert_eq!(ids.len(), graph["nodes"].as_u64().unwrap() as usize);
+    let features = graph_json["nodes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|n| n["kind"] == "feature")
+        .count();
+    // Topology nodes and the feature nodes of the corners confirmed on real data.
+    assert_eq!(
+        ids.len(),
+        graph["nodes"].as_u64().unwrap() as usize + features
+    );
     for edge in graph_json["edges"].as_array().unwrap() {
         for end in ["from", "to"] {
             assert!(ids.contains(&edge[end].as_u64().unwrap()), "{edge}");
@@ -128,6 +138,7 @@ fn the_first_200_intel_scans_map_deterministically() {
     let without_timing = |dir: &Path| {
         let mut report = read_json(&dir.join("report.json"));
         report.as_object_mut().unwrap().remove("timing");
+        report.as_object_mut().unwrap().remove("features");
         report
     };
     assert_eq!(without_timing(&a), without_timing(&b));

@@ -34,13 +34,24 @@ const EXPECTED: &[(&str, usize, &[&str])] = &[
     ),
     ("noisy", 7, &[]),
     ("occlusion", 10, &[]),
-    ("office", 14, &[]),
+    // The paper claims no boundary edges and no weak meet points: office has 6 and 3 (occlusion
+    // branches and noise, see the scenario's comments). Eq. (7)'s corner point puts landmarks
+    // 3.1 cm from the truth (bound 3 cm).
+    (
+        "office",
+        22,
+        &[
+            "boundary_edges",
+            "weak_meet_points",
+            "landmark_position_error_m",
+        ],
+    ),
     ("office_clean", 13, &[]),
     ("rect_room", 7, &[]),
     ("t_junction", 8, &[]),
 ];
 
-const TIMING_CHECKS: &[&str] = &["per_scan_ms_p50", "per_scan_ms_p99"];
+const TIMING_CHECKS: &[&str] = &["per_scan_ms_p50", "per_scan_ms_p99", "feature_scans_per_s"];
 
 fn scenario_files() -> Vec<PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");

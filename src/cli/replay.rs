@@ -3,7 +3,6 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use thinmap::io::carmen_read::{LogOptions, LogSettings, PoseSource};
-use thinmap::io::graph_json::GraphJson;
 use thinmap::mapping::MappingConfig;
 use thinmap::replay::{
     default_mapping_settings, load_mapping_settings, replay_log, with_overrides, ReplayOutput,
@@ -140,7 +139,7 @@ fn default_out(log: &Path) -> PathBuf {
 
 /// Every output file of a replay, in one place so that figures can join them.
 fn write_outputs(out: &OutDir, output: &ReplayOutput) -> anyhow::Result<()> {
-    let graph_json = GraphJson::from_graph_with_ids(&output.map.graph, &output.map.node_ids);
+    let graph_json = &output.graph_json;
     let mut report_text =
         serde_json::to_string_pretty(&output.report).context("cannot encode the report")?;
     report_text.push('\n');

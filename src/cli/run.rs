@@ -2,7 +2,6 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Context;
-use thinmap::io::graph_json::GraphJson;
 use thinmap::render::FigureLimits;
 use thinmap::scenario::{
     check, run_scenario, GraphKind, RecordOptions, Recorded, RunOptions, Scenario,
@@ -99,8 +98,9 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     };
     let output = run_scenario(&scenario, &options)?;
 
-    // graph.json carries the mapper's stable node ids, so runs can be compared node by node.
-    let graph_json = GraphJson::from_graph_with_ids(&output.graph, &output.node_ids);
+    // graph.json carries the mapper's stable node ids, so runs can be compared node by node,
+    // and the feature nodes of the confirmed landmarks.
+    let graph_json = &output.graph_json;
     let report = &output.report;
     let mut report_text =
         serde_json::to_string_pretty(report).context("cannot encode the report")?;

@@ -52,7 +52,13 @@ pub enum Metric {
     CornerPrecision,
     CornerRecall,
     LandmarkDuplicates,
+    /// Mean distance of the matched landmarks from their true corners, m.
+    LandmarkPositionErrorM,
+    /// Mean orientation error of the matched landmarks, degrees.
+    LandmarkOrientationErrorDeg,
     FeatureNodes,
+    /// Scans per second of the paper's extractor (wall-clock, like the per-scan times).
+    FeatureScansPerS,
     PerScanMsP50,
     PerScanMsP99,
     /// The global topology's bytes over a full grid's bytes.

@@ -57,6 +57,11 @@ pub enum ScenarioError {
         section: &'static str,
         source: TruthError,
     },
+    #[error("{}: `landmarks`", path.display())]
+    Landmarks {
+        path: PathBuf,
+        source: FeatureSettingsError,
+    },
     #[error("{}: `checks`", path.display())]
     Check { path: PathBuf, source: CheckError },
     #[error("{}: `checks`: check {index} names object {name:?}, which the world does not have", path.display())]

@@ -9,7 +9,9 @@ use crate::frame::SensorFrame;
 use crate::geom::{Pose2, RasterFrame};
 use crate::grid::{LocalRaster, OccupancyGrid};
 use crate::io::mcap_out::{McapOutError, RunRecorder, WORLD_FRAME};
-use crate::render::{BuildAnimation, GraphLayer, MapFigure, MapRaster, MarkKind, Overlay};
+use crate::render::{
+    BuildAnimation, CornerMark, GraphLayer, MapFigure, MapRaster, Mark, MarkKind, Overlay,
+};
 use crate::topology::Graph;
 use crate::truth::frontier_end_points;
 
@@ -153,7 +155,9 @@ impl Recording {
     }
 
     /// The final figure and the recordings. `graph` is the final global graph, `raster` the full
-    /// final grid, `overlay` the baseline graph chosen by `--overlay`.
+    /// final grid, `overlay` the baseline graph chosen by `--overlay`, `corners` the confirmed
+    /// landmarks and `feature_nodes_m` where their feature nodes sit on the graph's edges.
+    #[allow(clippy::too_many_arguments)]
     pub fn finish(
         self,
         title: String,
@@ -161,12 +165,22 @@ impl Recording {
         grid: &OccupancyGrid,
         raster: Option<&LocalRaster>,
         overlay: Option<&Graph>,
+        corners: Vec<CornerMark>,
+        feature_nodes_m: &[[f64; 2]],
     ) -> Result<Recorded, McapOutError> {
+        let mut graph_layer = layer(graph, Some(grid));
+        graph_layer
+            .marks
+            .extend(feature_nodes_m.iter().map(|&position_m| Mark {
+                position_m,
+                kind: MarkKind::Feature,
+            }));
         let figure = MapFigure {
             title,
             raster: raster.map(map_raster),
             walls_m: self.walls_m,
-            graph: layer(graph, Some(grid)),
+            graph: graph_layer,
+            corners,
             overlay: self.options.overlay.zip(overlay).map(|(kind, g)| Overlay {
                 name: kind.name().to_owned(),
                 graph: GraphLayer::from_graph(g),
@@ -182,7 +196,7 @@ impl Recording {
                 if let Some(raster) = raster {
                     mcap.map(t, &map_raster(raster))?;
                 }
-                mcap.topology(t, &figure.graph, &[])?;
+                mcap.topology(t, &figure.graph, &figure.corners)?;
                 Some(mcap.finish()?.into_inner())
             }
             None => None,

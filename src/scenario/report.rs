@@ -1,9 +1,11 @@
-//! `report.json`: what a run measured, deterministic for a scenario and seed except `timing`.
+//! `report.json`: what a run measured, deterministic for a scenario and seed except `timing` and
+//! `features` (the extractors' scans per second).
 
 use serde::Serialize;
 
 use super::check::CheckOutcome;
 use super::graphs::Claims;
+use crate::features::FeatureReport;
 use crate::mapping::{GraphSummary, IncrementalVsBatch, MemoryReport};
 
 /// The whole report, in the order it is written.
@@ -23,6 +25,10 @@ pub struct Report {
     /// was mapped).
     pub claims: Option<Claims>,
     pub stability: StabilityReport,
+    /// `corners`, `lines` and `features`: both extractors scored against the truth each scan
+    /// sees, and the landmarks. `features` (scans per second) is wall-clock, like `timing`.
+    #[serde(flatten)]
+    pub features: FeatureReport,
     pub run: RunFacts,
 }
 

@@ -7,8 +7,11 @@ use super::graphs::{known_on, RunGraphs};
 use super::record::{RecordOptions, Recorded, Recording};
 use super::report::{peak_rss_mib, Report, RunFacts, StabilityReport, Timing};
 use super::{PoseSourceSpec, Scenario, ScenarioError};
+use crate::features::FeatureRun;
 use crate::grid::LocalRaster;
+use crate::io::graph_json::{GraphJson, NodeJsonKind};
 use crate::mapping::{map_frames, MapRun};
+use crate::render::CornerMark;
 use crate::sim::SimEvent;
 use crate::thinning::BitGrid;
 use crate::topology::Graph;
@@ -29,6 +32,8 @@ pub struct RunOutput {
     /// The incremental global graph, and each node's stable id.
     pub graph: Graph,
     pub node_ids: Vec<u32>,
+    /// `graph` as graph.json has it: stable ids and the feature nodes of confirmed landmarks.
+    pub graph_json: GraphJson,
     /// Thinning of the final full grid, once.
     pub batch: Graph,
     /// The graphs measured side by side; `None` when nothing was mapped.
@@ -72,6 +77,7 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         Some(record) => Some(Recording::new(record.clone(), walls, seam_m).map_err(record_error)?),
         None => None,
     };
+    let mut features = FeatureRun::new(&scenario.features, &scenario.landmarks);
     let pose_source = scenario.spec.pose_source;
     let frames = sim.by_ref().filter_map(|event| match event {
         SimEvent::Scan { frame, .. } => {
@@ -87,6 +93,7 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         frames,
         scenario.mapping.clone(),
         |frame, world_from_robot, mapper, full_grid| {
+            features.observe(frame, world_from_robot, Some(world));
             if let Some(recording) = &mut recording {
                 recording
                     .on_scan(frame, world_from_robot, full_grid, || mapper.graph())
@@ -164,6 +171,9 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         peak_rss_mib: peak_rss_mib(),
     };
 
+    let graph_json = features.hybrid_graph_json(&graph, &node_ids);
+    let feature_metrics = features.metrics(Some(&graph_json));
+    let feature_report = features.report();
     let measure = |check: &Check| -> Option<f64> {
         let count = |n: usize| Some(n as f64);
         if let Some(kind) = check.graph {
@@ -198,6 +208,20 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
             Metric::Flicker if stability.snapshots > 1 => {
                 (stability.appearances + stability.disappearances) as f64
             }
+            Metric::CornerPrecision => feature_metrics.corner_precision?,
+            Metric::CornerRecall => feature_metrics.corner_recall?,
+            Metric::LandmarkDuplicates => feature_metrics.landmark_duplicates?,
+            Metric::FeatureNodes => feature_metrics.feature_nodes?,
+            Metric::LandmarkPositionErrorM => {
+                feature_report.corners.landmarks.mean_position_error_m?
+            }
+            Metric::LandmarkOrientationErrorDeg => {
+                feature_report
+                    .corners
+                    .landmarks
+                    .mean_orientation_error_deg?
+            }
+            Metric::FeatureScansPerS => feature_report.features.scans_per_s?,
             Metric::ScansToFollowChange => {
                 let object = world
                     .movables
@@ -225,6 +249,7 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         graph: summary,
         claims,
         stability,
+        features: feature_report.clone(),
         run: RunFacts {
             pose_source: match scenario.spec.pose_source {
                 PoseSourceSpec::Truth => "truth",
@@ -235,6 +260,21 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
             distance_m: stats.distance_m,
         },
     };
+    let corners: Vec<CornerMark> = features
+        .confirmed_landmarks()
+        .iter()
+        .map(|l| CornerMark {
+            position_m: [l.x_m, l.y_m],
+            alpha_rad: l.alpha_rad,
+            kind: l.kind,
+        })
+        .collect();
+    let feature_nodes_m: Vec<[f64; 2]> = graph_json
+        .nodes
+        .iter()
+        .filter(|n| n.kind == NodeJsonKind::Feature)
+        .map(|n| [n.x, n.y])
+        .collect();
     let recorded = match recording {
         Some(recording) => {
             let overlay = options
@@ -245,7 +285,15 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
             let title = scenario.path.display().to_string();
             Some(
                 recording
-                    .finish(title, &graph, &full_grid, raster.as_ref(), overlay)
+                    .finish(
+                        title,
+                        &graph,
+                        &full_grid,
+                        raster.as_ref(),
+                        overlay,
+                        corners,
+                        &feature_nodes_m,
+                    )
                     .map_err(record_error)?,
             )
         }
@@ -255,6 +303,7 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         report,
         graph,
         node_ids,
+        graph_json,
         batch,
         graphs,
         raster,

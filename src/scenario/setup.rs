@@ -2,7 +2,7 @@ use std::path::{Path, PathBuf};
 
 use super::check::Check;
 use super::{ScenarioError, ScenarioSpec};
-use crate::features::FeatureParams;
+use crate::features::{FeatureParams, LandmarkParams};
 use crate::geom::{CellState, Pose2};
 use crate::io::map_server::load_map_server;
 use crate::mapping::MappingConfig;
@@ -21,6 +21,7 @@ pub struct Scenario {
     pub config: SimConfig,
     pub mapping: MappingConfig,
     pub features: FeatureParams,
+    pub landmarks: LandmarkParams,
     pub claims: ClaimSettings,
     pub gvg: GvgSettings,
     pub checks: Vec<Check>,
@@ -118,6 +119,12 @@ impl Scenario {
                 path: path.to_owned(),
                 source,
             })?;
+        let landmarks = LandmarkParams::try_from(spec.landmarks).map_err(|source| {
+            ScenarioError::Landmarks {
+                path: path.to_owned(),
+                source,
+            }
+        })?;
         let truth = |section| {
             move |source: TruthError| ScenarioError::Truth {
                 path: path.to_owned(),
@@ -145,6 +152,7 @@ impl Scenario {
             config,
             mapping,
             features,
+            landmarks,
             claims,
             gvg,
             checks,

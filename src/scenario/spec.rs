@@ -1,7 +1,7 @@
 use serde::Deserialize;
 
 use super::check::CheckSpec;
-use crate::features::FeatureSettings;
+use crate::features::{FeatureSettings, LandmarkSettings};
 use crate::mapping::MappingSettings;
 use crate::sim::{DriveSpec, LaserSpec, OdometrySpec, RobotSpec};
 use crate::truth::{ClaimSpec, GvgSpec};
@@ -35,6 +35,8 @@ pub struct ScenarioSpec {
     pub mapping: MappingSettings,
     /// Line and corner extraction thresholds (default: see `FeatureSettings`).
     pub features: FeatureSettings,
+    /// Landmark association and confirmation (default: see `LandmarkSettings`).
+    pub landmarks: LandmarkSettings,
     /// The tolerances of the claim metrics, δ and τ (default: see `ClaimSpec`).
     pub claims: ClaimSpec,
     /// How the GVG baseline of the true walls is drawn (default: see `GvgSpec`).
@@ -74,6 +76,7 @@ impl Default for ScenarioSpec {
             pose_source: PoseSourceSpec::default(),
             mapping: MappingSettings::default(),
             features: FeatureSettings::default(),
+            landmarks: LandmarkSettings::default(),
             claims: ClaimSpec::default(),
             gvg: GvgSpec::default(),
             snapshot_every_scans: 10,
