@@ -412,3 +412,52 @@ fn a_change_in_the_shadow_of_an_object_is_not_followed() {
     assert_eq!((follow.measured, follow.passed), (None, false));
     assert_eq!(run.report.graph.cycles, 1, "the loop around O stays");
 }
+
+/// FNV-1a, 64 bits: a fixed, dependency-free hash for the golden below.
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}
+
+/// The same scenario and seed give the same bytes on every machine: graph.json of a run and the
+/// CARMEN log of `thinmap sim` hash to recorded values.
+///
+/// When this fails after a change that is meant to alter the map or the simulation (a new noise
+/// term, a mapping fix), check that the change explains the difference, then update the values
+/// to the `got` ones printed. When it fails after a change that should not (a refactor, a
+/// dependency bump, another platform), something made the output depend on more than the
+/// scenario and seed: HashMap order, an unseeded random stream, a float formatted by locale.
+#[test]
+fn a_fixed_scenario_and_seed_hash_to_recorded_values() {
+    const GRAPH_JSON: u64 = 0xceb7_e834_e955_f110;
+    const SIM_LOG: u64 = 0xc9ef_cef9_431b_8814;
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    // A path relative to the repository: the log's header names the scenario as given.
+    let scenario = "tests/fixtures/scenarios/occlusion_clean.ron";
+    let thinmap_in_repo = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_thinmap"))
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .args(args)
+            .output()
+            .expect("the thinmap binary runs")
+    };
+    let run = thinmap_in_repo(&["run", scenario, "--out", out.to_str().unwrap(), "--no-mcap"]);
+    assert_eq!(run.status.code(), Some(0), "{run:?}");
+    let log = dir.path().join("clean.log");
+    let sim = thinmap_in_repo(&["sim", scenario, "--log", log.to_str().unwrap()]);
+    assert_eq!(sim.status.code(), Some(0), "{sim:?}");
+    let got = (
+        fnv1a(&std::fs::read(out.join("graph.json")).unwrap()),
+        fnv1a(&std::fs::read(&log).unwrap()),
+    );
+    assert_eq!(
+        got,
+        (GRAPH_JSON, SIM_LOG),
+        "graph.json and the sim log of {scenario} (seed 11) changed: got (GRAPH_JSON, SIM_LOG) \
+         = ({:#x}, {:#x}); see this test's doc for when to update them",
+        got.0,
+        got.1
+    );
+}
