@@ -34,12 +34,12 @@ const EXPECTED: &[(&str, usize, &[&str])] = &[
     ),
     ("noisy", 7, &[]),
     ("occlusion", 10, &[]),
-    // The paper claims no boundary edges and no weak meet points: office has 6 and 3 (occlusion
+    // The paper claims no boundary edges and no weak meet points: office has 4 and 3 (occlusion
     // branches and noise, see the scenario's comments). Eq. (7)'s corner point puts landmarks
-    // 3.1 cm from the truth (bound 3 cm).
+    // 3.2 cm from the truth (bound 3 cm).
     (
         "office",
-        22,
+        23,
         &[
             "boundary_edges",
             "weak_meet_points",

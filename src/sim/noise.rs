@@ -128,34 +128,81 @@ impl LaserNoise {
     }
 
     /// Turns true ranges (`max_range_m` for no return) into measured ones, in place.
+    ///
+    /// A mixed pixel is a beam that passes a nearer surface's edge: its footprint falls partly on
+    /// that edge, so it returns a range between the edge's (the neighbouring beam's true range)
+    /// and its own. Only a beam whose neighbour is nearer by more than `depth_edge_m` mixes, and
+    /// only with that neighbour's true range: the point then lies in the free space between the
+    /// two surfaces, as the LMS200's phantom points do, and never behind a surface. (Mixing with a
+    /// neighbour's measured range would, after a dropout, put the point past the wall.)
     pub fn apply(&self, ranges_m: &mut [f64], max_range_m: f64, bias_m: f64, rng: &mut ChaCha8Rng) {
         if !self.enabled {
             return;
         }
-        let mut previous_true = f64::NAN;
-        let mut previous_measured = f64::NAN;
-        for r in ranges_m.iter_mut() {
-            let truth = *r;
-            let mut measured = truth;
-            if truth < max_range_m {
-                let sigma = self
-                    .range_sigma_m
-                    .hypot(self.range_proportional_sigma * truth);
-                measured = truth + bias_m + sigma * gaussian(rng);
-                let edge = previous_true < max_range_m
-                    && (truth - previous_true).abs() > self.depth_edge_m;
-                if edge && rng.random_bool(self.mixed_pixel_probability) {
-                    let f: f64 = rng.random();
-                    measured = previous_measured + f * (measured - previous_measured);
-                }
-                if rng.random_bool(self.dropout_probability) {
-                    measured = max_range_m;
-                }
-                measured = measured.clamp(0.0, max_range_m);
+        let truths = ranges_m.to_vec();
+        for (i, r) in ranges_m.iter_mut().enumerate() {
+            let truth = truths[i];
+            if truth >= max_range_m {
+                continue;
             }
-            previous_true = truth;
-            previous_measured = measured;
-            *r = measured;
+            let sigma = self
+                .range_sigma_m
+                .hypot(self.range_proportional_sigma * truth);
+            let mut measured = truth + bias_m + sigma * gaussian(rng);
+            let neighbours = [i.checked_sub(1), Some(i + 1)];
+            let nearer_edge = neighbours
+                .into_iter()
+                .flatten()
+                .filter_map(|j| truths.get(j).copied())
+                .filter(|&t| t < max_range_m && truth - t > self.depth_edge_m)
+                .reduce(f64::min);
+            if let Some(edge_m) = nearer_edge {
+                if rng.random_bool(self.mixed_pixel_probability) {
+                    let f: f64 = rng.random();
+                    measured = edge_m + f * (measured - edge_m);
+                }
+            }
+            if rng.random_bool(self.dropout_probability) {
+                measured = max_range_m;
+            }
+            *r = measured.clamp(0.0, max_range_m);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A near edge (2 m) beside a far wall (5 m), with dropouts: no measured range lies behind
+    /// the beam's own surface, and mixed pixels lie between the two.
+    #[test]
+    fn mixed_pixels_lie_between_the_edge_and_the_surface_never_behind_it() {
+        let spec = LaserNoiseSpec {
+            mixed_pixel_probability: 1.0,
+            dropout_probability: 0.3,
+            range_sigma_m: 0.0,
+            range_proportional_sigma: 0.0,
+            bias_m: Some(0.0),
+            ..LaserNoiseSpec::default()
+        };
+        let noise = LaserNoise::try_from(&spec).unwrap();
+        let mut rng = crate::sim::rng::stream(3, "test");
+        let truths: Vec<f64> = (0..400)
+            .map(|i| if i % 8 < 4 { 2.0 } else { 5.0 })
+            .collect();
+        let mut mixed = 0;
+        for _ in 0..20 {
+            let mut ranges = truths.clone();
+            noise.apply(&mut ranges, 8.0, 0.0, &mut rng);
+            for (r, t) in ranges.iter().zip(&truths) {
+                if *r < 8.0 {
+                    assert!(*r <= t + 1e-9, "{r} behind the surface at {t}");
+                    assert!(*r >= 2.0 - 1e-9, "{r} before the nearer edge");
+                    mixed += usize::from(*r < t - 1e-9);
+                }
+            }
+        }
+        assert!(mixed > 0, "far beams beside the edge mix");
     }
 }
