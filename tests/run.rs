@@ -357,6 +357,13 @@ fn a_run_draws_its_map_animates_its_build_and_records_for_foxglove() {
     let on_edge = edge.polyline_m[edge.polyline_m.len() / 2];
     assert_eq!(pixel_at(&image, view.to_px(on_edge)), colour::EDGE);
 
+    let timing = decode_png(&std::fs::read(out.join("timing.png")).unwrap());
+    assert!(
+        timing.0 >= 200 && timing.1 >= 200,
+        "the per-scan timing plot"
+    );
+    let timing_svg = std::fs::read_to_string(out.join("timing.svg")).unwrap();
+    roxmltree::Document::parse(&timing_svg).expect("timing.svg is well-formed XML");
     let svg = std::fs::read_to_string(out.join("map.svg")).unwrap();
     roxmltree::Document::parse(&svg).expect("map.svg is well-formed XML");
     assert!(svg.contains("gvg"), "the overlay is in the legend");

@@ -148,6 +148,7 @@ fn write_outputs(out: &OutDir, output: &ReplayOutput) -> anyhow::Result<()> {
     if let Some(recorded) = &output.recorded {
         super::run::write_recorded(out, recorded)?;
     }
+    super::run::write_timing_plot(out, &output.map.scan_ms)?;
     out.write("report.json", report_text.as_bytes())?;
     Ok(())
 }

@@ -2,7 +2,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Context;
-use thinmap::render::FigureLimits;
+use thinmap::render::{timing_plot, FigureLimits};
 use thinmap::scenario::{
     check, run_scenario, GraphKind, RecordOptions, Recorded, RunOptions, Scenario,
 };
@@ -110,6 +110,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     if let Some(recorded) = &output.recorded {
         write_recorded(&out, recorded)?;
     }
+    write_timing_plot(&out, &output.scan_ms)?;
     out.write("report.json", report_text.as_bytes())?;
 
     let t = &report.timing;
@@ -165,5 +166,20 @@ pub fn write_recorded(out: &OutDir, recorded: &Recorded) -> anyhow::Result<()> {
     if let Some(mcap) = &recorded.mcap {
         out.write("run.mcap", mcap)?;
     }
+    Ok(())
+}
+
+/// timing.png and timing.svg: each scan's mapping time over the run (wall-clock: the one output
+/// that differs between two runs of a scenario, with report.json's `timing`).
+pub fn write_timing_plot(out: &OutDir, scan_ms: &[f64]) -> anyhow::Result<()> {
+    let plot = timing_plot(&[("insert + thin + graph + merge", scan_ms)]);
+    out.write(
+        "timing.png",
+        &plot.to_png().context("cannot draw timing.png")?,
+    )?;
+    out.write(
+        "timing.svg",
+        plot.to_svg().context("cannot draw timing.svg")?.as_bytes(),
+    )?;
     Ok(())
 }

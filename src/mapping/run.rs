@@ -18,6 +18,8 @@ pub struct MapRun {
     /// Thinning of the final full grid, once.
     pub batch: Graph,
     pub scan_timing: ScanTiming,
+    /// Each scan's insert + thin + graph + merge time, in order, ms (wall-clock).
+    pub scan_ms: Vec<f64>,
     pub memory: MemoryReport,
     pub incremental_vs_batch: IncrementalVsBatch,
     pub summary: GraphSummary,
@@ -52,6 +54,9 @@ pub fn map_frames<E>(
         .map_or_else(|| batch_graph(&full_grid), batch_graph_of);
     Ok(MapRun {
         scan_timing: ScanTiming::of(mapper.scan_times()),
+        scan_ms: (mapper.scan_times().iter())
+            .map(|t| t.as_secs_f64() * 1e3)
+            .collect(),
         memory: mapper.memory(),
         incremental_vs_batch: IncrementalVsBatch::compare(&graph, &batch),
         summary: GraphSummary::of(&graph),

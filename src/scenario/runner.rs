@@ -42,6 +42,8 @@ pub struct RunOutput {
     pub raster: Option<LocalRaster>,
     /// The figure, animation and MCAP recording, when asked for.
     pub recorded: Option<Recorded>,
+    /// Each scan's mapping time, ms (wall-clock), for the timing plot.
+    pub scan_ms: Vec<f64>,
 }
 
 /// Runs a scenario to its end. Errors are the scenario's (a start pose in collision).
@@ -119,6 +121,7 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         node_ids,
         batch,
         scan_timing,
+        scan_ms,
         memory,
         incremental_vs_batch,
         summary,
@@ -308,6 +311,7 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         graphs,
         raster,
         recorded,
+        scan_ms,
     })
 }
 
