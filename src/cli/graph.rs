@@ -6,7 +6,7 @@ use thinmap::geom::{CellState, RasterFrame};
 use thinmap::io::graph_json::GraphJson;
 use thinmap::io::map_server::load_map_server;
 use thinmap::io::{pgm, write_atomically};
-use thinmap::render::graph_svg;
+use thinmap::render::{graph_figure, graph_svg, FigureLimits};
 use thinmap::thinning::BitGrid;
 use thinmap::topology::{graph_of_free_space, NodeKind};
 
@@ -22,6 +22,9 @@ pub struct GraphArgs {
     /// Also draw the map and the graph as SVG here.
     #[arg(long)]
     svg: Option<PathBuf>,
+    /// Also draw the map and the graph as PNG here.
+    #[arg(long)]
+    png: Option<PathBuf>,
     /// Cell size of a PGM map in metres (default: 1). A YAML map has its own.
     #[arg(long, value_name = "M")]
     resolution: Option<f64>,
@@ -43,6 +46,11 @@ pub fn run(args: GraphArgs) -> anyhow::Result<ExitCode> {
         let svg = graph_svg(&frame, &cells, graph)?;
         write_atomically(svg_path, svg.as_bytes())
             .with_context(|| format!("cannot write {}", svg_path.display()))?;
+    }
+    if let Some(png_path) = &args.png {
+        let png = graph_figure(&frame, &cells, graph).to_png(&FigureLimits::default())?;
+        write_atomically(png_path, &png)
+            .with_context(|| format!("cannot write {}", png_path.display()))?;
     }
     say!(
         "{} nodes ({} junctions, {} ends, {} isolated, {} rings), {} edges, cycle rank {}",

@@ -21,7 +21,11 @@ fn thinmap(args: &[&str]) -> Output {
 }
 
 fn graph(map: &Path, out: &Path, extra: &[&str]) -> (GraphJson, String) {
-    let (json, svg) = (out.join("graph.json"), out.join("graph.svg"));
+    let (json, svg, png) = (
+        out.join("graph.json"),
+        out.join("graph.svg"),
+        out.join("graph.png"),
+    );
     let mut args = vec![
         "graph",
         map.to_str().unwrap(),
@@ -29,6 +33,8 @@ fn graph(map: &Path, out: &Path, extra: &[&str]) -> (GraphJson, String) {
         json.to_str().unwrap(),
         "--svg",
         svg.to_str().unwrap(),
+        "--png",
+        png.to_str().unwrap(),
     ];
     args.extend_from_slice(extra);
     let output = thinmap(&args);
@@ -36,6 +42,11 @@ fn graph(map: &Path, out: &Path, extra: &[&str]) -> (GraphJson, String) {
         output.status.success(),
         "{}",
         String::from_utf8_lossy(&output.stderr)
+    );
+    let (width, height, _) = crate::render::decode_png(&std::fs::read(png).unwrap());
+    assert!(
+        width >= 200 && height >= 200,
+        "graph.png is {width}×{height}"
     );
     (
         read_graph_json(&json).unwrap(),
