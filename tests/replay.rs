@@ -399,3 +399,26 @@ fn flags_and_settings_files_reach_the_report() {
         assert!(text(&out).contains(&needle), "{flags:?}: {}", text(&out));
     }
 }
+
+/// The whole corrected Intel log: the graph's cycles include the building's loops, the two
+/// corridor rings around its inner blocks (points inside those blocks, read off the map; the
+/// graph encloses 249 m² and 77 m² there).
+#[test]
+fn the_intel_graph_loops_around_the_buildings_inner_blocks() {
+    use thinmap::io::carmen_read::LogOptions;
+    use thinmap::mapping::MappingConfig;
+    use thinmap::replay::{default_mapping_settings, replay_log};
+
+    let log = repo("../shared/data/intel/intel-corrected.log.gz");
+    let mapping = MappingConfig::try_from(default_mapping_settings()).unwrap();
+    let output = replay_log(&log, LogOptions::default(), mapping, None).unwrap();
+    assert_eq!(output.report.timing.scans, 910, "every scan is used");
+    for block in [[5.3, -10.0], [-3.8, -8.9]] {
+        assert!(
+            thinmap::truth::loop_around(&output.map.graph, block).is_some(),
+            "no cycle around the inner block at {block:?}"
+        );
+    }
+    // And not around a point outside the building.
+    assert!(thinmap::truth::loop_around(&output.map.graph, [30.0, 30.0]).is_none());
+}
