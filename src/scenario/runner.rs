@@ -67,7 +67,17 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         })?;
 
     let every = scenario.spec.snapshot_every_scans;
+    // Only the last snapshot is kept whole (flicker compares consecutive ones) and, of the
+    // others, what change-following reads: memory stays bounded over long runs.
     let mut snapshots: Vec<Snapshot> = Vec::new();
+    let mut previous: Option<(Graph, Option<BitGrid>)> = None;
+    let (mut appearances, mut disappearances) = (0usize, 0usize);
+    let tolerance_m = scenario.spec.stability_tolerance_m;
+    let truth_error = |source| ScenarioError::Truth {
+        path: scenario.path.clone(),
+        section: "claims",
+        source,
+    };
     let mut scans = 0usize;
     let record_error = |source| ScenarioError::Record {
         path: scenario.path.clone(),
@@ -105,12 +115,27 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
             if every > 0 && scans.is_multiple_of(every) {
                 let graph = mapper.graph();
                 let known = known_on(mapper.grid(), &graph.frame);
+                if let Some((last, last_known)) = &previous {
+                    let steps = [
+                        StabilityStep {
+                            graph: last,
+                            known: last_known.as_ref(),
+                        },
+                        StabilityStep {
+                            graph: &graph,
+                            known: known.as_ref(),
+                        },
+                    ];
+                    let step = stability(&steps, tolerance_m).map_err(truth_error)?;
+                    appearances += step.appearances;
+                    disappearances += step.disappearances;
+                }
                 snapshots.push(Snapshot {
                     scans,
                     time_s: frame.time_s,
-                    graph,
-                    known,
+                    cycle_rank: graph.cycle_rank(),
                 });
+                previous = Some((graph, known));
             }
             Ok(())
         },
@@ -128,11 +153,6 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         full_grid,
         raster,
     } = mapped;
-    let truth_error = |source| ScenarioError::Truth {
-        path: scenario.path.clone(),
-        section: "claims",
-        source,
-    };
     let graphs = match &raster {
         Some(raster) => Some(
             RunGraphs::new(
@@ -151,19 +171,11 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         Some(g) => Some(g.claims(&scenario.claims).map_err(truth_error)?),
         None => None,
     };
-    let steps: Vec<StabilityStep> = snapshots
-        .iter()
-        .map(|s| StabilityStep {
-            graph: &s.graph,
-            known: s.known.as_ref(),
-        })
-        .collect();
-    let stability = stability(&steps, scenario.spec.stability_tolerance_m).map_err(truth_error)?;
     let stability = StabilityReport {
         snapshot_every_scans: every,
         snapshots: snapshots.len(),
-        appearances: stability.appearances,
-        disappearances: stability.disappearances,
+        appearances,
+        disappearances,
     };
     let timing = Timing {
         scans: scan_timing.scans,
@@ -315,31 +327,25 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
     })
 }
 
-/// The global graph every `snapshot_every_scans` scans.
+/// The global graph every `snapshot_every_scans` scans, as change-following reads it.
 struct Snapshot {
     /// Scans mapped so far.
     scans: usize,
     time_s: f64,
-    graph: Graph,
-    /// Known cells on the graph's frame.
-    known: Option<BitGrid>,
+    cycle_rank: usize,
 }
 
 /// See [`Metric::ScansToFollowChange`]: scans from the first snapshot after the motion ends to
 /// the first snapshot after its start from which the cycle rank stays changed.
 fn scans_to_follow_change(snapshots: &[Snapshot], (start_s, end_s): (f64, f64)) -> Option<usize> {
-    let before = snapshots
-        .iter()
-        .rfind(|s| s.time_s <= start_s)?
-        .graph
-        .cycle_rank();
+    let before = snapshots.iter().rfind(|s| s.time_s <= start_s)?.cycle_rank;
     let mut follows = None;
     for (i, s) in snapshots
         .iter()
         .enumerate()
         .filter(|(_, s)| s.time_s > start_s)
     {
-        match (s.graph.cycle_rank() != before, follows) {
+        match (s.cycle_rank != before, follows) {
             (true, None) => follows = Some(i),
             (false, _) => follows = None,
             (true, Some(_)) => {}
