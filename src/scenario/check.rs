@@ -135,7 +135,7 @@ impl fmt::Display for Bound {
 /// One check as written in a scenario file, e.g.
 /// `(metric: boundary_edges, graph: gvg, bound: AtLeast(4))` or
 /// `(metric: loop_around, object: "O", bound: Equal(1))`.
-#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct CheckSpec {
     pub metric: Metric,

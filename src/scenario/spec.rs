@@ -1,4 +1,4 @@
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 use super::check::CheckSpec;
 use crate::features::{FeatureSettings, LandmarkSettings};
@@ -7,7 +7,7 @@ use crate::sim::{DriveSpec, LaserSpec, OdometrySpec, RobotSpec};
 use crate::truth::{ClaimSpec, GvgSpec};
 
 /// A scenario file (`scenarios/*.ron`). Every field has a default; add sections as fields.
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ScenarioSpec {
     /// The world file, relative to the scenario file (default: none, which is an error).
@@ -51,7 +51,7 @@ pub struct ScenarioSpec {
 }
 
 /// The pose a run maps with.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum PoseSourceSpec {
     /// The simulator's true pose: mapping without localization error.
@@ -87,7 +87,7 @@ impl Default for ScenarioSpec {
 }
 
 /// A start pose in file units.
-#[derive(Clone, Copy, Debug, Default, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct StartSpec {
     /// Metres (default: 0).

@@ -1,12 +1,12 @@
 //! How the robot drives: a velocity script, then waypoints, followed by a simple pursuit.
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 use super::settings::{in_range, SettingsError};
 use crate::geom::{wrap_angle, Pose2};
 
 /// One step of a velocity script.
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct VelocityStep {
     /// Forward speed, m/s (required).
@@ -19,7 +19,7 @@ pub struct VelocityStep {
 }
 
 /// A point to drive to.
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Waypoint {
     /// Position in world metres (required).
@@ -35,7 +35,7 @@ fn default_speed() -> f64 {
 }
 
 /// What happens when the script and the waypoints are done.
-#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
 pub enum EndBehaviour {
     /// Stand still.
     #[default]
@@ -45,7 +45,7 @@ pub enum EndBehaviour {
 }
 
 /// The drive section of a scenario: the velocity steps run first, then the waypoints.
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct DriveSpec {
     /// Velocity steps (default: none).

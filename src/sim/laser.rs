@@ -1,13 +1,13 @@
 //! The SICK LMS200: beam geometry, rate and mounting.
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 use super::noise::{LaserNoise, LaserNoiseSpec};
 use super::settings::{in_range, SettingsError};
 use crate::geom::Pose2;
 
 /// Laser settings (an LMS200 in mm mode by default).
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LaserSpec {
     /// Number of beams, spread evenly over the field of view with one at each end

@@ -4,13 +4,13 @@
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 use super::settings::{in_range, SettingsError};
 
 /// Laser noise settings; the defaults follow the LMS200's data sheet (mm mode: ±15 mm
 /// systematic, 5 mm statistical error).
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LaserNoiseSpec {
     /// All noise on or off; off gives exact ranges (default: true).

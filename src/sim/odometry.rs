@@ -4,14 +4,14 @@
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 use super::settings::{in_range, SettingsError};
 use crate::geom::{wrap_angle, Pose2};
 
 /// Odometry settings. Variances of the model are α1·δrot² + α2·δtrans² for rotations and
 /// α3·δtrans² + α4·(δrot1² + δrot2²) for the translation (rad², m²).
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct OdometrySpec {
     /// Noise on or off; off gives odometry equal to the truth (default: true).

@@ -1,13 +1,13 @@
 //! The Pioneer 2 DX: a differential-drive body whose commands are wheel speeds.
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 use super::settings::{in_range, SettingsError};
 use crate::geom::{wrap_angle, Pose2};
 
 /// Robot settings (a Pioneer 2 DX by default). The robot frame sits midway between the wheels,
 /// x forward; the body is centred on it.
-#[derive(Clone, Debug, Deserialize)]
+#[derive(Clone, Debug, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RobotSpec {
     /// Body length along x, metres (default: 0.44).
