@@ -27,6 +27,7 @@ pub mod replay;
 pub mod scenario;
 pub mod sim;
 pub mod study;
+pub mod sweep;
 pub mod thinning;
 pub mod topology;
 pub mod truth;

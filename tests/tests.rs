@@ -11,6 +11,7 @@ mod run;
 mod sim;
 mod study;
 mod suite;
+mod sweep;
 mod thinning;
 mod topology;
 mod truth;

@@ -19,6 +19,7 @@ mod replay;
 mod run;
 mod sim;
 mod study;
+mod sweep;
 mod thin;
 
 /// A test bench for thinning-based topological robot maps.
@@ -45,6 +46,10 @@ enum Command {
     Graph(graph::GraphArgs),
     /// Run a study: a family of worlds built in code, measured side by side.
     Study(study::StudyArgs),
+    /// Run a sweep: worlds × parameter values × seeds, a results row per run.
+    Sweep(sweep::SweepArgs),
+    /// Merge sweeps' (shards') results and rank their parameter sets.
+    SweepReport(sweep::SweepReportArgs),
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
@@ -56,5 +61,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Graph(args) => graph::run(args),
         Command::GenWorld(args) => gen_world::run(args),
         Command::Study(args) => study::run(args),
+        Command::Sweep(args) => sweep::run(args),
+        Command::SweepReport(args) => sweep::report(args),
     }
 }

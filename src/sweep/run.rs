@@ -1,0 +1,163 @@
+//! Running a selection of a plan's runs on a thread pool, one results row per run.
+
+use std::collections::BTreeMap;
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+use super::{Plan, PlannedRun, SweepError};
+use crate::scenario::{run_scenario, Report, RunOptions};
+
+/// One line of `results.jsonl`. Everything but `timing` is the same whenever the run is run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Row {
+    pub key: String,
+    /// The run's position in its sweep.
+    pub index: usize,
+    pub world: String,
+    pub parameters: BTreeMap<String, Value>,
+    pub seed: u64,
+    pub duration_s: f64,
+    /// The report's numbers by dotted path (`claims.pruned.indent_meet_points`,
+    /// `graph.junctions`, `corners.landmarks.confirmed`…; booleans as 0 and 1), with
+    /// `checks.passed` and `checks.total`; wall-clock figures are in `timing` instead.
+    pub metrics: BTreeMap<String, f64>,
+    /// Why the run did not finish (no metrics then).
+    pub error: Option<String>,
+    pub timing: RowTiming,
+}
+
+/// A run's wall-clock figures: the part of a row that differs between two runs of it.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RowTiming {
+    pub wall_time_s: f64,
+    pub per_scan_ms_p50: f64,
+    pub per_scan_ms_p99: f64,
+    /// The sweep process's peak RSS when the run ended, MiB: shared by all jobs.
+    pub peak_rss_mib: Option<f64>,
+    /// Feature extraction speed.
+    pub feature_scans_per_s: Option<f64>,
+}
+
+impl Row {
+    /// Whether two rows of one run agree on everything a run determines (timing aside).
+    pub fn same_outcome(&self, other: &Row) -> bool {
+        Row {
+            timing: RowTiming::default(),
+            ..self.clone()
+        } == Row {
+            timing: RowTiming::default(),
+            ..other.clone()
+        }
+    }
+}
+
+/// Report sections that are not metrics: names, the seed (a row field), wall-clock figures and
+/// the check list (counted instead).
+const NOT_METRICS: [&str; 5] = ["scenario", "seed", "timing", "checks", "features"];
+
+/// Runs `plan.runs[i]` for each `i` in `selection` on `jobs` threads, handing each row to
+/// `on_row` as its run ends (from the worker thread). Stops at the first error `on_row` returns.
+pub fn run_parallel<E>(
+    plan: &Plan,
+    selection: &[usize],
+    jobs: usize,
+    on_row: impl Fn(Row) -> Result<(), E> + Sync,
+) -> Result<(), E>
+where
+    E: Send + From<SweepError>,
+{
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .map_err(|source| SweepError::Threads { jobs, source })?;
+    pool.install(|| {
+        selection
+            .par_iter()
+            .with_max_len(1)
+            .try_for_each(|&i| on_row(run_one(plan, &plan.runs[i])))
+    })
+}
+
+/// One run, never failing: a scenario error becomes the row's `error`.
+fn run_one(plan: &Plan, run: &PlannedRun) -> Row {
+    let mut row = Row {
+        key: run.key.clone(),
+        index: run.index,
+        world: plan.worlds[run.world].label.clone(),
+        parameters: run.parameters.clone(),
+        seed: run.seed,
+        duration_s: run.duration_s,
+        metrics: BTreeMap::new(),
+        error: None,
+        timing: RowTiming::default(),
+    };
+    let output = plan
+        .scenario(run)
+        .and_then(|scenario| run_scenario(&scenario, &RunOptions::default()));
+    match output {
+        Ok(output) => {
+            row.metrics = metrics(&output.report);
+            let t = &output.report.timing;
+            row.timing = RowTiming {
+                wall_time_s: t.wall_time_s,
+                per_scan_ms_p50: t.per_scan_ms_p50,
+                per_scan_ms_p99: t.per_scan_ms_p99,
+                peak_rss_mib: t.peak_rss_mib,
+                feature_scans_per_s: output.report.features.features.scans_per_s,
+            };
+        }
+        Err(e) => row.error = Some(error_chain(&e)),
+    }
+    row
+}
+
+/// `error: cause: cause`, as the CLI prints errors.
+fn error_chain(error: &dyn std::error::Error) -> String {
+    let mut text = error.to_string();
+    let mut source = error.source();
+    while let Some(e) = source {
+        text.push_str(": ");
+        text.push_str(&e.to_string());
+        source = e.source();
+    }
+    text
+}
+
+fn metrics(report: &Report) -> BTreeMap<String, f64> {
+    let mut out = BTreeMap::new();
+    if let Ok(Value::Object(fields)) = serde_json::to_value(report) {
+        for (name, value) in &fields {
+            if !NOT_METRICS.contains(&name.as_str()) {
+                flatten(name, value, &mut out);
+            }
+        }
+    }
+    let passed = report.checks.iter().filter(|c| c.passed).count();
+    out.insert("checks.passed".into(), passed as f64);
+    out.insert("checks.total".into(), report.checks.len() as f64);
+    out
+}
+
+/// Numbers and booleans under `value` by dotted path; lists, strings and nulls are skipped.
+fn flatten(path: &str, value: &Value, out: &mut BTreeMap<String, f64>) {
+    match value {
+        Value::Number(n) => {
+            if let Some(x) = n.as_f64() {
+                out.insert(path.to_owned(), x);
+            }
+        }
+        Value::Bool(b) => {
+            out.insert(path.to_owned(), f64::from(u8::from(*b)));
+        }
+        Value::Object(fields) => {
+            for (name, v) in fields {
+                flatten(&format!("{path}.{name}"), v, out);
+            }
+        }
+        _ => {}
+    }
+}
