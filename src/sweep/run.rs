@@ -22,7 +22,7 @@ pub struct Row {
     pub duration_s: f64,
     /// The report's numbers by dotted path (`claims.pruned.indent_meet_points`,
     /// `graph.junctions`, `corners.landmarks.confirmed`…; booleans as 0 and 1), with
-    /// `checks.passed` and `checks.total`; wall-clock figures are in `timing` instead.
+    /// `checks.passed`, `checks.total`, `run.scans` and `run.sim_time_s`; wall-clock figures are in `timing` instead.
     pub metrics: BTreeMap<String, f64>,
     /// Why the run did not finish (no metrics then).
     pub error: Option<String>,
@@ -136,6 +136,9 @@ fn metrics(report: &Report) -> BTreeMap<String, f64> {
             }
         }
     }
+    // The deterministic part of `timing`: how much was simulated and mapped.
+    out.insert("run.scans".into(), report.timing.scans as f64);
+    out.insert("run.sim_time_s".into(), report.timing.sim_time_s);
     let passed = report.checks.iter().filter(|c| c.passed).count();
     out.insert("checks.passed".into(), passed as f64);
     out.insert("checks.total".into(), report.checks.len() as f64);
