@@ -69,6 +69,11 @@ fn two_shards_hold_the_rows_of_the_whole_sweep_and_merge_into_one_csv() {
     for (key, row) in &whole {
         assert!(row.error.is_none(), "{key}: {:?}", row.error);
         assert!(row.metrics.contains_key("claims.pruned.indent_meet_points"));
+        let recall = row.metrics["junctions.pruned.recall"];
+        assert!(
+            (0.0..=1.0).contains(&recall),
+            "{key}: generated floors' junctions matched"
+        );
         // Another process, another thread count, another order: the same numbers.
         assert!(row.same_outcome(&shards[key]), "{key} differs between runs");
     }

@@ -23,6 +23,9 @@ pub struct PlannedWorld {
     /// Names the scenario in errors and reports (a scenario file, or `SWEEP#label`).
     pub path: PathBuf,
     pub world: World,
+    /// Where a generated floor's corridor graph has its junctions (none for scenario files):
+    /// what `junctions.*` metrics match the graphs' junctions against.
+    pub junctions_m: Vec<[f64; 2]>,
     spec: Value,
 }
 
@@ -235,7 +238,7 @@ fn plan_world(
     line: usize,
     sweep: &Path,
 ) -> Result<PlannedWorld, SweepError> {
-    let (scenario_path, spec, world) = match entry {
+    let (scenario_path, spec, world, junctions_m) = match entry {
         WorldEntry::Scenario(file) => {
             let scenario_path = sweep.parent().unwrap_or(Path::new("")).join(file);
             let scenario =
@@ -245,7 +248,7 @@ fn plan_world(
                     world: label.clone(),
                     source: Box::new(source),
                 })?;
-            (scenario_path, scenario.spec, scenario.world)
+            (scenario_path, scenario.spec, scenario.world, Vec::new())
         }
         WorldEntry::Generated { seed, floor, .. } => {
             let gen_error = |source| SweepError::Gen {
@@ -271,7 +274,8 @@ fn plan_world(
             let spec: ScenarioSpec = ron_options()
                 .from_str(&plan.scenario_ron("", &[]))
                 .map_err(|e| unloadable(e.to_string()))?;
-            (scenario_path, spec, world)
+            let junctions_m = plan.junctions.iter().map(|j| j.point_m).collect();
+            (scenario_path, spec, world, junctions_m)
         }
     };
     let spec = serde_json::to_value(&spec).map_err(|e| SweepError::GenWorld {
@@ -284,6 +288,7 @@ fn plan_world(
         label,
         path: scenario_path,
         world,
+        junctions_m,
         spec,
     })
 }

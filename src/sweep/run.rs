@@ -7,7 +7,13 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use super::{Plan, PlannedRun, SweepError};
-use crate::scenario::{run_scenario, Report, RunOptions};
+use crate::scenario::{run_scenario, Report, RunOptions, RunOutput};
+use crate::truth::{greedy_match, junctions};
+
+/// A graph junction within this of a true junction is that junction (m): a quarter of the
+/// generator's narrowest corridor (1.5 m) would miss the door junctions, which the skeleton puts
+/// where the door's branch meets the centre line, up to about half a door away.
+const JUNCTION_TOLERANCE_M: f64 = 0.5;
 
 /// One line of `results.jsonl`. Everything but `timing` is the same whenever the run is run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -22,7 +28,8 @@ pub struct Row {
     pub duration_s: f64,
     /// The report's numbers by dotted path (`claims.pruned.indent_meet_points`,
     /// `graph.junctions`, `corners.landmarks.confirmed`…; booleans as 0 and 1), with
-    /// `checks.passed`, `checks.total`, `run.scans` and `run.sim_time_s`; wall-clock figures are in `timing` instead.
+    /// `checks.passed`, `checks.total`, `run.scans` and `run.sim_time_s`, and for generated floors
+    /// `junctions.*` (graph junctions matched to the floor's); wall-clock figures are in `timing`.
     pub metrics: BTreeMap<String, f64>,
     /// Why the run did not finish (no metrics then).
     pub error: Option<String>,
@@ -101,6 +108,11 @@ fn run_one(plan: &Plan, run: &PlannedRun) -> Row {
     match output {
         Ok(output) => {
             row.metrics = metrics(&output.report);
+            true_junctions(
+                &output,
+                &plan.worlds[run.world].junctions_m,
+                &mut row.metrics,
+            );
             let t = &output.report.timing;
             row.timing = RowTiming {
                 wall_time_s: t.wall_time_s,
@@ -113,6 +125,45 @@ fn run_one(plan: &Plan, run: &PlannedRun) -> Row {
         Err(e) => row.error = Some(error_chain(&e)),
     }
     row
+}
+
+/// For generated floors: `junctions.true_seen`, the corridor junctions on mapped free cells, and
+/// for the thinning and pruned graphs `junctions.<graph>.matched` (one-to-one within
+/// [`JUNCTION_TOLERANCE_M`]) and `junctions.<graph>.recall` (matched / seen; 1 when none is seen).
+fn true_junctions(output: &RunOutput, truth_m: &[[f64; 2]], out: &mut BTreeMap<String, f64>) {
+    let (Some(graphs), Some(raster)) = (&output.graphs, &output.raster) else {
+        return;
+    };
+    if truth_m.is_empty() {
+        return;
+    }
+    let seen: Vec<[f64; 2]> = truth_m
+        .iter()
+        .copied()
+        .filter(|&p| {
+            raster
+                .frame
+                .cell_of_world(p)
+                .is_some_and(|(col, row)| raster.free.get(col, row))
+        })
+        .collect();
+    out.insert("junctions.true_seen".into(), seen.len() as f64);
+    for (name, graph) in [("thinning", &graphs.thinning), ("pruned", &graphs.pruned)] {
+        let ours: Vec<[f64; 2]> = junctions(graph)
+            .iter()
+            .map(|n| graph.nodes[n.0 as usize].position_m)
+            .collect();
+        let Ok(pairs) = greedy_match(&ours, &seen, JUNCTION_TOLERANCE_M) else {
+            continue;
+        };
+        let recall = if seen.is_empty() {
+            1.0
+        } else {
+            pairs.len() as f64 / seen.len() as f64
+        };
+        out.insert(format!("junctions.{name}.matched"), pairs.len() as f64);
+        out.insert(format!("junctions.{name}.recall"), recall);
+    }
 }
 
 /// `error: cause: cause`, as the CLI prints errors.

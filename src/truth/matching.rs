@@ -56,7 +56,7 @@ pub fn match_junctions(
 /// One-to-one greedy matching of points `a` to points `b` within `tolerance_m`: candidate pairs
 /// in order of (distance, index in a, index in b), each point used once. Pairs are found through
 /// buckets of the tolerance's size, so large point sets stay fast.
-pub(super) fn greedy_match(
+pub fn greedy_match(
     a: &[[f64; 2]],
     b: &[[f64; 2]],
     tolerance_m: f64,

@@ -29,7 +29,7 @@ pub use error::TruthError;
 pub use grid_gvd::{grid_gvd, GridGvd};
 pub use gvg::{gvg_of_segments, GVG_UNITS_PER_M};
 pub use hausdorff::{hausdorff_m, Hausdorff};
-pub use matching::{match_junctions, JunctionMatch};
+pub use matching::{greedy_match, match_junctions, JunctionMatch};
 pub use prune::prune_indent_branches;
 pub use settings::{ClaimSettings, ClaimSpec, GvgSettings, GvgSpec};
 pub use stability::{stability, Stability, StabilityStep};
