@@ -80,6 +80,31 @@ impl OccupancyGrid {
             .sum()
     }
 
+    /// What is known of one window, `None` if it was never touched.
+    pub fn window_info(&self, key: WindowKey) -> Option<WindowInfo> {
+        self.windows.get(&key).map(|w| w.info(key))
+    }
+
+    /// Marks free (as one miss would) the cells of window `key` that are unobserved and set in
+    /// `free` (one flag per cell, row-major from the window's lower-left cell); a window without
+    /// cells is left alone. Returns how many cells it marked.
+    pub fn seed_free(&mut self, key: WindowKey, free: &[bool]) -> usize {
+        let model = self.config.model;
+        let Some(cells) = self.windows.get_mut(&key).and_then(Window::cells_if_any) else {
+            return 0;
+        };
+        let mut marked = 0;
+        for (value, _) in cells
+            .iter_mut()
+            .zip(free)
+            .filter(|(v, &f)| f && **v == UNOBSERVED)
+        {
+            *value = model.update(UNOBSERVED, model.miss);
+            marked += 1;
+        }
+        marked
+    }
+
     pub fn memory(&self) -> GridMemory {
         let windows_total = self.windows.len();
         let windows_with_grid = self

@@ -27,6 +27,11 @@ impl Window {
         self.cells.as_deref()
     }
 
+    /// The cells, if the window has them.
+    pub(crate) fn cells_if_any(&mut self) -> Option<&mut [i16]> {
+        self.cells.as_deref_mut()
+    }
+
     /// The cells, (re)created unobserved when the window has none.
     pub(crate) fn cells_mut(&mut self, cells_per_window: usize) -> &mut [i16] {
         self.cells

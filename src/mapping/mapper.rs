@@ -11,7 +11,7 @@ use crate::thinning::{BitGrid, Thinner};
 use crate::topology::{extract_graph, ClearanceMap, Graph};
 
 use super::export::export;
-use super::fast_hash::FastSet;
+use super::fast_hash::{FastMap, FastSet};
 use super::global_graph::{GlobalGraph, GlobalNode};
 use super::report::MemoryReport;
 use super::retrace::{retrace, MergeStats};
@@ -31,6 +31,10 @@ fn grow(rect: CellRect, cells: i64) -> CellRect {
 /// Cells a two-cell ring past the patched zone: every node or edge wholly outside it is
 /// unchanged by the patch (links read 3 × 3 neighbourhoods), one cell of slack beyond that.
 const DIRTY_RING_CELLS: i64 = 3;
+
+/// The largest clearance disc a revisited window's grid is seeded with, cells: skeleton cells
+/// this far outside the window reach into it.
+const SEED_REACH_CELLS: i64 = 40;
 
 /// What one scan did, and how long each stage took (the only non-deterministic part).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -71,6 +75,9 @@ pub struct Mapper {
     grid_bytes_peak: usize,
     /// Windows whose grid was dropped at least once.
     dropped: FastSet<WindowKey>,
+    /// Revisited windows whose new grid was seeded from the stored skeleton, with the drop count
+    /// they had then (a window dropped again is seeded again when it comes back).
+    seeded: FastMap<WindowKey, u32>,
 }
 
 impl Mapper {
@@ -85,6 +92,7 @@ impl Mapper {
             windows_with_grid_max: 0,
             grid_bytes_peak: 0,
             dropped: FastSet::default(),
+            seeded: FastMap::default(),
             config,
         }
     }
@@ -118,6 +126,9 @@ impl Mapper {
                     .map(|w| w.key),
             );
         }
+        if !self.dropped.is_empty() {
+            self.seed_revisited();
+        }
         stats.insert_time = started.elapsed();
         if let Some(touched) = stats.insert.touched {
             // Only a region beyond MAX_RASTER_CELLS fails, which the settings' bounds exclude.
@@ -125,6 +136,59 @@ impl Mapper {
         }
         self.scan_times.push(stats.total_time());
         stats
+    }
+
+    /// Seeds the grid of every window mapped again since its grid was dropped with the free
+    /// space its stored skeleton stands for, once per return: each skeleton cell's clearance
+    /// disc (the open disc to the nearest wall it was thinned against) was free in the old grid,
+    /// and a skeleton with its clearances gives back the free space it was thinned from. Only
+    /// unobserved cells are seeded, as one miss would mark them, so the new scans' evidence
+    /// overrides it. Without it a revisit thins a wedge of new free space where the old grid
+    /// had a whole room, and the local skeleton there is not the batch one.
+    fn seed_revisited(&mut self) {
+        let geometry = self.config.grid.geometry;
+        let n = geometry.window_cells() as i64;
+        let cell_m = geometry.cell_m();
+        let mut keys: Vec<(WindowKey, u32)> = self
+            .dropped
+            .iter()
+            .filter_map(|&key| {
+                let info = self.grid.window_info(key)?;
+                (info.has_grid && self.seeded.get(&key) != Some(&info.drops))
+                    .then_some((key, info.drops))
+            })
+            .collect();
+        keys.sort_unstable();
+        for (key, drops) in keys {
+            self.seeded.insert(key, drops);
+            let first = geometry.first_cell(key);
+            let window = CellRect {
+                min: first,
+                max: CellIndex::new(first.x + n - 1, first.y + n - 1),
+            };
+            let mut free = vec![false; (n * n) as usize];
+            for q in self.store.cells_in(grow(window, SEED_REACH_CELLS)) {
+                let Some(clearance_m) = self.store.clearance_m(q) else {
+                    continue;
+                };
+                // Cells strictly nearer than the wall: half a cell inside the quantized radius.
+                let radius = (clearance_m / cell_m - 0.5).min(SEED_REACH_CELLS as f64);
+                if radius < 0.0 {
+                    continue;
+                }
+                let r = radius.floor() as i64;
+                let r2 = radius * radius;
+                for y in (q.y - r).max(window.min.y)..=(q.y + r).min(window.max.y) {
+                    for x in (q.x - r).max(window.min.x)..=(q.x + r).min(window.max.x) {
+                        let (dx, dy) = ((x - q.x) as f64, (y - q.y) as f64);
+                        if dx * dx + dy * dy <= r2 {
+                            free[((y - first.y) * n + (x - first.x)) as usize] = true;
+                        }
+                    }
+                }
+            }
+            self.grid.seed_free(key, &free);
+        }
     }
 
     fn update_topology(
@@ -229,9 +293,60 @@ impl Mapper {
                 *word &= (old[w] | new[w]) & zone[w];
             }
         }
+        let slack_cells = self.config.revisit_distrust_m / geometry.cell_m();
+        self.keep_new_ground(
+            region,
+            skeletons[0],
+            skeletons[1],
+            slack_cells,
+            &mut candidates,
+        );
         if candidates.count_ones() > 0 {
-            let slack_cells = self.config.revisit_distrust_m / geometry.cell_m();
             distrust(raster, clearance, slack_cells, &candidates, replace);
+        }
+    }
+
+    /// Drops from `candidates` the cells on the new skeleton only (`new`, not `old`) that lie
+    /// outside the free space the old skeleton stands for: the union of its cells' clearance
+    /// discs (a skeleton and its clearances give back the free space it was thinned from),
+    /// grown by `slack_cells`. There the old grid had seen no free space, so the old map has
+    /// nothing to keep and the new grid is the only evidence, as in a window never dropped:
+    /// distrusting it there would keep the rooms and corridors first seen on a revisit off the
+    /// map for good.
+    fn keep_new_ground(
+        &self,
+        region: CellRect,
+        old: &BitGrid,
+        new: &BitGrid,
+        slack_cells: f64,
+        candidates: &mut BitGrid,
+    ) {
+        let cell_m = self.config.grid.geometry.cell_m();
+        let discs: Vec<(i64, i64, f64)> = old
+            .iter_ones()
+            .map(|(col, row)| {
+                let cell = CellIndex::new(region.min.x + col as i64, region.max.y - row as i64);
+                let radius = self
+                    .store
+                    .clearance_m(cell)
+                    .map_or(f64::INFINITY, |c| c / cell_m)
+                    + slack_cells;
+                (col as i64, row as i64, radius * radius)
+            })
+            .collect();
+        let fresh: Vec<(usize, usize)> = candidates
+            .iter_ones()
+            .filter(|&(col, row)| new.get(col, row) && !old.get(col, row))
+            .collect();
+        for (col, row) in fresh {
+            let (x, y) = (col as i64, row as i64);
+            let inside = discs.iter().any(|&(qx, qy, r2)| {
+                let (dx, dy) = ((x - qx) as f64, (y - qy) as f64);
+                dx * dx + dy * dy <= r2
+            });
+            if !inside {
+                candidates.set(col, row, false);
+            }
         }
     }
 
