@@ -1,8 +1,10 @@
 //! Mapping: one full per-scan step (insert + thin + graph + merge) in a 40 m × 30 m floor of six
 //! blocks and 2 m corridors, 361 beams of 8 m, 0.1 m cells, after a tour has built the map.
-//! Also prints the per-scan p50 / p99 of one whole tour, the figure the report gives.
+//! Also prints the per-scan p50 / p99 of one whole tour, the figure the report gives; then the
+//! stages of one scan apart: `mapping/local_thin_and_graph` and `mapping/merge` (scan insertion
+//! alone is `grid/insert_scan`).
 
-use criterion::Criterion;
+use criterion::{BatchSize, Criterion};
 use thinmap::frame::{LaserScan, SensorFrame};
 use thinmap::geom::Pose2;
 use thinmap::mapping::{Mapper, MappingConfig, MappingSettings, ScanTiming};
@@ -168,6 +170,33 @@ pub fn benches(c: &mut Criterion) {
             next += 1;
             mapper.process(frame, truth(frame))
         });
+    });
+    // The stages apart, on one scan of the finished map: thinning the region and patching the
+    // skeleton over it (no change to the map, so it repeats), then the merge on a fresh copy of
+    // the map each time (the copy is setup, outside the timing).
+    let frame = &frames[frames.len() / 2];
+    let mut staged = mapper.clone();
+    let mut stats = staged.insert_stage(frame, truth(frame));
+    let touched = stats.insert.touched.expect("the scan touches the grid");
+    group.bench_function("local_thin_and_graph", |b| {
+        b.iter(|| {
+            staged
+                .local_patch(touched, &mut stats)
+                .expect("region in bounds")
+        });
+    });
+    let patch = staged
+        .local_patch(touched, &mut stats)
+        .expect("region in bounds");
+    group.bench_function("merge", |b| {
+        b.iter_batched(
+            || staged.clone(),
+            |mut copy| {
+                copy.merge_patch(&patch, &mut stats);
+                copy
+            },
+            BatchSize::LargeInput,
+        );
     });
     group.finish();
 }

@@ -52,7 +52,7 @@ fn main() -> anyhow::Result<()> {
         let stats = evicting.process(&frame, pose);
         full.process(&frame, pose);
         scans += 1;
-        if scans % every != 0 {
+        if !scans.is_multiple_of(every) {
             continue;
         }
         let (a, b) = (evicting.graph(), full.graph());
@@ -119,5 +119,7 @@ fn main() -> anyhow::Result<()> {
             return Ok(());
         }
     }
+    println!("{:?}", evicting.memory());
+    println!("{:?}", evicting.topology_bytes_by_part());
     Ok(())
 }

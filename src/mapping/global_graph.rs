@@ -178,6 +178,11 @@ impl GlobalGraph {
 
     /// Bytes of the graph as stored: nodes, edges, the cell → node lookup and the window index.
     pub fn bytes(&self) -> usize {
+        self.bytes_by_part().iter().map(|&(_, b)| b).sum()
+    }
+
+    /// [`bytes`](Self::bytes) by part: nodes, edges, the cell → node lookup, the window index.
+    pub fn bytes_by_part(&self) -> [(&'static str, usize); 4] {
         use std::mem::size_of;
         let cell = size_of::<CellIndex>();
         let nodes: usize = self
@@ -200,6 +205,11 @@ impl GlobalGraph {
                     + 4 * (w.nodes.len() + w.edges.len())
             })
             .sum();
-        nodes + edges + node_at + index
+        [
+            ("nodes", nodes),
+            ("edges", edges),
+            ("node_at", node_at),
+            ("window_index", index),
+        ]
     }
 }

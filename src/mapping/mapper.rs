@@ -60,6 +60,19 @@ impl ScanStats {
     }
 }
 
+/// One scan's thinned region and the patched global skeleton over it, between the graph and the
+/// merge stages of [`Mapper::process`].
+#[derive(Clone, Debug)]
+pub struct LocalPatch {
+    zone: CellRect,
+    region: CellRect,
+    dirty: CellRect,
+    skeleton: BitGrid,
+    dense: BitGrid,
+    replace: BitGrid,
+    clearance: ClearanceMap,
+}
+
 /// The incremental mapping pipeline of the paper: each scan updates the grid, the free space of
 /// a local region around the robot is thinned, and the result replaces the global skeleton and
 /// graph in a zone around the scan (see the module docs for the design).
@@ -108,28 +121,7 @@ impl Mapper {
     /// Maps one scan taken at `world_from_robot` (the caller's pose source: truth, odometry or
     /// a logged corrected pose).
     pub fn process(&mut self, frame: &SensorFrame, world_from_robot: Pose2) -> ScanStats {
-        let started = Instant::now();
-        let mut stats = ScanStats {
-            insert: self.grid.insert_scan(&world_from_robot, &frame.scan),
-            ..ScanStats::default()
-        };
-        let memory = self.grid.memory();
-        self.windows_with_grid_max = self.windows_with_grid_max.max(memory.windows_with_grid);
-        self.grid_bytes_peak = self.grid_bytes_peak.max(memory.grid_bytes);
-        if stats.insert.windows_dropped > 0 {
-            // Rare (once per window and departure): note which windows have lost their grid.
-            self.dropped.extend(
-                self.grid
-                    .windows()
-                    .into_iter()
-                    .filter(|w| w.drops > 0)
-                    .map(|w| w.key),
-            );
-        }
-        if !self.dropped.is_empty() {
-            self.seed_revisited();
-        }
-        stats.insert_time = started.elapsed();
+        let mut stats = self.insert_stage(frame, world_from_robot);
         if let Some(touched) = stats.insert.touched {
             // Only a region beyond MAX_RASTER_CELLS fails, which the settings' bounds exclude.
             let _ = self.update_topology(touched, &mut stats);
@@ -196,6 +188,48 @@ impl Mapper {
         touched: CellRect,
         stats: &mut ScanStats,
     ) -> Result<(), GridError> {
+        let patch = self.local_patch(touched, stats)?;
+        self.merge_patch(&patch, stats);
+        Ok(())
+    }
+
+    /// Stages 1 of [`process`](Self::process): inserts a scan into the grid (and seeds revisited
+    /// windows); the stats say which cells it touched. For benches of the stages: `process` is
+    /// this, then [`local_patch`](Self::local_patch), then [`merge_patch`](Self::merge_patch).
+    pub fn insert_stage(&mut self, frame: &SensorFrame, world_from_robot: Pose2) -> ScanStats {
+        let started = Instant::now();
+        let mut stats = ScanStats {
+            insert: self.grid.insert_scan(&world_from_robot, &frame.scan),
+            ..ScanStats::default()
+        };
+        let memory = self.grid.memory();
+        self.windows_with_grid_max = self.windows_with_grid_max.max(memory.windows_with_grid);
+        self.grid_bytes_peak = self.grid_bytes_peak.max(memory.grid_bytes);
+        if stats.insert.windows_dropped > 0 {
+            // Rare (once per window and departure): note which windows have lost their grid.
+            self.dropped.extend(
+                self.grid
+                    .windows()
+                    .into_iter()
+                    .filter(|w| w.drops > 0)
+                    .map(|w| w.key),
+            );
+        }
+        if !self.dropped.is_empty() {
+            self.seed_revisited();
+        }
+        stats.insert_time = started.elapsed();
+        stats
+    }
+
+    /// Stages 2 and 3 (thin, graph): thins the region around the cells a scan `touched` and
+    /// patches the global skeleton over it, without changing the map (the thinner's scratch
+    /// aside). Fails only for a region beyond MAX_RASTER_CELLS, which the settings exclude.
+    pub fn local_patch(
+        &mut self,
+        touched: CellRect,
+        stats: &mut ScanStats,
+    ) -> Result<LocalPatch, GridError> {
         let cell_m = self.config.grid.geometry.cell_m();
         let influence_cells = (self.config.influence_m / cell_m).ceil() as i64;
         let margin_cells = (self.config.margin_m / cell_m).ceil() as i64;
@@ -225,29 +259,45 @@ impl Mapper {
         );
         overwrite(&mut dense, &skeleton, &replace);
         stats.graph_time = started.elapsed();
+        Ok(LocalPatch {
+            zone,
+            region,
+            dirty,
+            skeleton,
+            dense,
+            replace,
+            clearance,
+        })
+    }
 
+    /// Stage 4 (merge): writes a [`LocalPatch`] into the skeleton store and re-traces the global
+    /// graph around it.
+    pub fn merge_patch(&mut self, patch: &LocalPatch, stats: &mut ScanStats) {
         let started = Instant::now();
-        self.store
-            .replace_zone(zone, region, &skeleton, &replace, |c, r| {
-                clearance.distance_sq_cells(c, r)
-            });
+        let clearance = &patch.clearance;
+        self.store.replace_zone(
+            patch.zone,
+            patch.region,
+            &patch.skeleton,
+            &patch.replace,
+            |c, r| clearance.distance_sq_cells(c, r),
+        );
         let view = SkeletonView {
-            dense: &dense,
-            rect: region,
+            dense: &patch.dense,
+            rect: patch.region,
             store: &self.store,
         };
         stats.merge = retrace(
             &mut self.graph,
-            dirty,
+            patch.dirty,
             &view,
             &self.store,
             self.config.id_match_radius_m,
         );
         stats.merge_time = started.elapsed();
-        stats.zone = Some(zone);
-        stats.dirty = Some(dirty);
-        stats.region = Some(region);
-        Ok(())
+        stats.zone = Some(patch.zone);
+        stats.dirty = Some(patch.dirty);
+        stats.region = Some(patch.region);
     }
 
     /// Clears from `replace` the cells of windows whose grid was dropped and is being mapped
@@ -404,6 +454,20 @@ impl Mapper {
     /// Every scan's insert + thin + graph + merge time, in order.
     pub fn scan_times(&self) -> &[Duration] {
         &self.scan_times
+    }
+
+    /// The topology's bytes by part (skeleton cells and store, then the graph's parts) and the
+    /// number of skeleton cells and nodes: where `topology_bytes` goes.
+    pub fn topology_bytes_by_part(&self) -> Vec<(&'static str, usize)> {
+        let mut parts = vec![
+            ("skeleton_cells", self.store.cell_count()),
+            ("nodes_count", self.graph.nodes.len()),
+            ("edges_count", self.graph.edges.len()),
+            ("node_cells_count", self.graph.node_at.len()),
+            ("skeleton_store_bytes", self.store.bytes()),
+        ];
+        parts.extend(self.graph.bytes_by_part());
+        parts
     }
 
     pub fn memory(&self) -> MemoryReport {
