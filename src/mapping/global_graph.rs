@@ -89,6 +89,8 @@ impl GlobalGraph {
             }
         }
         boxes.sort_unstable_by_key(|&(k, _)| k);
+        // Kept for the edge's life: no room to grow.
+        boxes.shrink_to_fit();
         boxes
     }
 
@@ -183,28 +185,34 @@ impl GlobalGraph {
 
     /// [`bytes`](Self::bytes) by part: nodes, edges, the cell → node lookup, the window index.
     pub fn bytes_by_part(&self) -> [(&'static str, usize); 4] {
+        // What is allocated: vectors by capacity, hash maps by bucket count (each bucket a key,
+        // a value and a control byte); a B-tree entry by its key and value (its nodes' own
+        // slack, up to half of each node, is not counted).
         use std::mem::size_of;
         let cell = size_of::<CellIndex>();
         let nodes: usize = self
             .nodes
             .values()
-            .map(|n| size_of::<GlobalNode>() + n.cells.len() * cell + n.edges.len() * 4)
+            .map(|n| {
+                4 + size_of::<GlobalNode>() + n.cells.capacity() * cell + n.edges.capacity() * 4
+            })
             .sum();
         let edges: usize = self
             .edges
             .values()
-            .map(|e| size_of::<GlobalEdge>() + e.windows.len() * size_of::<(WindowKey, CellRect)>())
-            .sum();
-        let node_at = self.node_at.len() * (cell + 4);
-        let index: usize = self
-            .index
-            .values()
-            .map(|w| {
-                size_of::<WindowKey>()
-                    + size_of::<WindowIndex>()
-                    + 4 * (w.nodes.len() + w.edges.len())
+            .map(|e| {
+                4 + size_of::<GlobalEdge>()
+                    + e.windows.capacity() * size_of::<(WindowKey, CellRect)>()
             })
             .sum();
+        let node_at = self.node_at.capacity() * (cell + 4 + 1);
+        let index: usize = self.index.capacity()
+            * (size_of::<WindowKey>() + size_of::<WindowIndex>() + 1)
+            + self
+                .index
+                .values()
+                .map(|w| 4 * (w.nodes.capacity() + w.edges.capacity()))
+                .sum::<usize>();
         [
             ("nodes", nodes),
             ("edges", edges),

@@ -108,10 +108,17 @@ impl SkeletonStore {
         self.windows.values().map(|w| w.offsets.len()).sum()
     }
 
-    /// Bytes of skeleton as stored (offsets and clearances, plus each window's key).
+    /// Bytes of skeleton as allocated: the hash map's buckets (key, two vectors and a control
+    /// byte each) and the offsets' and clearances' capacity.
     pub fn bytes(&self) -> usize {
-        let per_window = std::mem::size_of::<WindowKey>() + 2 * std::mem::size_of::<Vec<u8>>();
-        self.windows.len() * per_window + self.cell_count() * 3
+        let per_bucket =
+            std::mem::size_of::<WindowKey>() + std::mem::size_of::<WindowSkeleton>() + 1;
+        self.windows.capacity() * per_bucket
+            + self
+                .windows
+                .values()
+                .map(|w| 2 * w.offsets.capacity() + w.clearance.capacity())
+                .sum::<usize>()
     }
 
     /// Replaces the skeleton at the cells of `zone` set in `replace` by the set cells of
