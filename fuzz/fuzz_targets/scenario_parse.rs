@@ -1,0 +1,32 @@
+//! Any text as a scenario file, run in a fixed world (rect_room): parsing, validation and
+//! starting the simulation return an error or a value, never panic.
+#![no_main]
+
+use std::path::Path;
+use std::sync::OnceLock;
+
+use libfuzzer_sys::fuzz_target;
+use thinmap::scenario::{ron_options, Scenario, ScenarioSpec};
+use thinmap::world::{World, WorldSpec};
+
+fn world() -> &'static World {
+    static WORLD: OnceLock<World> = OnceLock::new();
+    WORLD.get_or_init(|| {
+        let text = include_str!("../../worlds/rect_room.ron");
+        let spec: WorldSpec = ron::from_str(text).expect("rect_room parses");
+        World::from_spec(&spec, Path::new("rect_room.ron")).expect("rect_room is valid")
+    })
+}
+
+fuzz_target!(|data: &[u8]| {
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    let Ok(spec) = ron_options().from_str::<ScenarioSpec>(text) else {
+        return;
+    };
+    let path = Path::new("fuzz.scenario.ron");
+    if let Ok(scenario) = Scenario::with_world(spec, path, world().clone()) {
+        let _ = scenario.simulation();
+    }
+});

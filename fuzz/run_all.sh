@@ -1,0 +1,22 @@
+#!/bin/sh
+# Runs every target in turn, one process at a time (the machine is shared):
+#   fuzz/run_all.sh [SECONDS_EACH] [TARGET...]
+# The nightly flags cargo-fuzz passes (-Zsanitizer) need RUSTC_BOOTSTRAP=1 on a stable toolchain.
+# With -jobs=1 libFuzzer runs one worker that logs to fuzz-0.log; it is kept as
+# fuzz/logs/<target>.log (its `#N DONE` line is the execution count). Crashes land in
+# fuzz/artifacts/<target>/.
+set -u
+cd "$(dirname "$0")"
+seconds=${1:-600}
+[ $# -gt 0 ] && shift
+targets=${*:-"thin_graph map_server_read carmen_parse pgm_read world_parse scenario_parse"}
+mkdir -p logs
+for t in $targets; do
+    mkdir -p "corpus/$t"
+    RUSTC_BOOTSTRAP=1 cargo fuzz run "$t" "corpus/$t" "seeds/$t" -- \
+        -jobs=1 -workers=1 -max_total_time="$seconds" -timeout=20 -max_len=8192 \
+        -print_final_stats=1 >"logs/$t.log" 2>&1
+    status=$?
+    cat fuzz-0.log >>"logs/$t.log" 2>/dev/null && rm -f fuzz-0.log
+    echo "$t exit $status $(grep -E '^#[0-9]+ +DONE' "logs/$t.log" | tail -1)"
+done
