@@ -1,0 +1,511 @@
+//! The bad-input audit, one row per (input kind × class): every input path refuses bad input
+//! with exit code 2 and one message that names the file, says where (line and column for text,
+//! the field for RON, the line for logs), what was wrong and what was expected; no panic, no
+//! backtrace. Rows already covered elsewhere (tests/sim.rs, tests/run.rs, tests/carmen.rs,
+//! tests/thinning.rs, tests/topology/cli.rs) are repeated here so the table is the whole audit.
+
+use std::path::Path;
+use std::process::Command;
+
+const ROOM: &str = r#"(walls: [(points: [(0, 0), (10, 0), (10, 8), (0, 8)], thickness: 0.2, closed: true, name: "room")])"#;
+const GOOD_PGM: &[u8] = b"P2 3 3 255\n0 0 0\n0 254 0\n0 0 0\n";
+const YAML_M: &str = "image: m.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n";
+
+/// One bad input: the files written into a fresh folder, the command (`@` stands for the
+/// folder), and the substrings its error message must have.
+struct Case {
+    name: &'static str,
+    files: Vec<(&'static str, Vec<u8>)>,
+    args: &'static [&'static str],
+    needles: &'static [&'static str],
+}
+
+fn case(
+    name: &'static str,
+    files: &[(&'static str, &[u8])],
+    args: &'static [&'static str],
+    needles: &'static [&'static str],
+) -> Case {
+    Case {
+        name,
+        files: files.iter().map(|&(n, b)| (n, b.to_vec())).collect(),
+        args,
+        needles,
+    }
+}
+
+const SIM: &[&str] = &["sim", "@/s.ron", "--log", "@/x.log"];
+const THIN: &[&str] = &["thin", "@/m.pgm", "@/out.pgm"];
+const GRAPH_YAML: &[&str] = &["graph", "@/m.yaml", "--json", "@/g.json"];
+const REPLAY: &[&str] = &["replay", "@/x.log", "--out", "@/out"];
+
+fn scenario(body: &str) -> Vec<u8> {
+    format!("(world: \"w.ron\", {body})").into_bytes()
+}
+
+/// The header of a PNG of `width` × `height` gray pixels, without its data.
+fn png_header(width: u32, height: u32) -> Vec<u8> {
+    let mut bytes = Vec::new();
+    let mut encoder = png::Encoder::new(&mut bytes, width, height);
+    encoder.set_color(png::ColorType::Grayscale);
+    drop(encoder.write_header().unwrap());
+    bytes
+}
+
+fn png_of(width: u32, height: u32) -> Vec<u8> {
+    let mut bytes = Vec::new();
+    let mut encoder = png::Encoder::new(&mut bytes, width, height);
+    encoder.set_color(png::ColorType::Grayscale);
+    let mut writer = encoder.write_header().unwrap();
+    writer
+        .write_image_data(&vec![254; (width * height) as usize])
+        .unwrap();
+    drop(writer);
+    bytes
+}
+
+fn flaser(range: &str) -> String {
+    format!("FLASER 3 {range} 1.0 1.0 0 0 0 0 0 0 1.0 nohost 1.0\n")
+}
+
+fn cases() -> Vec<Case> {
+    let room = ROOM.as_bytes();
+    let s = |body: &str| scenario(body);
+    let good_log = flaser("1.0");
+    let intel = std::fs::read(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fixtures/carmen/intel_first_200.log.gz"
+    ))
+    .unwrap();
+    let mut rows = vec![
+        // Scenario RON (through `thinmap sim`).
+        case(
+            "scenario syntax",
+            &[
+                ("w.ron", room),
+                ("s.ron", &s("\n  duration_s: 5\n  seed: 3")),
+            ],
+            SIM,
+            &["s.ron:3:3:"],
+        ),
+        case(
+            "scenario unknown field",
+            &[("w.ron", room), ("s.ron", &s("speed: 3"))],
+            SIM,
+            &["s.ron:1:", "speed"],
+        ),
+        case(
+            "scenario wrong type",
+            &[("w.ron", room), ("s.ron", &s(r#"duration_s: "long""#))],
+            SIM,
+            &["s.ron:1:", "duration_s"],
+        ),
+        case(
+            "scenario NaN",
+            &[("w.ron", room), ("s.ron", &s("start: (x: NaN)"))],
+            SIM,
+            &["s.ron", "start.x"],
+        ),
+        case(
+            "scenario infinite",
+            &[("w.ron", room), ("s.ron", &s("duration_s: inf"))],
+            SIM,
+            &["s.ron", "duration_s"],
+        ),
+        case(
+            "scenario out of range",
+            &[
+                ("w.ron", room),
+                ("s.ron", &s("start: (x: 5, y: 4), laser: (beams: 0)")),
+            ],
+            SIM,
+            &["s.ron", "laser.beams"],
+        ),
+        case(
+            "scenario missing world",
+            &[("s.ron", &s(""))],
+            SIM,
+            &["s.ron", "w.ron"],
+        ),
+        case("scenario empty", &[("s.ron", b"")], SIM, &["s.ron"]),
+        case(
+            "scenario start in a wall",
+            &[("w.ron", room), ("s.ron", &s("start: (x: 0.1, y: 4)"))],
+            SIM,
+            &["s.ron", "start", "room"],
+        ),
+        case("scenario missing file", &[], SIM, &["s.ron"]),
+        // World RON.
+        case(
+            "world syntax",
+            &[
+                (
+                    "w.ron",
+                    b"(walls: [(points: [(0, 0), (1, 0)] thickness: 0.1)])",
+                ),
+                ("s.ron", &s("")),
+            ],
+            SIM,
+            &["w.ron:1:36:"],
+        ),
+        case(
+            "world unknown field",
+            &[
+                (
+                    "w.ron",
+                    br#"(boxes: [(center: (1, 1), size: (1, 1), colour: "red")])"#,
+                ),
+                ("s.ron", &s("")),
+            ],
+            SIM,
+            &["w.ron:1:", "colour"],
+        ),
+        case(
+            "world wrong type",
+            &[
+                ("w.ron", br#"(boxes: [(center: (1, 1), size: "big")])"#),
+                ("s.ron", &s("")),
+            ],
+            SIM,
+            &["w.ron:1:", "size"],
+        ),
+        case(
+            "world NaN",
+            &[
+                ("w.ron", b"(boxes: [(center: (NaN, 1), size: (1, 1))])"),
+                ("s.ron", &s("")),
+            ],
+            SIM,
+            &["w.ron", "boxes[0].center.0", "finite"],
+        ),
+        case(
+            "world infinite",
+            &[
+                ("w.ron", b"(circles: [(center: (1, 1), radius: inf)])"),
+                ("s.ron", &s("")),
+            ],
+            SIM,
+            &["w.ron", "circles[0].radius"],
+        ),
+        case(
+            "world negative size",
+            &[
+                ("w.ron", b"(boxes: [(center: (1, 1), size: (-1, 1))])"),
+                ("s.ron", &s("")),
+            ],
+            SIM,
+            &["w.ron", "boxes[0].size.0", "-1"],
+        ),
+        case(
+            "world 10^6 m",
+            &[
+                ("w.ron", b"(boxes: [(center: (1, 1), size: (1e6, 1))])"),
+                ("s.ron", &s("")),
+            ],
+            SIM,
+            &["w.ron", "boxes[0].size.0", "1000"],
+        ),
+        case(
+            "world empty",
+            &[("w.ron", b""), ("s.ron", &s(""))],
+            SIM,
+            &["w.ron"],
+        ),
+        case(
+            "world self-intersecting",
+            &[
+                (
+                    "w.ron",
+                    b"(polygons: [(points: [(0, 0), (1, 1), (1, 0), (0, 1)])])",
+                ),
+                ("s.ron", &s("")),
+            ],
+            SIM,
+            &["w.ron", "polygons[0].points", "intersects itself"],
+        ),
+        // PGM (through `thinmap thin`).
+        case(
+            "pgm bad magic",
+            &[("m.pgm", b"P7 1 1 255\n\0")],
+            THIN,
+            &["m.pgm", "magic number"],
+        ),
+        case(
+            "pgm wrong type",
+            &[("m.pgm", b"P2 a 1 255\n0\n")],
+            THIN,
+            &["m.pgm", "width"],
+        ),
+        case(
+            "pgm maxval out of range",
+            &[("m.pgm", b"P2 1 1 70000\n0\n")],
+            THIN,
+            &["m.pgm", "maxval"],
+        ),
+        case(
+            "pgm pixel above maxval",
+            &[("m.pgm", b"P2 2 1 100\n0 200\n")],
+            THIN,
+            &["m.pgm", "200"],
+        ),
+        case("pgm empty", &[("m.pgm", b"")], THIN, &["m.pgm", "empty"]),
+        case(
+            "pgm truncated",
+            &[("m.pgm", b"P5\n4 4\n255\n\x00\x00")],
+            THIN,
+            &["m.pgm", "16"],
+        ),
+        case(
+            "pgm 10^9 cells",
+            &[("m.pgm", b"P5 40000 25000 255\n\x00")],
+            THIN,
+            &["m.pgm", "100000000"],
+        ),
+        case("pgm missing", &[], THIN, &["m.pgm"]),
+        // map_server YAML and image (through `thinmap graph`).
+        case(
+            "yaml syntax",
+            &[
+                ("m.pgm", GOOD_PGM),
+                ("m.yaml", b"image: m.pgm\nresolution 0.05\n"),
+            ],
+            GRAPH_YAML,
+            &["m.yaml:2:", "key: value"],
+        ),
+        case(
+            "yaml wrong type",
+            &[
+                ("m.pgm", GOOD_PGM),
+                (
+                    "m.yaml",
+                    b"image: m.pgm\nresolution: fine\norigin: [0, 0, 0]\n",
+                ),
+            ],
+            GRAPH_YAML,
+            &["m.yaml:2:", "`resolution`", "positive number"],
+        ),
+        case(
+            "yaml NaN",
+            &[
+                ("m.pgm", GOOD_PGM),
+                (
+                    "m.yaml",
+                    b"image: m.pgm\nresolution: .nan\norigin: [0, 0, 0]\n",
+                ),
+            ],
+            GRAPH_YAML,
+            &["m.yaml", "`resolution`"],
+        ),
+        case(
+            "yaml infinite origin",
+            &[
+                ("m.pgm", GOOD_PGM),
+                (
+                    "m.yaml",
+                    b"image: m.pgm\nresolution: 0.05\norigin: [inf, 0, 0]\n",
+                ),
+            ],
+            GRAPH_YAML,
+            &["m.yaml", "`origin`"],
+        ),
+        case(
+            "yaml out of range",
+            &[
+                ("m.pgm", GOOD_PGM),
+                (
+                    "m.yaml",
+                    b"image: m.pgm\nresolution: 0.05\norigin: [0, 0, 0]\noccupied_thresh: 2\n",
+                ),
+            ],
+            GRAPH_YAML,
+            &["m.yaml", "`occupied_thresh`", "0 to 1"],
+        ),
+        case(
+            "yaml missing image",
+            &[("m.yaml", YAML_M.as_bytes())],
+            GRAPH_YAML,
+            &["m.yaml", "m.pgm"],
+        ),
+        case(
+            "yaml empty",
+            &[("m.yaml", b"")],
+            GRAPH_YAML,
+            &["m.yaml", "`image`"],
+        ),
+        case(
+            "yaml empty image",
+            &[("m.pgm", b""), ("m.yaml", YAML_M.as_bytes())],
+            GRAPH_YAML,
+            &["m.yaml", "m.pgm", "empty"],
+        ),
+        case(
+            "yaml truncated pgm",
+            &[
+                ("m.pgm", b"P5 4 4 255\n\x00"),
+                ("m.yaml", YAML_M.as_bytes()),
+            ],
+            GRAPH_YAML,
+            &["m.yaml", "m.pgm"],
+        ),
+        case(
+            "yaml 10^9-cell pgm",
+            &[
+                ("m.pgm", b"P5 40000 25000 255\n\x00"),
+                ("m.yaml", YAML_M.as_bytes()),
+            ],
+            GRAPH_YAML,
+            &["m.yaml", "m.pgm", "100000000"],
+        ),
+        case("yaml missing file", &[], GRAPH_YAML, &["m.yaml"]),
+        // CARMEN logs (through `thinmap replay`).
+        case(
+            "log syntax",
+            &[("x.log", format!("{good_log}FLASER x\n").as_bytes())],
+            REPLAY,
+            &["x.log:2:"],
+        ),
+        case(
+            "log wrong type",
+            &[("x.log", format!("{good_log}{}", flaser("far")).as_bytes())],
+            REPLAY,
+            &["x.log:2:"],
+        ),
+        case(
+            "log NaN",
+            &[("x.log", format!("{good_log}{}", flaser("nan")).as_bytes())],
+            REPLAY,
+            &["x.log:2:"],
+        ),
+        case(
+            "log infinite",
+            &[("x.log", format!("{good_log}{}", flaser("inf")).as_bytes())],
+            REPLAY,
+            &["x.log:2:"],
+        ),
+        case(
+            "log absurd count",
+            &[(
+                "x.log",
+                format!("{good_log}FLASER 1000000000 1\n").as_bytes(),
+            )],
+            REPLAY,
+            &["x.log:2:"],
+        ),
+        case("log empty", &[("x.log", b"")], REPLAY, &["x.log"]),
+        case("log missing", &[], REPLAY, &["x.log"]),
+        // CLI arguments.
+        case(
+            "cli unknown command",
+            &[],
+            &["frobnicate"],
+            &["Usage", "frobnicate"],
+        ),
+        case("cli missing argument", &[], &["thin"], &["Usage"]),
+        case(
+            "cli bad number",
+            &[("m.pgm", GOOD_PGM)],
+            &[
+                "graph",
+                "@/m.pgm",
+                "--resolution",
+                "fine",
+                "--json",
+                "@/g.json",
+            ],
+            &["--resolution", "fine"],
+        ),
+        case(
+            "cli NaN",
+            &[("m.pgm", GOOD_PGM)],
+            &[
+                "graph",
+                "@/m.pgm",
+                "--resolution",
+                "NaN",
+                "--json",
+                "@/g.json",
+            ],
+            &["resolution"],
+        ),
+    ];
+    // Files that need building.
+    rows.push(Case {
+        name: "yaml 10^9-cell png",
+        files: vec![
+            ("m.png", png_header(40_000, 25_000)),
+            ("m.yaml", YAML_M.replace("m.pgm", "m.png").into_bytes()),
+        ],
+        args: GRAPH_YAML,
+        needles: &["m.yaml", "m.png", "100000000"],
+    });
+    let mut cut_png = png_of(8, 8);
+    cut_png.truncate(cut_png.len() - 20);
+    rows.push(Case {
+        name: "yaml truncated png",
+        files: vec![
+            ("m.png", cut_png),
+            ("m.yaml", YAML_M.replace("m.pgm", "m.png").into_bytes()),
+        ],
+        args: GRAPH_YAML,
+        needles: &["m.yaml", "m.png"],
+    });
+    rows.push(Case {
+        name: "log truncated gzip",
+        files: vec![("x.log", intel[..intel.len() / 2].to_vec())],
+        args: REPLAY,
+        needles: &["x.log"],
+    });
+    rows
+}
+
+fn run(dir: &Path, args: &[&str]) -> std::process::Output {
+    let folder = dir.to_str().unwrap();
+    let args: Vec<String> = args.iter().map(|a| a.replacen('@', folder, 1)).collect();
+    Command::new(env!("CARGO_BIN_EXE_thinmap"))
+        .args(&args)
+        .env("RUST_BACKTRACE", "1")
+        .output()
+        .expect("the thinmap binary runs")
+}
+
+#[test]
+fn every_bad_input_exits_2_with_a_located_message() {
+    let mut failures = Vec::new();
+    for case in cases() {
+        let dir = tempfile::tempdir().unwrap();
+        for (name, bytes) in &case.files {
+            std::fs::write(dir.path().join(name), bytes).unwrap();
+        }
+        let out = run(dir.path(), case.args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        let missing: Vec<_> = case
+            .needles
+            .iter()
+            .filter(|n| !stderr.contains(*n))
+            .collect();
+        let panicked = stderr.contains("panicked") || stderr.contains("stack backtrace");
+        if out.status.code() != Some(2) || !missing.is_empty() || panicked {
+            failures.push(format!(
+                "{}: exit {:?}, missing {missing:?}:\n{stderr}",
+                case.name,
+                out.status.code()
+            ));
+        }
+        for output in ["out.pgm", "g.json", "out", "x.log"] {
+            let wrote = dir.path().join(output);
+            let ours = case.files.iter().any(|(n, _)| *n == output);
+            // An output folder may be made (with its `.thinmap-out` marker) before the input is
+            // read; it must hold nothing else.
+            let written = match std::fs::read_dir(&wrote) {
+                Ok(mut entries) => {
+                    entries.any(|e| !e.unwrap().file_name().to_string_lossy().starts_with('.'))
+                }
+                Err(_) => wrote.exists(),
+            };
+            if !ours && written {
+                failures.push(format!("{}: wrote {output}", case.name));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
