@@ -453,7 +453,7 @@ fn cases() -> Vec<Case> {
         name: "log truncated gzip",
         files: vec![("x.log", intel[..intel.len() / 2].to_vec())],
         args: REPLAY,
-        needles: &["x.log"],
+        needles: &["x.log:", "truncated"],
     });
     rows
 }

@@ -75,6 +75,13 @@ pub enum CarmenError {
         path: PathBuf,
         source: std::io::Error,
     },
+    /// Reading failed partway, as a truncated or corrupt gzip stream does: the line it was on.
+    #[error("{}:{line}: cannot read: {source}; expected the rest of the log (truncated?)", path.display())]
+    ReadLine {
+        path: PathBuf,
+        line: u64,
+        source: std::io::Error,
+    },
     #[error("{}:{line}: not UTF-8 text, expected a CARMEN log line", path.display())]
     NotText { path: PathBuf, line: u64 },
     #[error(
@@ -118,7 +125,8 @@ impl CarmenError {
         match self {
             CarmenError::NotText { line, .. }
             | CarmenError::FieldCount { line, .. }
-            | CarmenError::BadField { line, .. } => Some(*line),
+            | CarmenError::BadField { line, .. }
+            | CarmenError::ReadLine { line, .. } => Some(*line),
             CarmenError::Io { .. } | CarmenError::NoScans { .. } => None,
         }
     }

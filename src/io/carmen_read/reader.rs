@@ -120,8 +120,10 @@ impl<'a> CarmenReader<'a> {
         let n = self
             .input
             .read_until(b'\n', &mut self.buf)
-            .map_err(|source| CarmenError::Io {
+            // Errors mid-stream (a cut gzip file) say the line they stopped at.
+            .map_err(|source| CarmenError::ReadLine {
                 path: self.path.clone(),
+                line: self.summary.lines + 1,
                 source,
             })?;
         if n == 0 {
