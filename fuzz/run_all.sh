@@ -18,5 +18,5 @@ for t in $targets; do
         -print_final_stats=1 >"logs/$t.log" 2>&1
     status=$?
     cat fuzz-0.log >>"logs/$t.log" 2>/dev/null && rm -f fuzz-0.log
-    echo "$t exit $status $(grep -E '^#[0-9]+ +DONE' "logs/$t.log" | tail -1)"
+    echo "$t exit $status $(grep -E '^#[0-9]+[[:space:]]+DONE' "logs/$t.log" | tail -1)"
 done
