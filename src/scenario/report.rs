@@ -50,12 +50,30 @@ pub struct Timing {
     pub per_scan_ms_p50: f64,
     /// 99th percentile of the same, milliseconds.
     pub per_scan_ms_p99: f64,
+    /// The median over the first and over the last tenth of the scans, milliseconds: whether the
+    /// per-scan cost stays flat as the map grows.
+    pub per_scan_ms_p50_first_tenth: f64,
+    pub per_scan_ms_p50_last_tenth: f64,
     /// Robot time simulated, seconds.
     pub sim_time_s: f64,
     /// Wall time of simulation and mapping together, seconds.
     pub wall_time_s: f64,
     /// The process's peak resident memory so far, MiB (Linux's VmHWM; null elsewhere).
     pub peak_rss_mib: Option<f64>,
+}
+
+/// The medians of the first and the last tenth of `scan_ms` (at least one scan each; 0 for none).
+pub fn tenths_p50(scan_ms: &[f64]) -> (f64, f64) {
+    let tenth = scan_ms.len().div_ceil(10);
+    let median = |part: &[f64]| {
+        let mut v = part.to_vec();
+        v.sort_unstable_by(f64::total_cmp);
+        v.get(v.len() / 2).copied().unwrap_or(0.0)
+    };
+    (
+        median(&scan_ms[..tenth]),
+        median(&scan_ms[scan_ms.len() - tenth..]),
+    )
 }
 
 /// The process's peak resident set size (VmHWM in /proc/self/status), MiB.
@@ -75,4 +93,17 @@ pub struct RunFacts {
     pub shift_m: [f64; 2],
     pub collisions: u64,
     pub distance_m: f64,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::tenths_p50;
+
+    #[test]
+    fn tenths_take_the_median_of_each_end() {
+        let ms: Vec<f64> = (0..100).map(f64::from).collect();
+        assert_eq!(tenths_p50(&ms), (5.0, 95.0));
+        assert_eq!(tenths_p50(&[2.0]), (2.0, 2.0));
+        assert_eq!(tenths_p50(&[]), (0.0, 0.0));
+    }
 }

@@ -5,7 +5,7 @@ use std::time::Instant;
 use super::check::{Check, Metric};
 use super::graphs::{known_on, RunGraphs};
 use super::record::{RecordOptions, Recorded, Recording};
-use super::report::{peak_rss_mib, Report, RunFacts, StabilityReport, Timing};
+use super::report::{peak_rss_mib, tenths_p50, Report, RunFacts, StabilityReport, Timing};
 use super::{PoseSourceSpec, Scenario, ScenarioError};
 use crate::features::FeatureRun;
 use crate::grid::LocalRaster;
@@ -177,10 +177,13 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         appearances,
         disappearances,
     };
+    let (first_tenth, last_tenth) = tenths_p50(&scan_ms);
     let timing = Timing {
         scans: scan_timing.scans,
         per_scan_ms_p50: scan_timing.per_scan_ms_p50,
         per_scan_ms_p99: scan_timing.per_scan_ms_p99,
+        per_scan_ms_p50_first_tenth: first_tenth,
+        per_scan_ms_p50_last_tenth: last_tenth,
         sim_time_s: stats.sim_time_s,
         wall_time_s: started.elapsed().as_secs_f64(),
         peak_rss_mib: peak_rss_mib(),
