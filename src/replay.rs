@@ -12,14 +12,13 @@ use serde::Serialize;
 
 use crate::features::{FeatureParams, FeatureReport, FeatureRun, LandmarkParams};
 use crate::io::carmen_read::{CarmenError, CarmenReader, LaserParams, LogOptions, PoseSource};
-use crate::io::graph_json::{GraphJson, NodeJsonKind};
+use crate::io::graph_json::GraphJson;
 use crate::io::mcap_out::McapOutError;
 use crate::mapping::{
     map_frames, GraphSummary, IncrementalVsBatch, MapRun, MappingConfig, MappingSettings,
     MemoryReport,
 };
-use crate::render::CornerMark;
-use crate::scenario::{ron_options, RecordOptions, Recorded, Recording};
+use crate::scenario::{hybrid_marks, ron_options, RecordOptions, Recorded, Recording};
 use crate::world::syntax_message;
 
 /// Metres: the default longest range mapped (`--max-range`); longer readings are no-returns.
@@ -227,21 +226,7 @@ pub fn replay_log(
         },
     )?;
     let graph_json = features.hybrid_graph_json(&map.graph, &map.node_ids);
-    let corners: Vec<CornerMark> = features
-        .confirmed_landmarks()
-        .iter()
-        .map(|l| CornerMark {
-            position_m: [l.x_m, l.y_m],
-            alpha_rad: l.alpha_rad,
-            kind: l.kind,
-        })
-        .collect();
-    let feature_nodes_m: Vec<[f64; 2]> = graph_json
-        .nodes
-        .iter()
-        .filter(|n| n.kind == NodeJsonKind::Feature)
-        .map(|n| [n.x, n.y])
-        .collect();
+    let (corners, feature_nodes_m) = hybrid_marks(&features, &graph_json);
     let title = path.display().to_string();
     let recorded = match recording {
         Some(recording) => Some(

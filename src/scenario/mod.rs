@@ -13,7 +13,7 @@ mod spec;
 pub use check::{Check, CheckOutcome, GraphKind};
 pub use error::ScenarioError;
 pub use graphs::{Claims, RunGraphs};
-pub use record::{RecordOptions, Recorded, Recording};
+pub use record::{hybrid_marks, RecordOptions, Recorded, Recording};
 pub use report::{peak_rss_mib, Report, RunFacts, StabilityReport, Timing};
 pub use runner::{run_scenario, RunOptions, RunOutput};
 pub use setup::{ron_options, Scenario};

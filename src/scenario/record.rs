@@ -5,9 +5,11 @@
 use std::io::Cursor;
 
 use super::GraphKind;
+use crate::features::FeatureRun;
 use crate::frame::SensorFrame;
 use crate::geom::{Pose2, RasterFrame};
 use crate::grid::{LocalRaster, OccupancyGrid};
+use crate::io::graph_json::{GraphJson, NodeJsonKind};
 use crate::io::mcap_out::{McapOutError, RunRecorder, WORLD_FRAME};
 use crate::render::{
     BuildAnimation, CornerMark, GraphLayer, MapFigure, MapRaster, Mark, MarkKind, Overlay,
@@ -246,6 +248,30 @@ fn map_raster(raster: &LocalRaster) -> MapRaster {
         .map(|(col, row)| full.cells[row * f.width + col])
         .collect();
     MapRaster { frame, cells }
+}
+
+/// What the figure draws of the hybrid map: the confirmed landmarks as corners, and where their
+/// feature nodes sit in `graph_json`.
+pub fn hybrid_marks(
+    features: &FeatureRun,
+    graph_json: &GraphJson,
+) -> (Vec<CornerMark>, Vec<[f64; 2]>) {
+    let corners = features
+        .confirmed_landmarks()
+        .iter()
+        .map(|l| CornerMark {
+            position_m: [l.x_m, l.y_m],
+            alpha_rad: l.alpha_rad,
+            kind: l.kind,
+        })
+        .collect();
+    let feature_nodes_m = graph_json
+        .nodes
+        .iter()
+        .filter(|n| n.kind == NodeJsonKind::Feature)
+        .map(|n| [n.x, n.y])
+        .collect();
+    (corners, feature_nodes_m)
 }
 
 /// The graph as drawn, its end points next to unknown space marked as frontier ends.

@@ -4,14 +4,13 @@ use std::time::Instant;
 
 use super::check::{Check, Metric};
 use super::graphs::{known_on, RunGraphs};
-use super::record::{RecordOptions, Recorded, Recording};
+use super::record::{hybrid_marks, RecordOptions, Recorded, Recording};
 use super::report::{peak_rss_mib, tenths_p50, Report, RunFacts, StabilityReport, Timing};
 use super::{PoseSourceSpec, Scenario, ScenarioError};
 use crate::features::FeatureRun;
 use crate::grid::LocalRaster;
-use crate::io::graph_json::{GraphJson, NodeJsonKind};
+use crate::io::graph_json::GraphJson;
 use crate::mapping::{map_frames, MapRun};
-use crate::render::CornerMark;
 use crate::sim::SimEvent;
 use crate::thinning::BitGrid;
 use crate::topology::Graph;
@@ -278,21 +277,7 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
             distance_m: stats.distance_m,
         },
     };
-    let corners: Vec<CornerMark> = features
-        .confirmed_landmarks()
-        .iter()
-        .map(|l| CornerMark {
-            position_m: [l.x_m, l.y_m],
-            alpha_rad: l.alpha_rad,
-            kind: l.kind,
-        })
-        .collect();
-    let feature_nodes_m: Vec<[f64; 2]> = graph_json
-        .nodes
-        .iter()
-        .filter(|n| n.kind == NodeJsonKind::Feature)
-        .map(|n| [n.x, n.y])
-        .collect();
+    let (corners, feature_nodes_m) = hybrid_marks(&features, &graph_json);
     let recorded = match recording {
         Some(recording) => {
             let overlay = options
