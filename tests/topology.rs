@@ -9,6 +9,8 @@ mod ascii;
 mod clearance;
 #[path = "topology/cli.rs"]
 mod cli;
+#[path = "topology/graph_laws.rs"]
+mod graph_laws;
 #[path = "topology/laws.rs"]
 mod laws;
 #[path = "topology/map_server.rs"]

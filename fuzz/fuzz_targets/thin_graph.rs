@@ -3,6 +3,8 @@
 //! changes nothing, and the extracted graph obeys the laws.
 #![no_main]
 
+// The same laws the tests check, from the one file that states them.
+#[path = "../../tests/topology/graph_laws.rs"]
 mod laws;
 
 use libfuzzer_sys::fuzz_target;

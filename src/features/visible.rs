@@ -6,7 +6,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use super::{CornerKind, FeatureParams};
 use crate::frame::LaserScan;
-use crate::geom::Pose2;
+use crate::geom::{point_segment_distance, Pose2};
 use crate::world::{Segment, World};
 
 /// A true corner is a right angle when its free angle is 90° (concave) or 270° (convex) within
@@ -123,7 +123,7 @@ pub fn visible_truth(
     let statics = world.wall_segments();
     // Every beam's nearest hit: which wall (static index, or statics.len() + movable index) and
     // where. Walls beyond the maximum range by their nearest point are skipped.
-    let reach = |s: &Segment| distance_to_segment(origin, s) < scan.max_range_m;
+    let reach = |s: &Segment| point_segment_distance(origin, s.a, s.b) < scan.max_range_m;
     let candidates: Vec<(usize, Segment)> = statics
         .iter()
         .chain(&movable)
@@ -204,17 +204,6 @@ fn ray_hit(origin: [f64; 2], direction: [f64; 2], s: &Segment) -> Option<f64> {
     let to_a = sub(s.a, origin);
     let (t, u) = (cross(to_a, e) / denom, cross(to_a, direction) / denom);
     (t > 0.0 && (0.0..=1.0).contains(&u)).then_some(t)
-}
-
-fn distance_to_segment(p: [f64; 2], s: &Segment) -> f64 {
-    let e = sub(s.b, s.a);
-    let len2 = dot(e, e);
-    let t = if len2 > 0.0 {
-        (dot(sub(p, s.a), e) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    distance(p, s.point_at(t))
 }
 
 fn sub(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {

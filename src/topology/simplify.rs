@@ -1,5 +1,7 @@
 //! Douglas-Peucker polyline simplification.
 
+use crate::geom::point_segment_distance;
+
 /// The points of `points` that Douglas-Peucker keeps at `tolerance`: the first and last always,
 /// and recursively the point farthest from the chord while it is farther than `tolerance`.
 /// A closed path (first == last) keeps its farthest point, so a loop stays a loop.
@@ -16,7 +18,7 @@ pub fn douglas_peucker(points: &[[f64; 2]], tolerance: f64) -> Vec<[f64; 2]> {
             .map(|i| {
                 (
                     i,
-                    distance_to_segment(points[i], points[first], points[last]),
+                    point_segment_distance(points[i], points[first], points[last]),
                 )
             })
             .fold(None, |best: Option<(usize, f64)>, (i, d)| match best {
@@ -36,17 +38,6 @@ pub fn douglas_peucker(points: &[[f64; 2]], tolerance: f64) -> Vec<[f64; 2]> {
         .zip(keep)
         .filter_map(|(p, k)| k.then_some(*p))
         .collect()
-}
-
-fn distance_to_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
-    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-    let length_sq = dx * dx + dy * dy;
-    let t = if length_sq > 0.0 {
-        (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / length_sq).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (p[0] - a[0] - t * dx).hypot(p[1] - a[1] - t * dy)
 }
 
 #[cfg(test)]

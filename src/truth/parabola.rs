@@ -1,5 +1,7 @@
 //! Voronoi sites as geometry, and the parabolic arcs between a point site and a segment site.
 
+use crate::geom::point_segment_distance;
+
 /// An input site of the Voronoi diagram, in world metres.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) enum Site {
@@ -15,18 +17,6 @@ impl Site {
             Site::Segment(a, b) => point_segment_distance(p, a, b),
         }
     }
-}
-
-/// Distance from `p` to the segment `a`–`b` (a point when `a == b`).
-pub(crate) fn point_segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
-    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-    let length_sq = dx * dx + dy * dy;
-    let t = if length_sq > 0.0 {
-        (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / length_sq).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (p[0] - a[0] - t * dx).hypot(p[1] - a[1] - t * dy)
 }
 
 /// Deepest bisection of an arc; 2¹⁶ pieces is far below any tolerance that makes sense.

@@ -1,13 +1,12 @@
 //! The laws every skeleton graph obeys, checked on every golden skeleton and on random grids.
 
-use std::collections::VecDeque;
 use std::path::Path;
 
 use proptest::prelude::*;
 use thinmap::geom::RasterFrame;
 use thinmap::io::pgm::read_pgm;
 use thinmap::thinning::{thin_reference, BitGrid};
-use thinmap::topology::{extract_graph, ClearanceMap, Graph, NodeKind, POLYLINE_TOLERANCE_CELLS};
+use thinmap::topology::{extract_graph, ClearanceMap, Graph, NodeKind};
 
 pub const GOLDEN: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/golden/thinning");
 
@@ -20,6 +19,8 @@ pub fn frame_of(grid: &BitGrid, resolution_m: f64) -> RasterFrame {
     }
 }
 
+pub use super::graph_laws::{check_laws, components_8, holes};
+
 /// The graph of `skeleton`, clearance to the cells that are not `free`.
 pub fn graph_of(skeleton: &BitGrid, free: &BitGrid) -> Graph {
     let obstacles = BitGrid::from_fn(free.width(), free.height(), |c, r| !free.get(c, r));
@@ -29,147 +30,6 @@ pub fn graph_of(skeleton: &BitGrid, free: &BitGrid) -> Graph {
         &frame,
         &ClearanceMap::from_obstacles(&obstacles, 0.05),
     )
-}
-
-/// 8-connected components of the set cells.
-pub fn components_8(grid: &BitGrid) -> usize {
-    flood_count(grid.width(), grid.height(), |c, r| grid.get(c, r), true).0
-}
-
-/// 4-connected components of the unset cells that do not touch the border.
-pub fn holes(grid: &BitGrid) -> usize {
-    let (all, touching) = flood_count(grid.width(), grid.height(), |c, r| !grid.get(c, r), false);
-    all - touching
-}
-
-/// (components, components touching the border) of the cells where `inside`.
-fn flood_count(
-    width: usize,
-    height: usize,
-    inside: impl Fn(usize, usize) -> bool,
-    eight: bool,
-) -> (usize, usize) {
-    let mut seen = vec![false; width * height];
-    let (mut count, mut touching) = (0, 0);
-    for start in 0..width * height {
-        if seen[start] || !inside(start % width, start / width) {
-            continue;
-        }
-        count += 1;
-        let mut border = false;
-        seen[start] = true;
-        let mut queue = VecDeque::from([start]);
-        while let Some(i) = queue.pop_front() {
-            let (c, r) = ((i % width) as isize, (i / width) as isize);
-            border |= c == 0 || r == 0 || c + 1 == width as isize || r + 1 == height as isize;
-            for dr in -1..=1isize {
-                for dc in -1..=1isize {
-                    if (dc == 0 && dr == 0) || (!eight && dc != 0 && dr != 0) {
-                        continue;
-                    }
-                    let (nc, nr) = (c + dc, r + dr);
-                    if nc < 0 || nr < 0 || nc >= width as isize || nr >= height as isize {
-                        continue;
-                    }
-                    let j = nr as usize * width + nc as usize;
-                    if !seen[j] && inside(nc as usize, nr as usize) {
-                        seen[j] = true;
-                        queue.push_back(j);
-                    }
-                }
-            }
-        }
-        touching += border as usize;
-    }
-    (count, touching)
-}
-
-fn distance_to_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
-    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-    let length_sq = dx * dx + dy * dy;
-    let t = if length_sq > 0.0 {
-        (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / length_sq).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (p[0] - a[0] - t * dx).hypot(p[1] - a[1] - t * dy)
-}
-
-/// Checks every law; the error says which failed.
-pub fn check_laws(skeleton: &BitGrid, graph: &Graph) -> Result<(), String> {
-    let mut owners = vec![0u32; skeleton.width() * skeleton.height()];
-    let cells = graph
-        .nodes
-        .iter()
-        .flat_map(|n| &n.cells)
-        .chain(graph.edges.iter().flat_map(|e| &e.cells));
-    for cell in cells {
-        if !skeleton.get(cell.col(), cell.row()) {
-            return Err(format!("{cell:?} is in the graph but not the skeleton"));
-        }
-        owners[cell.row() * skeleton.width() + cell.col()] += 1;
-    }
-    for (col, row) in skeleton.iter_ones() {
-        let n = owners[row * skeleton.width() + col];
-        if n != 1 {
-            return Err(format!("cell ({col}, {row}) belongs to {n} nodes or edges"));
-        }
-    }
-    let (c8, h) = (components_8(skeleton), holes(skeleton));
-    if graph.component_count() != c8 {
-        return Err(format!(
-            "{} graph components, {c8} skeleton components",
-            graph.component_count()
-        ));
-    }
-    if graph.cycle_rank() != h {
-        return Err(format!("cycle rank {}, {h} holes", graph.cycle_rank()));
-    }
-    for (node, degree) in graph.nodes.iter().zip(graph.degrees()) {
-        let fits = match node.kind {
-            NodeKind::Isolated => degree == 0,
-            NodeKind::End => degree == 1,
-            NodeKind::Ring => degree == 2,
-            NodeKind::Junction => degree >= 3,
-        };
-        if !fits {
-            return Err(format!(
-                "{:?} node {} has degree {degree}",
-                node.kind, node.id.0
-            ));
-        }
-    }
-    for edge in &graph.edges {
-        let (from, to) = (
-            &graph.nodes[edge.from.0 as usize],
-            &graph.nodes[edge.to.0 as usize],
-        );
-        let line = &edge.polyline_m;
-        if line.first() != Some(&from.position_m) || line.last() != Some(&to.position_m) {
-            return Err(format!(
-                "edge {} polyline does not end at its nodes",
-                edge.id.0
-            ));
-        }
-        if edge.min_clearance_m > edge.mean_clearance_m + 1e-12 || edge.length_m < 0.0 {
-            return Err(format!("edge {} has inconsistent measures", edge.id.0));
-        }
-        // Douglas-Peucker keeps every cell within its tolerance of the simplified line.
-        let tolerance_m = POLYLINE_TOLERANCE_CELLS * graph.frame.resolution_m + 1e-9;
-        for cell in &edge.cells {
-            let p = graph.frame.cell_center_in_world(cell.col(), cell.row());
-            let near = line
-                .windows(2)
-                .any(|w| distance_to_segment(p, w[0], w[1]) <= tolerance_m);
-            if !near && line.len() > 1 {
-                return Err(format!(
-                    "edge {}: {cell:?} strays from its polyline",
-                    edge.id.0
-                ));
-            }
-        }
-    }
-    Ok(())
 }
 
 fn golden_cases() -> Vec<(String, BitGrid, BitGrid)> {

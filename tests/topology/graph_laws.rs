@@ -1,8 +1,11 @@
-//! The graph laws of tests/topology/laws.rs (copied: the fuzz crate cannot use the test
-//! binary's modules): every skeleton cell in exactly one node or edge, components and holes.
+//! The laws every skeleton graph obeys: every skeleton cell in exactly one node or edge, graph
+//! components equal to the skeleton's 8-components, cycle rank equal to its holes. Shared by the
+//! tests (`laws.rs`) and the fuzz target `thin_graph`, which includes this file by path: it may
+//! use only `std` and `thinmap`.
 
 use std::collections::VecDeque;
 
+use thinmap::geom::point_segment_distance;
 use thinmap::thinning::BitGrid;
 use thinmap::topology::{Graph, NodeKind, POLYLINE_TOLERANCE_CELLS};
 
@@ -57,17 +60,6 @@ fn flood_count(
         touching += border as usize;
     }
     (count, touching)
-}
-
-fn distance_to_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
-    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-    let length_sq = dx * dx + dy * dy;
-    let t = if length_sq > 0.0 {
-        (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / length_sq).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (p[0] - a[0] - t * dx).hypot(p[1] - a[1] - t * dy)
 }
 
 /// Checks every law; the error says which failed.
@@ -135,7 +127,7 @@ pub fn check_laws(skeleton: &BitGrid, graph: &Graph) -> Result<(), String> {
             let p = graph.frame.cell_center_in_world(cell.col(), cell.row());
             let near = line
                 .windows(2)
-                .any(|w| distance_to_segment(p, w[0], w[1]) <= tolerance_m);
+                .any(|w| point_segment_distance(p, w[0], w[1]) <= tolerance_m);
             if !near && line.len() > 1 {
                 return Err(format!(
                     "edge {}: {cell:?} strays from its polyline",
