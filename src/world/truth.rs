@@ -96,6 +96,16 @@ pub fn union_outline(solids: &[Solid]) -> Vec<(usize, Segment)> {
                 let m = seg.point_at((t0 + t1) / 2.0);
                 let probe = [m[0] + outward[0] * PROBE_M, m[1] + outward[1] * PROBE_M];
                 let free = !others.iter().any(|&j| solids[j].contains(probe));
+                // Two solids flush on one face (a wall's end cap on another's face) both see
+                // free space outside it: the lower index keeps the piece, so no stretch of wall
+                // is there twice (overlapping sites make the exact Voronoi diagram undefined).
+                let shared = || {
+                    others
+                        .iter()
+                        .filter(|&&j| j < i)
+                        .any(|&j| solids[j].boundary.iter().any(|o| covers_same_way(o, m, d)))
+                };
+                let free = free && !shared();
                 match (free, open) {
                     (true, None) => open = Some(t0),
                     (false, Some(start)) => {
@@ -146,6 +156,18 @@ fn cut_params(seg: &Segment, other: &Segment, cuts: &mut Vec<f64>) {
     if (-eps..=1.0 + eps).contains(&u) && t > 0.0 && t < 1.0 {
         cuts.push(t);
     }
+}
+
+/// Whether `point` lies inside `seg` (not at an end) and `seg` runs the way `direction` does.
+fn covers_same_way(seg: &Segment, point: [f64; 2], direction: [f64; 2]) -> bool {
+    let r = sub(seg.b, seg.a);
+    let rr = dot(r, r);
+    let t = dot(sub(point, seg.a), r) / rr;
+    cross(sub(point, seg.a), r).abs() <= 1e-9 * rr.sqrt()
+        && t > 0.0
+        && t < 1.0
+        && dot(r, direction) > 0.0
+        && cross(r, direction).abs() <= 1e-9 * rr.sqrt() * direction[0].hypot(direction[1])
 }
 
 fn snap_key(p: [f64; 2]) -> (i64, i64) {
@@ -268,5 +290,30 @@ mod tests {
         let total: f64 = outline.iter().map(Segment::length_m).sum();
         assert!((total - 6.0).abs() < 1e-9);
         assert_eq!(corners(&outline).len(), 4);
+    }
+
+    #[test]
+    fn a_cap_flush_with_a_face_is_outlined_once() {
+        // A wall ending flush with the far face of a corridor wall, as generated floors build
+        // them: its end cap lies on that face. Both see free space beyond it; kept twice, the
+        // exact Voronoi diagram of the outline became undefined (and varied run to run).
+        for solids in [
+            [rect(0.0, 6.83, 10.0, 6.93), rect(6.12, 0.0, 6.22, 6.93)],
+            [rect(6.12, 0.0, 6.22, 6.93), rect(0.0, 6.83, 10.0, 6.93)],
+        ] {
+            let outline: Vec<Segment> = merge_collinear(union_outline(&solids))
+                .into_iter()
+                .map(|(_, s)| s)
+                .collect();
+            let top: Vec<&Segment> = outline
+                .iter()
+                .filter(|s| (s.a[1] - 6.93).abs() < 1e-9 && (s.b[1] - 6.93).abs() < 1e-9)
+                .collect();
+            assert_eq!(top.len(), 1, "{top:?}");
+            assert!((top[0].length_m() - 10.0).abs() < 1e-9);
+            let total: f64 = outline.iter().map(Segment::length_m).sum();
+            // Corridor wall: 10 + 0.1 + 0.1 + 10 − 0.1; stem: 6.83 + 6.83 + 0.1.
+            assert!((total - (20.1 + 13.76)).abs() < 1e-9, "{total}");
+        }
     }
 }
