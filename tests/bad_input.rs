@@ -127,7 +127,12 @@ fn cases() -> Vec<Case> {
             SIM,
             &["s.ron", "w.ron"],
         ),
-        case("scenario empty", &[("s.ron", b"")], SIM, &["s.ron"]),
+        case(
+            "scenario empty",
+            &[("s.ron", b"")],
+            SIM,
+            &["s.ron", "empty file"],
+        ),
         case(
             "scenario start in a wall",
             &[("w.ron", room), ("s.ron", &s("start: (x: 0.1, y: 4)"))],
@@ -207,9 +212,9 @@ fn cases() -> Vec<Case> {
         ),
         case(
             "world empty",
-            &[("w.ron", b""), ("s.ron", &s(""))],
+            &[("w.ron", b"// nothing yet\n"), ("s.ron", &s(""))],
             SIM,
-            &["w.ron"],
+            &["w.ron", "empty file"],
         ),
         case(
             "world self-intersecting",
@@ -391,7 +396,7 @@ fn cases() -> Vec<Case> {
             REPLAY,
             &["x.log:2:"],
         ),
-        case("log empty", &[("x.log", b"")], REPLAY, &["x.log"]),
+        case("log empty", &[("x.log", b"")], REPLAY, &["x.log", "empty"]),
         case("log missing", &[], REPLAY, &["x.log"]),
         // CLI arguments.
         case(

@@ -107,6 +107,11 @@ impl World {
 /// A RON error's message with the text it points at, since serde's messages ("Expected
 /// float") do not say which field they were reading.
 pub(crate) fn syntax_message(text: &str, e: &ron::error::SpannedError) -> String {
+    // RON's own word for an empty file is "Expected opening `(`", which hides the cause.
+    let blank = |l: &str| l.trim().is_empty() || l.trim_start().starts_with("//");
+    if text.lines().all(blank) {
+        return "empty file: expected a RON value, `( ... )`".to_owned();
+    }
     let line = text
         .lines()
         .nth(e.span.start.line.saturating_sub(1))

@@ -113,8 +113,9 @@ pub enum CarmenError {
         expected: &'static str,
     },
     #[error(
-        "{}: no usable laser scan (FLASER or ROBOTLASER1) in {lines} lines, expected at least one",
-        path.display()
+        "{}: {}no usable laser scan (FLASER or ROBOTLASER1) in {lines} lines, expected at least one",
+        path.display(),
+        if *lines == 0 { "empty file: " } else { "" }
     )]
     NoScans { path: PathBuf, lines: u64 },
 }
