@@ -74,6 +74,14 @@ fn two_shards_hold_the_rows_of_the_whole_sweep_and_merge_into_one_csv() {
             (0.0..=1.0).contains(&recall),
             "{key}: generated floors' junctions matched"
         );
+        let seen = row.metrics["indents.true_seen"];
+        for graph in ["thinning", "pruned"] {
+            let branches = row.metrics[&format!("indents.{graph}.branches")];
+            assert!(
+                (0.0..=seen).contains(&branches),
+                "{key}: {graph} {branches} of {seen}"
+            );
+        }
         // Another process, another thread count, another order: the same numbers.
         assert!(row.same_outcome(&shards[key]), "{key} differs between runs");
     }

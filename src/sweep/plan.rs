@@ -9,7 +9,7 @@ use serde_json::Value;
 
 use super::spec::{ParametersSpec, SweepSpec, WorldEntry};
 use super::SweepError;
-use crate::gen::{FloorPlan, GenSettings};
+use crate::gen::{FloorPlan, GenSettings, Indent};
 use crate::scenario::{ron_options, Scenario, ScenarioSpec};
 use crate::world::{syntax_message, World, WorldSpec};
 
@@ -26,6 +26,8 @@ pub struct PlannedWorld {
     /// Where a generated floor's corridor graph has its junctions (none for scenario files):
     /// what `junctions.*` metrics match the graphs' junctions against.
     pub junctions_m: Vec<[f64; 2]>,
+    /// A generated floor's indents (none for scenario files): what `indents.*` metrics read.
+    pub indents: Vec<Indent>,
     spec: Value,
 }
 
@@ -238,7 +240,7 @@ fn plan_world(
     line: usize,
     sweep: &Path,
 ) -> Result<PlannedWorld, SweepError> {
-    let (scenario_path, spec, world, junctions_m) = match entry {
+    let (scenario_path, spec, world, junctions_m, indents) = match entry {
         WorldEntry::Scenario(file) => {
             let scenario_path = sweep.parent().unwrap_or(Path::new("")).join(file);
             let scenario =
@@ -248,7 +250,13 @@ fn plan_world(
                     world: label.clone(),
                     source: Box::new(source),
                 })?;
-            (scenario_path, scenario.spec, scenario.world, Vec::new())
+            (
+                scenario_path,
+                scenario.spec,
+                scenario.world,
+                Vec::new(),
+                Vec::new(),
+            )
         }
         WorldEntry::Generated { seed, floor, .. } => {
             let gen_error = |source| SweepError::Gen {
@@ -275,7 +283,7 @@ fn plan_world(
                 .from_str(&plan.scenario_ron("", &[]))
                 .map_err(|e| unloadable(e.to_string()))?;
             let junctions_m = plan.junctions.iter().map(|j| j.point_m).collect();
-            (scenario_path, spec, world, junctions_m)
+            (scenario_path, spec, world, junctions_m, plan.indents)
         }
     };
     let spec = serde_json::to_value(&spec).map_err(|e| SweepError::GenWorld {
@@ -289,6 +297,7 @@ fn plan_world(
         path: scenario_path,
         world,
         junctions_m,
+        indents,
         spec,
     })
 }

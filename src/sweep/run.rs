@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use super::{Plan, PlannedRun, SweepError};
+use crate::gen::Indent;
 use crate::scenario::{run_scenario, Report, RunOptions, RunOutput};
 use crate::truth::{greedy_match, junctions};
 
@@ -108,11 +109,9 @@ fn run_one(plan: &Plan, run: &PlannedRun) -> Row {
     match output {
         Ok(output) => {
             row.metrics = metrics(&output.report);
-            true_junctions(
-                &output,
-                &plan.worlds[run.world].junctions_m,
-                &mut row.metrics,
-            );
+            let world = &plan.worlds[run.world];
+            true_junctions(&output, &world.junctions_m, &mut row.metrics);
+            true_indents(&output, &world.indents, &mut row.metrics);
             let t = &output.report.timing;
             row.timing = RowTiming {
                 wall_time_s: t.wall_time_s,
@@ -166,6 +165,67 @@ fn true_junctions(output: &RunOutput, truth_m: &[[f64; 2]], out: &mut BTreeMap<S
     }
 }
 
+/// For generated floors: `indents.true_seen`, the indents whose recess is mapped free (its
+/// middle on a free cell), and for the thinning and pruned graphs `indents.<graph>.branches`, how
+/// many of those hold an end point of the graph: a branch grown into the recess. The floor's
+/// truth decides what an indent is, so this counts indent branches without the indent tolerance
+/// τ that `claims.*.indent_meet_points` counts with (and that a sweep may be tuning).
+fn true_indents(output: &RunOutput, indents: &[Indent], out: &mut BTreeMap<String, f64>) {
+    let (Some(graphs), Some(raster)) = (&output.graphs, &output.raster) else {
+        return;
+    };
+    if indents.is_empty() {
+        return;
+    }
+    let seen: Vec<&Indent> = indents
+        .iter()
+        .filter(|indent| {
+            let [x, y] = indent.mouth_center_m;
+            let [ux, uy] = indent.into_wall;
+            let middle = [x + ux * indent.depth_m / 2.0, y + uy * indent.depth_m / 2.0];
+            raster
+                .frame
+                .cell_of_world(middle)
+                .is_some_and(|(col, row)| raster.free.get(col, row))
+        })
+        .collect();
+    out.insert("indents.true_seen".into(), seen.len() as f64);
+    for (name, graph) in [("thinning", &graphs.thinning), ("pruned", &graphs.pruned)] {
+        let ends: Vec<[f64; 2]> = graph
+            .degrees()
+            .into_iter()
+            .zip(&graph.nodes)
+            .filter(|&(d, _)| d == 1)
+            .map(|(_, n)| n.position_m)
+            .collect();
+        let branches = seen
+            .iter()
+            .filter(|indent| ends.iter().any(|&p| in_recess(indent, p)))
+            .count();
+        out.insert(format!("indents.{name}.branches"), branches as f64);
+    }
+}
+
+/// How far before an indent's mouth, on the corridor side, an end point still counts as the end of
+/// a branch into it (metres): a branch into a shallow recess can stop short of the wall's face.
+const INDENT_MOUTH_REACH_M: f64 = 0.3;
+
+/// Whether `p` lies in the recess of `indent` or just before its mouth, within a cell of its side
+/// walls.
+fn in_recess(indent: &Indent, p: [f64; 2]) -> bool {
+    let (d, [ux, uy]) = (
+        [
+            p[0] - indent.mouth_center_m[0],
+            p[1] - indent.mouth_center_m[1],
+        ],
+        indent.into_wall,
+    );
+    let along = d[0] * ux + d[1] * uy;
+    let across = d[0] * uy - d[1] * ux;
+    (-INDENT_MOUTH_REACH_M..=indent.depth_m + 0.1).contains(&along)
+        && across.abs() <= indent.width_m / 2.0 + 0.1
+}
+
 /// `error: cause: cause`, as the CLI prints errors.
 fn error_chain(error: &dyn std::error::Error) -> String {
     let mut text = error.to_string();
@@ -213,5 +273,33 @@ fn flatten(path: &str, value: &Value, out: &mut BTreeMap<String, f64>) {
             }
         }
         _ => {}
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_end_counts_in_the_recess_or_just_before_its_mouth_and_nowhere_else() {
+        // A recess 0.5 m deep and 1 m wide, opening down (into −y) from a wall face at y = 2.
+        let indent = Indent {
+            corridor: 0,
+            mouth_center_m: [3.0, 2.0],
+            depth_m: 0.5,
+            width_m: 1.0,
+            into_wall: [0.0, 1.0],
+        };
+        for (p, inside) in [
+            ([3.0, 2.3], true),
+            ([3.45, 2.55], true),
+            ([3.0, 1.75], true),
+            ([3.0, 1.6], false),
+            ([3.0, 2.7], false),
+            ([3.7, 2.2], false),
+            ([2.3, 2.2], false),
+        ] {
+            assert_eq!(in_recess(&indent, p), inside, "{p:?}");
+        }
     }
 }
