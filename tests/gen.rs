@@ -150,26 +150,6 @@ fn worlds_load_and_validate_for_many_seeds_and_sizes() {
     }
 }
 
-/// Whether two wall segments (rounded to the GVG's 0.1 mm units) overlap or cross anywhere
-/// but at an end they share: what the exact Voronoi diagram may not be given.
-fn improper_contact(s: &thinmap::world::Segment, t: &thinmap::world::Segment) -> bool {
-    let q = |p: [f64; 2]| [(p[0] * 1e4).round() as i64, (p[1] * 1e4).round() as i64];
-    let (a, b, c, d) = (q(s.a), q(s.b), q(t.a), q(t.b));
-    let side = |o: [i64; 2], p: [i64; 2], r: [i64; 2]| {
-        i128::from((p[0] - o[0]) * (r[1] - o[1]) - (p[1] - o[1]) * (r[0] - o[0])).signum()
-    };
-    let within = |p: [i64; 2], a: [i64; 2], b: [i64; 2]| {
-        side(a, b, p) == 0
-            && (a[0].min(b[0])..=a[0].max(b[0])).contains(&p[0])
-            && (a[1].min(b[1])..=a[1].max(b[1])).contains(&p[1])
-    };
-    let crossing = side(a, b, c) * side(a, b, d) < 0 && side(c, d, a) * side(c, d, b) < 0;
-    let touching = [(c, a, b), (d, a, b), (a, c, d), (b, c, d)]
-        .into_iter()
-        .any(|(p, e0, e1)| within(p, e0, e1) && p != e0 && p != e1);
-    crossing || touching
-}
-
 #[test]
 fn wall_outlines_are_valid_voronoi_input_and_the_gvg_is_the_same_every_time() {
     // Walls of generated floors end flush with the far face of corridor walls; the outline
@@ -178,12 +158,6 @@ fn wall_outlines_are_valid_voronoi_input_and_the_gvg_is_the_same_every_time() {
     let dir = tempfile::tempdir().unwrap();
     for seed in [1, 11, 23] {
         let world = load_world(dir.path(), &plan((40.0, 30.0), seed));
-        let walls = world.wall_segments();
-        for (i, s) in walls.iter().enumerate() {
-            for t in &walls[i + 1..] {
-                assert!(!improper_contact(s, t), "seed {seed}: {s:?} and {t:?}");
-            }
-        }
         let frame = thinmap::geom::RasterFrame {
             width: 420,
             height: 320,
@@ -191,7 +165,10 @@ fn wall_outlines_are_valid_voronoi_input_and_the_gvg_is_the_same_every_time() {
             origin_m: [-1.0, -1.0],
         };
         let settings = thinmap::truth::GvgSettings::default();
-        let first = world.gvg(&frame, &settings).unwrap();
+        // The GVG refuses walls that touch other than at their ends (TruthError::Overlap).
+        let first = world
+            .gvg(&frame, &settings)
+            .unwrap_or_else(|e| panic!("seed {seed}: {e}"));
         assert!(
             first.nodes.len() > 100,
             "seed {seed}: {}",

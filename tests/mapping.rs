@@ -439,6 +439,51 @@ fn a_big_loop_driven_twice_with_eviction_stays_one_loop() {
 }
 
 #[test]
+fn evicted_windows_kept_run_length_coded_map_exactly_as_without_eviction() {
+    // The loop of the test above, twice: its far side drops its grid on every lap. Kept as runs,
+    // the cells come back as they were, so the graph is the one no eviction gives, scan by scan.
+    let world = World::default()
+        .rect([0.0, 0.0], [50.0, 30.0])
+        .rect([2.0, 2.0], [48.0, 28.0]);
+    let lap = [
+        [1.0, 1.0],
+        [49.0, 1.0],
+        [49.0, 29.0],
+        [1.0, 29.0],
+        [1.0, 1.0],
+        [20.0, 1.0],
+    ];
+    let mut poses = drive(&lap, 0.2);
+    poses.extend(poses.clone());
+    let mut kept = config(true);
+    kept.grid.evicted_cells = thinmap::grid::EvictedCells::RunLength;
+    let mut reference = thinmap::mapping::Mapper::new(config(false));
+    let mut mapper = thinmap::mapping::Mapper::new(kept);
+    for (i, &pose) in poses.iter().enumerate() {
+        let frame = world::frame(&world, pose, i as f64);
+        reference.process(&frame, pose);
+        mapper.process(&frame, pose);
+        if i % 100 == 0 {
+            assert!(mapper.graph() == reference.graph(), "scan {i}");
+        }
+    }
+    assert!(mapper.graph_with_ids() == reference.graph_with_ids());
+    let memory = mapper.memory();
+    eprintln!("{memory:?}");
+    assert!(
+        memory.windows_with_grid_max < memory.windows_total,
+        "{memory:?}"
+    );
+    assert!(memory.evicted_bytes_peak > 0, "{memory:?}");
+    // Runs of clamped free, clamped occupied and unobserved cells: a fraction of the cells.
+    assert!(
+        memory.evicted_bytes_peak * 3 < memory.grid_bytes_full,
+        "{memory:?}"
+    );
+    assert_eq!(reference.memory().evicted_bytes_peak, 0);
+}
+
+#[test]
 fn the_simulated_office_tour_maps_like_batch_from_truth_and_keeps_the_laws_from_odometry() {
     let path = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/office.ron"));
     let scenario = thinmap::scenario::Scenario::load(path).unwrap();

@@ -33,6 +33,9 @@ const EXPECTED: &[(&str, usize, &[&str])] = &[
             "law: cycle_rank_equal",
         ],
     ),
+    // The same tour with evicted cells kept run-length coded (an optional stage): the graph of
+    // a run without eviction, so it matches batch; the topology is still over 0.05 of the grid.
+    ("large_floor_run_length", 3, &["topology_to_grid_ratio"]),
     ("noisy", 7, &[]),
     ("occlusion", 10, &[]),
     // The paper claims no boundary edges and no weak meet points: office has 4 and 3 (occlusion

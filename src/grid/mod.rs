@@ -22,7 +22,7 @@ pub use log_odds::{LogOddsModel, UNOBSERVED};
 pub use occupancy_grid::{GridMemory, OccupancyGrid};
 pub use ray::CellRay;
 pub use region::LocalRaster;
-pub use settings::{GridConfig, GridSettings};
+pub use settings::{EvictedCells, GridConfig, GridSettings};
 pub use window::WindowInfo;
 
 pub(crate) use insert::ScanScratch;

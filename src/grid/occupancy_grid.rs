@@ -4,7 +4,8 @@ use crate::geom::CellState;
 
 use super::window::Window;
 use super::{
-    CellIndex, GridConfig, ScanScratch, WindowGeometry, WindowInfo, WindowKey, UNOBSERVED,
+    CellIndex, CellRect, EvictedCells, GridConfig, ScanScratch, WindowGeometry, WindowInfo,
+    WindowKey, UNOBSERVED,
 };
 
 /// The occupancy grid: log-odds cells in square windows, created on first touch in a hash map
@@ -29,6 +30,8 @@ pub struct GridMemory {
     pub grid_bytes: usize,
     /// Bytes the cells of every window touched would take if none were dropped.
     pub grid_bytes_full: usize,
+    /// Bytes of the run-length copies evicted windows hold now (0 unless they keep them).
+    pub evicted_bytes: usize,
 }
 
 impl OccupancyGrid {
@@ -72,12 +75,29 @@ impl OccupancyGrid {
     /// (distance to the nearest point of the window); returns how many windows dropped them.
     pub fn evict_far_from(&mut self, point_in_world: [f64; 2], keep_radius_m: f64) -> usize {
         let geometry = self.config.geometry;
+        let keep = self.config.evicted_cells == EvictedCells::RunLength;
         // Counting only: the order of this walk reaches no output.
         self.windows
             .iter_mut()
             .filter(|(key, _)| geometry.distance_to_window(point_in_world, **key) > keep_radius_m)
-            .map(|(_, window)| usize::from(window.drop_cells()))
+            .map(|(_, window)| usize::from(window.drop_cells(keep)))
             .sum()
+    }
+
+    /// Unpacks the run-length copies of the windows that meet `rect`, so a region read there
+    /// sees the cells as they were; returns how many it unpacked.
+    pub fn restore_over(&mut self, rect: CellRect) -> usize {
+        let geometry = self.config.geometry;
+        let (lo, hi) = (geometry.window_of(rect.min), geometry.window_of(rect.max));
+        let mut restored = 0;
+        for y in lo.y..=hi.y {
+            for x in lo.x..=hi.x {
+                if let Some(window) = self.windows.get_mut(&WindowKey { x, y }) {
+                    restored += usize::from(window.restore());
+                }
+            }
+        }
+        restored
     }
 
     /// What is known of one window, `None` if it was never touched.
@@ -118,6 +138,7 @@ impl OccupancyGrid {
             windows_with_grid,
             grid_bytes: windows_with_grid * window_bytes,
             grid_bytes_full: windows_total * window_bytes,
+            evicted_bytes: self.windows.values().map(Window::packed_bytes).sum(),
         }
     }
 

@@ -42,6 +42,20 @@ pub struct GridSettings {
     /// Windows farther than this from the robot drop their cells, metres; must cover the laser's
     /// reach and the local region the caller thins (default: 20.0).
     pub keep_radius_m: f64,
+    /// What a window keeps of its cells when it drops them (default: `forget`, the paper's way).
+    pub evicted_cells: EvictedCells,
+}
+
+/// What an evicted window keeps of its cells.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EvictedCells {
+    /// Nothing, as the paper does: only the topology stays, and a revisit maps the window again
+    /// from unobserved cells.
+    Forget,
+    /// Its log-odds, run-length coded (an optional stage, not the paper's): a scan near the
+    /// window again restores them exactly, so eviction changes memory and nothing else.
+    RunLength,
 }
 
 impl Default for GridSettings {
@@ -60,6 +74,7 @@ impl Default for GridSettings {
             max_range_m: 8.0,
             evict_far_windows: true,
             keep_radius_m: 20.0,
+            evicted_cells: EvictedCells::Forget,
         }
     }
 }
@@ -74,6 +89,7 @@ pub struct GridConfig {
     pub evict_far_windows: bool,
     pub no_return_stops_at_occupied: bool,
     pub keep_radius_m: f64,
+    pub evicted_cells: EvictedCells,
     /// The settings these were checked from, for reports.
     pub settings: GridSettings,
 }
@@ -172,6 +188,7 @@ impl TryFrom<GridSettings> for GridConfig {
             evict_far_windows: s.evict_far_windows,
             no_return_stops_at_occupied: s.no_return_stops_at_occupied,
             keep_radius_m: s.keep_radius_m,
+            evicted_cells: s.evicted_cells,
             settings: s,
         })
     }

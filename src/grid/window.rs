@@ -6,19 +6,48 @@ use super::{WindowKey, UNOBSERVED};
 /// A window whose cells were dropped stays in the hash as "visited, grid dropped". When a scan
 /// touches it again its cells come back empty (every cell unobserved) and fill up from new scans
 /// only: the old evidence is gone, and the caller's global topology, which outlives the grid, is
-/// what keeps the map consistent there.
+/// what keeps the map consistent there. Unless it kept them run-length coded
+/// ([`EvictedCells::RunLength`](super::EvictedCells)): then they come back as they were.
 #[derive(Clone, Debug)]
 pub(crate) struct Window {
     /// Log-odds cells row-major from the window's lower-left cell; `None` once dropped.
     cells: Option<Box<[i16]>>,
+    /// The dropped cells as runs of equal values, when the grid keeps them.
+    packed: Option<Box<[Run]>>,
     /// How many times this window's cells were dropped.
     drops: u32,
+}
+
+/// `count` consecutive cells of log-odds `value`: four bytes, where a window's cells are mostly
+/// long runs of unobserved, clamped free and clamped occupied.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Run {
+    value: i16,
+    count: u16,
+}
+
+fn pack(cells: &[i16]) -> Box<[Run]> {
+    let mut runs: Vec<Run> = Vec::new();
+    for &value in cells {
+        match runs.last_mut() {
+            Some(run) if run.value == value && run.count < u16::MAX => run.count += 1,
+            _ => runs.push(Run { value, count: 1 }),
+        }
+    }
+    runs.into_boxed_slice()
+}
+
+fn unpack(runs: &[Run]) -> Box<[i16]> {
+    runs.iter()
+        .flat_map(|run| std::iter::repeat_n(run.value, usize::from(run.count)))
+        .collect()
 }
 
 impl Window {
     pub(crate) fn new() -> Self {
         Self {
             cells: None,
+            packed: None,
             drops: 0,
         }
     }
@@ -32,17 +61,40 @@ impl Window {
         self.cells.as_deref_mut()
     }
 
-    /// The cells, (re)created unobserved when the window has none.
+    /// The cells, restored from their runs or (re)created unobserved when the window has none.
     pub(crate) fn cells_mut(&mut self, cells_per_window: usize) -> &mut [i16] {
+        self.restore();
         self.cells
             .get_or_insert_with(|| vec![UNOBSERVED; cells_per_window].into_boxed_slice())
     }
 
-    /// Drops the cells; returns whether there were any.
-    pub(crate) fn drop_cells(&mut self) -> bool {
-        let had = self.cells.take().is_some();
-        self.drops += u32::from(had);
-        had
+    /// Unpacks the cells kept run-length coded, if any; returns whether it did.
+    pub(crate) fn restore(&mut self) -> bool {
+        let Some(runs) = self.packed.take() else {
+            return false;
+        };
+        self.cells = Some(unpack(&runs));
+        true
+    }
+
+    /// Drops the cells, keeping them run-length coded when `keep`; returns whether there were
+    /// any.
+    pub(crate) fn drop_cells(&mut self, keep: bool) -> bool {
+        let Some(cells) = self.cells.take() else {
+            return false;
+        };
+        if keep {
+            self.packed = Some(pack(&cells));
+        }
+        self.drops += 1;
+        true
+    }
+
+    /// Bytes of the run-length copy held now.
+    pub(crate) fn packed_bytes(&self) -> usize {
+        self.packed
+            .as_ref()
+            .map_or(0, |runs| runs.len() * std::mem::size_of::<Run>())
     }
 
     pub(crate) fn info(&self, key: WindowKey) -> WindowInfo {
@@ -62,4 +114,44 @@ pub struct WindowInfo {
     pub has_grid: bool,
     /// How many times its cells were dropped (a window dropped and revisited is a revisit).
     pub drops: u32,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dropped_cells_kept_as_runs_come_back_exactly() {
+        // Long runs, single cells, and a run longer than a run's count holds.
+        let mut cells = vec![UNOBSERVED; 70_000];
+        cells[3] = -120;
+        cells[4..900].fill(-400);
+        cells[901] = 350;
+        cells[69_999] = 7;
+        let mut window = Window::new();
+        window.cells_mut(cells.len()).copy_from_slice(&cells);
+        assert!(window.drop_cells(true));
+        assert!(window.cells().is_none());
+        assert_eq!(
+            window.packed_bytes(),
+            4 * 8,
+            "runs: 3, 1, 896, 1, 1, 65535 + 3562, 1"
+        );
+        assert_eq!(window.cells_mut(cells.len()), &cells[..]);
+        assert_eq!(
+            (
+                window.packed_bytes(),
+                window.info(WindowKey { x: 0, y: 0 }).drops
+            ),
+            (0, 1)
+        );
+
+        // Forgotten cells come back unobserved.
+        assert!(window.drop_cells(false));
+        assert!(!window.restore());
+        assert!(window
+            .cells_mut(cells.len())
+            .iter()
+            .all(|&v| v == UNOBSERVED));
+    }
 }

@@ -5,7 +5,8 @@ use std::time::{Duration, Instant};
 use crate::frame::SensorFrame;
 use crate::geom::Pose2;
 use crate::grid::{
-    CellIndex, CellRect, GridError, InsertStats, LocalRaster, OccupancyGrid, WindowKey,
+    CellIndex, CellRect, EvictedCells, GridError, InsertStats, LocalRaster, OccupancyGrid,
+    WindowKey,
 };
 use crate::thinning::{BitGrid, Thinner};
 use crate::topology::{extract_graph, ClearanceMap, Graph};
@@ -86,7 +87,8 @@ pub struct Mapper {
     scan_times: Vec<Duration>,
     windows_with_grid_max: usize,
     grid_bytes_peak: usize,
-    /// Windows whose grid was dropped at least once.
+    evicted_bytes_peak: usize,
+    /// Windows whose grid was dropped at least once and forgotten (not kept run-length coded).
     dropped: FastSet<WindowKey>,
     /// Revisited windows whose new grid was seeded from the stored skeleton, with the drop count
     /// they had then (a window dropped again is seeded again when it comes back).
@@ -104,6 +106,7 @@ impl Mapper {
             scan_times: Vec::new(),
             windows_with_grid_max: 0,
             grid_bytes_peak: 0,
+            evicted_bytes_peak: 0,
             dropped: FastSet::default(),
             seeded: FastMap::default(),
             config,
@@ -205,7 +208,10 @@ impl Mapper {
         let memory = self.grid.memory();
         self.windows_with_grid_max = self.windows_with_grid_max.max(memory.windows_with_grid);
         self.grid_bytes_peak = self.grid_bytes_peak.max(memory.grid_bytes);
-        if stats.insert.windows_dropped > 0 {
+        self.evicted_bytes_peak = self.evicted_bytes_peak.max(memory.evicted_bytes);
+        // Windows that keep their cells come back as they were: not revisits from empty.
+        let forgets = self.config.grid.evicted_cells == EvictedCells::Forget;
+        if stats.insert.windows_dropped > 0 && forgets {
             // Rare (once per window and departure): note which windows have lost their grid.
             self.dropped.extend(
                 self.grid
@@ -238,6 +244,8 @@ impl Mapper {
         let dirty = grow(zone, DIRTY_RING_CELLS);
 
         let started = Instant::now();
+        // The region may reach a window not touched since it was evicted.
+        self.grid.restore_over(region);
         let raster = self.grid.region(region.min, region.max)?;
         let mut skeleton = raster.free.clone();
         self.thinner.thin_in_place(&mut skeleton);
@@ -478,6 +486,7 @@ impl Mapper {
             grid_bytes_peak: self.grid_bytes_peak,
             grid_bytes_full: grid.grid_bytes_full,
             topology_bytes: self.store.bytes() + self.graph.bytes(),
+            evicted_bytes_peak: self.evicted_bytes_peak,
         }
     }
 }

@@ -22,6 +22,9 @@ pub struct MemoryReport {
     pub grid_bytes_full: usize,
     /// The global topology as stored: the per-window skeleton, nodes, edges and their indexes.
     pub topology_bytes: usize,
+    /// The most bytes of run-length copies evicted windows held at once (0 unless the grid keeps
+    /// them, `evicted_cells: run_length`).
+    pub evicted_bytes_peak: usize,
 }
 
 /// The shape of a graph.

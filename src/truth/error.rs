@@ -31,6 +31,15 @@ pub enum TruthError {
         #[source]
         source: boostvoronoi::BvError,
     },
+    /// Two wall segments that overlap or cross other than at a shared end point (after rounding
+    /// to the Voronoi input's units), on which the diagram is undefined.
+    #[error(
+        "wall segments from ({}, {}) to ({}, {}) m and from ({}, {}) to ({}, {}) m touch other \
+         than at a shared end point: the exact Voronoi diagram needs walls that meet only at \
+         their ends",
+        a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3]
+    )]
+    Overlap { a: [f64; 4], b: [f64; 4] },
     /// A raster that does not cover the frame it is given with.
     #[error(
         "{what} raster is {width} × {height} cells: expected the frame's {expected_width} × \

@@ -46,6 +46,7 @@ pub fn gvg_of_segments(
     settings: &GvgSettings,
 ) -> Result<Graph, TruthError> {
     let lines = quantize(segments)?;
+    check_meet_only_at_ends(&lines)?;
     let failed = |source: BvError| TruthError::Voronoi {
         segments: lines.len(),
         source,
@@ -97,6 +98,57 @@ fn quantize(segments: &[[[f64; 2]; 2]]) -> Result<Vec<[i32; 4]>, TruthError> {
     lines.sort_unstable();
     lines.dedup();
     Ok(merge_collinear(lines))
+}
+
+/// Side of the buckets that find segments near each other, input units (1 m).
+const BUCKET_UNITS: i64 = GVG_UNITS_PER_M as i64;
+
+/// Refuses segments that overlap or cross other than at a shared end point. boostvoronoi does
+/// not check this, and on such input its answer is not only wrong but varies from call to call
+/// (its beach line is a randomized skip list): an error is the only deterministic answer.
+fn check_meet_only_at_ends(lines: &[[i32; 4]]) -> Result<(), TruthError> {
+    let mut buckets: BTreeMap<(i64, i64), Vec<usize>> = BTreeMap::new();
+    for (i, l) in lines.iter().enumerate() {
+        let b = |v: i32| i64::from(v).div_euclid(BUCKET_UNITS);
+        for x in b(l[0].min(l[2]))..=b(l[0].max(l[2])) {
+            for y in b(l[1].min(l[3]))..=b(l[1].max(l[3])) {
+                buckets.entry((x, y)).or_default().push(i);
+            }
+        }
+    }
+    for members in buckets.values() {
+        for (k, &i) in members.iter().enumerate() {
+            for &j in &members[k + 1..] {
+                if improper_contact(&lines[i], &lines[j]) {
+                    let metres = |l: &[i32; 4]| l.map(|v| f64::from(v) / GVG_UNITS_PER_M);
+                    return Err(TruthError::Overlap {
+                        a: metres(&lines[i]),
+                        b: metres(&lines[j]),
+                    });
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Whether two segments share any point but a common end point (exact, in integers).
+fn improper_contact(s: &[i32; 4], t: &[i32; 4]) -> bool {
+    let p = |l: &[i32; 4], k: usize| [i64::from(l[2 * k]), i64::from(l[2 * k + 1])];
+    let (a, b, c, d) = (p(s, 0), p(s, 1), p(t, 0), p(t, 1));
+    let side = |o: [i64; 2], q: [i64; 2], r: [i64; 2]| {
+        ((q[0] - o[0]) * (r[1] - o[1]) - (q[1] - o[1]) * (r[0] - o[0])).signum()
+    };
+    let on = |q: [i64; 2], e0: [i64; 2], e1: [i64; 2]| {
+        side(e0, e1, q) == 0
+            && (e0[0].min(e1[0])..=e0[0].max(e1[0])).contains(&q[0])
+            && (e0[1].min(e1[1])..=e0[1].max(e1[1])).contains(&q[1])
+    };
+    let crossing = side(a, b, c) * side(a, b, d) < 0 && side(c, d, a) * side(c, d, b) < 0;
+    let touching = [(c, a, b), (d, a, b), (a, c, d), (b, c, d)]
+        .into_iter()
+        .any(|(q, e0, e1)| on(q, e0, e1) && q != e0 && q != e1);
+    crossing || touching
 }
 
 /// Joins segments that continue each other in a straight line through a point no other segment

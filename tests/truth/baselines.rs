@@ -137,6 +137,39 @@ fn gvg_refuses_coordinates_it_cannot_represent() {
 }
 
 #[test]
+fn gvg_refuses_walls_that_touch_other_than_at_their_ends() {
+    // boostvoronoi's answer on such input varies from call to call; the GVG says so instead.
+    let frame = frame_over(-1.0, -1.0, 5.0, 3.0);
+    let gvg = |segments: &[[[f64; 2]; 2]]| {
+        gvg_of_segments(segments, |_| true, &frame, &GvgSettings::default())
+    };
+    let room = [
+        [[0.0, 0.0], [4.0, 0.0]],
+        [[4.0, 0.0], [4.0, 2.0]],
+        [[4.0, 2.0], [0.0, 2.0]],
+        [[0.0, 2.0], [0.0, 0.0]],
+    ];
+    assert!(gvg(&room).is_ok(), "walls meeting at their ends");
+    for (bad, what) in [
+        ([[1.0, 0.0], [2.0, 0.0]], "a piece lying on a wall"),
+        ([[2.0, -0.5], [2.0, 0.5]], "a wall crossing a wall"),
+        (
+            [[2.0, 0.0], [2.0, 1.0]],
+            "a wall ending on another's middle",
+        ),
+        ([[3.0, 0.0], [5.0, 0.0]], "a collinear overlap from an end"),
+    ] {
+        let mut segments = room.to_vec();
+        segments.push(bad);
+        let err = gvg(&segments).unwrap_err();
+        assert!(matches!(err, TruthError::Overlap { .. }), "{what}: {err}");
+        assert!(err
+            .to_string()
+            .contains("touch other than at a shared end point"));
+    }
+}
+
+#[test]
 fn gvg_of_an_open_world_needs_the_unbounded_face() {
     // Two parallel walls, open at both ends: their bisector lies in the unbounded face.
     let segments = [[[0.0, 0.0], [4.0, 0.0]], [[0.0, 2.0], [4.0, 2.0]]];
