@@ -16,7 +16,7 @@ use super::fast_hash::{FastMap, FastSet};
 use super::global_graph::{GlobalGraph, GlobalNode};
 use super::report::MemoryReport;
 use super::retrace::{retrace, MergeStats};
-use super::revisit::{distrust, fill_rect};
+use super::revisit::{distrust, fill_rect, DiscUnion};
 use super::skeleton_store::SkeletonStore;
 use super::view::SkeletonView;
 use super::MappingConfig;
@@ -379,30 +379,26 @@ impl Mapper {
         slack_cells: f64,
         candidates: &mut BitGrid,
     ) {
-        let cell_m = self.config.grid.geometry.cell_m();
-        let discs: Vec<(i64, i64, f64)> = old
-            .iter_ones()
-            .map(|(col, row)| {
-                let cell = CellIndex::new(region.min.x + col as i64, region.max.y - row as i64);
-                let radius = self
-                    .store
-                    .clearance_m(cell)
-                    .map_or(f64::INFINITY, |c| c / cell_m)
-                    + slack_cells;
-                (col as i64, row as i64, radius * radius)
-            })
-            .collect();
         let fresh: Vec<(usize, usize)> = candidates
             .iter_ones()
             .filter(|&(col, row)| new.get(col, row) && !old.get(col, row))
             .collect();
+        if fresh.is_empty() {
+            return;
+        }
+        let cell_m = self.config.grid.geometry.cell_m();
+        let mut discs = DiscUnion::new(old.width(), old.height());
+        for (col, row) in old.iter_ones() {
+            let cell = CellIndex::new(region.min.x + col as i64, region.max.y - row as i64);
+            let radius = self
+                .store
+                .clearance_m(cell)
+                .map_or(f64::INFINITY, |c| c / cell_m)
+                + slack_cells;
+            discs.add(col, row, radius);
+        }
         for (col, row) in fresh {
-            let (x, y) = (col as i64, row as i64);
-            let inside = discs.iter().any(|&(qx, qy, r2)| {
-                let (dx, dy) = ((x - qx) as f64, (y - qy) as f64);
-                dx * dx + dy * dy <= r2
-            });
-            if !inside {
+            if !discs.contains(col, row) {
                 candidates.set(col, row, false);
             }
         }

@@ -75,6 +75,74 @@ pub(crate) fn dilate(grid: &mut BitGrid, steps: usize) {
     }
 }
 
+/// Side of the squares a [`DiscUnion`] buckets its discs by, cells.
+const DISC_BUCKET_CELLS: usize = 16;
+
+/// A union of closed discs on a raster, bucketed so that a membership test looks only at the
+/// discs that can reach the cell: a revisited region holds thousands of old skeleton cells, each
+/// one's clearance disc, and a scan asks about hundreds of cells.
+pub(crate) struct DiscUnion {
+    columns: usize,
+    rows: usize,
+    buckets: Vec<Vec<(i64, i64, f64)>>,
+    reach: f64,
+    /// A disc with no bound (no wall in reach of its centre) covers everything.
+    unbounded: bool,
+}
+
+impl DiscUnion {
+    /// An empty union over a `width` × `height` raster.
+    pub(crate) fn new(width: usize, height: usize) -> Self {
+        let (columns, rows) = (
+            width / DISC_BUCKET_CELLS + 1,
+            height / DISC_BUCKET_CELLS + 1,
+        );
+        Self {
+            columns,
+            rows,
+            buckets: vec![Vec::new(); columns * rows],
+            reach: 0.0,
+            unbounded: false,
+        }
+    }
+
+    /// Adds the disc of `radius` cells (infinite: the whole plane) centred on a raster cell.
+    pub(crate) fn add(&mut self, col: usize, row: usize, radius: f64) {
+        if radius.is_infinite() {
+            self.unbounded = true;
+            return;
+        }
+        self.reach = self.reach.max(radius);
+        let bucket = (row / DISC_BUCKET_CELLS).min(self.rows - 1) * self.columns
+            + (col / DISC_BUCKET_CELLS).min(self.columns - 1);
+        self.buckets[bucket].push((col as i64, row as i64, radius * radius));
+    }
+
+    /// Whether a disc holds the cell (`col`, `row`).
+    pub(crate) fn contains(&self, col: usize, row: usize) -> bool {
+        if self.unbounded {
+            return true;
+        }
+        // A centre within `reach` of the cell lies at most this many buckets away.
+        let span = (self.reach.max(0.0).ceil() as usize).div_ceil(DISC_BUCKET_CELLS);
+        let (bx, by) = (
+            (col / DISC_BUCKET_CELLS).min(self.columns - 1),
+            (row / DISC_BUCKET_CELLS).min(self.rows - 1),
+        );
+        let (x, y) = (col as i64, row as i64);
+        (by.saturating_sub(span)..=(by + span).min(self.rows - 1)).any(|j| {
+            (bx.saturating_sub(span)..=(bx + span).min(self.columns - 1)).any(|i| {
+                self.buckets[j * self.columns + i]
+                    .iter()
+                    .any(|&(qx, qy, r2)| {
+                        let (dx, dy) = ((x - qx) as f64, (y - qy) as f64);
+                        dx * dx + dy * dy <= r2
+                    })
+            })
+        })
+    }
+}
+
 /// Clears from `replace` the cells of `candidates` a scan may not rewrite in a revisited
 /// window: those whose nearest frontier lies within twice their clearance (`clearance`, to
 /// occupied cells) plus `slack_cells`. All grids cover `raster`'s cells.
@@ -116,6 +184,30 @@ pub(crate) fn distrust(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(256))]
+
+        /// The bucketed union answers as the plain "any disc holds it" does.
+        #[test]
+        fn disc_union_equals_the_plain_test(
+            discs in prop::collection::vec((0..120usize, 0..90usize, prop_oneof![9 => 0.0..40.0f64, 1 => Just(f64::INFINITY)]), 0..30),
+            cells in prop::collection::vec((0..120usize, 0..90usize), 1..40),
+        ) {
+            let mut union = DiscUnion::new(120, 90);
+            for &(col, row, radius) in &discs {
+                union.add(col, row, radius);
+            }
+            for &(col, row) in &cells {
+                let plain = discs.iter().any(|&(qc, qr, radius)| {
+                    let (dx, dy) = (col as f64 - qc as f64, row as f64 - qr as f64);
+                    dx * dx + dy * dy <= radius * radius
+                });
+                prop_assert_eq!(union.contains(col, row), plain, "({}, {})", col, row);
+            }
+        }
+    }
 
     #[test]
     fn dilation_grows_by_one_cell_a_step_across_words() {
