@@ -396,7 +396,12 @@ fn cases() -> Vec<Case> {
             REPLAY,
             &["x.log:2:"],
         ),
-        case("log empty", &[("x.log", b"")], REPLAY, &["x.log", "empty"]),
+        case(
+            "log empty",
+            &[("x.log", b"")],
+            REPLAY,
+            &["x.log", "empty file"],
+        ),
         case("log missing", &[], REPLAY, &["x.log"]),
         // CLI arguments.
         case(

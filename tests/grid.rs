@@ -395,6 +395,50 @@ fn eviction_bounds_memory_on_a_long_drive() {
     assert_eq!(grid.state(was_free), CellState::Unknown);
 }
 
+#[test]
+fn evicted_cells_kept_as_runs_read_and_block_as_if_never_dropped() {
+    // A wall seen from the origin, then the robot drives 40 m away (the origin's windows drop
+    // their cells) and jumps back: its first scan there is a dropout along the same beam.
+    let kept = |s: &mut GridSettings| {
+        s.evict_far_windows = true;
+        s.evicted_cells = thinmap::grid::EvictedCells::RunLength;
+    };
+    let mut grid = grid_with(0.1, 100, kept);
+    let mut reference = grid_with(0.1, 100, |_| {});
+    let here = Pose2::new(0.05, 0.05, 0.0);
+    let away = Pose2::new(40.05, 0.05, 0.0);
+    let scans = [
+        (here, scan(0.0, 0.0, vec![2.0])),
+        (away, scan(0.0, 0.0, vec![1.0])),
+        (here, scan(0.0, 0.0, vec![f64::INFINITY])),
+    ];
+    for (k, (pose, laser)) in scans.iter().enumerate() {
+        let dropped = grid.insert_scan(pose, laser).windows_dropped;
+        reference.insert_scan(pose, laser);
+        if k == 1 {
+            assert!(dropped >= 1, "the origin's window drops its cells");
+            let origin = grid.window_info(WindowKey { x: 0, y: 0 }).unwrap();
+            assert!(!origin.has_grid);
+            // Read from the runs: the wall is still there.
+            assert_eq!(grid.state(CellIndex::new(20, 0)), CellState::Occupied);
+            assert!(grid.memory().evicted_bytes > 0);
+        }
+    }
+    // The dropout stopped at the known wall, as it does where nothing was dropped.
+    assert_eq!(grid.state(CellIndex::new(30, 0)), CellState::Unknown);
+    for x in -5..40 {
+        let cell = CellIndex::new(x, 0);
+        assert_eq!(grid.log_odds(cell), reference.log_odds(cell), "cell {x}");
+    }
+    let raster = grid
+        .region(CellIndex::new(-5, -5), CellIndex::new(45, 5))
+        .unwrap();
+    let expected = reference
+        .region(CellIndex::new(-5, -5), CellIndex::new(45, 5))
+        .unwrap();
+    assert!(raster.free == expected.free && raster.occupied == expected.occupied);
+}
+
 /// Liang-Barsky: whether the segment meets the square `[lo, lo + 1]²` grown by `grow` cells.
 fn meets_square(a: [f64; 2], b: [f64; 2], lo: [f64; 2], grow: f64) -> bool {
     let (mut t0, mut t1) = (0.0f64, 1.0f64);

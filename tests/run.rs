@@ -74,6 +74,7 @@ fn run_writes_a_report_and_a_graph_and_passes_its_checks() {
         "grid_bytes_peak",
         "grid_bytes_full",
         "topology_bytes",
+        "evicted_bytes_peak",
     ] {
         assert!(report["memory"][key].is_u64(), "memory.{key}");
     }

@@ -74,17 +74,26 @@ fn two_shards_hold_the_rows_of_the_whole_sweep_and_merge_into_one_csv() {
             (0.0..=1.0).contains(&recall),
             "{key}: generated floors' junctions matched"
         );
-        let seen = row.metrics["indents.true_seen"];
-        for graph in ["thinning", "pruned"] {
-            let branches = row.metrics[&format!("indents.{graph}.branches")];
-            assert!(
-                (0.0..=seen).contains(&branches),
-                "{key}: {graph} {branches} of {seen}"
-            );
-        }
+        // Every floor here has indents on the tour; pruning only takes branches away.
+        let (seen, thinning, pruned) = (
+            row.metrics["indents.true_seen"],
+            row.metrics["indents.thinning.branches"],
+            row.metrics["indents.pruned.branches"],
+        );
+        assert!(seen >= 1.0, "{key}: no indent seen");
+        assert!(
+            pruned <= thinning && thinning <= seen,
+            "{key}: {pruned} pruned, {thinning} thinning, {seen} seen"
+        );
         // Another process, another thread count, another order: the same numbers.
         assert!(row.same_outcome(&shards[key]), "{key} differs between runs");
     }
+
+    let branches: f64 = whole
+        .values()
+        .map(|row| row.metrics["indents.thinning.branches"])
+        .sum();
+    assert!(branches >= 1.0, "thinning grows a branch into some indent");
 
     let report = sweep(&[
         "sweep-report",

@@ -85,6 +85,11 @@ impl OccupancyGrid {
             &mut stats,
         );
         if let Some(local) = bounds {
+            // The blocking test below reads the cells before they are written.
+            self.restore_over(CellRect {
+                min: CellIndex::new(base.x + local.min.x, base.y + local.min.y),
+                max: CellIndex::new(base.x + local.max.x, base.y + local.max.y),
+            });
             mark(&mut self.scratch, start, local, |flags| {
                 if self.config.no_return_stops_at_occupied {
                     flag_occupied(&self.config, &self.windows, flags, base, local);

@@ -51,13 +51,13 @@ impl OccupancyGrid {
         &self.config.geometry
     }
 
-    /// A cell's quantized log-odds; [`UNOBSERVED`] where never observed or dropped.
+    /// A cell's quantized log-odds; [`UNOBSERVED`] where never observed or dropped and
+    /// forgotten (cells kept run-length coded read as they were).
     pub fn log_odds(&self, cell: CellIndex) -> i16 {
         let geometry = &self.config.geometry;
         self.windows
             .get(&geometry.window_of(cell))
-            .and_then(Window::cells)
-            .and_then(|cells| cells.get(geometry.offset_in_window(cell)).copied())
+            .and_then(|w| w.value_at(geometry.offset_in_window(cell)))
             .unwrap_or(UNOBSERVED)
     }
 
@@ -84,8 +84,8 @@ impl OccupancyGrid {
             .sum()
     }
 
-    /// Unpacks the run-length copies of the windows that meet `rect`, so a region read there
-    /// sees the cells as they were; returns how many it unpacked.
+    /// Unpacks the run-length copies of the windows that meet `rect`, so that they can be
+    /// written; returns how many it unpacked.
     pub fn restore_over(&mut self, rect: CellRect) -> usize {
         let geometry = self.config.geometry;
         let (lo, hi) = (geometry.window_of(rect.min), geometry.window_of(rect.max));
@@ -107,7 +107,8 @@ impl OccupancyGrid {
 
     /// Marks free (as one miss would) the cells of window `key` that are unobserved and set in
     /// `free` (one flag per cell, row-major from the window's lower-left cell); a window without
-    /// cells is left alone. Returns how many cells it marked.
+    /// cells is left alone (a window kept run-length coded needs no seeding: it comes back as
+    /// it was). Returns how many cells it marked.
     pub fn seed_free(&mut self, key: WindowKey, free: &[bool]) -> usize {
         let model = self.config.model;
         let Some(cells) = self.windows.get_mut(&key).and_then(Window::cells_if_any) else {

@@ -4,7 +4,8 @@ use crate::geom::{CellState, RasterFrame};
 use crate::io::MAX_RASTER_CELLS;
 use crate::thinning::BitGrid;
 
-use super::{CellIndex, CellRect, GridError, LogOddsModel, OccupancyGrid, UNOBSERVED};
+use super::window::Window;
+use super::{CellIndex, CellRect, GridError, LogOddsModel, OccupancyGrid, WindowKey, UNOBSERVED};
 
 /// A rectangle of the grid as three bit rasters in image order (row 0 = top = largest y).
 /// Every cell is set in exactly one of `free`, `occupied` and `unknown`.
@@ -113,6 +114,8 @@ impl OccupancyGrid {
         let geometry = &self.config.geometry;
         let model = &self.config.model;
         let window_cells = geometry.window_cells() as i64;
+        // Windows whose cells are kept run-length coded, unpacked once for this region.
+        let mut unpacked: Vec<(WindowKey, Box<[i16]>)> = Vec::new();
         for row in 0..height {
             let y = max.y - row as i64;
             let mut col = 0;
@@ -121,10 +124,23 @@ impl OccupancyGrid {
                 let span =
                     ((window_cells - first.x.rem_euclid(window_cells)) as usize).min(width - col);
                 let offset = geometry.offset_in_window(first);
-                let values = self
-                    .windows
-                    .get(&geometry.window_of(first))
+                let key = geometry.window_of(first);
+                let window = self.windows.get(&key);
+                if window.is_some_and(|w| w.cells().is_none())
+                    && !unpacked.iter().any(|(k, _)| *k == key)
+                {
+                    if let Some(cells) = window.and_then(Window::unpacked) {
+                        unpacked.push((key, cells));
+                    }
+                }
+                let values = window
                     .and_then(|w| w.cells())
+                    .or_else(|| {
+                        unpacked
+                            .iter()
+                            .find(|(k, _)| *k == key)
+                            .map(|(_, c)| &c[..])
+                    })
                     .and_then(|c| c.get(offset..offset + span));
                 let rows = [
                     free.row_words_mut(row),

@@ -90,6 +90,27 @@ impl Window {
         true
     }
 
+    /// A copy of the cells kept run-length coded, if that is how the window holds them.
+    pub(crate) fn unpacked(&self) -> Option<Box<[i16]>> {
+        self.packed.as_deref().map(unpack)
+    }
+
+    /// The log-odds at `offset`, from the cells or their runs; `None` when the window has
+    /// neither (never touched, or dropped and forgotten).
+    pub(crate) fn value_at(&self, offset: usize) -> Option<i16> {
+        if let Some(cells) = &self.cells {
+            return cells.get(offset).copied();
+        }
+        let mut start = 0;
+        for run in self.packed.as_deref()? {
+            start += usize::from(run.count);
+            if offset < start {
+                return Some(run.value);
+            }
+        }
+        None
+    }
+
     /// Bytes of the run-length copy held now.
     pub(crate) fn packed_bytes(&self) -> usize {
         self.packed
@@ -137,6 +158,11 @@ mod tests {
             4 * 8,
             "runs: 3, 1, 896, 1, 1, 65535 + 3562, 1"
         );
+        for offset in [0, 3, 4, 899, 900, 901, 65_000, 69_998, 69_999] {
+            assert_eq!(window.value_at(offset), Some(cells[offset]), "{offset}");
+        }
+        assert_eq!(window.value_at(70_000), None);
+        assert_eq!(window.unpacked().as_deref(), Some(&cells[..]));
         assert_eq!(window.cells_mut(cells.len()), &cells[..]);
         assert_eq!(
             (
@@ -148,6 +174,7 @@ mod tests {
 
         // Forgotten cells come back unobserved.
         assert!(window.drop_cells(false));
+        assert_eq!((window.value_at(3), window.unpacked()), (None, None));
         assert!(!window.restore());
         assert!(window
             .cells_mut(cells.len())

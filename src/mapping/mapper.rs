@@ -244,8 +244,6 @@ impl Mapper {
         let dirty = grow(zone, DIRTY_RING_CELLS);
 
         let started = Instant::now();
-        // The region may reach a window not touched since it was evicted.
-        self.grid.restore_over(region);
         let raster = self.grid.region(region.min, region.max)?;
         let mut skeleton = raster.free.clone();
         self.thinner.thin_in_place(&mut skeleton);

@@ -29,13 +29,18 @@
 //! Storage survives the grid's eviction: a window's skeleton is a sorted list of 16-bit cell
 //! offsets with a one-byte clearance each (3 bytes a skeleton cell, where the grid takes 2 bytes
 //! every cell), and an edge is stored by its two end steps and the bounding box of its cells in
-//! each window it crosses (its cells are read back from the skeleton when needed). A window revisited after its grid was
-//! dropped starts from unknown cells; there a scan rewrites the skeleton only where the new grid
-//! has seen all around (see `revisit`), so the old skeleton stands until the new one can replace
-//! it, and a corridor is neither cut nor laid twice.
+//! each window it crosses (its cells are read back from the skeleton when needed). A window
+//! revisited after its grid was dropped and forgotten (the default, the paper's way) starts from
+//! unknown cells, seeded with the free space its stored skeleton stands for; there a scan rewrites
+//! the skeleton only where the new grid has seen all around (see `revisit`), so the old skeleton
+//! stands until the new one can replace it, and a corridor is neither cut nor laid twice. A
+//! window that kept its cells run-length coded (`evicted_cells: run_length`) reads and comes back
+//! as it was, so none of that applies.
 //!
 //! Per-scan cost depends on the region (the laser's reach) and on the length of the chains that
-//! cross the zone's border (each is walked out to its nodes), not on the size of the map.
+//! cross the zone's border (each is walked out to its nodes), not on the size of the map; in
+//! forgotten windows the revisit guard adds to it (on the 200 m floor's tour the last fifth,
+//! spent in such windows, costs about 1.7 times the first tenth).
 
 mod batch;
 mod export;

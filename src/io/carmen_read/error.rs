@@ -112,11 +112,7 @@ pub enum CarmenError {
         problem: FieldProblem,
         expected: &'static str,
     },
-    #[error(
-        "{}: {}no usable laser scan (FLASER or ROBOTLASER1) in {lines} lines, expected at least one",
-        path.display(),
-        if *lines == 0 { "empty file: " } else { "" }
-    )]
+    #[error("{}: {}", path.display(), no_scans(*lines))]
     NoScans { path: PathBuf, lines: u64 },
 }
 
@@ -130,5 +126,15 @@ impl CarmenError {
             | CarmenError::ReadLine { line, .. } => Some(*line),
             CarmenError::Io { .. } | CarmenError::NoScans { .. } => None,
         }
+    }
+}
+
+fn no_scans(lines: u64) -> String {
+    if lines == 0 {
+        "empty file: expected at least one laser scan (FLASER or ROBOTLASER1)".to_owned()
+    } else {
+        format!(
+            "no usable laser scan (FLASER or ROBOTLASER1) in {lines} lines, expected at least one"
+        )
     }
 }
