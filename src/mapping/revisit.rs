@@ -167,17 +167,85 @@ pub(crate) fn distrust(
     if frontier.count_ones() == 0 {
         return;
     }
-    let to_frontier = ClearanceMap::from_obstacles(&frontier, raster.frame.resolution_m);
+    let frontier = Frontier::new(frontier);
     for (col, row) in candidates.iter_ones() {
-        let near = to_frontier.distance_sq_cells(col, row).is_some_and(|f2| {
-            let wall = clearance
-                .distance_sq_cells(col, row)
-                .map_or(f64::INFINITY, |b2| (b2 as f64).sqrt());
-            (f2 as f64).sqrt() <= 2.0 * wall + slack_cells
-        });
-        if near {
+        let wall = clearance
+            .distance_sq_cells(col, row)
+            .map_or(f64::INFINITY, |b2| (b2 as f64).sqrt());
+        if frontier.within(col, row, 2.0 * wall + slack_cells) {
             replace.set(col, row, false);
         }
+    }
+}
+
+/// Frontier cells with a summed-area table of them, so "is a frontier cell within `reach` of
+/// this cell?" is mostly two box counts: none in the square that holds the disc, or some in the
+/// square the disc holds. Only in between are the cells looked at. A distance transform of the
+/// frontier answers the same for every cell, which most scans of a revisit do not ask about.
+struct Frontier {
+    cells: BitGrid,
+    /// `sums[(row + 1) * (width + 1) + col + 1]`: frontier cells in rows ..= row, columns ..= col.
+    sums: Vec<u32>,
+}
+
+impl Frontier {
+    fn new(cells: BitGrid) -> Self {
+        let (width, height) = (cells.width(), cells.height());
+        let mut sums = vec![0u32; (width + 1) * (height + 1)];
+        for row in 0..height {
+            let mut in_row = 0;
+            for col in 0..width {
+                in_row += u32::from(cells.get(col, row));
+                sums[(row + 1) * (width + 1) + col + 1] =
+                    sums[row * (width + 1) + col + 1] + in_row;
+            }
+        }
+        Self { cells, sums }
+    }
+
+    /// Frontier cells in columns `c0..=c1`, rows `r0..=r1`, clipped to the raster.
+    fn count(&self, col: usize, row: usize, half: usize) -> u32 {
+        let (width, height) = (self.cells.width(), self.cells.height());
+        let (c0, r0) = (col.saturating_sub(half), row.saturating_sub(half));
+        let (c1, r1) = ((col + half).min(width - 1), (row + half).min(height - 1));
+        let at = |r: usize, c: usize| self.sums[r * (width + 1) + c];
+        at(r1 + 1, c1 + 1) + at(r0, c0) - at(r0, c1 + 1) - at(r1 + 1, c0)
+    }
+
+    /// Whether a frontier cell lies within `reach` cells of (`col`, `row`), by the test the
+    /// distance to it is taken with: `sqrt(dx² + dy²) <= reach`.
+    fn within(&self, col: usize, row: usize, reach: f64) -> bool {
+        let holds = |d2: usize| (d2 as f64).sqrt() <= reach;
+        if reach.is_infinite() {
+            return self.count(col, row, usize::MAX / 4) > 0;
+        }
+        if reach < 0.0 {
+            return false;
+        }
+        let outer = reach.floor() as usize + 1;
+        if self.count(col, row, outer) == 0 {
+            return false;
+        }
+        // The largest square every cell of which is within reach.
+        let mut inner = (reach / std::f64::consts::SQRT_2).floor() as usize;
+        while inner > 0 && !holds(2 * inner * inner) {
+            inner -= 1;
+        }
+        while holds(2 * (inner + 1) * (inner + 1)) {
+            inner += 1;
+        }
+        if self.count(col, row, inner) > 0 {
+            return true;
+        }
+        let (width, height) = (self.cells.width(), self.cells.height());
+        let (c0, r0) = (col.saturating_sub(outer), row.saturating_sub(outer));
+        let (c1, r1) = ((col + outer).min(width - 1), (row + outer).min(height - 1));
+        (r0..=r1).any(|r| {
+            (c0..=c1).any(|c| {
+                let (dx, dy) = (c.abs_diff(col), r.abs_diff(row));
+                self.cells.get(c, r) && holds(dx * dx + dy * dy)
+            })
+        })
     }
 }
 
@@ -188,6 +256,29 @@ mod tests {
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(256))]
+
+        /// The frontier test answers as the distance transform of the frontier does.
+        #[test]
+        fn frontier_within_equals_the_distance_transform(
+            set in prop::collection::vec((0..70usize, 0..50usize), 1..25),
+            asks in prop::collection::vec(
+                (0..70usize, 0..50usize, prop_oneof![9 => 0.0..60.0f64, 1 => Just(f64::INFINITY)]),
+                1..40,
+            ),
+        ) {
+            let mut cells = BitGrid::new(70, 50);
+            for &(col, row) in &set {
+                cells.set(col, row, true);
+            }
+            let edt = ClearanceMap::from_obstacles(&cells, 0.1);
+            let frontier = Frontier::new(cells);
+            for &(col, row, reach) in &asks {
+                let expected = edt
+                    .distance_sq_cells(col, row)
+                    .is_some_and(|f2| (f2 as f64).sqrt() <= reach);
+                prop_assert_eq!(frontier.within(col, row, reach), expected, "({}, {}) {}", col, row, reach);
+            }
+        }
 
         /// The bucketed union answers as the plain "any disc holds it" does.
         #[test]
