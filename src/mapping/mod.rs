@@ -40,7 +40,7 @@
 //! Per-scan cost depends on the region (the laser's reach) and on the length of the chains that
 //! cross the zone's border (each is walked out to its nodes), not on the size of the map; in
 //! forgotten windows the revisit guard adds to it (on the 200 m floor's tour the last fifth,
-//! spent in such windows, costs about 1.7 times the first tenth).
+//! spent in such windows, costs about 1.5 times the first tenth).
 
 mod batch;
 mod export;
