@@ -392,11 +392,8 @@ mod report {
     }
 }
 
-#[test]
-fn a_big_loop_driven_twice_with_eviction_stays_one_loop() {
-    // A 2 m corridor round a 46 m × 26 m block: on each lap the far side of the loop leaves the
-    // robot's 20 m neighbourhood and drops its grid, and is mapped again from empty cells. Each
-    // lap ends 20 m into the next, so the start is seen again in full.
+/// A 2 m corridor round a 46 m × 26 m block and one lap of it, ending 20 m into the next.
+fn big_loop() -> (World, Vec<thinmap::geom::Pose2>) {
     let world = World::default()
         .rect([0.0, 0.0], [50.0, 30.0])
         .rect([2.0, 2.0], [48.0, 28.0]);
@@ -408,7 +405,15 @@ fn a_big_loop_driven_twice_with_eviction_stays_one_loop() {
         [1.0, 1.0],
         [20.0, 1.0],
     ];
-    let poses = drive(&lap, 0.2);
+    (world, drive(&lap, 0.2))
+}
+
+#[test]
+fn a_big_loop_driven_twice_with_eviction_stays_one_loop() {
+    // A 2 m corridor round a 46 m × 26 m block: on each lap the far side of the loop leaves the
+    // robot's 20 m neighbourhood and drops its grid, and is mapped again from empty cells. Each
+    // lap ends 20 m into the next, so the start is seen again in full.
+    let (world, poses) = big_loop();
     let mut mapper = thinmap::mapping::Mapper::new(config(true));
     let mut summaries = Vec::new();
     for round in 0..2 {
@@ -442,18 +447,7 @@ fn a_big_loop_driven_twice_with_eviction_stays_one_loop() {
 fn evicted_windows_kept_run_length_coded_map_exactly_as_without_eviction() {
     // The loop of the test above, twice: its far side drops its grid on every lap. Kept as runs,
     // the cells come back as they were, so the graph is the one no eviction gives, scan by scan.
-    let world = World::default()
-        .rect([0.0, 0.0], [50.0, 30.0])
-        .rect([2.0, 2.0], [48.0, 28.0]);
-    let lap = [
-        [1.0, 1.0],
-        [49.0, 1.0],
-        [49.0, 29.0],
-        [1.0, 29.0],
-        [1.0, 1.0],
-        [20.0, 1.0],
-    ];
-    let mut poses = drive(&lap, 0.2);
+    let (world, mut poses) = big_loop();
     poses.extend(poses.clone());
     let mut kept = config(true);
     kept.grid.evicted_cells = thinmap::grid::EvictedCells::RunLength;

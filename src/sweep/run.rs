@@ -8,6 +8,7 @@ use serde_json::Value;
 
 use super::{Plan, PlannedRun, SweepError};
 use crate::gen::Indent;
+use crate::grid::LocalRaster;
 use crate::scenario::{run_scenario, Report, RunOptions, RunOutput};
 use crate::truth::{greedy_match, junctions};
 
@@ -139,12 +140,7 @@ fn true_junctions(output: &RunOutput, truth_m: &[[f64; 2]], out: &mut BTreeMap<S
     let seen: Vec<[f64; 2]> = truth_m
         .iter()
         .copied()
-        .filter(|&p| {
-            raster
-                .frame
-                .cell_of_world(p)
-                .is_some_and(|(col, row)| raster.free.get(col, row))
-        })
+        .filter(|&p| mapped_free(raster, p))
         .collect();
     out.insert("junctions.true_seen".into(), seen.len() as f64);
     for (name, graph) in [("thinning", &graphs.thinning), ("pruned", &graphs.pruned)] {
@@ -182,11 +178,10 @@ fn true_indents(output: &RunOutput, indents: &[Indent], out: &mut BTreeMap<Strin
         .filter(|indent| {
             let [x, y] = indent.mouth_center_m;
             let [ux, uy] = indent.into_wall;
-            let middle = [x + ux * indent.depth_m / 2.0, y + uy * indent.depth_m / 2.0];
-            raster
-                .frame
-                .cell_of_world(middle)
-                .is_some_and(|(col, row)| raster.free.get(col, row))
+            mapped_free(
+                raster,
+                [x + ux * indent.depth_m / 2.0, y + uy * indent.depth_m / 2.0],
+            )
         })
         .collect();
     out.insert("indents.true_seen".into(), seen.len() as f64);
@@ -204,6 +199,14 @@ fn true_indents(output: &RunOutput, indents: &[Indent], out: &mut BTreeMap<Strin
             .count();
         out.insert(format!("indents.{name}.branches"), branches as f64);
     }
+}
+
+/// Whether `p` (world metres) lies on a free cell of the run's final grid.
+fn mapped_free(raster: &LocalRaster, p: [f64; 2]) -> bool {
+    raster
+        .frame
+        .cell_of_world(p)
+        .is_some_and(|(col, row)| raster.free.get(col, row))
 }
 
 /// How far before an indent's mouth, on the corridor side, an end point still counts as the end of
