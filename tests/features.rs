@@ -626,6 +626,7 @@ fn corner_at(x_m: f64, y_m: f64, alpha_deg: f64, kind: CornerKind) -> Corner {
         alpha_rad: alpha_deg.to_radians(),
         kind,
         lines: [0, 1],
+        spread_m: 0.0,
     }
 }
 
@@ -689,6 +690,39 @@ fn landmarks_fuse_by_position_orientation_and_kind() {
         LandmarkParams::try_from(LandmarkSettings::default()),
         Ok(LandmarkParams::default())
     );
+}
+
+#[test]
+fn landmarks_weigh_each_sighting_by_its_spread() {
+    // One vertex at (2, 3): a sighting with a tight gap 1 cm off, one from afar (spread 10 cm)
+    // 8 cm off the other way. Weights 1/(0.01² + s²): 1/2e-4 and 1/1.01e-2, so the mean
+    // lands 1/51.5 of the way toward the far sighting.
+    let params = LandmarkParams::default();
+    let sighting = |x: f64, spread_m: f64| Corner {
+        spread_m,
+        ..corner_at(x, 3.0, 135.0, CornerKind::Concave)
+    };
+    let mut store = LandmarkStore::new(params);
+    store.observe(&sighting(2.01, 0.01));
+    store.observe(&sighting(1.93, 0.1));
+    let (w_near, w_far) = (1.0 / 2e-4, 1.0 / 1.01e-2);
+    let expected = (2.01 * w_near + 1.93 * w_far) / (w_near + w_far);
+    let l = store.all()[0];
+    assert_eq!(l.observations, 2);
+    assert!((l.x_m - expected).abs() < 1e-12, "{} vs {expected}", l.x_m);
+    assert!((l.x_m - 2.0).abs() < 0.01, "the tight sighting dominates");
+    // Order does not matter, and equal spreads give the plain mean.
+    let mut reversed = LandmarkStore::new(params);
+    reversed.observe(&sighting(1.93, 0.1));
+    reversed.observe(&sighting(2.01, 0.01));
+    assert!((reversed.all()[0].x_m - expected).abs() < 1e-12);
+    let mut equal = LandmarkStore::new(params);
+    equal.observe(&sighting(2.01, 0.05));
+    equal.observe(&sighting(1.93, 0.05));
+    assert!((equal.all()[0].x_m - 1.97).abs() < 1e-12);
+
+    let settings: LandmarkSettings = ron::from_str("(position_noise_m: 0)").unwrap();
+    assert!(LandmarkParams::try_from(settings).is_err());
 }
 
 fn node(id: u32, x: f64, y: f64) -> NodeJson {
@@ -951,10 +985,8 @@ fn office_feature_figures() {
         assert_eq!(metrics.landmark_duplicates, Some(0.0));
         assert!(metrics.feature_nodes.unwrap() >= 4.0);
         assert!(landmarks.mean_orientation_error_deg.unwrap() <= 2.0);
-        // The paper's midpoint lies inside the corner by about half a beam spacing, a bias that
-        // averaging keeps: 3.1 cm on this tour, over the 3 cm target.
-        if corner_point == CornerPoint::Intersection {
-            assert!(landmarks.mean_position_error_m.unwrap() <= 0.03);
-        }
+        // The paper's midpoint lies inside the corner by half the facing gap; fusion weighted by
+        // that spread keeps it to 2.5 cm on this tour (3.2 cm with equal weights).
+        assert!(landmarks.mean_position_error_m.unwrap() <= 0.03);
     }
 }

@@ -438,7 +438,7 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 /// scenario and seed: HashMap order, an unseeded random stream, a float formatted by locale.
 #[test]
 fn a_fixed_scenario_and_seed_hash_to_recorded_values() {
-    const GRAPH_JSON: u64 = 0xceb7_e834_e955_f110;
+    const GRAPH_JSON: u64 = 0x53cb_d426_466d_36ae;
     const SIM_LOG: u64 = 0xc9ef_cef9_431b_8814;
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("o");

@@ -39,17 +39,8 @@ const EXPECTED: &[(&str, usize, &[&str])] = &[
     ("noisy", 7, &[]),
     ("occlusion", 10, &[]),
     // The paper claims no boundary edges and no weak meet points: office has 4 and 3 (occlusion
-    // branches and noise, see the scenario's comments). Eq. (7)'s corner point puts landmarks
-    // 3.2 cm from the truth (bound 3 cm).
-    (
-        "office",
-        23,
-        &[
-            "boundary_edges",
-            "weak_meet_points",
-            "landmark_position_error_m",
-        ],
-    ),
+    // branches and noise, see the scenario's comments).
+    ("office", 23, &["boundary_edges", "weak_meet_points"]),
     ("office_clean", 13, &[]),
     ("rect_room", 7, &[]),
     ("t_junction", 8, &[]),

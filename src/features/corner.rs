@@ -29,6 +29,12 @@ pub struct Corner {
     pub kind: CornerKind,
     /// Indices of its two lines in the extractor's line list, in scan order.
     pub lines: [usize; 2],
+    /// How far from the true vertex the corner point may be for want of samples, metres: with
+    /// the midpoint rule, half the gap |P2 − P3| between the facing endpoints (the vertex of a
+    /// right angle is as far from the midpoint of the hypotenuse as both its ends are, whatever
+    /// the arms' lengths); zero for the intersection, which does not depend on where the samples
+    /// stop. Landmark fusion weights by it.
+    pub spread_m: f64,
 }
 
 impl Corner {
@@ -99,20 +105,22 @@ pub fn find_corners(lines: &[Line], viewpoint_m: [f64; 2], params: &FeatureParam
             CornerKind::Concave => arms,
             CornerKind::Convex => [-arms[0], -arms[1]],
         };
-        let point = match params.corner_point {
-            CornerPoint::Midpoint => None,
-            CornerPoint::Intersection => first.intersection(second),
-        }
-        .unwrap_or([
+        let midpoint = [
             0.5 * (first.end_m[0] + second.start_m[0]),
             0.5 * (first.end_m[1] + second.start_m[1]),
-        ]);
+        ];
+        let (point, spread_m) = match params.corner_point {
+            CornerPoint::Midpoint => None,
+            CornerPoint::Intersection => first.intersection(second).map(|p| (p, 0.0)),
+        }
+        .unwrap_or((midpoint, 0.5 * distance(first.end_m, second.start_m)));
         corners.push(Corner {
             x_m: point[0],
             y_m: point[1],
             alpha_rad: into_free[1].atan2(into_free[0]),
             kind,
             lines: [k, k + 1],
+            spread_m,
         });
     }
     corners
@@ -143,6 +151,15 @@ mod tests {
         assert_eq!(c.len(), 1);
         assert_eq!((c[0].kind, c[0].lines), (CornerKind::Concave, [0, 1]));
         assert!((c[0].x_m - 1.975).abs() < 1e-12 && (c[0].y_m - 1.975).abs() < 1e-12);
+        // Half the 7.1 cm gap: as far as the midpoint is from the true vertex (2, 2).
+        assert!((c[0].spread_m - 0.05_f64.hypot(0.05) / 2.0).abs() < 1e-12);
+        assert!((distance(c[0].point_m(), [2.0, 2.0]) - c[0].spread_m).abs() < 1e-12);
+        let exact = FeatureParams {
+            corner_point: CornerPoint::Intersection,
+            ..params
+        };
+        let c = find_corners(&room, [0.0, 0.0], &exact);
+        assert!(distance(c[0].point_m(), [2.0, 2.0]) < 1e-12 && c[0].spread_m == 0.0);
         assert!((wrap_angle(c[0].alpha_rad + 3.0 * FRAC_PI_4)).abs() < 1e-12);
         // A box's corner at (2, 2): faces y = 2 then x = 2, scanned CCW.
         let pillar = [line([3.0, 2.0], [2.0, 2.0]), line([2.0, 2.0], [2.0, 3.0])];

@@ -19,6 +19,12 @@ pub struct LandmarkSettings {
     /// A landmark is confirmed, and gets a feature node, once seen this often; at least 1
     /// (default: 3).
     pub confirm_observations: u32,
+    /// The scatter of a corner point that its samples do not explain (range noise, the fit),
+    /// metres: an observation weighs 1 / (this² + spread²), where the spread is how far its point
+    /// may lie from the vertex for want of samples (see `Corner::spread_m`), so corners seen
+    /// with a tight gap count more than corners seen from afar; positive (default: 0.01, about
+    /// the LMS200's range noise).
+    pub position_noise_m: f64,
 }
 
 impl Default for LandmarkSettings {
@@ -27,6 +33,7 @@ impl Default for LandmarkSettings {
             association_distance_m: 0.3,
             association_angle_deg: 15.0,
             confirm_observations: 3,
+            position_noise_m: 0.01,
         }
     }
 }
@@ -37,6 +44,7 @@ pub struct LandmarkParams {
     pub association_distance_m: f64,
     pub association_angle_rad: f64,
     pub confirm_observations: u32,
+    pub position_noise_m: f64,
 }
 
 impl Default for LandmarkParams {
@@ -46,6 +54,7 @@ impl Default for LandmarkParams {
             association_distance_m: s.association_distance_m,
             association_angle_rad: s.association_angle_deg.to_radians(),
             confirm_observations: s.confirm_observations,
+            position_noise_m: s.position_noise_m,
         }
     }
 }
@@ -67,6 +76,7 @@ impl TryFrom<LandmarkSettings> for LandmarkParams {
         };
         let d = s.association_distance_m;
         let a = s.association_angle_deg;
+        let noise = s.position_noise_m;
         if s.confirm_observations == 0 {
             return Err(FeatureSettingsError::Count {
                 field: "confirm_observations",
@@ -84,11 +94,13 @@ impl TryFrom<LandmarkSettings> for LandmarkParams {
             )?
             .to_radians(),
             confirm_observations: s.confirm_observations,
+            position_noise_m: real("position_noise_m", noise, "> 0", noise > 0.0)?,
         })
     }
 }
 
-/// A corner seen in one or more scans, in the world frame: the running mean of its observations.
+/// A corner seen in one or more scans, in the world frame: the running weighted mean of its
+/// observations, each weighted by the inverse of its expected squared error.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Landmark {
     /// Order of creation, from 0.
@@ -99,16 +111,28 @@ pub struct Landmark {
     pub y_m: f64,
     /// Circular mean of the observations' α, in (−π, π].
     pub alpha_rad: f64,
-    /// Sample covariance of the observed positions, m² (zero after one observation).
+    /// Weighted sample covariance of the observed positions, m² (zero after one observation).
     pub covariance_m2: [[f64; 2]; 2],
     /// Sum of the observations' unit α vectors, for the circular mean.
     alpha_sum: [f64; 2],
-    /// Welford's sums of squared deviations (xx, xy, yy).
+    /// Sum of the observations' weights.
+    weight_sum: f64,
+    /// Weighted sums of squared deviations (xx, xy, yy), West's update.
     scatter_m2: [f64; 3],
 }
 
+/// An observation's weight: the inverse of its expected squared distance from the vertex.
+fn weight(corner: &Corner, noise_m: f64) -> f64 {
+    let spread = if corner.spread_m.is_finite() {
+        corner.spread_m
+    } else {
+        0.0
+    };
+    1.0 / (noise_m * noise_m + spread * spread)
+}
+
 impl Landmark {
-    fn new(id: u32, corner: &Corner) -> Landmark {
+    fn new(id: u32, corner: &Corner, noise_m: f64) -> Landmark {
         let (sin, cos) = corner.alpha_rad.sin_cos();
         Landmark {
             id,
@@ -119,6 +143,7 @@ impl Landmark {
             alpha_rad: wrap_angle(corner.alpha_rad),
             covariance_m2: [[0.0; 2]; 2],
             alpha_sum: [cos, sin],
+            weight_sum: weight(corner, noise_m),
             scatter_m2: [0.0; 3],
         }
     }
@@ -127,18 +152,23 @@ impl Landmark {
         [self.x_m, self.y_m]
     }
 
-    /// Adds one observation (Welford's update, so the mean and covariance need no stored list).
-    fn fuse(&mut self, corner: &Corner) {
+    /// Adds one observation (West's weighted form of Welford's update, so the mean and
+    /// covariance need no stored list).
+    fn fuse(&mut self, corner: &Corner, noise_m: f64) {
         self.observations += 1;
         let n = f64::from(self.observations);
+        let w = weight(corner, noise_m);
+        self.weight_sum += w;
+        let share = w / self.weight_sum;
         let (dx, dy) = (corner.x_m - self.x_m, corner.y_m - self.y_m);
-        self.x_m += dx / n;
-        self.y_m += dy / n;
+        self.x_m += dx * share;
+        self.y_m += dy * share;
         let (ex, ey) = (corner.x_m - self.x_m, corner.y_m - self.y_m);
-        self.scatter_m2[0] += dx * ex;
-        self.scatter_m2[1] += dx * ey;
-        self.scatter_m2[2] += dy * ey;
-        let s = 1.0 / (n - 1.0);
+        self.scatter_m2[0] += w * dx * ex;
+        self.scatter_m2[1] += w * dx * ey;
+        self.scatter_m2[2] += w * dy * ey;
+        // Bessel's correction in the observation count.
+        let s = n / ((n - 1.0) * self.weight_sum);
         self.covariance_m2 = [
             [self.scatter_m2[0] * s, self.scatter_m2[1] * s],
             [self.scatter_m2[1] * s, self.scatter_m2[2] * s],
@@ -200,11 +230,12 @@ impl LandmarkStore {
             .filter(|(d, _)| *d < self.params.association_distance_m)
             .min_by(|a, b| a.0.total_cmp(&b.0));
         if let Some((_, landmark)) = nearest {
-            landmark.fuse(corner);
+            landmark.fuse(corner, self.params.position_noise_m);
             return Some(landmark.id);
         }
         let id = self.landmarks.len() as u32;
-        self.landmarks.push(Landmark::new(id, corner));
+        self.landmarks
+            .push(Landmark::new(id, corner, self.params.position_noise_m));
         Some(id)
     }
 }

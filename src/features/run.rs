@@ -189,6 +189,7 @@ impl FeatureRun {
             alpha_rad: l.alpha_rad,
             kind: l.kind,
             lines: [0, 0],
+            spread_m: 0.0,
         };
         let mut pairs: Vec<(f64, usize, usize, f64, f64)> = Vec::new();
         for (i, l) in confirmed.iter().enumerate() {

@@ -41,8 +41,8 @@ pub struct FeatureSettings {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum CornerPoint {
-    /// The midpoint of the two facing endpoints: the paper's eq. (7). It lies inside the corner
-    /// by about half a beam spacing, since neither endpoint reaches the vertex.
+    /// The midpoint of the two facing endpoints: the paper's eq. (7). It lies inside the corner,
+    /// since neither endpoint reaches the vertex: as far from it as half their gap.
     Midpoint,
     /// The intersection of the two fitted (infinite) lines: the vertex itself on clean data.
     Intersection,
