@@ -64,8 +64,8 @@ pub(crate) fn export(graph: &GlobalGraph, store: &SkeletonStore) -> (Graph, Vec<
         .map(|(i, n)| Node {
             id: NodeId(i as u32),
             kind: n.kind,
-            position_m: n.position_m,
-            clearance_m: n.clearance_m,
+            position_m: n.position_m(&geometry),
+            clearance_m: n.clearance_m(&geometry, store),
             cells: n.cells.iter().map(|&c| raster_cell(c)).collect(),
         })
         .collect();
@@ -74,9 +74,9 @@ pub(crate) fn export(graph: &GlobalGraph, store: &SkeletonStore) -> (Graph, Vec<
         let (Some(from), Some(to)) = (dense_of(edge.from), dense_of(edge.to)) else {
             continue;
         };
-        let mut path = vec![edge.start.0];
-        let (mut previous, mut current) = edge.start;
-        while !graph.node_at.contains_key(&current) {
+        let (mut previous, mut current) = graph.start_of(edge);
+        let mut path = vec![previous];
+        while graph.node_at(current).is_none() {
             path.push(current);
             match view.linked(current).find(|&j| j != previous) {
                 Some(next) => (previous, current) = (current, next),

@@ -465,7 +465,10 @@ impl Mapper {
             ("skeleton_cells", self.store.cell_count()),
             ("nodes_count", self.graph.nodes.len()),
             ("edges_count", self.graph.edges.len()),
-            ("node_cells_count", self.graph.node_at.len()),
+            (
+                "node_cells_count",
+                self.graph.nodes.values().map(|n| n.cells.len()).sum(),
+            ),
             ("skeleton_store_bytes", self.store.bytes()),
         ];
         parts.extend(self.graph.bytes_by_part());

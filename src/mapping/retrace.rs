@@ -67,25 +67,21 @@ pub(crate) fn retrace(
     let mut doomed_nodes = BTreeSet::new();
     let mut doomed_edges = BTreeSet::new();
     for key in &keys {
-        if let Some(index) = graph.index.get(key) {
-            for &n in &index.nodes {
-                let cells = graph.nodes.get(&n).map_or(&[][..], |node| &node.cells[..]);
-                if cells.iter().any(|&c| dirty.contains(c)) {
-                    doomed_nodes.insert(n);
-                }
+        for (cell, n) in graph.node_cells_in(*key) {
+            if dirty.contains(cell) {
+                doomed_nodes.insert(n);
             }
+        }
+        if let Some(index) = graph.index.get(key) {
             for &e in &index.edges {
-                let meets = |r: &CellRect| {
-                    r.min.x <= dirty.max.x
-                        && dirty.min.x <= r.max.x
-                        && r.min.y <= dirty.max.y
-                        && dirty.min.y <= r.max.y
-                };
                 let boxes = graph
                     .edges
                     .get(&e)
                     .map_or(&[][..], |edge| &edge.windows[..]);
-                if boxes.iter().any(|(k, r)| k == key && meets(r)) {
+                if boxes
+                    .iter()
+                    .any(|b| b.key == *key && b.meets(&graph.geometry, dirty))
+                {
                     doomed_edges.insert(e);
                 }
             }
@@ -107,7 +103,6 @@ pub(crate) fn retrace(
     let mut tracer = Tracer {
         graph,
         view,
-        store,
         retired,
         id_match_radius_m,
         stats,
@@ -117,7 +112,7 @@ pub(crate) fn retrace(
     tracer.to_trace.extend(stubs);
     let mut seen = FastSet::default();
     for &cell in &cells {
-        if tracer.graph.node_at.contains_key(&cell) {
+        if tracer.graph.node_at(cell).is_some() {
             continue;
         }
         match view.degree(cell) {
@@ -134,7 +129,7 @@ pub(crate) fn retrace(
     }
     // 4. What no walk reached is a ring without a junction: a node on it, then its loop.
     for &cell in &cells {
-        if !tracer.graph.node_at.contains_key(&cell)
+        if tracer.graph.node_at(cell).is_none()
             && !tracer.visited.contains(&cell)
             && view.degree(cell) == 2
         {
@@ -187,7 +182,7 @@ pub(super) fn retire(
                 id: node.id,
                 kind: node.kind,
                 anchor: node.cells[0],
-                position_m: node.position_m,
+                position_m: node.position_m(&graph.geometry),
                 taken: false,
             });
         }

@@ -9,13 +9,11 @@ use crate::topology::NodeKind;
 use super::fast_hash::FastSet;
 use super::global_graph::{GlobalGraph, GlobalNode};
 use super::retrace::{retire, MergeStats, Retired};
-use super::skeleton_store::SkeletonStore;
 use super::view::{row_major_key, SkeletonView};
 
 pub(super) struct Tracer<'g, 'v> {
     pub(super) graph: &'g mut GlobalGraph,
     pub(super) view: &'v SkeletonView<'v>,
-    pub(super) store: &'v SkeletonStore,
     pub(super) retired: Vec<Retired>,
     pub(super) id_match_radius_m: f64,
     pub(super) stats: MergeStats,
@@ -29,20 +27,8 @@ impl Tracer<'_, '_> {
     /// else the nearest within the match radius, else a fresh one.
     pub(super) fn add_node(&mut self, mut cells: Vec<CellIndex>, kind: NodeKind) {
         cells.sort_unstable_by_key(|&c| row_major_key(c));
-        let geometry = self.graph.geometry;
-        let n = cells.len() as f64;
-        let sum = cells
-            .iter()
-            .map(|&c| geometry.cell_center(c))
-            .fold([0.0, 0.0], |s, p| [s[0] + p[0], s[1] + p[1]]);
-        let position_m = [sum[0] / n, sum[1] / n];
+        let (position_m, _) = GlobalNode::place(&cells, &self.graph.geometry);
         let distance = |p: [f64; 2]| (p[0] - position_m[0]).hypot(p[1] - position_m[1]);
-        let nearest = cells.iter().copied().min_by(|&a, &b| {
-            distance(geometry.cell_center(a)).total_cmp(&distance(geometry.cell_center(b)))
-        });
-        let clearance_m = nearest
-            .and_then(|c| self.store.clearance_m(c))
-            .unwrap_or(f64::NAN);
         let anchor = cells[0];
         let same_place = self
             .retired
@@ -74,10 +60,8 @@ impl Tracer<'_, '_> {
         self.graph.insert_node(GlobalNode {
             id,
             kind,
-            cells,
-            position_m,
-            clearance_m,
-            edges: Vec::new(),
+            cells: cells.into_boxed_slice(),
+            edges: Box::new([]),
         });
         self.to_trace.insert(id);
     }
@@ -93,7 +77,7 @@ impl Tracer<'_, '_> {
         // A surviving node here means the dirty zone missed a change: take it in.
         let stale: BTreeSet<u32> = cluster
             .iter()
-            .filter_map(|c| self.graph.node_at.get(c).copied())
+            .filter_map(|&c| self.graph.node_at(c))
             .collect();
         if !stale.is_empty() {
             self.stats.repairs += 1;
@@ -141,7 +125,7 @@ impl Tracer<'_, '_> {
     /// Traces every edge leaving node `id` that is not in the graph yet, and the links inside it
     /// beyond a spanning tree of its cells (self-loops round holes smaller than the node).
     pub(super) fn trace_from(&mut self, id: u32) {
-        let Some(cells) = self.graph.nodes.get(&id).map(|n| n.cells.clone()) else {
+        let Some(cells) = self.graph.nodes.get(&id).map(|n| n.cells.to_vec()) else {
             return;
         };
         for &a in &cells {
@@ -150,7 +134,7 @@ impl Tracer<'_, '_> {
                 if self.graph.has_half_edge(id, a, n) {
                     continue;
                 }
-                match self.graph.node_at.get(&n).copied() {
+                match self.graph.node_at(n) {
                     Some(other) if other == id => {}
                     Some(other) => {
                         self.graph.insert_edge(id, other, &[a, n]);
@@ -159,7 +143,7 @@ impl Tracer<'_, '_> {
                     None => {
                         let path = self.walk(a, n);
                         let last = path[path.len() - 1];
-                        if let Some(&to) = self.graph.node_at.get(&last) {
+                        if let Some(to) = self.graph.node_at(last) {
                             // An edge still entering `to` this way is this chain's stale copy.
                             let stale = self.graph.edge_at_half(to, last, path[path.len() - 2]);
                             if let Some(stale) = stale {
@@ -208,7 +192,7 @@ impl Tracer<'_, '_> {
     fn walk(&mut self, start: CellIndex, next: CellIndex) -> Vec<CellIndex> {
         let mut path = vec![start];
         let (mut previous, mut current) = (start, next);
-        while !self.graph.node_at.contains_key(&current) {
+        while self.graph.node_at(current).is_none() {
             let links: Vec<CellIndex> = self.view.linked(current).collect();
             let following = links.iter().copied().find(|&j| j != previous);
             if links.len() != 2 || following.is_none() {
@@ -240,7 +224,7 @@ impl Tracer<'_, '_> {
         self.visited.insert(start);
         while current != start {
             let links: Vec<CellIndex> = self.view.linked(current).collect();
-            if links.len() != 2 || self.graph.node_at.contains_key(&current) {
+            if links.len() != 2 || self.graph.node_at(current).is_some() {
                 self.stats.repairs += 1;
                 return None;
             }
