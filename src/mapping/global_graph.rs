@@ -357,3 +357,66 @@ impl GlobalGraph {
         [("nodes", nodes), ("edges", edges), ("window_index", index)]
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn node(id: u32, cells: &[(i64, i64)]) -> GlobalNode {
+        GlobalNode {
+            id,
+            kind: NodeKind::End,
+            cells: cells.iter().map(|&(x, y)| CellIndex::new(x, y)).collect(),
+            edges: Box::new([]),
+        }
+    }
+
+    #[test]
+    fn edges_find_their_halves_and_node_cells_their_nodes_across_a_seam() {
+        let geometry = WindowGeometry::new(0.1, 100);
+        let mut graph = GlobalGraph::new(geometry);
+        // A junction of two cells on the seam x = 100 and an end far left, in another window.
+        graph.insert_node(node(7, &[(99, 5), (100, 5)]));
+        graph.insert_node(node(3, &[(-40, 5)]));
+        let path: Vec<CellIndex> = (-40..=99).rev().map(|x| CellIndex::new(x, 5)).collect();
+        let id = graph.insert_edge(7, 3, &path);
+        let c = |x, y| CellIndex::new(x, y);
+        assert_eq!(graph.node_at(c(100, 5)), Some(7));
+        assert_eq!(graph.node_at(c(99, 5)), Some(7));
+        assert_eq!(graph.node_at(c(98, 5)), None);
+        assert_eq!(graph.start_of(&graph.edges[&id]), (c(99, 5), c(98, 5)));
+        assert_eq!(graph.edge_at_half(7, c(99, 5), c(98, 5)), Some(id));
+        assert_eq!(graph.edge_at_half(3, c(-40, 5), c(-39, 5)), Some(id));
+        // The other cell of the junction, or the wrong direction, is another half.
+        assert_eq!(graph.edge_at_half(7, c(100, 5), c(99, 5)), None);
+        assert_eq!(graph.edge_at_half(7, c(99, 5), c(98, 4)), None);
+        // Its cells' boxes, one per window: x in [-40, -1] and [0, 99], y = 5.
+        let boxes: Vec<CellRect> = graph.edges[&id]
+            .windows
+            .iter()
+            .map(|b| b.rect(&geometry))
+            .collect();
+        assert_eq!(
+            boxes,
+            [
+                CellRect {
+                    min: c(-40, 5),
+                    max: c(-1, 5)
+                },
+                CellRect {
+                    min: c(0, 5),
+                    max: c(99, 5)
+                },
+            ]
+        );
+        let far = CellRect {
+            min: c(-60, 0),
+            max: c(-41, 9),
+        };
+        assert!(!graph.edges[&id].windows[0].meets(&geometry, far));
+        graph.remove_edge(id);
+        graph.remove_node(7);
+        assert_eq!(graph.node_at(c(100, 5)), None);
+        assert_eq!(graph.node_at(c(-40, 5)), Some(3));
+    }
+}
