@@ -409,6 +409,67 @@ fn big_loop() -> (World, Vec<thinmap::geom::Pose2>) {
 }
 
 #[test]
+fn a_dropped_window_remembers_only_free_space_and_most_of_it() {
+    // The big loop with eviction, beside the same drive without: until the first revisit both
+    // grids hold the same cells, so as each window drops its grid the free space its skeleton
+    // vouches for (what a revisit is seeded with) can be checked against the cells it had.
+    let (world, poses) = big_loop();
+    let mut forgetting = thinmap::mapping::Mapper::new(config(true));
+    let mut keeping = thinmap::mapping::Mapper::new(config(false));
+    let geometry = *forgetting.grid().geometry();
+    let n = geometry.window_cells() as i64;
+    let mut checked = std::collections::BTreeSet::new();
+    for (i, &pose) in poses.iter().enumerate() {
+        let frame = world::frame(&world, pose, i as f64);
+        let stats = forgetting.process(&frame, pose);
+        keeping.process(&frame, pose);
+        if stats.insert.windows_dropped == 0 {
+            continue;
+        }
+        for info in forgetting.grid().windows() {
+            if info.drops != 1 || info.has_grid || checked.contains(&info.key) {
+                continue;
+            }
+            let remembered = forgetting.remembered_free(info.key);
+            let first = geometry.first_cell(info.key);
+            let (mut free, mut kept, mut wrong) = (0, 0, 0);
+            for (offset, &r) in remembered.iter().enumerate() {
+                let o = offset as i64;
+                let cell = thinmap::grid::CellIndex::new(first.x + o % n, first.y + o / n);
+                let is_free = keeping.grid().state(cell) == thinmap::geom::CellState::Free;
+                free += usize::from(is_free);
+                kept += usize::from(is_free && r);
+                wrong += usize::from(r && !is_free);
+            }
+            assert_eq!(
+                wrong, 0,
+                "scan {i}, window {:?}: remembered cells not free",
+                info.key
+            );
+            // Most of it: the discs miss only corners and the edges of what was seen.
+            assert!(
+                kept * 10 >= free * 8,
+                "scan {i}, window {:?}: {kept} of {free} free cells remembered",
+                info.key
+            );
+            if free > 0 {
+                checked.insert(info.key);
+            }
+        }
+        // Past the first return the two grids differ.
+        if forgetting
+            .grid()
+            .windows()
+            .iter()
+            .any(|w| w.drops > 0 && w.has_grid)
+        {
+            break;
+        }
+    }
+    assert!(checked.len() >= 3, "{checked:?} checked");
+}
+
+#[test]
 fn a_big_loop_driven_twice_with_eviction_stays_one_loop() {
     // A 2 m corridor round a 46 m × 26 m block: on each lap the far side of the loop leaves the
     // robot's 20 m neighbourhood and drops its grid, and is mapped again from empty cells. Each

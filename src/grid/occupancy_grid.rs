@@ -71,6 +71,27 @@ impl OccupancyGrid {
         self.config.model.probability(self.log_odds(cell))
     }
 
+    /// The windows holding cells that [`insert_scan`](Self::insert_scan) from a robot at
+    /// `point_in_world` would drop after the scan (none without `evict_far_windows`), sorted: a
+    /// caller can read them one last time.
+    pub fn windows_to_evict(&self, point_in_world: [f64; 2]) -> Vec<WindowKey> {
+        if !self.config.evict_far_windows {
+            return Vec::new();
+        }
+        let geometry = self.config.geometry;
+        let radius = self.config.keep_radius_m;
+        let mut keys: Vec<WindowKey> = self
+            .windows
+            .iter()
+            .filter(|(key, w)| {
+                w.cells().is_some() && geometry.distance_to_window(point_in_world, **key) > radius
+            })
+            .map(|(key, _)| *key)
+            .collect();
+        keys.sort_unstable();
+        keys
+    }
+
     /// Drops the cells of every window farther than `keep_radius_m` from `point_in_world`
     /// (distance to the nearest point of the window); returns how many windows dropped them.
     pub fn evict_far_from(&mut self, point_in_world: [f64; 2], keep_radius_m: f64) -> usize {

@@ -5,8 +5,7 @@ use std::time::{Duration, Instant};
 use crate::frame::SensorFrame;
 use crate::geom::Pose2;
 use crate::grid::{
-    CellIndex, CellRect, EvictedCells, GridError, InsertStats, LocalRaster, OccupancyGrid,
-    WindowKey,
+    CellIndex, CellRect, EvictedCells, GridError, InsertStats, OccupancyGrid, WindowKey,
 };
 use crate::thinning::{BitGrid, Thinner};
 use crate::topology::{extract_graph, ClearanceMap, Graph};
@@ -16,7 +15,6 @@ use super::fast_hash::{FastMap, FastSet};
 use super::global_graph::{GlobalGraph, GlobalNode};
 use super::report::MemoryReport;
 use super::retrace::{retrace, MergeStats};
-use super::revisit::{distrust, fill_rect, DiscUnion};
 use super::skeleton_store::SkeletonStore;
 use super::view::SkeletonView;
 use super::MappingConfig;
@@ -133,17 +131,48 @@ impl Mapper {
         stats
     }
 
-    /// Seeds the grid of every window mapped again since its grid was dropped with the free
-    /// space its stored skeleton stands for, once per return: each skeleton cell's clearance
-    /// disc (the open disc to the nearest wall it was thinned against) was free in the old grid,
-    /// and a skeleton with its clearances gives back the free space it was thinned from. Only
-    /// unobserved cells are seeded, as one miss would mark them, so the new scans' evidence
-    /// overrides it. Without it a revisit thins a wedge of new free space where the old grid
-    /// had a whole room, and the local skeleton there is not the batch one.
-    fn seed_revisited(&mut self) {
+    /// Measures, from the grid window `key` is about to drop, each of its skeleton cells' free
+    /// radius: the distance to the nearest cell that is not free, out to [`SEED_REACH_CELLS`]
+    /// (windows around it that hold no grid read as unknown, so the radius never overreaches).
+    fn measure_free_radii(&mut self, key: WindowKey) {
         let geometry = self.config.grid.geometry;
         let n = geometry.window_cells() as i64;
-        let cell_m = geometry.cell_m();
+        let first = geometry.first_cell(key);
+        let window = CellRect {
+            min: first,
+            max: CellIndex::new(first.x + n - 1, first.y + n - 1),
+        };
+        let reach = grow(window, SEED_REACH_CELLS);
+        // A window and its reach are far below MAX_RASTER_CELLS (the settings bound windows).
+        let Ok(raster) = self.grid.region(reach.min, reach.max) else {
+            return;
+        };
+        let mut not_free = raster.occupied;
+        for row in 0..not_free.height() {
+            let unknown = raster.unknown.row_words(row);
+            for (word, &u) in not_free.row_words_mut(row).iter_mut().zip(unknown) {
+                *word |= u;
+            }
+        }
+        let distance = ClearanceMap::from_obstacles(&not_free, geometry.cell_m());
+        self.store.measure_free_radii(key, |cell| {
+            distance.distance_sq_cells(
+                (cell.x - reach.min.x) as usize,
+                (reach.max.y - cell.y) as usize,
+            )
+        });
+    }
+
+    /// Seeds the grid of every window mapped again since its grid was dropped with the free
+    /// space its stored skeleton stands for, once per return: each skeleton cell's free-radius
+    /// disc (measured as its window dropped the grid) was free in the old grid, and a skeleton
+    /// with its radii gives back most of the free space it was thinned from. Only unobserved
+    /// cells are seeded, as one miss would mark them, so the new scans' evidence overrides it.
+    /// Without it a revisit thins a wedge of new free space where the old grid had a whole
+    /// room, and the local skeleton there cuts the old one. (Discs of clearance, the distance
+    /// to the nearest wall, reach past frontiers into space never seen, and the skeleton of that
+    /// invented free space is not the batch one.)
+    fn seed_revisited(&mut self) {
         let mut keys: Vec<(WindowKey, u32)> = self
             .dropped
             .iter()
@@ -156,34 +185,47 @@ impl Mapper {
         keys.sort_unstable();
         for (key, drops) in keys {
             self.seeded.insert(key, drops);
-            let first = geometry.first_cell(key);
-            let window = CellRect {
-                min: first,
-                max: CellIndex::new(first.x + n - 1, first.y + n - 1),
+            let free = self.remembered_free(key);
+            self.grid.seed_free(key, &free);
+        }
+    }
+
+    /// The free space of window `key` that the stored skeleton vouches for, what a revisit of it
+    /// is seeded with (one flag per cell, row-major from its lower-left cell): the union of the
+    /// open free-radius discs of the skeleton cells within 40 cells whose windows have dropped
+    /// their grid. Empty (all false) before any has.
+    pub fn remembered_free(&self, key: WindowKey) -> Vec<bool> {
+        let geometry = self.config.grid.geometry;
+        let n = geometry.window_cells() as i64;
+        let cell_m = geometry.cell_m();
+        let first = geometry.first_cell(key);
+        let window = CellRect {
+            min: first,
+            max: CellIndex::new(first.x + n - 1, first.y + n - 1),
+        };
+        let mut free = vec![false; (n * n) as usize];
+        for q in self.store.cells_in(grow(window, SEED_REACH_CELLS)) {
+            let Some(free_radius_m) = self.store.free_radius_m(q) else {
+                continue;
             };
-            let mut free = vec![false; (n * n) as usize];
-            for q in self.store.cells_in(grow(window, SEED_REACH_CELLS)) {
-                let Some(clearance_m) = self.store.clearance_m(q) else {
-                    continue;
-                };
-                // Cells strictly nearer than the wall: half a cell inside the quantized radius.
-                let radius = (clearance_m / cell_m - 0.5).min(SEED_REACH_CELLS as f64);
-                if radius < 0.0 {
-                    continue;
-                }
-                let r = radius.floor() as i64;
-                let r2 = radius * radius;
-                for y in (q.y - r).max(window.min.y)..=(q.y + r).min(window.max.y) {
-                    for x in (q.x - r).max(window.min.x)..=(q.x + r).min(window.max.x) {
-                        let (dx, dy) = ((x - q.x) as f64, (y - q.y) as f64);
-                        if dx * dx + dy * dy <= r2 {
-                            free[((y - first.y) * n + (x - first.x)) as usize] = true;
-                        }
+            // Cells strictly nearer than the nearest cell that was not free: half a cell inside
+            // the quantized radius.
+            let radius = (free_radius_m / cell_m - 0.5).min(SEED_REACH_CELLS as f64);
+            if radius < 0.0 {
+                continue;
+            }
+            let r = radius.floor() as i64;
+            let r2 = radius * radius;
+            for y in (q.y - r).max(window.min.y)..=(q.y + r).min(window.max.y) {
+                for x in (q.x - r).max(window.min.x)..=(q.x + r).min(window.max.x) {
+                    let (dx, dy) = ((x - q.x) as f64, (y - q.y) as f64);
+                    if dx * dx + dy * dy <= r2 {
+                        free[((y - first.y) * n + (x - first.x)) as usize] = true;
                     }
                 }
             }
-            self.grid.seed_free(key, &free);
         }
+        free
     }
 
     fn update_topology(
@@ -201,6 +243,13 @@ impl Mapper {
     /// this, then [`local_patch`](Self::local_patch), then [`merge_patch`](Self::merge_patch).
     pub fn insert_stage(&mut self, frame: &SensorFrame, world_from_robot: Pose2) -> ScanStats {
         let started = Instant::now();
+        // Windows that keep their cells come back as they were: not revisits from empty.
+        let forgets = self.config.grid.evicted_cells == EvictedCells::Forget;
+        if forgets {
+            for key in self.grid.windows_to_evict(world_from_robot.translation()) {
+                self.measure_free_radii(key);
+            }
+        }
         let mut stats = ScanStats {
             insert: self.grid.insert_scan(&world_from_robot, &frame.scan),
             ..ScanStats::default()
@@ -209,8 +258,6 @@ impl Mapper {
         self.windows_with_grid_max = self.windows_with_grid_max.max(memory.windows_with_grid);
         self.grid_bytes_peak = self.grid_bytes_peak.max(memory.grid_bytes);
         self.evicted_bytes_peak = self.evicted_bytes_peak.max(memory.evicted_bytes);
-        // Windows that keep their cells come back as they were: not revisits from empty.
-        let forgets = self.config.grid.evicted_cells == EvictedCells::Forget;
         if stats.insert.windows_dropped > 0 && forgets {
             // Rare (once per window and departure): note which windows have lost their grid.
             self.dropped.extend(
@@ -256,13 +303,6 @@ impl Mapper {
         self.store.fill(region, &mut dense);
         let mut replace = BitGrid::new(width, height);
         fill_rect(&mut replace, region, zone);
-        self.distrust_revisited(
-            &raster,
-            &clearance,
-            region,
-            [&dense, &skeleton],
-            &mut replace,
-        );
         overwrite(&mut dense, &skeleton, &replace);
         stats.graph_time = started.elapsed();
         Ok(LocalPatch {
@@ -304,102 +344,6 @@ impl Mapper {
         stats.zone = Some(patch.zone);
         stats.dirty = Some(patch.dirty);
         stats.region = Some(patch.region);
-    }
-
-    /// Clears from `replace` the cells of windows whose grid was dropped and is being mapped
-    /// again where the new grid has not yet seen enough around them (see `revisit`). Only cells
-    /// on the old or the new skeleton (`skeletons`) matter: elsewhere nothing is replaced anyway.
-    fn distrust_revisited(
-        &self,
-        raster: &LocalRaster,
-        clearance: &ClearanceMap,
-        region: CellRect,
-        skeletons: [&BitGrid; 2],
-        replace: &mut BitGrid,
-    ) {
-        let geometry = self.config.grid.geometry;
-        let n = geometry.window_cells() as i64;
-        let mut candidates = BitGrid::new(replace.width(), replace.height());
-        let mut any = false;
-        for key in self.store.window_keys_over(region) {
-            if self.dropped.contains(&key) {
-                let first = geometry.first_cell(key);
-                let last = CellIndex::new(first.x + n - 1, first.y + n - 1);
-                fill_rect(
-                    &mut candidates,
-                    region,
-                    CellRect {
-                        min: first,
-                        max: last,
-                    },
-                );
-                any = true;
-            }
-        }
-        if !any {
-            return;
-        }
-        for row in 0..candidates.height() {
-            let (old, new, zone) = (
-                skeletons[0].row_words(row),
-                skeletons[1].row_words(row),
-                replace.row_words(row),
-            );
-            for (w, word) in candidates.row_words_mut(row).iter_mut().enumerate() {
-                *word &= (old[w] | new[w]) & zone[w];
-            }
-        }
-        let slack_cells = self.config.revisit_distrust_m / geometry.cell_m();
-        self.keep_new_ground(
-            region,
-            skeletons[0],
-            skeletons[1],
-            slack_cells,
-            &mut candidates,
-        );
-        if candidates.count_ones() > 0 {
-            distrust(raster, clearance, slack_cells, &candidates, replace);
-        }
-    }
-
-    /// Drops from `candidates` the cells on the new skeleton only (`new`, not `old`) that lie
-    /// outside the free space the old skeleton stands for: the union of its cells' clearance
-    /// discs (a skeleton and its clearances give back the free space it was thinned from),
-    /// grown by `slack_cells`. There the old grid had seen no free space, so the old map has
-    /// nothing to keep and the new grid is the only evidence, as in a window never dropped:
-    /// distrusting it there would keep the rooms and corridors first seen on a revisit off the
-    /// map for good.
-    fn keep_new_ground(
-        &self,
-        region: CellRect,
-        old: &BitGrid,
-        new: &BitGrid,
-        slack_cells: f64,
-        candidates: &mut BitGrid,
-    ) {
-        let fresh: Vec<(usize, usize)> = candidates
-            .iter_ones()
-            .filter(|&(col, row)| new.get(col, row) && !old.get(col, row))
-            .collect();
-        if fresh.is_empty() {
-            return;
-        }
-        let cell_m = self.config.grid.geometry.cell_m();
-        let mut discs = DiscUnion::new(old.width(), old.height());
-        for (col, row) in old.iter_ones() {
-            let cell = CellIndex::new(region.min.x + col as i64, region.max.y - row as i64);
-            let radius = self
-                .store
-                .clearance_m(cell)
-                .map_or(f64::INFINITY, |c| c / cell_m)
-                + slack_cells;
-            discs.add(col, row, radius);
-        }
-        for (col, row) in fresh {
-            if !discs.contains(col, row) {
-                candidates.set(col, row, false);
-            }
-        }
     }
 
     /// The global graph on the raster bounding its skeleton, and each node's stable id.
@@ -494,6 +438,24 @@ fn overwrite(target: &mut BitGrid, source: &BitGrid, replace: &BitGrid) {
         let (from, mask) = (source.row_words(row), replace.row_words(row));
         for ((to, &f), &m) in target.row_words_mut(row).iter_mut().zip(from).zip(mask) {
             *to = (*to & !m) | (f & m);
+        }
+    }
+}
+
+/// Sets the cells of `rect` (clipped to `raster`) in `grid`, which covers `raster` in image order.
+fn fill_rect(grid: &mut BitGrid, raster: CellRect, rect: CellRect) {
+    let (x0, x1) = (rect.min.x.max(raster.min.x), rect.max.x.min(raster.max.x));
+    let (y0, y1) = (rect.min.y.max(raster.min.y), rect.max.y.min(raster.max.y));
+    if x0 > x1 || y0 > y1 {
+        return;
+    }
+    let (c0, c1) = ((x0 - raster.min.x) as usize, (x1 - raster.min.x) as usize);
+    for y in y0..=y1 {
+        let words = grid.row_words_mut((raster.max.y - y) as usize);
+        for (w, word) in words.iter_mut().enumerate().take(c1 / 64 + 1).skip(c0 / 64) {
+            let lo = (c0.max(64 * w) - 64 * w) as u32;
+            let hi = (c1.min(64 * w + 63) - 64 * w) as u32;
+            *word |= (u64::MAX >> (63 - hi)) & (u64::MAX << lo);
         }
     }
 }

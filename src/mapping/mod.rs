@@ -27,20 +27,19 @@
 //!    are stable wherever nothing changed.
 //!
 //! Storage survives the grid's eviction: a window's skeleton is a sorted list of 16-bit cell
-//! offsets with a one-byte clearance each (3 bytes a skeleton cell, where the grid takes 2 bytes
-//! every cell), and an edge is stored by its two end steps and the bounding box of its cells in
-//! each window it crosses (its cells are read back from the skeleton when needed). A window
-//! revisited after its grid was dropped and forgotten (the default, the paper's way) starts from
-//! unknown cells, seeded with the free space its stored skeleton stands for; there a scan rewrites
-//! the skeleton only where the new grid has seen all around (see `revisit`), so the old skeleton
-//! stands until the new one can replace it, and a corridor is neither cut nor laid twice. A
-//! window that kept its cells run-length coded (`evicted_cells: run_length`) reads and comes back
-//! as it was, so none of that applies.
+//! offsets with a one-byte clearance and a one-byte free radius each (4 bytes a skeleton cell,
+//! where the grid takes 2 bytes every cell), and an edge is stored by its two end steps and the
+//! bounding box of its cells in each window it crosses (its cells are read back from the skeleton
+//! when needed). As a window drops its grid (forgotten, the default, the paper's way), each of
+//! its skeleton cells gets its free radius: the distance to the nearest cell that was not free.
+//! When the robot comes back, the window starts from unknown cells seeded with the union of
+//! those open discs, free space the old grid had seen, so the scans of the revisit add to what
+//! was known instead of thinning a wedge of it, and a corridor is neither cut nor laid twice.
+//! A window that kept its cells run-length coded (`evicted_cells: run_length`) reads and comes
+//! back as it was, so none of that applies.
 //!
 //! Per-scan cost depends on the region (the laser's reach) and on the length of the chains that
-//! cross the zone's border (each is walked out to its nodes), not on the size of the map; in
-//! forgotten windows the revisit guard adds to it (on the 200 m floor's tour the last fifth,
-//! spent in such windows, costs about 1.5 times the first tenth).
+//! cross the zone's border (each is walked out to its nodes), not on the size of the map.
 
 mod batch;
 mod export;
@@ -49,7 +48,6 @@ mod global_graph;
 mod mapper;
 mod report;
 mod retrace;
-mod revisit;
 mod run;
 mod settings;
 mod skeleton_store;

@@ -24,10 +24,6 @@ pub struct MappingSettings {
     /// A node re-derived within this distance of a node of the same kind that the scan replaced
     /// takes over that node's id, metres (default: 0.15, one and a half cells).
     pub id_match_radius_m: f64,
-    /// In a window whose grid was dropped and is being mapped again, a scan rewrites the
-    /// skeleton of a cell only when the new free space's nearest frontier is farther than twice
-    /// the cell's clearance plus this, metres (default: 0.3).
-    pub revisit_distrust_m: f64,
 }
 
 impl Default for MappingSettings {
@@ -37,7 +33,6 @@ impl Default for MappingSettings {
             influence_m: 1.0,
             margin_m: 2.5,
             id_match_radius_m: 0.15,
-            revisit_distrust_m: 0.3,
         }
     }
 }
@@ -67,7 +62,6 @@ pub struct MappingConfig {
     pub influence_m: f64,
     pub margin_m: f64,
     pub id_match_radius_m: f64,
-    pub revisit_distrust_m: f64,
 }
 
 impl MappingConfig {
@@ -84,7 +78,6 @@ impl MappingConfig {
             influence_m: self.influence_m,
             margin_m: self.margin_m,
             id_match_radius_m: self.id_match_radius_m,
-            revisit_distrust_m: self.revisit_distrust_m,
         }
     }
 }
@@ -147,12 +140,6 @@ impl TryFrom<MappingSettings> for MappingConfig {
             s.id_match_radius_m >= 0.0,
             || "a length ≥ 0 metres".into(),
         )?;
-        check(
-            "revisit_distrust_m",
-            s.revisit_distrust_m,
-            (0.0..=most_m).contains(&s.revisit_distrust_m),
-            || format!("a length in [0, {most_m}] metres ({MAX_GROWTH_CELLS} cells)"),
-        )?;
         // The thinned square must lie in windows that still hold their cells: its corners are
         // √2 half-sides from the laser.
         let reach_m = std::f64::consts::SQRT_2 * (grid.max_range_m + s.influence_m + s.margin_m);
@@ -174,7 +161,6 @@ impl TryFrom<MappingSettings> for MappingConfig {
             influence_m: s.influence_m,
             margin_m: s.margin_m,
             id_match_radius_m: s.id_match_radius_m,
-            revisit_distrust_m: s.revisit_distrust_m,
         })
     }
 }

@@ -9,12 +9,16 @@ use super::fast_hash::FastMap;
 /// far, or no obstacle in reach".
 const CLEARANCE_SATURATED: u8 = u8::MAX;
 
+/// A skeleton cell's free radius before it was measured (its window has kept its grid).
+const FREE_RADIUS_UNMEASURED: u8 = u8::MAX;
+
 /// The largest window side the store packs: a cell's offset in its window fits 16 bits.
 pub const MAX_STORE_WINDOW_CELLS: u32 = 256;
 
 /// The skeleton of every window touched, sparse: a window's skeleton cells as sorted 16-bit
-/// offsets (row-major from its lower-left cell) and each one's clearance in half cells. Three
-/// bytes a skeleton cell, against two bytes a grid cell for the whole window.
+/// offsets (row-major from its lower-left cell), each one's clearance in half cells and, once
+/// its window has dropped its grid, its free radius (see [`free_radius_m`](Self::free_radius_m)).
+/// Four bytes a skeleton cell, against two bytes a grid cell for the whole window.
 #[derive(Clone, Debug)]
 pub(crate) struct SkeletonStore {
     geometry: WindowGeometry,
@@ -25,6 +29,14 @@ pub(crate) struct SkeletonStore {
 struct WindowSkeleton {
     offsets: Vec<u16>,
     clearance: Vec<u8>,
+    free_radius: Vec<u8>,
+}
+
+/// A distance in cells² as half cells in a byte, `saturated` where there is none.
+fn half_cells(distance_sq_cells: Option<u64>, saturated: u8) -> u8 {
+    distance_sq_cells.map_or(saturated, |d2| {
+        ((d2 as f64).sqrt() * 2.0).round().min(254.0) as u8
+    })
 }
 
 impl SkeletonStore {
@@ -68,6 +80,37 @@ impl SkeletonStore {
         } else {
             f64::from(half_cells) * 0.5 * self.geometry.cell_m()
         })
+    }
+
+    /// Distance from a skeleton cell to the nearest cell that was not free (occupied or
+    /// unknown) when its window dropped its grid, metres: the open disc of that radius was free
+    /// space. `None` off the skeleton or before the window dropped its grid.
+    pub fn free_radius_m(&self, cell: CellIndex) -> Option<f64> {
+        let (key, offset) = self.locate(cell);
+        let window = self.windows.get(&key)?;
+        let i = window.offsets.binary_search(&offset).ok()?;
+        let half_cells = *window.free_radius.get(i)?;
+        (half_cells != FREE_RADIUS_UNMEASURED)
+            .then(|| f64::from(half_cells) * 0.5 * self.geometry.cell_m())
+    }
+
+    /// Measures the free radius of every skeleton cell of window `key`: `free_sq_cells(cell)`
+    /// is the squared distance in cells to the nearest cell that is not free, `None` for none in
+    /// reach (stored as the largest radius).
+    pub fn measure_free_radii(
+        &mut self,
+        key: WindowKey,
+        free_sq_cells: impl Fn(CellIndex) -> Option<u64>,
+    ) {
+        let n = self.geometry.window_cells() as i64;
+        let first = self.geometry.first_cell(key);
+        let Some(window) = self.windows.get_mut(&key) else {
+            return;
+        };
+        for (radius, &o) in window.free_radius.iter_mut().zip(&window.offsets) {
+            let cell = CellIndex::new(first.x + i64::from(o) % n, first.y + i64::from(o) / n);
+            *radius = half_cells(free_sq_cells(cell), 254);
+        }
     }
 
     /// Windows whose square meets `rect`, in key order.
@@ -117,7 +160,9 @@ impl SkeletonStore {
             + self
                 .windows
                 .values()
-                .map(|w| 2 * w.offsets.capacity() + w.clearance.capacity())
+                .map(|w| {
+                    2 * w.offsets.capacity() + w.clearance.capacity() + w.free_radius.capacity()
+                })
                 .sum::<usize>()
     }
 
@@ -149,28 +194,27 @@ impl SkeletonStore {
                 zone.max.y.min(window_rect.max.y),
             );
             let part = CellRect { min: lo, max: hi };
-            let mut fresh: Vec<(u16, u8)> = Vec::new();
+            let mut fresh: Vec<(u16, u8, u8)> = Vec::new();
             for y in lo.y..=hi.y {
                 let row = (raster.max.y - y) as usize;
                 for x in lo.x..=hi.x {
                     let col = (x - raster.min.x) as usize;
                     if skeleton.get(col, row) && replace.get(col, row) {
-                        let half_cells = clearance_sq_cells(col, row)
-                            .map_or(CLEARANCE_SATURATED, |d2| {
-                                ((d2 as f64).sqrt() * 2.0).round().min(254.0) as u8
-                            });
+                        let clearance =
+                            half_cells(clearance_sq_cells(col, row), CLEARANCE_SATURATED);
                         let offset = ((y - first.y) * n + (x - first.x)) as u16;
-                        fresh.push((offset, half_cells));
+                        fresh.push((offset, clearance, FREE_RADIUS_UNMEASURED));
                     }
                 }
             }
             let window = self.windows.entry(key).or_default();
-            let mut merged: Vec<(u16, u8)> = window
+            let mut merged: Vec<(u16, u8, u8)> = window
                 .offsets
                 .iter()
                 .zip(&window.clearance)
-                .map(|(&o, &c)| (o, c))
-                .filter(|&(o, _)| {
+                .zip(&window.free_radius)
+                .map(|((&o, &c), &f)| (o, c, f))
+                .filter(|&(o, _, _)| {
                     let cell =
                         CellIndex::new(first.x + i64::from(o) % n, first.y + i64::from(o) / n);
                     let (col, row) = (
@@ -181,9 +225,10 @@ impl SkeletonStore {
                 })
                 .collect();
             merged.extend(fresh);
-            merged.sort_unstable_by_key(|&(o, _)| o);
-            window.offsets = merged.iter().map(|&(o, _)| o).collect();
-            window.clearance = merged.iter().map(|&(_, c)| c).collect();
+            merged.sort_unstable_by_key(|&(o, _, _)| o);
+            window.offsets = merged.iter().map(|&(o, _, _)| o).collect();
+            window.clearance = merged.iter().map(|&(_, c, _)| c).collect();
+            window.free_radius = merged.iter().map(|&(_, _, f)| f).collect();
             if window.offsets.is_empty() {
                 self.windows.remove(&key);
             }
