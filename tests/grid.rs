@@ -612,3 +612,42 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn windows_about_to_drop_are_named_and_forgotten_ones_revive_empty() {
+    let mut grid = grid_with(0.1, 100, |s| s.evict_far_windows = true);
+    let here = Pose2::new(0.05, 0.05, 0.0);
+    let away = Pose2::new(40.05, 0.05, 0.0);
+    grid.insert_scan(&here, &scan(0.0, 0.0, vec![2.0]));
+    let origin = WindowKey { x: 0, y: 0 };
+    // From 40 m away the origin's window is beyond the 20 m keep radius: it is named before
+    // the scan drops it, and only windows that hold cells are.
+    assert_eq!(grid.windows_to_evict(away.translation()), [origin]);
+    assert!(grid.windows_to_evict(here.translation()).is_empty());
+    assert!(
+        grid.insert_scan(&away, &scan(0.0, 0.0, vec![1.0]))
+            .windows_dropped
+            >= 1
+    );
+    assert!(!grid.window_info(origin).unwrap().has_grid);
+    assert!(grid
+        .windows_to_evict(away.translation())
+        .iter()
+        .all(|&k| k != origin));
+    // Reviving a rectangle gives the forgotten window a grid of unobserved cells, keeps its drop
+    // count, and creates no window that was never touched.
+    let rect = thinmap::grid::CellRect {
+        min: CellIndex::new(-150, -50),
+        max: CellIndex::new(50, 50),
+    };
+    assert_eq!(grid.revive_over(rect), 1);
+    let info = grid.window_info(origin).unwrap();
+    assert!(info.has_grid && info.drops == 1);
+    assert_eq!(grid.state(CellIndex::new(20, 0)), CellState::Unknown);
+    assert!(grid.window_info(WindowKey { x: -2, y: 0 }).is_none());
+    assert_eq!(
+        grid.revive_over(rect),
+        0,
+        "a window with cells is left alone"
+    );
+}

@@ -105,6 +105,26 @@ impl OccupancyGrid {
             .sum()
     }
 
+    /// Gives back a grid, every cell unobserved, to each window meeting `rect` that dropped
+    /// and forgot its cells; returns how many. (A window never touched stays untouched: there
+    /// is nothing to give back.)
+    pub fn revive_over(&mut self, rect: CellRect) -> usize {
+        let geometry = self.config.geometry;
+        let (lo, hi) = (geometry.window_of(rect.min), geometry.window_of(rect.max));
+        let mut revived = 0;
+        for y in lo.y..=hi.y {
+            for x in lo.x..=hi.x {
+                if let Some(window) = self.windows.get_mut(&WindowKey { x, y }) {
+                    if window.cells().is_none() && window.info(WindowKey { x, y }).drops > 0 {
+                        window.cells_mut(geometry.cells_per_window());
+                        revived += 1;
+                    }
+                }
+            }
+        }
+        revived
+    }
+
     /// Unpacks the run-length copies of the windows that meet `rect`, so that they can be
     /// written; returns how many it unpacked.
     pub fn restore_over(&mut self, rect: CellRect) -> usize {

@@ -155,12 +155,13 @@ impl Mapper {
             }
         }
         let distance = ClearanceMap::from_obstacles(&not_free, geometry.cell_m());
-        self.store.measure_free_radii(key, |cell| {
-            distance.distance_sq_cells(
-                (cell.x - reach.min.x) as usize,
-                (reach.max.y - cell.y) as usize,
-            )
-        });
+        self.store
+            .measure_free_radii(key, SEED_REACH_CELLS as u8, |cell| {
+                distance.distance_sq_cells(
+                    (cell.x - reach.min.x) as usize,
+                    (reach.max.y - cell.y) as usize,
+                )
+            });
     }
 
     /// Seeds the grid of every window mapped again since its grid was dropped with the free
@@ -197,7 +198,6 @@ impl Mapper {
     pub fn remembered_free(&self, key: WindowKey) -> Vec<bool> {
         let geometry = self.config.grid.geometry;
         let n = geometry.window_cells() as i64;
-        let cell_m = geometry.cell_m();
         let first = geometry.first_cell(key);
         let window = CellRect {
             min: first,
@@ -205,27 +205,33 @@ impl Mapper {
         };
         let mut free = vec![false; (n * n) as usize];
         for q in self.store.cells_in(grow(window, SEED_REACH_CELLS)) {
-            let Some(free_radius_m) = self.store.free_radius_m(q) else {
+            let Some(quarters) = self.store.free_radius_quarter_cells(q) else {
                 continue;
             };
-            // Cells strictly nearer than the nearest cell that was not free: half a cell inside
-            // the quantized radius.
-            let radius = (free_radius_m / cell_m - 0.5).min(SEED_REACH_CELLS as f64);
-            if radius < 0.0 {
-                continue;
-            }
-            let r = radius.floor() as i64;
-            let r2 = radius * radius;
+            // The cells strictly nearer than the (rounded down) distance to the nearest cell
+            // that was not free: 16 d² < (4 r)².
+            let quarters_sq = i64::from(quarters) * i64::from(quarters);
+            let r = i64::from(quarters) / 4 + 1;
             for y in (q.y - r).max(window.min.y)..=(q.y + r).min(window.max.y) {
                 for x in (q.x - r).max(window.min.x)..=(q.x + r).min(window.max.x) {
-                    let (dx, dy) = ((x - q.x) as f64, (y - q.y) as f64);
-                    if dx * dx + dy * dy <= r2 {
+                    let (dx, dy) = (x - q.x, y - q.y);
+                    if 16 * (dx * dx + dy * dy) < quarters_sq {
                         free[((y - first.y) * n + (x - first.x)) as usize] = true;
                     }
                 }
             }
         }
         free
+    }
+
+    /// The zone whose skeleton a scan that `touched` these cells replaces, and the region
+    /// thinned around it.
+    fn zone_and_region(&self, touched: CellRect) -> (CellRect, CellRect) {
+        let cell_m = self.config.grid.geometry.cell_m();
+        let influence_cells = (self.config.influence_m / cell_m).ceil() as i64;
+        let margin_cells = (self.config.margin_m / cell_m).ceil() as i64;
+        let zone = grow(touched, influence_cells);
+        (zone, grow(zone, margin_cells.max(DIRTY_RING_CELLS)))
     }
 
     fn update_topology(
@@ -254,6 +260,13 @@ impl Mapper {
             insert: self.grid.insert_scan(&world_from_robot, &frame.scan),
             ..ScanStats::default()
         };
+        if let (true, Some(touched)) = (forgets, stats.insert.touched) {
+            // Every window the scan's region reaches is thinned: one that forgot its cells and
+            // is not touched by the scan would read as unknown there, and the skeleton thinned
+            // beside it would not be the batch one. It gets a grid back, to be seeded below.
+            let (_, region) = self.zone_and_region(touched);
+            self.grid.revive_over(region);
+        }
         let memory = self.grid.memory();
         self.windows_with_grid_max = self.windows_with_grid_max.max(memory.windows_with_grid);
         self.grid_bytes_peak = self.grid_bytes_peak.max(memory.grid_bytes);
@@ -284,10 +297,7 @@ impl Mapper {
         stats: &mut ScanStats,
     ) -> Result<LocalPatch, GridError> {
         let cell_m = self.config.grid.geometry.cell_m();
-        let influence_cells = (self.config.influence_m / cell_m).ceil() as i64;
-        let margin_cells = (self.config.margin_m / cell_m).ceil() as i64;
-        let zone = grow(touched, influence_cells);
-        let region = grow(zone, margin_cells.max(DIRTY_RING_CELLS));
+        let (zone, region) = self.zone_and_region(touched);
         let dirty = grow(zone, DIRTY_RING_CELLS);
 
         let started = Instant::now();

@@ -29,6 +29,7 @@ pub(crate) struct SkeletonStore {
 struct WindowSkeleton {
     offsets: Vec<u16>,
     clearance: Vec<u8>,
+    /// In quarter cells, rounded down.
     free_radius: Vec<u8>,
 }
 
@@ -83,25 +84,26 @@ impl SkeletonStore {
     }
 
     /// Distance from a skeleton cell to the nearest cell that was not free (occupied or
-    /// unknown) when its window dropped its grid, metres: the open disc of that radius was free
-    /// space. `None` off the skeleton or before the window dropped its grid.
-    pub fn free_radius_m(&self, cell: CellIndex) -> Option<f64> {
+    /// unknown) when its window dropped its grid, in quarter cells rounded down: every cell
+    /// strictly nearer was free. `None` off the skeleton or before the window dropped its grid.
+    pub fn free_radius_quarter_cells(&self, cell: CellIndex) -> Option<u8> {
         let (key, offset) = self.locate(cell);
         let window = self.windows.get(&key)?;
         let i = window.offsets.binary_search(&offset).ok()?;
-        let half_cells = *window.free_radius.get(i)?;
-        (half_cells != FREE_RADIUS_UNMEASURED)
-            .then(|| f64::from(half_cells) * 0.5 * self.geometry.cell_m())
+        let quarters = *window.free_radius.get(i)?;
+        (quarters != FREE_RADIUS_UNMEASURED).then_some(quarters)
     }
 
     /// Measures the free radius of every skeleton cell of window `key`: `free_sq_cells(cell)`
     /// is the squared distance in cells to the nearest cell that is not free, `None` for none in
-    /// reach (stored as the largest radius).
+    /// reach; both are kept up to `most_cells` (at most 63).
     pub fn measure_free_radii(
         &mut self,
         key: WindowKey,
+        most_cells: u8,
         free_sq_cells: impl Fn(CellIndex) -> Option<u64>,
     ) {
+        let most = 4.0 * f64::from(most_cells.min(63));
         let n = self.geometry.window_cells() as i64;
         let first = self.geometry.first_cell(key);
         let Some(window) = self.windows.get_mut(&key) else {
@@ -109,7 +111,9 @@ impl SkeletonStore {
         };
         for (radius, &o) in window.free_radius.iter_mut().zip(&window.offsets) {
             let cell = CellIndex::new(first.x + i64::from(o) % n, first.y + i64::from(o) / n);
-            *radius = half_cells(free_sq_cells(cell), 254);
+            *radius = free_sq_cells(cell)
+                .map_or(most, |d2| (4.0 * (d2 as f64).sqrt()).floor().min(most))
+                as u8;
         }
     }
 
