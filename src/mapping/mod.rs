@@ -32,9 +32,10 @@
 //! bounding box of its cells in each window it crosses (its cells are read back from the skeleton
 //! when needed). As a window drops its grid (forgotten, the default, the paper's way), each of
 //! its skeleton cells gets its free radius: the distance to the nearest cell that was not free.
-//! When the robot comes back, the window starts from unknown cells seeded with the union of
-//! those open discs, free space the old grid had seen, so the scans of the revisit add to what
-//! was known instead of thinning a wedge of it, and a corridor is neither cut nor laid twice.
+//! When the robot comes back (the scan's thinned region reaches the window, touched or not), the
+//! window starts from unknown cells seeded with the union of those open discs, free space the old
+//! grid had seen, so the scans of the revisit add to what was known instead of thinning a wedge
+//! of it, and a corridor is neither cut nor laid twice.
 //! A window that kept its cells run-length coded (`evicted_cells: run_length`) reads and comes
 //! back as it was, so none of that applies.
 //!
