@@ -131,6 +131,16 @@ impl WindowGeometry {
         CellIndex::new(key.x * self.window_cells, key.y * self.window_cells)
     }
 
+    /// A window's cells.
+    pub fn cells_of(&self, key: WindowKey) -> CellRect {
+        let first = self.first_cell(key);
+        let last = self.window_cells - 1;
+        CellRect {
+            min: first,
+            max: CellIndex::new(first.x + last, first.y + last),
+        }
+    }
+
     /// Distance from a world point to the nearest point of a window's square, metres (0 inside).
     pub fn distance_to_window(&self, point_in_world: [f64; 2], key: WindowKey) -> f64 {
         let side_m = self.window_m();

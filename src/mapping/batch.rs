@@ -1,7 +1,7 @@
 //! The batch baseline: thinning a whole grid once, to compare the incremental map against.
 
 use crate::geom::RasterFrame;
-use crate::grid::{CellIndex, CellRect, LocalRaster, OccupancyGrid};
+use crate::grid::{CellRect, LocalRaster, OccupancyGrid};
 use crate::thinning::Thinner;
 use crate::topology::{extract_graph, ClearanceMap, Graph};
 
@@ -9,13 +9,12 @@ use crate::topology::{extract_graph, ClearanceMap, Graph};
 /// grid is empty.
 pub fn full_raster(grid: &OccupancyGrid) -> Option<LocalRaster> {
     let geometry = grid.geometry();
-    let n = geometry.window_cells() as i64;
     let mut bounds: Option<CellRect> = None;
     for info in grid.windows().into_iter().filter(|w| w.has_grid) {
-        let first = geometry.first_cell(info.key);
-        let rect = bounds.get_or_insert(CellRect::of_cell(first));
-        rect.include(first);
-        rect.include(CellIndex::new(first.x + n - 1, first.y + n - 1));
+        let window = geometry.cells_of(info.key);
+        let rect = bounds.get_or_insert(window);
+        rect.include(window.min);
+        rect.include(window.max);
     }
     // Windows are bounded by the world's extent limit, so the region fits MAX_RASTER_CELLS.
     grid.region(bounds?.min, bounds?.max).ok()

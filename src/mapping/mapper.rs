@@ -136,13 +136,7 @@ impl Mapper {
     /// (windows around it that hold no grid read as unknown, so the radius never overreaches).
     fn measure_free_radii(&mut self, key: WindowKey) {
         let geometry = self.config.grid.geometry;
-        let n = geometry.window_cells() as i64;
-        let first = geometry.first_cell(key);
-        let window = CellRect {
-            min: first,
-            max: CellIndex::new(first.x + n - 1, first.y + n - 1),
-        };
-        let reach = grow(window, SEED_REACH_CELLS);
+        let reach = grow(geometry.cells_of(key), SEED_REACH_CELLS);
         // A window and its reach are far below MAX_RASTER_CELLS (the settings bound windows).
         let Ok(raster) = self.grid.region(reach.min, reach.max) else {
             return;
@@ -198,11 +192,8 @@ impl Mapper {
     pub fn remembered_free(&self, key: WindowKey) -> Vec<bool> {
         let geometry = self.config.grid.geometry;
         let n = geometry.window_cells() as i64;
-        let first = geometry.first_cell(key);
-        let window = CellRect {
-            min: first,
-            max: CellIndex::new(first.x + n - 1, first.y + n - 1),
-        };
+        let window = geometry.cells_of(key);
+        let first = window.min;
         let mut free = vec![false; (n * n) as usize];
         for q in self.store.cells_in(grow(window, SEED_REACH_CELLS)) {
             let Some(quarters) = self.store.free_radius_quarter_cells(q) else {
@@ -388,14 +379,12 @@ impl Mapper {
     /// the comparison with the incremental map, run with eviction off).
     pub fn batch_graph(&self) -> Result<Graph, GridError> {
         let geometry = self.grid.geometry();
-        let n = geometry.window_cells() as i64;
         let mut bounds: Option<CellRect> = None;
         for info in self.grid.windows().into_iter().filter(|w| w.has_grid) {
-            let first = geometry.first_cell(info.key);
-            let last = CellIndex::new(first.x + n - 1, first.y + n - 1);
-            let rect = bounds.get_or_insert(CellRect::of_cell(first));
-            rect.include(first);
-            rect.include(last);
+            let window = geometry.cells_of(info.key);
+            let rect = bounds.get_or_insert(window);
+            rect.include(window.min);
+            rect.include(window.max);
         }
         let Some(bounds) = bounds else {
             return Ok(export(&GlobalGraph::new(*geometry), &SkeletonStore::new(*geometry)).0);

@@ -184,11 +184,8 @@ impl SkeletonStore {
     ) {
         let n = self.geometry.window_cells() as i64;
         for key in self.window_keys_over(zone) {
-            let first = self.geometry.first_cell(key);
-            let window_rect = CellRect {
-                min: first,
-                max: CellIndex::new(first.x + n - 1, first.y + n - 1),
-            };
+            let window_rect = self.geometry.cells_of(key);
+            let first = window_rect.min;
             let lo = CellIndex::new(
                 zone.min.x.max(window_rect.min.x),
                 zone.min.y.max(window_rect.min.y),
