@@ -711,6 +711,15 @@ fn landmarks_weigh_each_sighting_by_its_spread() {
     assert_eq!(l.observations, 2);
     assert!((l.x_m - expected).abs() < 1e-12, "{} vs {expected}", l.x_m);
     assert!((l.x_m - 2.0).abs() < 0.01, "the tight sighting dominates");
+    // Weighted sample covariance: n / (n − 1) · Σ w (x − mean)² / Σ w, on x only.
+    let scatter = w_near * (2.01 - expected).powi(2) + w_far * (1.93 - expected).powi(2);
+    let var = 2.0 * scatter / (w_near + w_far);
+    assert!(
+        (l.covariance_m2[0][0] - var).abs() < 1e-12,
+        "{:?}",
+        l.covariance_m2
+    );
+    assert!(l.covariance_m2[1][1].abs() < 1e-15 && l.covariance_m2[0][1].abs() < 1e-15);
     // Order does not matter, and equal spreads give the plain mean.
     let mut reversed = LandmarkStore::new(params);
     reversed.observe(&sighting(1.93, 0.1));
@@ -721,8 +730,15 @@ fn landmarks_weigh_each_sighting_by_its_spread() {
     equal.observe(&sighting(1.93, 0.05));
     assert!((equal.all()[0].x_m - 1.97).abs() < 1e-12);
 
-    let settings: LandmarkSettings = ron::from_str("(position_noise_m: 0)").unwrap();
-    assert!(LandmarkParams::try_from(settings).is_err());
+    for bad in ["0", "1e-200", "-0.01"] {
+        let text = format!("(position_noise_m: {bad})");
+        let settings: LandmarkSettings = ron::from_str(&text).unwrap();
+        assert!(LandmarkParams::try_from(settings).is_err(), "{bad}");
+    }
+    // A sighting with no finite spread is ignored, like one with no finite place.
+    let mut ignored = LandmarkStore::new(params);
+    assert_eq!(ignored.observe(&sighting(2.0, f64::NAN)), None);
+    assert!(ignored.all().is_empty());
 }
 
 fn node(id: u32, x: f64, y: f64) -> NodeJson {

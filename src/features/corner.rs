@@ -158,8 +158,9 @@ mod tests {
             corner_point: CornerPoint::Intersection,
             ..params
         };
-        let c = find_corners(&room, [0.0, 0.0], &exact);
-        assert!(distance(c[0].point_m(), [2.0, 2.0]) < 1e-12 && c[0].spread_m == 0.0);
+        let at_vertex = find_corners(&room, [0.0, 0.0], &exact);
+        assert!(distance(at_vertex[0].point_m(), [2.0, 2.0]) < 1e-12);
+        assert_eq!(at_vertex[0].spread_m, 0.0);
         assert!((wrap_angle(c[0].alpha_rad + 3.0 * FRAC_PI_4)).abs() < 1e-12);
         // A box's corner at (2, 2): faces y = 2 then x = 2, scanned CCW.
         let pillar = [line([3.0, 2.0], [2.0, 2.0]), line([2.0, 2.0], [2.0, 3.0])];

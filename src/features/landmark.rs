@@ -22,8 +22,8 @@ pub struct LandmarkSettings {
     /// The scatter of a corner point that its samples do not explain (range noise, the fit),
     /// metres: an observation weighs 1 / (this² + spread²), where the spread is how far its point
     /// may lie from the vertex for want of samples (see `Corner::spread_m`), so corners seen
-    /// with a tight gap count more than corners seen from afar; positive (default: 0.01, about
-    /// the LMS200's range noise).
+    /// with a tight gap count more than corners seen from afar; at least 1e-6 (default: 0.01,
+    /// about the LMS200's range noise).
     pub position_noise_m: f64,
 }
 
@@ -94,7 +94,7 @@ impl TryFrom<LandmarkSettings> for LandmarkParams {
             )?
             .to_radians(),
             confirm_observations: s.confirm_observations,
-            position_noise_m: real("position_noise_m", noise, "> 0", noise > 0.0)?,
+            position_noise_m: real("position_noise_m", noise, ">= 1e-6", noise >= 1e-6)?,
         })
     }
 }
@@ -121,14 +121,10 @@ pub struct Landmark {
     scatter_m2: [f64; 3],
 }
 
-/// An observation's weight: the inverse of its expected squared distance from the vertex.
+/// An observation's weight: the inverse of its expected squared distance from the vertex
+/// (`noise_m` is at least a micron and the spread finite, so it is finite and positive).
 fn weight(corner: &Corner, noise_m: f64) -> f64 {
-    let spread = if corner.spread_m.is_finite() {
-        corner.spread_m
-    } else {
-        0.0
-    };
-    1.0 / (noise_m * noise_m + spread * spread)
+    1.0 / (noise_m * noise_m + corner.spread_m * corner.spread_m)
 }
 
 impl Landmark {
@@ -213,7 +209,8 @@ impl LandmarkStore {
     /// Fuses `corner` (world frame) into the nearest landmark of its kind within both gates, or
     /// starts a new one. Returns the landmark's id. Corners that are not finite are ignored.
     pub fn observe(&mut self, corner: &Corner) -> Option<u32> {
-        if !(corner.x_m.is_finite() && corner.y_m.is_finite() && corner.alpha_rad.is_finite()) {
+        let finite = [corner.x_m, corner.y_m, corner.alpha_rad, corner.spread_m];
+        if !finite.iter().all(|v| v.is_finite()) {
             return None;
         }
         let nearest = self

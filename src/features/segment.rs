@@ -30,7 +30,7 @@ const MAX_WINDOW: usize = 63;
 /// off its line by up to a beam spacing, and on a short line it tilts the fit: on clean ray-cast
 /// rooms, corners 2 cm and 2° off. So where eq. (3) ends a segment, its last point moves to the
 /// next segment when it lies closer to that segment's line than to the line of the rest of its
-/// own (see [`reassign_corner_points`]). Eq. (3) lets at most one point past a corner (the second
+/// own (see `reassign_corner_points`). Eq. (3) lets at most one point past a corner (the second
 /// one's slope is across the corner), so one look back is enough.
 pub fn segment_by_slope(points: &ScanPoints, params: &FeatureParams) -> Vec<Range<usize>> {
     let mut segments = slope_runs(points, params);

@@ -53,6 +53,9 @@ impl GlobalNode {
     /// Clearance at its cell nearest [`position_m`](Self::position_m), metres (infinite with no
     /// obstacle in reach, NaN off the skeleton).
     pub(crate) fn clearance_m(&self, geometry: &WindowGeometry, store: &SkeletonStore) -> f64 {
+        if self.cells.is_empty() {
+            return f64::NAN;
+        }
         let (_, nearest) = Self::place(&self.cells, geometry);
         store.clearance_m(nearest).unwrap_or(f64::NAN)
     }
@@ -125,7 +128,7 @@ impl EdgeBox {
 
 /// An edge of the global map, stored by its two ends: the node cell it leaves and the cell it
 /// steps to, at either end. Its cells are the skeleton chain between, read back from the
-/// skeleton when needed, so an edge costs the same whatever its length.
+/// skeleton when needed, so an edge costs one box per window it crosses, not a cell per cell.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct GlobalEdge {
     pub from: u32,
@@ -227,6 +230,10 @@ impl GlobalGraph {
             let (key, offset) = self.locate(cell);
             let cells = &mut self.index.entry(key).or_default().node_cells;
             let at = cells.partition_point(|&(o, _)| o < offset);
+            debug_assert!(
+                cells.get(at).is_none_or(|&(o, _)| o != offset),
+                "a cell belongs to one node"
+            );
             cells.insert(at, (offset, node.id));
         }
         self.nodes.insert(node.id, node);
@@ -239,7 +246,7 @@ impl GlobalGraph {
         for &cell in node.cells.iter() {
             let (key, offset) = self.locate(cell);
             if let Some(index) = self.index.get_mut(&key) {
-                if let Ok(i) = index.node_cells.binary_search_by_key(&offset, |&(o, _)| o) {
+                if let Some(i) = index.node_cells.iter().position(|&e| e == (offset, id)) {
                     index.node_cells.remove(i);
                 }
                 if index.edges.is_empty() && index.node_cells.is_empty() {
@@ -418,5 +425,37 @@ mod tests {
         graph.remove_node(7);
         assert_eq!(graph.node_at(c(100, 5)), None);
         assert_eq!(graph.node_at(c(-40, 5)), Some(3));
+    }
+
+    #[test]
+    fn the_largest_windows_pack_their_last_cells() {
+        // 256-cell windows: cell (-1, -1) is the last of window (-1, -1), offset 65535, box 255.
+        let geometry = WindowGeometry::new(0.1, 256);
+        let mut graph = GlobalGraph::new(geometry);
+        let c = |x, y| CellIndex::new(x, y);
+        graph.insert_node(node(1, &[(-1, -1)]));
+        graph.insert_node(node(2, &[(1, 1)]));
+        let id = graph.insert_edge(1, 2, &[c(-1, -1), c(0, 0), c(1, 1)]);
+        assert_eq!(graph.node_at(c(-1, -1)), Some(1));
+        assert_eq!(graph.node_at(c(255, 255)), None);
+        assert_eq!(graph.start_of(&graph.edges[&id]), (c(-1, -1), c(0, 0)));
+        let boxes: Vec<CellRect> = graph.edges[&id]
+            .windows
+            .iter()
+            .map(|b| b.rect(&geometry))
+            .collect();
+        assert_eq!(
+            boxes,
+            [
+                CellRect {
+                    min: c(-1, -1),
+                    max: c(-1, -1)
+                },
+                CellRect {
+                    min: c(0, 0),
+                    max: c(1, 1)
+                },
+            ]
+        );
     }
 }

@@ -31,8 +31,8 @@ fn grow(rect: CellRect, cells: i64) -> CellRect {
 /// unchanged by the patch (links read 3 × 3 neighbourhoods), one cell of slack beyond that.
 const DIRTY_RING_CELLS: i64 = 3;
 
-/// The largest clearance disc a revisited window's grid is seeded with, cells: skeleton cells
-/// this far outside the window reach into it.
+/// How far around a dropped window free radii are measured, and the skeleton cells whose discs
+/// seed it when it comes back lie, cells.
 const SEED_REACH_CELLS: i64 = 40;
 
 /// What one scan did, and how long each stage took (the only non-deterministic part).
@@ -94,8 +94,14 @@ pub struct Mapper {
 }
 
 impl Mapper {
+    /// `config` comes from [`MappingConfig::try_from`], which bounds what the store packs.
     pub fn new(config: MappingConfig) -> Self {
         let geometry = config.grid.geometry;
+        assert!(
+            geometry.window_cells() <= super::MAX_STORE_WINDOW_CELLS as usize,
+            "windows of at most {} cells (MappingConfig::try_from checks it)",
+            super::MAX_STORE_WINDOW_CELLS
+        );
         Self {
             grid: OccupancyGrid::new(config.grid.clone()),
             store: SkeletonStore::new(geometry),
@@ -187,8 +193,8 @@ impl Mapper {
 
     /// The free space of window `key` that the stored skeleton vouches for, what a revisit of it
     /// is seeded with (one flag per cell, row-major from its lower-left cell): the union of the
-    /// open free-radius discs of the skeleton cells within 40 cells whose windows have dropped
-    /// their grid. Empty (all false) before any has.
+    /// open free-radius discs of the skeleton cells within 40 cells (`SEED_REACH_CELLS`) whose windows
+    /// have dropped their grid. Empty (all false) before any has.
     pub fn remembered_free(&self, key: WindowKey) -> Vec<bool> {
         let geometry = self.config.grid.geometry;
         let n = geometry.window_cells() as i64;

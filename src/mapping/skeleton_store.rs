@@ -17,7 +17,8 @@ pub const MAX_STORE_WINDOW_CELLS: u32 = 256;
 
 /// The skeleton of every window touched, sparse: a window's skeleton cells as sorted 16-bit
 /// offsets (row-major from its lower-left cell), each one's clearance in half cells and, once
-/// its window has dropped its grid, its free radius (see [`free_radius_m`](Self::free_radius_m)).
+/// its window has dropped its grid, its free radius (see
+/// [`free_radius_quarter_cells`](Self::free_radius_quarter_cells)).
 /// Four bytes a skeleton cell, against two bytes a grid cell for the whole window.
 #[derive(Clone, Debug)]
 pub(crate) struct SkeletonStore {
@@ -155,8 +156,8 @@ impl SkeletonStore {
         self.windows.values().map(|w| w.offsets.len()).sum()
     }
 
-    /// Bytes of skeleton as allocated: the hash map's buckets (key, two vectors and a control
-    /// byte each) and the offsets' and clearances' capacity.
+    /// Bytes of skeleton as allocated: the hash map's buckets (key, three vectors and a control
+    /// byte each) and the offsets', clearances' and free radii's capacity.
     pub fn bytes(&self) -> usize {
         let per_bucket =
             std::mem::size_of::<WindowKey>() + std::mem::size_of::<WindowSkeleton>() + 1;

@@ -98,7 +98,7 @@ pub struct IndentResult {
     pub case: IndentCase,
     /// `thinning`, `pruned` or `gvg`.
     pub graph: &'static str,
-    /// Junctions within [`NEAR_INDENT_M`] of the indent's sides.
+    /// Junctions within `NEAR_INDENT_M` of the indent's sides.
     pub meet_points: usize,
 }
 
