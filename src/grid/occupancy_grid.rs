@@ -109,36 +109,40 @@ impl OccupancyGrid {
     /// and forgot its cells; returns how many. (A window never touched stays untouched: there
     /// is nothing to give back.)
     pub fn revive_over(&mut self, rect: CellRect) -> usize {
-        let geometry = self.config.geometry;
-        let (lo, hi) = (geometry.window_of(rect.min), geometry.window_of(rect.max));
-        let mut revived = 0;
-        for y in lo.y..=hi.y {
-            for x in lo.x..=hi.x {
-                if let Some(window) = self.windows.get_mut(&WindowKey { x, y }) {
-                    if window.cells().is_none() && window.info(WindowKey { x, y }).drops > 0 {
-                        window.cells_mut(geometry.cells_per_window());
-                        revived += 1;
-                    }
-                }
+        let cells_per_window = self.config.geometry.cells_per_window();
+        self.count_over(rect, |key, window| {
+            let forgot = window.cells().is_none() && window.info(key).drops > 0;
+            if forgot {
+                window.cells_mut(cells_per_window);
             }
-        }
-        revived
+            forgot
+        })
     }
 
     /// Unpacks the run-length copies of the windows that meet `rect`, so that they can be
     /// written; returns how many it unpacked.
     pub fn restore_over(&mut self, rect: CellRect) -> usize {
+        self.count_over(rect, |_, window| window.restore())
+    }
+
+    /// Calls `f` on every existing window meeting `rect`; how many times it returned true.
+    fn count_over(
+        &mut self,
+        rect: CellRect,
+        mut f: impl FnMut(WindowKey, &mut Window) -> bool,
+    ) -> usize {
         let geometry = self.config.geometry;
         let (lo, hi) = (geometry.window_of(rect.min), geometry.window_of(rect.max));
-        let mut restored = 0;
+        let mut count = 0;
         for y in lo.y..=hi.y {
             for x in lo.x..=hi.x {
-                if let Some(window) = self.windows.get_mut(&WindowKey { x, y }) {
-                    restored += usize::from(window.restore());
+                let key = WindowKey { x, y };
+                if let Some(window) = self.windows.get_mut(&key) {
+                    count += usize::from(f(key, window));
                 }
             }
         }
-        restored
+        count
     }
 
     /// What is known of one window, `None` if it was never touched.

@@ -378,6 +378,16 @@ mod tests {
         }
     }
 
+    /// An edge's per-window boxes as cell rectangles.
+    fn boxes_of(graph: &GlobalGraph, id: u32) -> Vec<CellRect> {
+        let geometry = graph.geometry;
+        graph.edges[&id]
+            .windows
+            .iter()
+            .map(|b| b.rect(&geometry))
+            .collect()
+    }
+
     #[test]
     fn edges_find_their_halves_and_node_cells_their_nodes_across_a_seam() {
         let geometry = WindowGeometry::new(0.1, 100);
@@ -398,11 +408,7 @@ mod tests {
         assert_eq!(graph.edge_at_half(7, c(100, 5), c(99, 5)), None);
         assert_eq!(graph.edge_at_half(7, c(99, 5), c(98, 4)), None);
         // Its cells' boxes, one per window: x in [-40, -1] and [0, 99], y = 5.
-        let boxes: Vec<CellRect> = graph.edges[&id]
-            .windows
-            .iter()
-            .map(|b| b.rect(&geometry))
-            .collect();
+        let boxes = boxes_of(&graph, id);
         assert_eq!(
             boxes,
             [
@@ -439,11 +445,7 @@ mod tests {
         assert_eq!(graph.node_at(c(-1, -1)), Some(1));
         assert_eq!(graph.node_at(c(255, 255)), None);
         assert_eq!(graph.start_of(&graph.edges[&id]), (c(-1, -1), c(0, 0)));
-        let boxes: Vec<CellRect> = graph.edges[&id]
-            .windows
-            .iter()
-            .map(|b| b.rect(&geometry))
-            .collect();
+        let boxes = boxes_of(&graph, id);
         assert_eq!(
             boxes,
             [

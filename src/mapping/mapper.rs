@@ -68,7 +68,6 @@ pub struct LocalPatch {
     dirty: CellRect,
     skeleton: BitGrid,
     dense: BitGrid,
-    replace: BitGrid,
     clearance: ClearanceMap,
 }
 
@@ -308,9 +307,9 @@ impl Mapper {
         let (width, height) = (skeleton.width(), skeleton.height());
         let mut dense = BitGrid::new(width, height);
         self.store.fill(region, &mut dense);
-        let mut replace = BitGrid::new(width, height);
-        fill_rect(&mut replace, region, zone);
-        overwrite(&mut dense, &skeleton, &replace);
+        let mut in_zone = BitGrid::new(width, height);
+        fill_rect(&mut in_zone, region, zone);
+        overwrite(&mut dense, &skeleton, &in_zone);
         stats.graph_time = started.elapsed();
         Ok(LocalPatch {
             zone,
@@ -318,7 +317,6 @@ impl Mapper {
             dirty,
             skeleton,
             dense,
-            replace,
             clearance,
         })
     }
@@ -328,13 +326,10 @@ impl Mapper {
     pub fn merge_patch(&mut self, patch: &LocalPatch, stats: &mut ScanStats) {
         let started = Instant::now();
         let clearance = &patch.clearance;
-        self.store.replace_zone(
-            patch.zone,
-            patch.region,
-            &patch.skeleton,
-            &patch.replace,
-            |c, r| clearance.distance_sq_cells(c, r),
-        );
+        self.store
+            .replace_zone(patch.zone, patch.region, &patch.skeleton, |c, r| {
+                clearance.distance_sq_cells(c, r)
+            });
         let view = SkeletonView {
             dense: &patch.dense,
             rect: patch.region,

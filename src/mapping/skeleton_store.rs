@@ -171,16 +171,14 @@ impl SkeletonStore {
                 .sum::<usize>()
     }
 
-    /// Replaces the skeleton at the cells of `zone` set in `replace` by the set cells of
-    /// `skeleton` there. Both grids cover `raster` (image order: row 0 is `raster.max.y`),
-    /// which must contain `zone`; `clearance_sq_cells(col, row)` gives each new cell's squared
-    /// clearance in cells².
+    /// Replaces the skeleton in `zone` by the set cells of `skeleton` there. `skeleton` covers
+    /// `raster` (image order: row 0 is `raster.max.y`), which must contain `zone`;
+    /// `clearance_sq_cells(col, row)` gives each new cell's squared clearance in cells².
     pub fn replace_zone(
         &mut self,
         zone: CellRect,
         raster: CellRect,
         skeleton: &BitGrid,
-        replace: &BitGrid,
         clearance_sq_cells: impl Fn(usize, usize) -> Option<u64>,
     ) {
         let n = self.geometry.window_cells() as i64;
@@ -201,7 +199,7 @@ impl SkeletonStore {
                 let row = (raster.max.y - y) as usize;
                 for x in lo.x..=hi.x {
                     let col = (x - raster.min.x) as usize;
-                    if skeleton.get(col, row) && replace.get(col, row) {
+                    if skeleton.get(col, row) {
                         let clearance =
                             half_cells(clearance_sq_cells(col, row), CLEARANCE_SATURATED);
                         let offset = ((y - first.y) * n + (x - first.x)) as u16;
@@ -219,11 +217,7 @@ impl SkeletonStore {
                 .filter(|&(o, _, _)| {
                     let cell =
                         CellIndex::new(first.x + i64::from(o) % n, first.y + i64::from(o) / n);
-                    let (col, row) = (
-                        (cell.x - raster.min.x) as usize,
-                        (raster.max.y - cell.y) as usize,
-                    );
-                    !(part.contains(cell) && replace.get(col, row))
+                    !part.contains(cell)
                 })
                 .collect();
             merged.extend(fresh);
