@@ -396,6 +396,52 @@ fn eviction_bounds_memory_on_a_long_drive() {
 }
 
 #[test]
+fn evicted_cells_kept_as_states_read_block_and_come_back_as_their_states() {
+    // The scans of the test below, the cells kept as states: the wall reads occupied while its
+    // window has no grid, stops the dropout, and every cell comes back in the state it had, at
+    // its state's clamp.
+    let kept = |s: &mut GridSettings| {
+        s.evict_far_windows = true;
+        s.evicted_cells = thinmap::grid::EvictedCells::States;
+    };
+    let mut grid = grid_with(0.1, 100, kept);
+    let mut reference = grid_with(0.1, 100, |_| {});
+    let here = Pose2::new(0.05, 0.05, 0.0);
+    let away = Pose2::new(40.05, 0.05, 0.0);
+    let scans = [
+        (here, scan(0.0, 0.0, vec![2.0])),
+        (away, scan(0.0, 0.0, vec![1.0])),
+        (here, scan(0.0, 0.0, vec![f64::INFINITY])),
+    ];
+    let model = GridConfig::try_from(GridSettings::default()).unwrap().model;
+    let (min, max) = (model.min, model.max);
+    for (k, (pose, laser)) in scans.iter().enumerate() {
+        let dropped = grid.insert_scan(pose, laser).windows_dropped;
+        if k == 1 {
+            assert!(dropped >= 1, "the origin's window drops its cells");
+            assert!(!grid.window_info(WindowKey { x: 0, y: 0 }).unwrap().has_grid);
+            for x in -5..40 {
+                let cell = CellIndex::new(x, 0);
+                let expected = match reference.state(cell) {
+                    CellState::Free => min,
+                    CellState::Occupied => max,
+                    CellState::Unknown => UNOBSERVED,
+                };
+                assert_eq!(grid.log_odds(cell), expected, "cell {x}");
+            }
+            assert_eq!(grid.state(CellIndex::new(20, 0)), CellState::Occupied);
+            assert!(grid.memory().evicted_bytes > 0);
+        }
+        reference.insert_scan(pose, laser);
+    }
+    assert_eq!(grid.state(CellIndex::new(30, 0)), CellState::Unknown);
+    for x in -5..40 {
+        let cell = CellIndex::new(x, 0);
+        assert_eq!(grid.state(cell), reference.state(cell), "cell {x}");
+    }
+}
+
+#[test]
 fn evicted_cells_kept_as_runs_read_and_block_as_if_never_dropped() {
     // A wall seen from the origin, then the robot drives 40 m away (the origin's windows drop
     // their cells) and jumps back: its first scan there is a dropout along the same beam.

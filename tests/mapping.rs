@@ -539,6 +539,45 @@ fn evicted_windows_kept_run_length_coded_map_exactly_as_without_eviction() {
 }
 
 #[test]
+fn evicted_windows_kept_as_states_map_the_loop_as_without_eviction() {
+    // The loop driven twice again, the cells kept only as states: each comes back at its
+    // state's clamp, so the graph is the no-eviction one in shape, scan by scan, and within a
+    // cell of it in place, from a copy a fraction of the run-length one's size.
+    let (world, mut poses) = big_loop();
+    poses.extend(poses.clone());
+    let mut states = config(true);
+    states.grid.evicted_cells = thinmap::grid::EvictedCells::States;
+    let mut runs = config(true);
+    runs.grid.evicted_cells = thinmap::grid::EvictedCells::RunLength;
+    let mut reference = thinmap::mapping::Mapper::new(config(false));
+    let mut mapper = thinmap::mapping::Mapper::new(states);
+    let mut run_length = thinmap::mapping::Mapper::new(runs);
+    for (i, &pose) in poses.iter().enumerate() {
+        let frame = world::frame(&world, pose, i as f64);
+        reference.process(&frame, pose);
+        mapper.process(&frame, pose);
+        run_length.process(&frame, pose);
+        if i % 100 == 0 || i + 1 == poses.len() {
+            let (graph, expected) = (mapper.graph(), reference.graph());
+            let comparison = IncrementalVsBatch::compare(&graph, &expected);
+            assert_eq!(
+                GraphSummary::of(&graph),
+                GraphSummary::of(&expected),
+                "scan {i}"
+            );
+            assert!(comparison.hausdorff_m <= 0.15, "scan {i}: {comparison:?}");
+        }
+    }
+    let (memory, runs) = (mapper.memory(), run_length.memory());
+    eprintln!("{memory:?} {runs:?}");
+    assert!(memory.windows_with_grid_max < memory.windows_total);
+    assert!(
+        memory.evicted_bytes_peak > 0 && memory.evicted_bytes_peak * 2 < runs.evicted_bytes_peak,
+        "{memory:?} {runs:?}"
+    );
+}
+
+#[test]
 fn the_simulated_office_tour_maps_like_batch_from_truth_and_keeps_the_laws_from_odometry() {
     let path = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/office.ron"));
     let scenario = thinmap::scenario::Scenario::load(path).unwrap();

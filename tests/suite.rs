@@ -36,6 +36,10 @@ const EXPECTED: &[(&str, usize, &[&str])] = &[
     // The same tour with evicted cells kept run-length coded (an optional stage): the graph of
     // a run without eviction, so it matches batch; the topology is still over 0.05 of the grid.
     ("large_floor_run_length", 3, &["topology_to_grid_ratio"]),
+    // The same tour with each evicted cell kept only as its state (an optional stage): it comes
+    // back at its state's clamp, and that is enough to match batch; the topology is still over
+    // 0.05 of the grid.
+    ("large_floor_states", 3, &["topology_to_grid_ratio"]),
     ("noisy", 7, &[]),
     ("occlusion", 10, &[]),
     // The paper claims no boundary edges and no weak meet points: office has 4 and 3 (occlusion

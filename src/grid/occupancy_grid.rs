@@ -2,7 +2,7 @@ use std::collections::HashMap;
 
 use crate::geom::CellState;
 
-use super::window::Window;
+use super::window::{Keep, Window};
 use super::{
     CellIndex, CellRect, EvictedCells, GridConfig, ScanScratch, WindowGeometry, WindowInfo,
     WindowKey, UNOBSERVED,
@@ -96,7 +96,11 @@ impl OccupancyGrid {
     /// (distance to the nearest point of the window); returns how many windows dropped them.
     pub fn evict_far_from(&mut self, point_in_world: [f64; 2], keep_radius_m: f64) -> usize {
         let geometry = self.config.geometry;
-        let keep = self.config.evicted_cells == EvictedCells::RunLength;
+        let keep = match self.config.evicted_cells {
+            EvictedCells::Forget => Keep::Nothing,
+            EvictedCells::RunLength => Keep::Values,
+            EvictedCells::States => Keep::States(self.config.model),
+        };
         // Counting only: the order of this walk reaches no output.
         self.windows
             .iter_mut()

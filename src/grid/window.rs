@@ -1,4 +1,6 @@
-use super::{WindowKey, UNOBSERVED};
+use crate::geom::CellState;
+
+use super::{LogOddsModel, WindowKey, UNOBSERVED};
 
 /// One window of the grid: its cells while it has them, and what is remembered once they are
 /// dropped.
@@ -6,16 +8,26 @@ use super::{WindowKey, UNOBSERVED};
 /// A window whose cells were dropped stays in the hash as "visited, grid dropped". When a scan
 /// touches it again its cells come back empty (every cell unobserved) and fill up from new scans
 /// only: the old evidence is gone, and the caller's global topology, which outlives the grid, is
-/// what keeps the map consistent there. Unless it kept them run-length coded
-/// ([`EvictedCells::RunLength`](super::EvictedCells)): then they come back as they were.
+/// what keeps the map consistent there. Unless it kept them ([`EvictedCells`](super::EvictedCells)):
+/// run-length coded, they come back as they were; as states, each at its state's level.
 #[derive(Clone, Debug)]
 pub(crate) struct Window {
     /// Log-odds cells row-major from the window's lower-left cell; `None` once dropped.
     cells: Option<Box<[i16]>>,
-    /// The dropped cells as runs of equal values, when the grid keeps them.
-    packed: Option<Box<[Run]>>,
+    /// What the dropped cells left, when the grid keeps anything.
+    packed: Option<Packed>,
     /// How many times this window's cells were dropped.
     drops: u32,
+}
+
+/// A dropped window's cells, run-length coded.
+#[derive(Clone, Debug, PartialEq, Eq)]
+enum Packed {
+    /// The log-odds themselves.
+    Values(Box<[Run]>),
+    /// Each cell as one of three levels, a byte a run: the top two bits index `levels`, the
+    /// low six hold the run's length − 1 (a room's row of free cells is one or two bytes).
+    Levels { levels: [i16; 3], runs: Box<[u8]> },
 }
 
 /// `count` consecutive cells of log-odds `value`: four bytes, where a window's cells are mostly
@@ -25,6 +37,9 @@ struct Run {
     value: i16,
     count: u16,
 }
+
+/// The longest run a level byte holds.
+const LEVEL_RUN_MAX: usize = 64;
 
 fn pack(cells: &[i16]) -> Box<[Run]> {
     let mut runs: Vec<Run> = Vec::new();
@@ -37,10 +52,68 @@ fn pack(cells: &[i16]) -> Box<[Run]> {
     runs.into_boxed_slice()
 }
 
-fn unpack(runs: &[Run]) -> Box<[i16]> {
-    runs.iter()
-        .flat_map(|run| std::iter::repeat_n(run.value, usize::from(run.count)))
-        .collect()
+/// Each cell's state as a level: 0 free, 1 occupied, 2 unknown, runs a byte each.
+fn pack_states(cells: &[i16], model: &LogOddsModel) -> Box<[u8]> {
+    let mut runs: Vec<u8> = Vec::new();
+    let mut last: Option<(u8, usize)> = None;
+    for &value in cells {
+        let level = match model.state(value) {
+            CellState::Free => 0,
+            CellState::Occupied => 1,
+            CellState::Unknown => 2,
+        };
+        match &mut last {
+            Some((l, count)) if *l == level && *count < LEVEL_RUN_MAX => *count += 1,
+            _ => {
+                if let Some((l, count)) = last {
+                    runs.push(l << 6 | (count - 1) as u8);
+                }
+                last = Some((level, 1));
+            }
+        }
+    }
+    if let Some((l, count)) = last {
+        runs.push(l << 6 | (count - 1) as u8);
+    }
+    runs.into_boxed_slice()
+}
+
+impl Packed {
+    /// The runs as (value, length), in order.
+    fn runs(&self) -> Box<dyn Iterator<Item = (i16, usize)> + '_> {
+        match self {
+            Packed::Values(runs) => Box::new(runs.iter().map(|r| (r.value, usize::from(r.count)))),
+            Packed::Levels { levels, runs } => Box::new(
+                (runs.iter()).map(|&b| (levels[usize::from(b >> 6)], usize::from(b & 63) + 1)),
+            ),
+        }
+    }
+
+    fn unpack(&self) -> Box<[i16]> {
+        self.runs()
+            .flat_map(|(value, count)| std::iter::repeat_n(value, count))
+            .collect()
+    }
+
+    fn bytes(&self) -> usize {
+        match self {
+            Packed::Values(runs) => runs.len() * std::mem::size_of::<Run>(),
+            Packed::Levels { levels, runs } => std::mem::size_of_val(levels) + runs.len(),
+        }
+    }
+}
+
+/// What a window keeps of its cells as it drops them.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Keep {
+    Nothing,
+    /// The log-odds, exactly.
+    Values,
+    /// Each cell's state under this model, to come back at the clamp of its state: free at the
+    /// model's lowest value, occupied at its highest, unknown unobserved. A kept free cell was
+    /// free after every scan that saw it, so a stray hit of the revisit must not flip it, as it
+    /// would one miss (measured: at one miss's strength the large floor's revisits lose a loop).
+    States(LogOddsModel),
 }
 
 impl Window {
@@ -70,29 +143,33 @@ impl Window {
 
     /// Unpacks the cells kept run-length coded, if any; returns whether it did.
     pub(crate) fn restore(&mut self) -> bool {
-        let Some(runs) = self.packed.take() else {
+        let Some(packed) = self.packed.take() else {
             return false;
         };
-        self.cells = Some(unpack(&runs));
+        self.cells = Some(packed.unpack());
         true
     }
 
-    /// Drops the cells, keeping them run-length coded when `keep`; returns whether there were
-    /// any.
-    pub(crate) fn drop_cells(&mut self, keep: bool) -> bool {
+    /// Drops the cells, keeping what `keep` says; returns whether there were any.
+    pub(crate) fn drop_cells(&mut self, keep: Keep) -> bool {
         let Some(cells) = self.cells.take() else {
             return false;
         };
-        if keep {
-            self.packed = Some(pack(&cells));
-        }
+        self.packed = match keep {
+            Keep::Nothing => None,
+            Keep::Values => Some(Packed::Values(pack(&cells))),
+            Keep::States(model) => Some(Packed::Levels {
+                levels: [model.min, model.max, UNOBSERVED],
+                runs: pack_states(&cells, &model),
+            }),
+        };
         self.drops += 1;
         true
     }
 
     /// A copy of the cells kept run-length coded, if that is how the window holds them.
     pub(crate) fn unpacked(&self) -> Option<Box<[i16]>> {
-        self.packed.as_deref().map(unpack)
+        self.packed.as_ref().map(Packed::unpack)
     }
 
     /// The log-odds at `offset`, from the cells or their runs; `None` when the window has
@@ -102,10 +179,10 @@ impl Window {
             return cells.get(offset).copied();
         }
         let mut start = 0;
-        for run in self.packed.as_deref()? {
-            start += usize::from(run.count);
+        for (value, count) in self.packed.as_ref()?.runs() {
+            start += count;
             if offset < start {
-                return Some(run.value);
+                return Some(value);
             }
         }
         None
@@ -113,9 +190,7 @@ impl Window {
 
     /// Bytes of the run-length copy held now.
     pub(crate) fn packed_bytes(&self) -> usize {
-        self.packed
-            .as_ref()
-            .map_or(0, |runs| runs.len() * std::mem::size_of::<Run>())
+        self.packed.as_ref().map_or(0, Packed::bytes)
     }
 
     pub(crate) fn info(&self, key: WindowKey) -> WindowInfo {
@@ -151,7 +226,7 @@ mod tests {
         cells[69_999] = 7;
         let mut window = Window::new();
         window.cells_mut(cells.len()).copy_from_slice(&cells);
-        assert!(window.drop_cells(true));
+        assert!(window.drop_cells(Keep::Values));
         assert!(window.cells().is_none());
         assert_eq!(
             window.packed_bytes(),
@@ -173,12 +248,49 @@ mod tests {
         );
 
         // Forgotten cells come back unobserved.
-        assert!(window.drop_cells(false));
+        assert!(window.drop_cells(Keep::Nothing));
         assert_eq!((window.value_at(3), window.unpacked()), (None, None));
         assert!(!window.restore());
         assert!(window
             .cells_mut(cells.len())
             .iter()
             .all(|&v| v == UNOBSERVED));
+    }
+
+    #[test]
+    fn dropped_cells_kept_as_states_come_back_at_their_states_clamp() {
+        let model = LogOddsModel::new(&super::super::GridSettings::default());
+        let (free, occupied) = (model.min, model.max);
+        // Free, occupied and unknown (unobserved or undecided) cells; a run longer than a byte
+        // holds.
+        let mut cells = vec![UNOBSERVED; 10_000];
+        cells[0] = -100; // between the thresholds: unknown
+        cells[1..131].fill(-415); // one miss: free
+        cells[131] = -2040;
+        cells[132] = 868; // one hit: occupied
+        cells[133] = 0;
+        cells[9_999] = 3560;
+        let mut window = Window::new();
+        window.cells_mut(cells.len()).copy_from_slice(&cells);
+        assert!(window.drop_cells(Keep::States(model)));
+        // Runs: 1, 64 + 64 + 3, 1 (the hit), 9866 unknown as 154 × 64 + 10, 1.
+        assert_eq!(window.packed_bytes(), 6 + 1 + 3 + 1 + 155 + 1);
+        let expected: Vec<i16> = cells
+            .iter()
+            .map(|&v| match model.state(v) {
+                CellState::Free => free,
+                CellState::Occupied => occupied,
+                CellState::Unknown => UNOBSERVED,
+            })
+            .collect();
+        assert_eq!(&expected[..4], &[UNOBSERVED, free, free, free]);
+        assert_eq!(&expected[130..134], &[free, free, occupied, UNOBSERVED]);
+        for offset in [0, 1, 64, 65, 128, 130, 131, 132, 133, 5_000, 9_998, 9_999] {
+            assert_eq!(window.value_at(offset), Some(expected[offset]), "{offset}");
+        }
+        assert_eq!(window.value_at(10_000), None);
+        assert_eq!(window.unpacked().as_deref(), Some(&expected[..]));
+        assert_eq!(window.cells_mut(cells.len()), &expected[..]);
+        assert_eq!(window.packed_bytes(), 0);
     }
 }

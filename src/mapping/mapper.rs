@@ -103,7 +103,11 @@ impl Mapper {
         );
         Self {
             grid: OccupancyGrid::new(config.grid.clone()),
-            store: SkeletonStore::new(geometry),
+            // Free radii seed the revisits of windows that forgot their cells; none else needs them.
+            store: SkeletonStore::new(
+                geometry,
+                config.grid.evict_far_windows && config.grid.evicted_cells == EvictedCells::Forget,
+            ),
             graph: GlobalGraph::new(geometry),
             thinner: Thinner::new(),
             scan_times: Vec::new(),
@@ -388,7 +392,11 @@ impl Mapper {
             rect.include(window.max);
         }
         let Some(bounds) = bounds else {
-            return Ok(export(&GlobalGraph::new(*geometry), &SkeletonStore::new(*geometry)).0);
+            return Ok(export(
+                &GlobalGraph::new(*geometry),
+                &SkeletonStore::new(*geometry, false),
+            )
+            .0);
         };
         let raster = self.grid.region(bounds.min, bounds.max)?;
         let mut skeleton = raster.free.clone();

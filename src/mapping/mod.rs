@@ -37,7 +37,8 @@
 //! grid had seen, so the scans of the revisit add to what was known instead of thinning a wedge
 //! of it, and a corridor is neither cut nor laid twice.
 //! A window that kept its cells run-length coded (`evicted_cells: run_length`) reads and comes
-//! back as it was, so none of that applies.
+//! back as it was, one that kept their states (`evicted_cells: states`) with each cell at its
+//! state's clamp, so none of that applies (and the store keeps no free radii).
 //!
 //! Per-scan cost depends on the region (the laser's reach) and on the length of the chains that
 //! cross the zone's border (each is walked out to its nodes), not on the size of the map.

@@ -23,7 +23,7 @@ pub struct MemoryReport {
     /// The global topology as stored: the per-window skeleton, nodes, edges and their indexes.
     pub topology_bytes: usize,
     /// The most bytes of run-length copies evicted windows held at once (0 unless the grid keeps
-    /// them, `evicted_cells: run_length`).
+    /// them, `evicted_cells: run_length` or `states`).
     pub evicted_bytes_peak: usize,
 }
 

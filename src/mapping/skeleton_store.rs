@@ -18,11 +18,14 @@ pub const MAX_STORE_WINDOW_CELLS: u32 = 256;
 /// The skeleton of every window touched, sparse: a window's skeleton cells as sorted 16-bit
 /// offsets (row-major from its lower-left cell), each one's clearance in half cells and, once
 /// its window has dropped its grid, its free radius (see
-/// [`free_radius_quarter_cells`](Self::free_radius_quarter_cells)).
-/// Four bytes a skeleton cell, against two bytes a grid cell for the whole window.
+/// [`free_radius_quarter_cells`](Self::free_radius_quarter_cells)), kept only where windows
+/// forget their cells: a grid that keeps them (as runs or states) gives them back instead.
+/// Four bytes a skeleton cell (three without free radii), against two bytes a grid cell for the
+/// whole window.
 #[derive(Clone, Debug)]
 pub(crate) struct SkeletonStore {
     geometry: WindowGeometry,
+    keeps_free_radii: bool,
     windows: FastMap<WindowKey, WindowSkeleton>,
 }
 
@@ -30,7 +33,7 @@ pub(crate) struct SkeletonStore {
 struct WindowSkeleton {
     offsets: Vec<u16>,
     clearance: Vec<u8>,
-    /// In quarter cells, rounded down.
+    /// In quarter cells, rounded down; empty when the store keeps none.
     free_radius: Vec<u8>,
 }
 
@@ -42,9 +45,10 @@ fn half_cells(distance_sq_cells: Option<u64>, saturated: u8) -> u8 {
 }
 
 impl SkeletonStore {
-    pub fn new(geometry: WindowGeometry) -> Self {
+    pub fn new(geometry: WindowGeometry, keeps_free_radii: bool) -> Self {
         Self {
             geometry,
+            keeps_free_radii,
             windows: FastMap::default(),
         }
     }
@@ -208,12 +212,13 @@ impl SkeletonStore {
                 }
             }
             let window = self.windows.entry(key).or_default();
-            let mut merged: Vec<(u16, u8, u8)> = window
-                .offsets
-                .iter()
+            let mut merged: Vec<(u16, u8, u8)> = (window.offsets.iter())
                 .zip(&window.clearance)
-                .zip(&window.free_radius)
-                .map(|((&o, &c), &f)| (o, c, f))
+                .enumerate()
+                .map(|(i, (&o, &c))| {
+                    let f = window.free_radius.get(i);
+                    (o, c, f.copied().unwrap_or(FREE_RADIUS_UNMEASURED))
+                })
                 .filter(|&(o, _, _)| {
                     let cell =
                         CellIndex::new(first.x + i64::from(o) % n, first.y + i64::from(o) / n);
@@ -224,7 +229,9 @@ impl SkeletonStore {
             merged.sort_unstable_by_key(|&(o, _, _)| o);
             window.offsets = merged.iter().map(|&(o, _, _)| o).collect();
             window.clearance = merged.iter().map(|&(_, c, _)| c).collect();
-            window.free_radius = merged.iter().map(|&(_, _, f)| f).collect();
+            if self.keeps_free_radii {
+                window.free_radius = merged.iter().map(|&(_, _, f)| f).collect();
+            }
             if window.offsets.is_empty() {
                 self.windows.remove(&key);
             }
