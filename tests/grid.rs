@@ -7,7 +7,8 @@ use proptest::prelude::*;
 use thinmap::frame::LaserScan;
 use thinmap::geom::{CellState, Pose2};
 use thinmap::grid::{
-    CellIndex, CellRay, GridConfig, GridError, GridSettings, OccupancyGrid, WindowKey, UNOBSERVED,
+    CellIndex, CellRay, CellRect, GridConfig, GridError, GridSettings, OccupancyGrid, WindowKey,
+    UNOBSERVED,
 };
 
 fn grid_with(
@@ -393,6 +394,33 @@ fn eviction_bounds_memory_on_a_long_drive() {
     );
     assert_eq!(grid.state(CellIndex::new(30, 5)), CellState::Free);
     assert_eq!(grid.state(was_free), CellState::Unknown);
+}
+
+#[test]
+fn a_revived_window_is_seeded_free_at_the_clamp_and_a_stray_hit_does_not_flip_it() {
+    let mut grid = grid_with(0.1, 100, |s| s.evict_far_windows = true);
+    let here = Pose2::new(0.05, 0.05, 0.0);
+    grid.insert_scan(&here, &scan(0.0, 0.0, vec![2.0]));
+    grid.insert_scan(&Pose2::new(40.05, 0.05, 0.0), &scan(0.0, 0.0, vec![1.0]));
+    let origin = WindowKey { x: 0, y: 0 };
+    assert!(!grid.window_info(origin).unwrap().has_grid);
+    let window = CellRect {
+        min: CellIndex::new(0, 0),
+        max: CellIndex::new(99, 99),
+    };
+    assert_eq!(grid.revive_over(window), 1);
+    // Remembered free: cells 0..10 of the bottom row.
+    let mut free = vec![false; 100 * 100];
+    free[..10].fill(true);
+    assert_eq!(grid.seed_free(origin, &free), 10);
+    let model = GridConfig::try_from(GridSettings::default()).unwrap().model;
+    assert_eq!(grid.log_odds(CellIndex::new(3, 0)), model.min);
+    assert_eq!(grid.log_odds(CellIndex::new(10, 0)), UNOBSERVED);
+    // Seeding again marks nothing: only unobserved cells are seeded.
+    assert_eq!(grid.seed_free(origin, &free), 0);
+    // A beam ending on a seeded cell: one hit, and the cell stays free.
+    grid.insert_scan(&here, &scan(0.0, 0.0, vec![0.55]));
+    assert_eq!(grid.state(CellIndex::new(5, 0)), CellState::Free);
 }
 
 #[test]

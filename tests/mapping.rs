@@ -470,6 +470,53 @@ fn a_dropped_window_remembers_only_free_space_and_most_of_it() {
 }
 
 #[test]
+fn a_window_dropped_after_its_neighbour_remembers_its_free_space_up_to_their_seam() {
+    // A 4 m corridor driven along x: each 10 m window drops its grid after the one before it,
+    // which then reads as unknown. Measured against that, the radii of the skeleton cells near
+    // their seam would stop at it, and with the neighbour's discs only reaching 2 m into the
+    // window, the corners of the free space past the seam would be lost.
+    let world = World::default().rect([0.0, 0.0], [70.0, 4.0]);
+    let poses = drive(&[[0.5, 2.0], [69.5, 2.0]], 0.2);
+    let mut forgetting = thinmap::mapping::Mapper::new(config(true));
+    let mut keeping = thinmap::mapping::Mapper::new(config(false));
+    let key = thinmap::grid::WindowKey { x: 1, y: 0 };
+    let geometry = *forgetting.grid().geometry();
+    let n = geometry.window_cells() as i64;
+    let first = geometry.first_cell(key);
+    for (i, &pose) in poses.iter().enumerate() {
+        let frame = world::frame(&world, pose, i as f64);
+        forgetting.process(&frame, pose);
+        keeping.process(&frame, pose);
+        if forgetting
+            .grid()
+            .window_info(key)
+            .is_some_and(|w| w.drops == 1)
+        {
+            break;
+        }
+    }
+    let before = forgetting
+        .grid()
+        .window_info(thinmap::grid::WindowKey { x: 0, y: 0 });
+    assert!(before.is_some_and(|w| !w.has_grid), "{before:?}");
+    let remembered = forgetting.remembered_free(key);
+    let (mut free, mut kept) = (0, 0);
+    // The first 2 m of the window past the seam.
+    for (offset, &r) in remembered.iter().enumerate() {
+        let o = offset as i64;
+        let cell = thinmap::grid::CellIndex::new(first.x + o % n, first.y + o / n);
+        let is_free = keeping.grid().state(cell) == thinmap::geom::CellState::Free;
+        assert!(!r || is_free, "{cell:?} remembered, not free");
+        if o % n < 20 {
+            free += usize::from(is_free);
+            kept += usize::from(is_free && r);
+        }
+    }
+    eprintln!("{kept} of {free}");
+    assert!(free > 500 && kept * 100 >= free * 97, "{kept} of {free}");
+}
+
+#[test]
 fn a_big_loop_driven_twice_with_eviction_stays_one_loop() {
     // A 2 m corridor round a 46 m × 26 m block: on each lap the far side of the loop leaves the
     // robot's 20 m neighbourhood and drops its grid, and is mapped again from empty cells. Each

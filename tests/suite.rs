@@ -21,7 +21,7 @@ const EXPECTED: &[(&str, usize, &[&str])] = &[
     ("indents", 10, &[]),
     // The full tour, 3033 s of robot time: about 30 s in release, so it runs whole. Its first
     // 600 s pass; from the first revisit of a dropped window (about 1020 s) the incremental graph
-    // splits from the batch thinning (at the end 73 cycles against 78, Hausdorff 0.58 m), and the
+    // splits from the batch thinning (at the end 75 cycles against 78, Hausdorff 0.58 m), and the
     // topology, counted as allocated, is 0.29 of the grid's bytes, not under 0.05.
     (
         "large_floor",

@@ -154,10 +154,13 @@ impl OccupancyGrid {
         self.windows.get(&key).map(|w| w.info(key))
     }
 
-    /// Marks free (as one miss would) the cells of window `key` that are unobserved and set in
-    /// `free` (one flag per cell, row-major from the window's lower-left cell); a window without
-    /// cells is left alone (a window kept run-length coded needs no seeding: it comes back as
-    /// it was). Returns how many cells it marked.
+    /// Marks free, at the clamp, the cells of window `key` that are unobserved and set in `free`
+    /// (one flag per cell, row-major from the window's lower-left cell); a window without cells
+    /// is left alone (a window that kept its cells needs no seeding). At the clamp, not as one
+    /// miss would: the cell was free after every scan that saw it, and one stray hit of the
+    /// revisit near a wall would flip a one-miss cell to occupied, narrowing the free space the
+    /// batch grid keeps (measured on the large floor: 73 cycles at one miss, 74 at the clamp,
+    /// against batch's 78). Returns how many cells it marked.
     pub fn seed_free(&mut self, key: WindowKey, free: &[bool]) -> usize {
         let model = self.config.model;
         let Some(cells) = self.windows.get_mut(&key).and_then(Window::cells_if_any) else {
@@ -169,7 +172,7 @@ impl OccupancyGrid {
             .zip(free)
             .filter(|(v, &f)| f && **v == UNOBSERVED)
         {
-            *value = model.update(UNOBSERVED, model.miss);
+            *value = model.min;
             marked += 1;
         }
         marked

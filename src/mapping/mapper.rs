@@ -142,7 +142,8 @@ impl Mapper {
 
     /// Measures, from the grid window `key` is about to drop, each of its skeleton cells' free
     /// radius: the distance to the nearest cell that is not free, out to [`SEED_REACH_CELLS`]
-    /// (windows around it that hold no grid read as unknown, so the radius never overreaches).
+    /// (windows around it that hold no grid read as unknown but for the free space they
+    /// remember, so the radius never overreaches).
     fn measure_free_radii(&mut self, key: WindowKey) {
         let geometry = self.config.grid.geometry;
         let reach = grow(geometry.cells_of(key), SEED_REACH_CELLS);
@@ -155,6 +156,29 @@ impl Mapper {
             let unknown = raster.unknown.row_words(row);
             for (word, &u) in not_free.row_words_mut(row).iter_mut().zip(unknown) {
                 *word |= u;
+            }
+        }
+        // A window around that forgot its cells reads as unknown, yet what it remembers was
+        // free when it was last seen: without it, of two windows the one dropped second gets
+        // small radii all along their seam.
+        let n = geometry.window_cells() as i64;
+        for other in self.store.window_keys_over(reach) {
+            let forgot = (self.grid.window_info(other)).is_some_and(|w| !w.has_grid && w.drops > 0);
+            if other == key || !forgot {
+                continue;
+            }
+            let first = geometry.first_cell(other);
+            for (offset, _) in (self.remembered_free(other).iter().enumerate()).filter(|(_, &f)| f)
+            {
+                let o = offset as i64;
+                let cell = CellIndex::new(first.x + o % n, first.y + o / n);
+                if reach.contains(cell) {
+                    let (col, row) = (
+                        (cell.x - reach.min.x) as usize,
+                        (reach.max.y - cell.y) as usize,
+                    );
+                    not_free.set(col, row, false);
+                }
             }
         }
         let distance = ClearanceMap::from_obstacles(&not_free, geometry.cell_m());
@@ -171,7 +195,9 @@ impl Mapper {
     /// space its stored skeleton stands for, once per return: each skeleton cell's free-radius
     /// disc (measured as its window dropped the grid) was free in the old grid, and a skeleton
     /// with its radii gives back most of the free space it was thinned from. Only unobserved
-    /// cells are seeded, as one miss would mark them, so the new scans' evidence overrides it.
+    /// cells are seeded, free at the clamp (see [`OccupancyGrid::seed_free`]): the new scans'
+    /// evidence marks the unobserved rest and overrides a seed only as it would a cell seen free
+    /// many times.
     /// Without it a revisit thins a wedge of new free space where the old grid had a whole
     /// room, and the local skeleton there cuts the old one. (Discs of clearance, the distance
     /// to the nearest wall, reach past frontiers into space never seen, and the skeleton of that
