@@ -418,8 +418,10 @@ fn a_revived_window_is_seeded_free_at_the_clamp_and_a_stray_hit_does_not_flip_it
     assert_eq!(grid.log_odds(CellIndex::new(10, 0)), UNOBSERVED);
     // Seeding again marks nothing: only unobserved cells are seeded.
     assert_eq!(grid.seed_free(origin, &free), 0);
-    // A beam ending on a seeded cell: one hit, and the cell stays free.
-    grid.insert_scan(&here, &scan(0.0, 0.0, vec![0.55]));
+    // A beam ending on a seeded cell (0.05 + 0.5 m: cell 5): one hit, and the cell stays free;
+    // seeded as one miss it would be occupied.
+    grid.insert_scan(&here, &scan(0.0, 0.0, vec![0.5]));
+    assert_eq!(grid.log_odds(CellIndex::new(5, 0)), model.min + model.hit);
     assert_eq!(grid.state(CellIndex::new(5, 0)), CellState::Free);
 }
 
@@ -463,6 +465,9 @@ fn evicted_cells_kept_as_states_read_block_and_come_back_as_their_states() {
         reference.insert_scan(pose, laser);
     }
     assert_eq!(grid.state(CellIndex::new(30, 0)), CellState::Unknown);
+    // The dropout restored the window: the wall is back as cells, at the clamp.
+    assert!(grid.window_info(WindowKey { x: 0, y: 0 }).unwrap().has_grid);
+    assert_eq!(grid.log_odds(CellIndex::new(20, 0)), max);
     for x in -5..40 {
         let cell = CellIndex::new(x, 0);
         assert_eq!(grid.state(cell), reference.state(cell), "cell {x}");

@@ -13,7 +13,8 @@ use super::GridSettings;
 /// Quantization steps per log-odds unit.
 pub const LOG_ODDS_STEPS_PER_UNIT: f64 = 1024.0;
 
-/// The value of a cell never observed (or observed before its window dropped its cells).
+/// The value of a cell never observed (or observed before its window dropped its cells; or,
+/// kept as states, unknown when it did).
 pub const UNOBSERVED: i16 = i16::MIN;
 
 /// Quantized values saturate here, so that no probability collides with [`UNOBSERVED`].

@@ -52,7 +52,8 @@ impl OccupancyGrid {
     }
 
     /// A cell's quantized log-odds; [`UNOBSERVED`] where never observed or dropped and
-    /// forgotten (cells kept run-length coded read as they were).
+    /// forgotten (cells kept run-length coded read as they were, cells kept as states at their
+    /// state's clamp, unknown ones unobserved).
     pub fn log_odds(&self, cell: CellIndex) -> i16 {
         let geometry = &self.config.geometry;
         self.windows
@@ -66,7 +67,8 @@ impl OccupancyGrid {
         self.config.model.state(self.log_odds(cell))
     }
 
-    /// A cell's occupancy probability, or `None` where never observed or dropped.
+    /// A cell's occupancy probability, or `None` where [`log_odds`](Self::log_odds) is
+    /// [`UNOBSERVED`].
     pub fn probability(&self, cell: CellIndex) -> Option<f64> {
         self.config.model.probability(self.log_odds(cell))
     }

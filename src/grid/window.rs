@@ -80,13 +80,15 @@ fn pack_states(cells: &[i16], model: &LogOddsModel) -> Box<[u8]> {
 
 impl Packed {
     /// The runs as (value, length), in order.
-    fn runs(&self) -> Box<dyn Iterator<Item = (i16, usize)> + '_> {
-        match self {
-            Packed::Values(runs) => Box::new(runs.iter().map(|r| (r.value, usize::from(r.count)))),
-            Packed::Levels { levels, runs } => Box::new(
-                (runs.iter()).map(|&b| (levels[usize::from(b >> 6)], usize::from(b & 63) + 1)),
-            ),
-        }
+    fn runs(&self) -> impl Iterator<Item = (i16, usize)> + '_ {
+        // One of the two slices is empty: a chain rather than a boxed iterator per variant.
+        let (values, (levels, bytes)) = match self {
+            Packed::Values(runs) => (&runs[..], ([0; 3], &[][..])),
+            Packed::Levels { levels, runs } => (&[][..], (*levels, &runs[..])),
+        };
+        (values.iter().map(|r| (r.value, usize::from(r.count)))).chain(
+            (bytes.iter()).map(move |&b| (levels[usize::from(b >> 6)], usize::from(b & 63) + 1)),
+        )
     }
 
     fn unpack(&self) -> Box<[i16]> {

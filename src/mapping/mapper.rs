@@ -85,7 +85,7 @@ pub struct Mapper {
     windows_with_grid_max: usize,
     grid_bytes_peak: usize,
     evicted_bytes_peak: usize,
-    /// Windows whose grid was dropped at least once and forgotten (not kept run-length coded).
+    /// Windows whose grid was dropped at least once and forgotten (not kept as runs or states).
     dropped: FastSet<WindowKey>,
     /// Revisited windows whose new grid was seeded from the stored skeleton, with the drop count
     /// they had then (a window dropped again is seeded again when it comes back).
@@ -161,24 +161,16 @@ impl Mapper {
         // A window around that forgot its cells reads as unknown, yet what it remembers was
         // free when it was last seen: without it, of two windows the one dropped second gets
         // small radii all along their seam.
-        let n = geometry.window_cells() as i64;
         for other in self.store.window_keys_over(reach) {
             let forgot = (self.grid.window_info(other)).is_some_and(|w| !w.has_grid && w.drops > 0);
-            if other == key || !forgot {
-                continue;
-            }
-            let first = geometry.first_cell(other);
-            for (offset, _) in (self.remembered_free(other).iter().enumerate()).filter(|(_, &f)| f)
-            {
-                let o = offset as i64;
-                let cell = CellIndex::new(first.x + o % n, first.y + o / n);
-                if reach.contains(cell) {
+            if other != key && forgot {
+                self.for_each_remembered_free(other, reach, |cell| {
                     let (col, row) = (
                         (cell.x - reach.min.x) as usize,
                         (reach.max.y - cell.y) as usize,
                     );
                     not_free.set(col, row, false);
-                }
+                });
             }
         }
         let distance = ClearanceMap::from_obstacles(&not_free, geometry.cell_m());
@@ -228,8 +220,26 @@ impl Mapper {
         let geometry = self.config.grid.geometry;
         let n = geometry.window_cells() as i64;
         let window = geometry.cells_of(key);
-        let first = window.min;
         let mut free = vec![false; (n * n) as usize];
+        self.for_each_remembered_free(key, window, |cell| {
+            free[((cell.y - window.min.y) * n + (cell.x - window.min.x)) as usize] = true;
+        });
+        free
+    }
+
+    /// Calls `mark` on every cell of [`remembered_free`](Self::remembered_free)`(key)` that lies
+    /// in `clip` (a cell may come more than once).
+    fn for_each_remembered_free(
+        &self,
+        key: WindowKey,
+        clip: CellRect,
+        mut mark: impl FnMut(CellIndex),
+    ) {
+        let window = self.config.grid.geometry.cells_of(key);
+        let (lo, hi) = (
+            CellIndex::new(window.min.x.max(clip.min.x), window.min.y.max(clip.min.y)),
+            CellIndex::new(window.max.x.min(clip.max.x), window.max.y.min(clip.max.y)),
+        );
         for q in self.store.cells_in(grow(window, SEED_REACH_CELLS)) {
             let Some(quarters) = self.store.free_radius_quarter_cells(q) else {
                 continue;
@@ -238,16 +248,15 @@ impl Mapper {
             // that was not free: 16 d² < (4 r)².
             let quarters_sq = i64::from(quarters) * i64::from(quarters);
             let r = i64::from(quarters) / 4 + 1;
-            for y in (q.y - r).max(window.min.y)..=(q.y + r).min(window.max.y) {
-                for x in (q.x - r).max(window.min.x)..=(q.x + r).min(window.max.x) {
+            for y in (q.y - r).max(lo.y)..=(q.y + r).min(hi.y) {
+                for x in (q.x - r).max(lo.x)..=(q.x + r).min(hi.x) {
                     let (dx, dy) = (x - q.x, y - q.y);
                     if 16 * (dx * dx + dy * dy) < quarters_sq {
-                        free[((y - first.y) * n + (x - first.x)) as usize] = true;
+                        mark(CellIndex::new(x, y));
                     }
                 }
             }
         }
-        free
     }
 
     /// The zone whose skeleton a scan that `touched` these cells replaces, and the region

@@ -27,8 +27,8 @@
 //!    are stable wherever nothing changed.
 //!
 //! Storage survives the grid's eviction: a window's skeleton is a sorted list of 16-bit cell
-//! offsets with a one-byte clearance and a one-byte free radius each (4 bytes a skeleton cell,
-//! where the grid takes 2 bytes every cell), and an edge is stored by its two end steps and the
+//! offsets with a one-byte clearance and, where windows forget their cells, a one-byte free radius
+//! each (4 bytes a skeleton cell, else 3, where the grid takes 2 bytes every cell), and an edge is stored by its two end steps and the
 //! bounding box of its cells in each window it crosses (its cells are read back from the skeleton
 //! when needed). As a window drops its grid (forgotten, the default, the paper's way), each of
 //! its skeleton cells gets its free radius: the distance to the nearest cell that was not free.
