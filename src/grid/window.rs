@@ -295,4 +295,54 @@ mod tests {
         assert_eq!(window.cells_mut(cells.len()), &expected[..]);
         assert_eq!(window.packed_bytes(), 0);
     }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(256))]
+
+        /// Kept as states, every cell reads and comes back at its state's level, from one byte
+        /// a run of at most 64 cells of one state (plus the three levels).
+        #[test]
+        fn states_round_trip_as_their_levels(
+            runs in proptest::collection::vec((0u8..4, 1usize..150), 0..40),
+        ) {
+            let model = LogOddsModel::new(&super::super::GridSettings::default());
+            // Runs of values in the three states and between the thresholds.
+            let values = [UNOBSERVED, -2040, -415, -100, 0, 150, 868, 3560];
+            let cells: Vec<i16> = runs
+                .iter()
+                .enumerate()
+                .flat_map(|(i, &(kind, count))| {
+                    let value = values[(usize::from(kind) * 2 + i % 2) % values.len()];
+                    std::iter::repeat_n(value, count)
+                })
+                .collect();
+            let level = |v: i16| match model.state(v) {
+                CellState::Free => (0, model.min),
+                CellState::Occupied => (1, model.max),
+                CellState::Unknown => (2, UNOBSERVED),
+            };
+            let expected: Vec<i16> = cells.iter().map(|&v| level(v).1).collect();
+            // Maximal runs of one level, each split into bytes of at most 64 cells.
+            let mut bytes = 0;
+            let mut i = 0;
+            while i < cells.len() {
+                let j = (i..cells.len()).find(|&j| level(cells[j]).0 != level(cells[i]).0);
+                let end = j.unwrap_or(cells.len());
+                bytes += (end - i).div_ceil(LEVEL_RUN_MAX);
+                i = end;
+            }
+            if cells.is_empty() {
+                return Ok(());
+            }
+            let mut window = Window::new();
+            window.cells_mut(cells.len()).copy_from_slice(&cells);
+            proptest::prop_assert!(window.drop_cells(Keep::States(model)));
+            proptest::prop_assert_eq!(window.packed_bytes(), 6 + bytes);
+            for (offset, &value) in expected.iter().enumerate() {
+                proptest::prop_assert_eq!(window.value_at(offset), Some(value));
+            }
+            proptest::prop_assert_eq!(window.value_at(cells.len()), None);
+            proptest::prop_assert_eq!(window.cells_mut(cells.len()), &expected[..]);
+        }
+    }
 }
