@@ -331,11 +331,11 @@ impl GlobalGraph {
 
     /// Bytes of the graph as stored: nodes, edges and the window index.
     pub fn bytes(&self) -> usize {
-        self.bytes_by_part().iter().map(|&(_, b)| b).sum()
+        self.bytes_by_part().iter().sum()
     }
 
     /// [`bytes`](Self::bytes) by part: nodes, edges, the window index.
-    pub fn bytes_by_part(&self) -> [(&'static str, usize); 3] {
+    pub fn bytes_by_part(&self) -> [usize; 3] {
         // What is allocated: vectors by capacity, hash maps by bucket count (each bucket a key,
         // a value and a control byte); a B-tree entry by its key and value (its nodes' own
         // slack, up to half of each node, is not counted).
@@ -361,7 +361,7 @@ impl GlobalGraph {
                 .values()
                 .map(|w| w.node_cells.capacity() * size_of::<(u16, u32)>() + 4 * w.edges.capacity())
                 .sum::<usize>();
-        [("nodes", nodes), ("edges", edges), ("window_index", index)]
+        [nodes, edges, index]
     }
 }
 

@@ -13,7 +13,7 @@ use crate::topology::{extract_graph, ClearanceMap, Graph};
 use super::export::export;
 use super::fast_hash::{FastMap, FastSet};
 use super::global_graph::{GlobalGraph, GlobalNode};
-use super::report::MemoryReport;
+use super::report::{MemoryReport, TopologyParts};
 use super::retrace::{retrace, MergeStats};
 use super::skeleton_store::SkeletonStore;
 use super::view::SkeletonView;
@@ -445,31 +445,24 @@ impl Mapper {
         &self.scan_times
     }
 
-    /// The topology's bytes by part (skeleton cells and store, then the graph's parts) and the
-    /// number of skeleton cells and nodes: where `topology_bytes` goes.
-    pub fn topology_bytes_by_part(&self) -> Vec<(&'static str, usize)> {
-        let mut parts = vec![
-            ("skeleton_cells", self.store.cell_count()),
-            ("nodes_count", self.graph.nodes.len()),
-            ("edges_count", self.graph.edges.len()),
-            (
-                "node_cells_count",
-                self.graph.nodes.values().map(|n| n.cells.len()).sum(),
-            ),
-            ("skeleton_store_bytes", self.store.bytes()),
-        ];
-        parts.extend(self.graph.bytes_by_part());
-        parts
-    }
-
     pub fn memory(&self) -> MemoryReport {
         let grid = self.grid.memory();
+        let [nodes, edges, index] = self.graph.bytes_by_part();
         MemoryReport {
             windows_total: grid.windows_total,
             windows_with_grid_max: self.windows_with_grid_max,
             grid_bytes_peak: self.grid_bytes_peak,
             grid_bytes_full: grid.grid_bytes_full,
             topology_bytes: self.store.bytes() + self.graph.bytes(),
+            topology_parts: TopologyParts {
+                skeleton_cells: self.store.cell_count(),
+                skeleton_bytes: self.store.bytes(),
+                nodes: self.graph.nodes.len(),
+                node_bytes: nodes,
+                edges: self.graph.edges.len(),
+                edge_bytes: edges,
+                window_index_bytes: index,
+            },
             evicted_bytes_peak: self.evicted_bytes_peak,
         }
     }

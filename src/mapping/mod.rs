@@ -59,7 +59,9 @@ mod view;
 pub use batch::{batch_graph, batch_graph_of, full_raster};
 pub use global_graph::GlobalNode;
 pub use mapper::{LocalPatch, Mapper, ScanStats};
-pub use report::{hausdorff_m, GraphSummary, IncrementalVsBatch, MemoryReport, ScanTiming};
+pub use report::{
+    hausdorff_m, GraphSummary, IncrementalVsBatch, MemoryReport, ScanTiming, TopologyParts,
+};
 pub use retrace::MergeStats;
 pub use run::{map_frames, MapRun};
 pub use settings::{MappingConfig, MappingSettings, MappingSettingsError};

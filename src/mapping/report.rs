@@ -22,9 +22,27 @@ pub struct MemoryReport {
     pub grid_bytes_full: usize,
     /// The global topology as stored: the per-window skeleton, nodes, edges and their indexes.
     pub topology_bytes: usize,
+    /// Where `topology_bytes` go.
+    pub topology_parts: TopologyParts,
     /// The most bytes of run-length copies evicted windows held at once (0 unless the grid keeps
     /// them, `evicted_cells: run_length` or `states`).
     pub evicted_bytes_peak: usize,
+}
+
+/// The parts of [`MemoryReport::topology_bytes`], as allocated, and what they hold.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct TopologyParts {
+    pub skeleton_cells: usize,
+    /// The per-window skeleton: cell offsets, clearances, free radii.
+    pub skeleton_bytes: usize,
+    pub nodes: usize,
+    /// Nodes with their cells and edge lists.
+    pub node_bytes: usize,
+    pub edges: usize,
+    /// Edges with their ends and per-window boxes.
+    pub edge_bytes: usize,
+    /// Which edges and node cells each window holds.
+    pub window_index_bytes: usize,
 }
 
 /// The shape of a graph.
