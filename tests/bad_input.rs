@@ -122,6 +122,18 @@ fn cases() -> Vec<Case> {
             &["s.ron", "laser.beams"],
         ),
         case(
+            "scenario threshold on the clamp once quantized",
+            &[
+                ("w.ron", room),
+                (
+                    "s.ron",
+                    &s("start: (x: 5, y: 4), mapping: (grid: (free_below: 0.1200001))"),
+                ),
+            ],
+            SIM,
+            &["s.ron", "free_below", "clamp_min_probability"],
+        ),
+        case(
             "scenario missing world",
             &[("s.ron", &s(""))],
             SIM,

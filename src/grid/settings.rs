@@ -184,9 +184,25 @@ impl TryFrom<GridSettings> for GridConfig {
             s.keep_radius_m >= s.max_range_m,
             || format!("a radius ≥ max_range_m = {} metres", s.max_range_m),
         )?;
+        // Quantized, a threshold must still lie strictly inside the clamp, or a cell as sure as
+        // the grid lets it be would not read free (occupied), and cells kept as states would
+        // come back unknown.
+        let model = LogOddsModel::new(&s);
+        check(
+            "free_below",
+            s.free_below,
+            model.min < model.free_below,
+            || format!("a probability a log-odds step (1/1024) above clamp_min_probability = {lo}"),
+        )?;
+        check(
+            "occupied_above",
+            s.occupied_above,
+            model.occupied_above < model.max,
+            || format!("a probability a log-odds step (1/1024) below clamp_max_probability = {hi}"),
+        )?;
         Ok(Self {
             geometry: WindowGeometry::new(s.cell_m, s.window_cells),
-            model: LogOddsModel::new(&s),
+            model,
             no_return_clear_m: s.no_return_clear_m,
             max_range_m: s.max_range_m,
             evict_far_windows: s.evict_far_windows,
@@ -205,6 +221,26 @@ mod tests {
     #[test]
     fn defaults_are_valid() {
         assert!(GridConfig::try_from(GridSettings::default()).is_ok());
+    }
+
+    #[test]
+    fn thresholds_stay_inside_the_clamp_once_quantized() {
+        // 0.12 and 0.12 + 1e-7 are apart as probabilities, one log-odds step as values.
+        let bad = GridSettings {
+            free_below: 0.120_000_1,
+            ..GridSettings::default()
+        };
+        let error = GridConfig::try_from(bad).unwrap_err();
+        assert!(error.to_string().contains("free_below"), "{error}");
+        let bad = GridSettings {
+            occupied_above: 0.969_999_9,
+            ..GridSettings::default()
+        };
+        let error = GridConfig::try_from(bad).unwrap_err();
+        assert!(error.to_string().contains("occupied_above"), "{error}");
+        let model = GridConfig::try_from(GridSettings::default()).unwrap().model;
+        assert_eq!(model.state(model.min), crate::geom::CellState::Free);
+        assert_eq!(model.state(model.max), crate::geom::CellState::Occupied);
     }
 
     #[test]
