@@ -1,5 +1,5 @@
-//! Grid: scan insertion (the per-scan budget is 1 ms for insertion, thinning and graph together)
-//! and extraction of the local region handed to thinning.
+//! Grid: scan insertion (the per-scan budget is 1 ms for insertion, thinning and graph together),
+//! extraction of the local region handed to thinning, and what keeping evicted cells costs.
 
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::hint::black_box;
@@ -7,7 +7,7 @@ use std::hint::black_box;
 use criterion::{BenchmarkId, Criterion};
 use thinmap::frame::LaserScan;
 use thinmap::geom::Pose2;
-use thinmap::grid::{CellIndex, GridConfig, GridSettings, OccupancyGrid};
+use thinmap::grid::{CellIndex, CellRect, EvictedCells, GridConfig, GridSettings, OccupancyGrid};
 
 /// An LMS200 scan: `beams` over 180°, every return at `range_m` (the longest walk per beam).
 fn scan(beams: usize, range_m: f64) -> LaserScan {
@@ -59,6 +59,38 @@ pub fn benches(c: &mut Criterion) {
             &(min, max),
             |b, &(min, max)| b.iter(|| black_box(grid.region(min, max))),
         );
+    }
+    group.finish();
+
+    // Dropping the four windows around a corner seen all round, keeping their cells, and
+    // restoring them: runs of exact log-odds against runs of states, in one sitting.
+    let mut group = c.benchmark_group("grid/evict_and_restore");
+    for (name, kept) in [
+        ("run_length", EvictedCells::RunLength),
+        ("states", EvictedCells::States),
+    ] {
+        let settings = GridSettings {
+            evicted_cells: kept,
+            ..GridSettings::default()
+        };
+        let mut grid = OccupancyGrid::new(GridConfig::try_from(settings).expect("valid settings"));
+        for turn in 0..8 {
+            let pose = Pose2::new(9.93, 10.07, turn as f64 * PI / 4.0);
+            grid.insert_scan(&pose, &scan(361, 7.99));
+        }
+        let all = CellRect {
+            min: CellIndex::new(-100, -100),
+            max: CellIndex::new(299, 299),
+        };
+        assert!(grid.evict_far_from([1000.0, 1000.0], 20.0) >= 4);
+        assert!(grid.restore_over(all) >= 4);
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                let dropped = grid.evict_far_from([1000.0, 1000.0], 20.0);
+                black_box((dropped, grid.memory().evicted_bytes));
+                black_box(grid.restore_over(all))
+            })
+        });
     }
     group.finish();
 }
