@@ -425,17 +425,16 @@ fn a_revived_window_is_seeded_free_at_the_clamp_and_a_stray_hit_does_not_flip_it
     assert_eq!(grid.state(CellIndex::new(5, 0)), CellState::Free);
 }
 
-#[test]
-fn evicted_cells_kept_as_states_read_block_and_come_back_as_their_states() {
-    // The scans of the test below, the cells kept as states: the wall reads occupied while its
-    // window has no grid, stops the dropout, and every cell comes back in the state it had, at
-    // its state's clamp.
-    let kept = |s: &mut GridSettings| {
+/// A grid that evicts and keeps its cells as `kept` says, one that never evicts, and three scans:
+/// a wall 2 m from the origin, then one 40 m away (the origin's window drops its cells), then a
+/// dropout back at the origin along the same beam.
+fn wall_away_and_back(
+    kept: thinmap::grid::EvictedCells,
+) -> (OccupancyGrid, OccupancyGrid, [(Pose2, LaserScan); 3]) {
+    let grid = grid_with(0.1, 100, |s| {
         s.evict_far_windows = true;
-        s.evicted_cells = thinmap::grid::EvictedCells::States;
-    };
-    let mut grid = grid_with(0.1, 100, kept);
-    let mut reference = grid_with(0.1, 100, |_| {});
+        s.evicted_cells = kept;
+    });
     let here = Pose2::new(0.05, 0.05, 0.0);
     let away = Pose2::new(40.05, 0.05, 0.0);
     let scans = [
@@ -443,6 +442,15 @@ fn evicted_cells_kept_as_states_read_block_and_come_back_as_their_states() {
         (away, scan(0.0, 0.0, vec![1.0])),
         (here, scan(0.0, 0.0, vec![f64::INFINITY])),
     ];
+    (grid, grid_with(0.1, 100, |_| {}), scans)
+}
+
+#[test]
+fn evicted_cells_kept_as_states_read_block_and_come_back_as_their_states() {
+    // The scans of `wall_away_and_back`, the cells kept as states: the wall reads occupied while its
+    // window has no grid, stops the dropout, and every cell comes back in the state it had, at
+    // its state's clamp.
+    let (mut grid, mut reference, scans) = wall_away_and_back(thinmap::grid::EvictedCells::States);
     let model = GridConfig::try_from(GridSettings::default()).unwrap().model;
     let (min, max) = (model.min, model.max);
     for (k, (pose, laser)) in scans.iter().enumerate() {
@@ -478,19 +486,8 @@ fn evicted_cells_kept_as_states_read_block_and_come_back_as_their_states() {
 fn evicted_cells_kept_as_runs_read_and_block_as_if_never_dropped() {
     // A wall seen from the origin, then the robot drives 40 m away (the origin's windows drop
     // their cells) and jumps back: its first scan there is a dropout along the same beam.
-    let kept = |s: &mut GridSettings| {
-        s.evict_far_windows = true;
-        s.evicted_cells = thinmap::grid::EvictedCells::RunLength;
-    };
-    let mut grid = grid_with(0.1, 100, kept);
-    let mut reference = grid_with(0.1, 100, |_| {});
-    let here = Pose2::new(0.05, 0.05, 0.0);
-    let away = Pose2::new(40.05, 0.05, 0.0);
-    let scans = [
-        (here, scan(0.0, 0.0, vec![2.0])),
-        (away, scan(0.0, 0.0, vec![1.0])),
-        (here, scan(0.0, 0.0, vec![f64::INFINITY])),
-    ];
+    let (mut grid, mut reference, scans) =
+        wall_away_and_back(thinmap::grid::EvictedCells::RunLength);
     for (k, (pose, laser)) in scans.iter().enumerate() {
         let dropped = grid.insert_scan(pose, laser).windows_dropped;
         reference.insert_scan(pose, laser);

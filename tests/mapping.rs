@@ -4,6 +4,7 @@ mod laws;
 mod world;
 
 use laws::{assert_ids_stable, assert_merge_laws, snapshot};
+use thinmap::grid::EvictedCells;
 use thinmap::mapping::{GraphSummary, IncrementalVsBatch};
 use world::{config, drive, map_drive, World};
 
@@ -563,16 +564,21 @@ fn a_big_loop_driven_twice_with_eviction_stays_one_loop() {
     );
 }
 
+/// The tests' mapping settings with eviction on, evicted cells kept as `kept` says.
+fn evicting(kept: EvictedCells) -> thinmap::mapping::MappingConfig {
+    let mut config = config(true);
+    config.grid.evicted_cells = kept;
+    config
+}
+
 #[test]
 fn evicted_windows_kept_run_length_coded_map_exactly_as_without_eviction() {
     // The loop of the test above, twice: its far side drops its grid on every lap. Kept as runs,
     // the cells come back as they were, so the graph is the one no eviction gives, scan by scan.
     let (world, mut poses) = big_loop();
     poses.extend(poses.clone());
-    let mut kept = config(true);
-    kept.grid.evicted_cells = thinmap::grid::EvictedCells::RunLength;
     let mut reference = thinmap::mapping::Mapper::new(config(false));
-    let mut mapper = thinmap::mapping::Mapper::new(kept);
+    let mut mapper = thinmap::mapping::Mapper::new(evicting(EvictedCells::RunLength));
     for (i, &pose) in poses.iter().enumerate() {
         let frame = world::frame(&world, pose, i as f64);
         reference.process(&frame, pose);
@@ -604,13 +610,9 @@ fn evicted_windows_kept_as_states_map_the_loop_as_without_eviction() {
     // cell of it in place, from a copy a fraction of the run-length one's size.
     let (world, mut poses) = big_loop();
     poses.extend(poses.clone());
-    let mut states = config(true);
-    states.grid.evicted_cells = thinmap::grid::EvictedCells::States;
-    let mut runs = config(true);
-    runs.grid.evicted_cells = thinmap::grid::EvictedCells::RunLength;
     let mut reference = thinmap::mapping::Mapper::new(config(false));
-    let mut mapper = thinmap::mapping::Mapper::new(states);
-    let mut run_length = thinmap::mapping::Mapper::new(runs);
+    let mut mapper = thinmap::mapping::Mapper::new(evicting(EvictedCells::States));
+    let mut run_length = thinmap::mapping::Mapper::new(evicting(EvictedCells::RunLength));
     for (i, &pose) in poses.iter().enumerate() {
         let frame = world::frame(&world, pose, i as f64);
         reference.process(&frame, pose);
