@@ -540,14 +540,11 @@ fn a_big_loop_driven_twice_with_eviction_stays_one_loop() {
     // offset, a clearance and a free radius for each skeleton cell.
     let parts = memory.topology_parts;
     assert_eq!(
-        parts.skeleton_bytes + parts.node_bytes + parts.edge_bytes + parts.window_index_bytes,
+        parts.skeleton_bytes + parts.node_bytes + parts.window_index_bytes,
         memory.topology_bytes
     );
     assert!(parts.skeleton_bytes >= 4 * parts.skeleton_cells && parts.skeleton_cells > 0);
-    assert_eq!(
-        (parts.nodes, parts.edges),
-        (summaries[1].nodes, summaries[1].edges)
-    );
+    assert_eq!(parts.nodes, summaries[1].nodes);
     assert_eq!(summaries[0], summaries[1], "the second lap changes nothing");
     // One loop, neither cut nor laid twice. (Ahead of the final pose, in the window being seen
     // again, free cells between a grazed wall's sparse hits are skeleton bits of their own

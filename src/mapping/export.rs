@@ -1,5 +1,7 @@
 //! The global map as a [`Graph`] on one raster, the form every later stage reads.
 
+use std::collections::VecDeque;
+
 use crate::geom::RasterFrame;
 use crate::grid::{CellIndex, CellRect};
 use crate::thinning::BitGrid;
@@ -7,7 +9,7 @@ use crate::topology::{
     douglas_peucker, Cell, Edge, EdgeId, Graph, Node, NodeId, POLYLINE_TOLERANCE_CELLS,
 };
 
-use super::global_graph::GlobalGraph;
+use super::global_graph::{GlobalGraph, GlobalNode};
 use super::skeleton_store::SkeletonStore;
 use super::view::{row_major_key, SkeletonView};
 
@@ -69,31 +71,28 @@ pub(crate) fn export(graph: &GlobalGraph, store: &SkeletonStore) -> (Graph, Vec<
             cells: n.cells.iter().map(|&c| raster_cell(c)).collect(),
         })
         .collect();
-    let mut oriented = Vec::with_capacity(graph.edges.len());
-    for edge in graph.edges.values() {
-        let (Some(from), Some(to)) = (dense_of(edge.from), dense_of(edge.to)) else {
-            continue;
-        };
-        let (mut previous, mut current) = graph.start_of(edge);
-        let mut path = vec![previous];
-        while graph.node_at(current).is_none() {
-            path.push(current);
-            match view.linked(current).find(|&j| j != previous) {
-                Some(next) => (previous, current) = (current, next),
-                None => break,
+    // Every edge, from both of its ends (a link inside a node once): oriented, then deduplicated.
+    let mut oriented = Vec::new();
+    for (from, node) in graph.nodes.values().enumerate() {
+        for path in edges_from(graph, &view, node) {
+            let last = path[path.len() - 1];
+            let Some(to) = graph.node_at(last).and_then(dense_of) else {
+                continue;
+            };
+            let from = from as u32;
+            let keys: Vec<(i64, i64)> = path.iter().map(|&c| row_major_key(c)).collect();
+            let reversed: Vec<(i64, i64)> = keys.iter().rev().copied().collect();
+            if from > to || (from == to && reversed < keys) {
+                let mut path = path;
+                path.reverse();
+                oriented.push((to, from, reversed, path));
+            } else {
+                oriented.push((from, to, keys, path));
             }
-        }
-        path.push(current);
-        let keys: Vec<(i64, i64)> = path.iter().map(|&c| row_major_key(c)).collect();
-        let reversed: Vec<(i64, i64)> = keys.iter().rev().copied().collect();
-        if from > to || (from == to && reversed < keys) {
-            path.reverse();
-            oriented.push((to, from, reversed, path));
-        } else {
-            oriented.push((from, to, keys, path));
         }
     }
     oriented.sort_unstable_by(|a, b| (a.0, a.1, &a.2).cmp(&(b.0, b.1, &b.2)));
+    oriented.dedup_by(|a, b| (a.0, a.1, &a.2) == (b.0, b.1, &b.2));
     let tolerance_m = POLYLINE_TOLERANCE_CELLS * cell_m;
     let clearance = |c: CellIndex| store.clearance_m(c).unwrap_or(f64::NAN);
     let edges = oriented
@@ -134,4 +133,54 @@ pub(crate) fn export(graph: &GlobalGraph, store: &SkeletonStore) -> (Graph, Vec<
         },
         stable_ids,
     )
+}
+
+/// The edges that leave `node`, each as its path of cells from a cell of `node` to a node cell:
+/// the chain out of each link to a cell that is not the node's, and the links between its own
+/// cells beyond a spanning tree of them (self-loops round holes smaller than the node), as
+/// `extract_graph` draws them.
+fn edges_from(graph: &GlobalGraph, view: &SkeletonView, node: &GlobalNode) -> Vec<Vec<CellIndex>> {
+    let cells = &node.cells;
+    let mut paths = Vec::new();
+    for &a in cells.iter() {
+        for next in view.linked(a) {
+            if graph.node_at(next) == Some(node.id) {
+                continue;
+            }
+            let (mut previous, mut current) = (a, next);
+            let mut path = vec![a];
+            while graph.node_at(current).is_none() {
+                path.push(current);
+                match view.linked(current).find(|&j| j != previous) {
+                    Some(following) => (previous, current) = (current, following),
+                    None => break,
+                }
+            }
+            path.push(current);
+            paths.push(path);
+        }
+    }
+    if cells.len() < 3 {
+        return paths;
+    }
+    let local = |c: CellIndex| cells.iter().position(|&m| m == c);
+    let mut parent = vec![usize::MAX; cells.len()];
+    parent[0] = 0;
+    let mut queue = VecDeque::from([0]);
+    while let Some(k) = queue.pop_front() {
+        for j in view.linked(cells[k]).filter_map(local) {
+            if parent[j] == usize::MAX {
+                parent[j] = k;
+                queue.push_back(j);
+            }
+        }
+    }
+    for (k, &cell) in cells.iter().enumerate() {
+        for j in view.linked(cell).filter_map(local) {
+            if k < j && parent[j] != k && parent[k] != j {
+                paths.push(vec![cell, cells[j]]);
+            }
+        }
+    }
+    paths
 }

@@ -1,13 +1,14 @@
-//! The global topological map: nodes with stable ids, edges between them, and a per-window index
-//! that finds what a scan's zone touches.
+//! The global topological map: nodes with stable ids and a per-window index that finds what a
+//! scan's zone touches.
 //!
-//! Kept lean because it outlives the grid: a node holds only its cells and edges (its place and
-//! clearance are derived from them), an edge its two end steps as a cell index of its node and a
-//! direction, and each window's index the node cells in it as 16-bit offsets.
+//! Kept lean because it outlives the grid: a node holds only its kind and cells (its place and
+//! clearance are derived from them), and each window's index the node cells in it as 16-bit
+//! offsets. Edges are not stored at all: each is the skeleton chain between two node cells, so
+//! the skeleton and the nodes determine them, and [`export`](super::export) traces them.
 
 use std::collections::BTreeMap;
 
-use crate::grid::{CellIndex, CellRect, WindowGeometry, WindowKey};
+use crate::grid::{CellIndex, WindowGeometry, WindowKey};
 use crate::topology::NodeKind;
 
 use super::fast_hash::FastMap;
@@ -20,8 +21,6 @@ pub struct GlobalNode {
     pub kind: NodeKind,
     /// Its skeleton cells in row-major order (top row first); the first is its anchor.
     pub cells: Box<[CellIndex]>,
-    /// The edges that end here (a self-loop once).
-    pub(crate) edges: Box<[u32]>,
 }
 
 impl GlobalNode {
@@ -61,91 +60,11 @@ impl GlobalNode {
     }
 }
 
-/// The 8 steps from a cell to a neighbour, by index.
-const STEPS: [(i64, i64); 8] = [
-    (-1, -1),
-    (0, -1),
-    (1, -1),
-    (-1, 0),
-    (1, 0),
-    (-1, 1),
-    (0, 1),
-    (1, 1),
-];
-
-/// One end of an edge: the node cell it leaves, as an index into its node's cells, and the step
-/// to the next cell along the edge (an index into [`STEPS`]), packed as `index << 3 | step`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-struct Half(u32);
-
-impl Half {
-    /// The half leaving `node`'s cell `cell` towards its neighbour `next`; `None` when `cell` is
-    /// not the node's or `next` is not a neighbour.
-    fn of(node: &GlobalNode, cell: CellIndex, next: CellIndex) -> Option<Half> {
-        let index = node.cells.iter().position(|&c| c == cell)?;
-        let step = STEPS
-            .iter()
-            .position(|&(dx, dy)| (cell.x + dx, cell.y + dy) == (next.x, next.y))?;
-        Some(Half(((index as u32) << 3) | step as u32))
-    }
-
-    /// The (node cell, next cell) pair it stands for, on `node`.
-    fn cells(self, node: &GlobalNode) -> (CellIndex, CellIndex) {
-        let cell = node.cells[(self.0 >> 3) as usize];
-        let (dx, dy) = STEPS[(self.0 & 7) as usize];
-        (cell, CellIndex::new(cell.x + dx, cell.y + dy))
-    }
-}
-
-/// The bounding box of an edge's cells in one window, as offsets from the window's lower-left
-/// cell (windows of the skeleton store are at most 256 cells wide).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct EdgeBox {
-    pub key: WindowKey,
-    lo: [u8; 2],
-    hi: [u8; 2],
-}
-
-impl EdgeBox {
-    fn rect(&self, geometry: &WindowGeometry) -> CellRect {
-        let first = geometry.first_cell(self.key);
-        let at = |p: [u8; 2]| CellIndex::new(first.x + i64::from(p[0]), first.y + i64::from(p[1]));
-        CellRect {
-            min: at(self.lo),
-            max: at(self.hi),
-        }
-    }
-
-    /// Whether the box meets `rect`.
-    pub fn meets(&self, geometry: &WindowGeometry, rect: CellRect) -> bool {
-        let r = self.rect(geometry);
-        r.min.x <= rect.max.x
-            && rect.min.x <= r.max.x
-            && r.min.y <= rect.max.y
-            && rect.min.y <= r.max.y
-    }
-}
-
-/// An edge of the global map, stored by its two ends: the node cell it leaves and the cell it
-/// steps to, at either end. Its cells are the skeleton chain between, read back from the
-/// skeleton when needed, so an edge costs one box per window it crosses, not a cell per cell.
-#[derive(Clone, Debug, PartialEq)]
-pub(crate) struct GlobalEdge {
-    pub from: u32,
-    pub to: u32,
-    start: Half,
-    end: Half,
-    /// The windows its cells pass through, sorted, each with the bounding box of its cells
-    /// there: what finds the edges a zone touches.
-    pub windows: Box<[EdgeBox]>,
-}
-
-/// What lies in one window: the cells of nodes there and the edges with a cell there.
+/// What lies in one window: the cells of nodes there.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct WindowIndex {
     /// (offset of a node cell in the window, its node), sorted by offset.
     pub node_cells: Vec<(u16, u32)>,
-    pub edges: Vec<u32>,
 }
 
 /// The global graph, with the lookups the re-trace needs.
@@ -153,10 +72,8 @@ pub(crate) struct WindowIndex {
 pub(crate) struct GlobalGraph {
     pub geometry: WindowGeometry,
     pub nodes: BTreeMap<u32, GlobalNode>,
-    pub edges: BTreeMap<u32, GlobalEdge>,
     pub index: FastMap<WindowKey, WindowIndex>,
     pub next_node_id: u32,
-    pub next_edge_id: u32,
 }
 
 impl GlobalGraph {
@@ -164,10 +81,8 @@ impl GlobalGraph {
         Self {
             geometry,
             nodes: BTreeMap::new(),
-            edges: BTreeMap::new(),
             index: FastMap::default(),
             next_node_id: 0,
-            next_edge_id: 0,
         }
     }
 
@@ -203,28 +118,6 @@ impl GlobalGraph {
             })
     }
 
-    fn boxes_of(&self, cells: &[CellIndex]) -> Box<[EdgeBox]> {
-        let mut boxes: Vec<(WindowKey, CellRect)> = Vec::new();
-        for &cell in cells {
-            let key = self.geometry.window_of(cell);
-            match boxes.iter_mut().find(|(k, _)| *k == key) {
-                Some((_, rect)) => rect.include(cell),
-                None => boxes.push((key, CellRect::of_cell(cell))),
-            }
-        }
-        boxes.sort_unstable_by_key(|&(k, _)| k);
-        let n = self.geometry.window_cells() as i64;
-        let offset = |c: CellIndex| [c.x.rem_euclid(n) as u8, c.y.rem_euclid(n) as u8];
-        boxes
-            .into_iter()
-            .map(|(key, rect)| EdgeBox {
-                key,
-                lo: offset(rect.min),
-                hi: offset(rect.max),
-            })
-            .collect()
-    }
-
     pub fn insert_node(&mut self, node: GlobalNode) {
         for &cell in node.cells.iter() {
             let (key, offset) = self.locate(cell);
@@ -239,17 +132,15 @@ impl GlobalGraph {
         self.nodes.insert(node.id, node);
     }
 
-    /// Removes a node that has no edges left.
     pub fn remove_node(&mut self, id: u32) -> Option<GlobalNode> {
         let node = self.nodes.remove(&id)?;
-        debug_assert!(node.edges.is_empty(), "a node is removed after its edges");
         for &cell in node.cells.iter() {
             let (key, offset) = self.locate(cell);
             if let Some(index) = self.index.get_mut(&key) {
                 if let Some(i) = index.node_cells.iter().position(|&e| e == (offset, id)) {
                     index.node_cells.remove(i);
                 }
-                if index.edges.is_empty() && index.node_cells.is_empty() {
+                if index.node_cells.is_empty() {
                     self.index.remove(&key);
                 }
             }
@@ -257,85 +148,13 @@ impl GlobalGraph {
         Some(node)
     }
 
-    /// Adds the edge along `path` (node cell, chain cells, node cell) between existing nodes;
-    /// returns its id.
-    pub fn insert_edge(&mut self, from: u32, to: u32, path: &[CellIndex]) -> u32 {
-        let id = self.next_edge_id;
-        self.next_edge_id += 1;
-        let n = path.len();
-        let half = |node: u32, cell, next| {
-            self.nodes
-                .get(&node)
-                .and_then(|node| Half::of(node, cell, next))
-                .expect("an edge leaves a cell of its node towards a neighbour")
-        };
-        let edge = GlobalEdge {
-            from,
-            to,
-            start: half(from, path[0], path[1]),
-            end: half(to, path[n - 1], path[n - 2]),
-            windows: self.boxes_of(path),
-        };
-        for b in edge.windows.iter() {
-            self.index.entry(b.key).or_default().edges.push(id);
-        }
-        for end in [from, to] {
-            if let Some(node) = self.nodes.get_mut(&end) {
-                if !node.edges.contains(&id) {
-                    node.edges = node.edges.iter().copied().chain([id]).collect();
-                }
-            }
-        }
-        self.edges.insert(id, edge);
-        id
-    }
-
-    pub fn remove_edge(&mut self, id: u32) -> Option<GlobalEdge> {
-        let edge = self.edges.remove(&id)?;
-        for b in edge.windows.iter() {
-            if let Some(index) = self.index.get_mut(&b.key) {
-                index.edges.retain(|&e| e != id);
-                if index.edges.is_empty() && index.node_cells.is_empty() {
-                    self.index.remove(&b.key);
-                }
-            }
-        }
-        for end in [edge.from, edge.to] {
-            if let Some(node) = self.nodes.get_mut(&end) {
-                node.edges = node.edges.iter().copied().filter(|&e| e != id).collect();
-            }
-        }
-        Some(edge)
-    }
-
-    /// The (node cell of `from`, next cell along the edge) it starts with.
-    pub fn start_of(&self, edge: &GlobalEdge) -> (CellIndex, CellIndex) {
-        edge.start.cells(&self.nodes[&edge.from])
-    }
-
-    /// The edge of `node` that leaves its cell `cell` towards `next`, if any.
-    pub fn edge_at_half(&self, node: u32, cell: CellIndex, next: CellIndex) -> Option<u32> {
-        let owner = self.nodes.get(&node)?;
-        let half = Half::of(owner, cell, next)?;
-        owner.edges.iter().copied().find(|e| {
-            self.edges.get(e).is_some_and(|e| {
-                (e.from == node && e.start == half) || (e.to == node && e.end == half)
-            })
-        })
-    }
-
-    /// Whether an edge already leaves node cell `cell` towards `next`.
-    pub fn has_half_edge(&self, node: u32, cell: CellIndex, next: CellIndex) -> bool {
-        self.edge_at_half(node, cell, next).is_some()
-    }
-
-    /// Bytes of the graph as stored: nodes, edges and the window index.
+    /// Bytes of the graph as stored: nodes and the window index.
     pub fn bytes(&self) -> usize {
         self.bytes_by_part().iter().sum()
     }
 
-    /// [`bytes`](Self::bytes) by part: nodes, edges, the window index.
-    pub fn bytes_by_part(&self) -> [usize; 3] {
+    /// [`bytes`](Self::bytes) by part: nodes, the window index.
+    pub fn bytes_by_part(&self) -> [usize; 2] {
         // What is allocated: vectors by capacity, hash maps by bucket count (each bucket a key,
         // a value and a control byte); a B-tree entry by its key and value (its nodes' own
         // slack, up to half of each node, is not counted).
@@ -343,25 +162,16 @@ impl GlobalGraph {
         let nodes: usize = self
             .nodes
             .values()
-            .map(|n| {
-                4 + size_of::<GlobalNode>()
-                    + n.cells.len() * size_of::<CellIndex>()
-                    + n.edges.len() * 4
-            })
-            .sum();
-        let edges: usize = self
-            .edges
-            .values()
-            .map(|e| 4 + size_of::<GlobalEdge>() + e.windows.len() * size_of::<EdgeBox>())
+            .map(|n| 4 + size_of::<GlobalNode>() + n.cells.len() * size_of::<CellIndex>())
             .sum();
         let index: usize = self.index.capacity()
             * (size_of::<WindowKey>() + size_of::<WindowIndex>() + 1)
             + self
                 .index
                 .values()
-                .map(|w| w.node_cells.capacity() * size_of::<(u16, u32)>() + 4 * w.edges.capacity())
+                .map(|w| w.node_cells.capacity() * size_of::<(u16, u32)>())
                 .sum::<usize>();
-        [nodes, edges, index]
+        [nodes, index]
     }
 }
 
@@ -374,90 +184,43 @@ mod tests {
             id,
             kind: NodeKind::End,
             cells: cells.iter().map(|&(x, y)| CellIndex::new(x, y)).collect(),
-            edges: Box::new([]),
         }
     }
 
-    /// An edge's per-window boxes as cell rectangles.
-    fn boxes_of(graph: &GlobalGraph, id: u32) -> Vec<CellRect> {
-        let geometry = graph.geometry;
-        graph.edges[&id]
-            .windows
-            .iter()
-            .map(|b| b.rect(&geometry))
-            .collect()
-    }
-
     #[test]
-    fn edges_find_their_halves_and_node_cells_their_nodes_across_a_seam() {
+    fn node_cells_find_their_nodes_across_a_seam() {
         let geometry = WindowGeometry::new(0.1, 100);
         let mut graph = GlobalGraph::new(geometry);
         // A junction of two cells on the seam x = 100 and an end far left, in another window.
         graph.insert_node(node(7, &[(99, 5), (100, 5)]));
         graph.insert_node(node(3, &[(-40, 5)]));
-        let path: Vec<CellIndex> = (-40..=99).rev().map(|x| CellIndex::new(x, 5)).collect();
-        let id = graph.insert_edge(7, 3, &path);
         let c = |x, y| CellIndex::new(x, y);
         assert_eq!(graph.node_at(c(100, 5)), Some(7));
         assert_eq!(graph.node_at(c(99, 5)), Some(7));
         assert_eq!(graph.node_at(c(98, 5)), None);
-        assert_eq!(graph.start_of(&graph.edges[&id]), (c(99, 5), c(98, 5)));
-        assert_eq!(graph.edge_at_half(7, c(99, 5), c(98, 5)), Some(id));
-        assert_eq!(graph.edge_at_half(3, c(-40, 5), c(-39, 5)), Some(id));
-        // The other cell of the junction, or the wrong direction, is another half.
-        assert_eq!(graph.edge_at_half(7, c(100, 5), c(99, 5)), None);
-        assert_eq!(graph.edge_at_half(7, c(99, 5), c(98, 4)), None);
-        // Its cells' boxes, one per window: x in [-40, -1] and [0, 99], y = 5.
-        let boxes = boxes_of(&graph, id);
-        assert_eq!(
-            boxes,
-            [
-                CellRect {
-                    min: c(-40, 5),
-                    max: c(-1, 5)
-                },
-                CellRect {
-                    min: c(0, 5),
-                    max: c(99, 5)
-                },
-            ]
-        );
-        let far = CellRect {
-            min: c(-60, 0),
-            max: c(-41, 9),
-        };
-        assert!(!graph.edges[&id].windows[0].meets(&geometry, far));
-        graph.remove_edge(id);
+        assert_eq!(graph.node_at(c(-40, 5)), Some(3));
+        let right: Vec<_> = graph.node_cells_in(WindowKey { x: 1, y: 0 }).collect();
+        assert_eq!(right, [(c(100, 5), 7)]);
         graph.remove_node(7);
         assert_eq!(graph.node_at(c(100, 5)), None);
+        assert_eq!(graph.node_at(c(99, 5)), None);
         assert_eq!(graph.node_at(c(-40, 5)), Some(3));
+        // A window whose last node cell went takes no room in the index.
+        assert_eq!(graph.index.len(), 1);
     }
 
     #[test]
     fn the_largest_windows_pack_their_last_cells() {
-        // 256-cell windows: cell (-1, -1) is the last of window (-1, -1), offset 65535, box 255.
+        // 256-cell windows: cell (-1, -1) is the last of window (-1, -1), offset 65535.
         let geometry = WindowGeometry::new(0.1, 256);
         let mut graph = GlobalGraph::new(geometry);
         let c = |x, y| CellIndex::new(x, y);
         graph.insert_node(node(1, &[(-1, -1)]));
-        graph.insert_node(node(2, &[(1, 1)]));
-        let id = graph.insert_edge(1, 2, &[c(-1, -1), c(0, 0), c(1, 1)]);
+        graph.insert_node(node(2, &[(255, 255)]));
         assert_eq!(graph.node_at(c(-1, -1)), Some(1));
-        assert_eq!(graph.node_at(c(255, 255)), None);
-        assert_eq!(graph.start_of(&graph.edges[&id]), (c(-1, -1), c(0, 0)));
-        let boxes = boxes_of(&graph, id);
-        assert_eq!(
-            boxes,
-            [
-                CellRect {
-                    min: c(-1, -1),
-                    max: c(-1, -1)
-                },
-                CellRect {
-                    min: c(0, 0),
-                    max: c(1, 1)
-                },
-            ]
-        );
+        assert_eq!(graph.node_at(c(255, 255)), Some(2));
+        assert_eq!(graph.node_at(c(-257, -1)), None);
+        let last: Vec<_> = graph.node_cells_in(WindowKey { x: -1, y: -1 }).collect();
+        assert_eq!(last, [(c(-1, -1), 1)]);
     }
 }

@@ -447,7 +447,7 @@ impl Mapper {
 
     pub fn memory(&self) -> MemoryReport {
         let grid = self.grid.memory();
-        let [nodes, edges, index] = self.graph.bytes_by_part();
+        let [nodes, index] = self.graph.bytes_by_part();
         MemoryReport {
             windows_total: grid.windows_total,
             windows_with_grid_max: self.windows_with_grid_max,
@@ -459,8 +459,6 @@ impl Mapper {
                 skeleton_bytes: self.store.bytes(),
                 nodes: self.graph.nodes.len(),
                 node_bytes: nodes,
-                edges: self.graph.edges.len(),
-                edge_bytes: edges,
                 window_index_bytes: index,
             },
             evicted_bytes_peak: self.evicted_bytes_peak,

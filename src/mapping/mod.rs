@@ -19,19 +19,20 @@
 //!    over the region (the old skeleton outside the zone, the new one inside);
 //! 4. *merge*: the zone's cells in the per-window skeleton store are replaced; every node with
 //!    a cell within three cells of the zone (the **dirty** rectangle; links depend on 3 × 3
-//!    neighbourhoods) and every edge whose cells' bounding box in a window meets it (found
-//!    through a per-window index) is removed; nodes are derived again from the dirty rectangle's cells, and edges
-//!    traced from them and from every surviving node that lost one, along the skeleton out to
-//!    the nearest unchanged nodes. A re-derived node takes over the id of a removed one of the
-//!    same kind at the same anchor cell (else the nearest within `id_match_radius_m`), so ids
-//!    are stable wherever nothing changed.
+//!    neighbourhoods, found through a per-window index of node cells) is removed, and nodes are
+//!    derived again from the dirty rectangle's cells; every chain through it is walked out to
+//!    its nodes, and one that closes without meeting any is a ring and gets a node. A
+//!    re-derived node takes over the id of a removed one of the same kind at the same anchor
+//!    cell (else the nearest within `id_match_radius_m`), so ids are stable wherever nothing
+//!    changed. Edges are not stored: an edge is the skeleton chain between two node cells, so
+//!    the skeleton and the nodes determine them, and reading the graph traces them.
 //!
 //! Storage survives the grid's eviction: a window's skeleton is a sorted list of 16-bit cell
-//! offsets with a one-byte clearance and, where windows forget their cells, a one-byte free radius
-//! each (4 bytes a skeleton cell, else 3, where the grid takes 2 bytes every cell), and an edge is stored by its two end steps and the
-//! bounding box of its cells in each window it crosses (its cells are read back from the skeleton
-//! when needed). As a window drops its grid (forgotten, the default, the paper's way), each of
-//! its skeleton cells gets its free radius: the distance to the nearest cell that was not free.
+//! offsets with a one-byte clearance and, where windows forget their cells, a one-byte free
+//! radius each (4 bytes a skeleton cell, else 3, where the grid takes 2 bytes every cell), and a
+//! node its kind and cells. As a window drops its grid (forgotten, the default, the paper's
+//! way), each of its skeleton cells gets its free radius: the distance to the nearest cell that
+//! was not free.
 //! When the robot comes back (the scan's thinned region reaches the window, touched or not), the
 //! window starts from unknown cells seeded with the union of those open discs, free space the old
 //! grid had seen, so the scans of the revisit add to what was known instead of thinning a wedge
@@ -40,8 +41,8 @@
 //! back as it was, one that kept their states (`evicted_cells: states`) with each cell at its
 //! state's clamp, so none of that applies (and the store keeps no free radii).
 //!
-//! Per-scan cost depends on the region (the laser's reach) and on the length of the chains that
-//! cross the zone's border (each is walked out to its nodes), not on the size of the map.
+//! Per-scan cost depends on the region (the laser's reach) and on the length of the chains
+//! through the dirty rectangle (each is walked out to its nodes), not on the size of the map.
 
 mod batch;
 mod export;

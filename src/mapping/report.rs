@@ -20,7 +20,8 @@ pub struct MemoryReport {
     pub grid_bytes_peak: usize,
     /// What the cells of every window touched would take.
     pub grid_bytes_full: usize,
-    /// The global topology as stored: the per-window skeleton, nodes, edges and their indexes.
+    /// The global topology as stored: the per-window skeleton, the nodes and their index (edges
+    /// are the skeleton's chains between nodes, traced when the graph is read, not stored).
     pub topology_bytes: usize,
     /// Where `topology_bytes` go.
     pub topology_parts: TopologyParts,
@@ -36,12 +37,9 @@ pub struct TopologyParts {
     /// The per-window skeleton: cell offsets, clearances, free radii.
     pub skeleton_bytes: usize,
     pub nodes: usize,
-    /// Nodes with their cells and edge lists.
+    /// Nodes with their cells.
     pub node_bytes: usize,
-    pub edges: usize,
-    /// Edges with their ends and per-window boxes.
-    pub edge_bytes: usize,
-    /// Which edges and node cells each window holds.
+    /// Which node cells each window holds.
     pub window_index_bytes: usize,
 }
 

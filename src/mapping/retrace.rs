@@ -1,5 +1,5 @@
-//! The merge: replace what the global graph had around a patched zone of the skeleton, and
-//! trace it again from the patched skeleton out to the nodes that did not change.
+//! The merge: replace the nodes the global graph had around a patched zone of the skeleton by
+//! those of the patched skeleton, walking its chains out to the nodes that did not change.
 
 use std::collections::BTreeSet;
 
@@ -20,8 +20,6 @@ pub struct MergeStats {
     /// Nodes traced anew; those that took over a removed node's id are `nodes_kept_id`.
     pub nodes_added: usize,
     pub nodes_kept_id: usize,
-    pub edges_removed: usize,
-    pub edges_added: usize,
     /// Chains that ended on a cell that was no node although its degree is not 2: the zone was
     /// too small for the change. Each one becomes a node; zero in every test.
     pub repairs: usize,
@@ -48,10 +46,10 @@ pub(super) struct Retired {
     pub(super) taken: bool,
 }
 
-/// Re-traces the graph around `dirty`, whose skeleton was just patched. `dirty` must contain the
+/// Re-derives the nodes around `dirty`, whose skeleton was just patched. `dirty` must contain the
 /// patched zone grown by two cells (a cell's links depend on its 3 × 3 neighbourhood, and a
-/// cluster's membership on its cells' links), so that every node and edge wholly outside it is
-/// unchanged. `view` must cover `dirty` densely.
+/// cluster's membership on its cells' links), so that every node wholly outside it is unchanged,
+/// and so is every chain of the skeleton outside it. `view` must cover `dirty` densely.
 pub(crate) fn retrace(
     graph: &mut GlobalGraph,
     dirty: CellRect,
@@ -60,43 +58,18 @@ pub(crate) fn retrace(
     id_match_radius_m: f64,
 ) -> MergeStats {
     let mut stats = MergeStats::default();
-    // 1. What the zone touches: nodes with a cell in it, edges whose cells' box in a window over
-    // it meets it (an edge's cells are not stored, its boxes stand for them), and every edge of
-    // a removed node.
-    let keys = store.window_keys_over(dirty);
-    let mut doomed_nodes = BTreeSet::new();
-    let mut doomed_edges = BTreeSet::new();
-    for key in &keys {
-        for (cell, n) in graph.node_cells_in(*key) {
+    // 1. The nodes with a cell in the zone go. Edges need nothing: they are the chains between
+    // node cells, and those outside the zone did not change.
+    let mut doomed = BTreeSet::new();
+    for key in store.window_keys_over(dirty) {
+        for (cell, n) in graph.node_cells_in(key) {
             if dirty.contains(cell) {
-                doomed_nodes.insert(n);
-            }
-        }
-        if let Some(index) = graph.index.get(key) {
-            for &e in &index.edges {
-                let boxes = graph
-                    .edges
-                    .get(&e)
-                    .map_or(&[][..], |edge| &edge.windows[..]);
-                if boxes
-                    .iter()
-                    .any(|b| b.key == *key && b.meets(&graph.geometry, dirty))
-                {
-                    doomed_edges.insert(e);
-                }
+                doomed.insert(n);
             }
         }
     }
     let mut retired = Vec::new();
-    let mut stubs = BTreeSet::new();
-    retire(
-        graph,
-        &doomed_nodes,
-        doomed_edges,
-        &mut retired,
-        &mut stubs,
-        &mut stats,
-    );
+    retire(graph, &doomed, &mut retired, &mut stats);
 
     // 2. The nodes of the dirty zone, from the patched skeleton.
     let cells: Vec<CellIndex> = dense_cells_in(view, dirty);
@@ -106,10 +79,8 @@ pub(crate) fn retrace(
         retired,
         id_match_radius_m,
         stats,
-        to_trace: BTreeSet::new(),
         visited: FastSet::default(),
     };
-    tracer.to_trace.extend(stubs);
     let mut seen = FastSet::default();
     for &cell in &cells {
         if tracer.graph.node_at(cell).is_some() {
@@ -123,22 +94,14 @@ pub(crate) fn retrace(
             _ => {}
         }
     }
-    // 3. Edges from every new node and every node that lost an edge.
-    while let Some(id) = tracer.to_trace.pop_first() {
-        tracer.trace_from(id);
-    }
-    // 4. What no walk reached is a ring without a junction: a node on it, then its loop.
+    // 3. Every chain through the zone, walked out to its nodes: one that closes on itself
+    // without meeting a node is a ring and gets one.
     for &cell in &cells {
         if tracer.graph.node_at(cell).is_none()
             && !tracer.visited.contains(&cell)
             && view.degree(cell) == 2
         {
-            if let Some(anchor) = tracer.ring_anchor(cell) {
-                tracer.add_node(vec![anchor], NodeKind::Ring);
-                while let Some(id) = tracer.to_trace.pop_first() {
-                    tracer.trace_from(id);
-                }
-            }
+            tracer.walk_chain(cell);
         }
     }
     tracer.stats
@@ -154,28 +117,14 @@ fn dense_cells_in(view: &SkeletonView, dirty: CellRect) -> Vec<CellIndex> {
         .collect()
 }
 
-/// Removes the doomed edges and nodes (and the edges of doomed nodes); the surviving ends of
-/// removed edges become stubs to trace from again.
+/// Removes the doomed nodes, offering their ids to the nodes derived in their place.
 pub(super) fn retire(
     graph: &mut GlobalGraph,
-    doomed_nodes: &BTreeSet<u32>,
-    mut doomed_edges: BTreeSet<u32>,
+    doomed: &BTreeSet<u32>,
     retired: &mut Vec<Retired>,
-    stubs: &mut BTreeSet<u32>,
     stats: &mut MergeStats,
 ) {
-    for n in doomed_nodes {
-        if let Some(node) = graph.nodes.get(n) {
-            doomed_edges.extend(node.edges.iter().copied());
-        }
-    }
-    for e in doomed_edges {
-        if let Some(edge) = graph.remove_edge(e) {
-            stats.edges_removed += 1;
-            stubs.extend([edge.from, edge.to]);
-        }
-    }
-    for &n in doomed_nodes {
+    for &n in doomed {
         if let Some(node) = graph.remove_node(n) {
             stats.nodes_removed += 1;
             retired.push(Retired {
@@ -186,6 +135,5 @@ pub(super) fn retire(
                 taken: false,
             });
         }
-        stubs.remove(&n);
     }
 }

@@ -1,5 +1,5 @@
 //! The tracer of the merge: nodes from the patched skeleton, with ids taken over from the nodes
-//! they replace, and edges walked along it out to the nearest nodes.
+//! they replace, and its chains walked out to the nearest nodes (for rings, and for repairs).
 
 use std::collections::{BTreeSet, VecDeque};
 
@@ -17,7 +17,6 @@ pub(super) struct Tracer<'g, 'v> {
     pub(super) retired: Vec<Retired>,
     pub(super) id_match_radius_m: f64,
     pub(super) stats: MergeStats,
-    pub(super) to_trace: BTreeSet<u32>,
     /// Chain cells walked in this merge.
     pub(super) visited: FastSet<CellIndex>,
 }
@@ -61,9 +60,7 @@ impl Tracer<'_, '_> {
             id,
             kind,
             cells: cells.into_boxed_slice(),
-            edges: Box::new([]),
         });
-        self.to_trace.insert(id);
     }
 
     /// The junction nodes of the cluster of cells of degree ≥ 3 that holds `start`, as
@@ -81,19 +78,7 @@ impl Tracer<'_, '_> {
             .collect();
         if !stale.is_empty() {
             self.stats.repairs += 1;
-            let mut stubs = BTreeSet::new();
-            retire(
-                self.graph,
-                &stale,
-                BTreeSet::new(),
-                &mut self.retired,
-                &mut stubs,
-                &mut self.stats,
-            );
-            self.to_trace.extend(stubs);
-            for n in &stale {
-                self.to_trace.remove(n);
-            }
+            retire(self.graph, &stale, &mut self.retired, &mut self.stats);
         }
         let mut in_cluster: FastSet<CellIndex> = cluster.iter().copied().collect();
         let mut k = 0;
@@ -122,124 +107,47 @@ impl Tracer<'_, '_> {
         }
     }
 
-    /// Traces every edge leaving node `id` that is not in the graph yet, and the links inside it
-    /// beyond a spanning tree of its cells (self-loops round holes smaller than the node).
-    pub(super) fn trace_from(&mut self, id: u32) {
-        let Some(cells) = self.graph.nodes.get(&id).map(|n| n.cells.to_vec()) else {
-            return;
-        };
-        for &a in &cells {
-            let nexts: Vec<CellIndex> = self.view.linked(a).collect();
-            for n in nexts {
-                if self.graph.has_half_edge(id, a, n) {
-                    continue;
+    /// Walks the chain of degree-2 cells through `start` (no node) both ways to its ends. Ends
+    /// at nodes: an edge, nothing to do. Closed on itself: a ring, which gets a node at its
+    /// anchor (first cell in row-major order). An end on a cell that is no node although its
+    /// degree is not 2 becomes a node (a repair: the dirty zone missed a change).
+    pub(super) fn walk_chain(&mut self, start: CellIndex) {
+        self.visited.insert(start);
+        let mut anchor = start;
+        let firsts: Vec<CellIndex> = self.view.linked(start).collect();
+        for first in firsts {
+            let (mut previous, mut current) = (start, first);
+            loop {
+                if current == start {
+                    self.add_node(vec![anchor], NodeKind::Ring);
+                    return;
                 }
-                match self.graph.node_at(n) {
-                    Some(other) if other == id => {}
-                    Some(other) => {
-                        self.graph.insert_edge(id, other, &[a, n]);
-                        self.stats.edges_added += 1;
-                    }
-                    None => {
-                        let path = self.walk(a, n);
-                        let last = path[path.len() - 1];
-                        if let Some(to) = self.graph.node_at(last) {
-                            // An edge still entering `to` this way is this chain's stale copy.
-                            let stale = self.graph.edge_at_half(to, last, path[path.len() - 2]);
-                            if let Some(stale) = stale {
-                                self.stats.repairs += 1;
-                                self.graph.remove_edge(stale);
-                            }
-                            self.graph.insert_edge(id, to, &path);
-                            self.stats.edges_added += 1;
-                        }
-                    }
+                if self.graph.node_at(current).is_some() {
+                    break;
                 }
-            }
-        }
-        if cells.len() < 3 {
-            return;
-        }
-        let local = |c: CellIndex| cells.iter().position(|&m| m == c);
-        let mut parent = vec![usize::MAX; cells.len()];
-        parent[0] = 0;
-        let mut queue = VecDeque::from([0]);
-        while let Some(k) = queue.pop_front() {
-            for j in self.view.linked(cells[k]).filter_map(local) {
-                if parent[j] == usize::MAX {
-                    parent[j] = k;
-                    queue.push_back(j);
+                let links: Vec<CellIndex> = self.view.linked(current).collect();
+                if links.len() != 2 {
+                    self.stats.repairs += 1;
+                    let kind = match links.len() {
+                        0 => NodeKind::Isolated,
+                        1 => NodeKind::End,
+                        _ => NodeKind::Junction,
+                    };
+                    self.add_node(vec![current], kind);
+                    break;
                 }
-            }
-        }
-        for (k, &cell) in cells.iter().enumerate() {
-            let linked: Vec<usize> = self.view.linked(cell).filter_map(local).collect();
-            for j in linked {
-                if k < j
-                    && parent[j] != k
-                    && parent[k] != j
-                    && !self.graph.has_half_edge(id, cell, cells[j])
-                {
-                    self.graph.insert_edge(id, id, &[cell, cells[j]]);
-                    self.stats.edges_added += 1;
+                self.visited.insert(current);
+                if row_major_key(current) < row_major_key(anchor) {
+                    anchor = current;
                 }
-            }
-        }
-    }
-
-    /// Walks the chain from node cell `start` through `next` to a node cell: the path, both
-    /// node cells included. A chain cell whose degree is not 2 becomes a node (a repair).
-    fn walk(&mut self, start: CellIndex, next: CellIndex) -> Vec<CellIndex> {
-        let mut path = vec![start];
-        let (mut previous, mut current) = (start, next);
-        while self.graph.node_at(current).is_none() {
-            let links: Vec<CellIndex> = self.view.linked(current).collect();
-            let following = links.iter().copied().find(|&j| j != previous);
-            if links.len() != 2 || following.is_none() {
-                self.stats.repairs += 1;
-                let kind = match links.len() {
-                    0 => NodeKind::Isolated,
-                    1 => NodeKind::End,
-                    _ => NodeKind::Junction,
+                let following = if links[0] == previous {
+                    links[1]
+                } else {
+                    links[0]
                 };
-                self.add_node(vec![current], kind);
-                break;
-            }
-            self.visited.insert(current);
-            path.push(current);
-            if let Some(following) = following {
                 (previous, current) = (current, following);
             }
         }
-        path.push(current);
-        path
-    }
-
-    /// The anchor (first cell in row-major order) of the ring of degree-2 cells through `start`,
-    /// or `None` (a repair) when the chain meets a node or a cell of another degree.
-    pub(super) fn ring_anchor(&mut self, start: CellIndex) -> Option<CellIndex> {
-        let mut anchor = start;
-        let first = self.view.linked(start).next()?;
-        let (mut previous, mut current) = (start, first);
-        self.visited.insert(start);
-        while current != start {
-            let links: Vec<CellIndex> = self.view.linked(current).collect();
-            if links.len() != 2 || self.graph.node_at(current).is_some() {
-                self.stats.repairs += 1;
-                return None;
-            }
-            self.visited.insert(current);
-            if row_major_key(current) < row_major_key(anchor) {
-                anchor = current;
-            }
-            let following = if links[0] == previous {
-                links[1]
-            } else {
-                links[0]
-            };
-            (previous, current) = (current, following);
-        }
-        Some(anchor)
     }
 }
 
