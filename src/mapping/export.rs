@@ -57,11 +57,11 @@ pub(crate) fn export(graph: &GlobalGraph, store: &SkeletonStore) -> (Graph, Vec<
         },
         store,
     };
-    let stable_ids: Vec<u32> = graph.nodes.keys().copied().collect();
+    let global_nodes = graph.nodes();
+    let stable_ids: Vec<u32> = global_nodes.iter().map(|n| n.id).collect();
     let dense_of = |id: u32| stable_ids.binary_search(&id).ok().map(|i| i as u32);
-    let nodes: Vec<Node> = graph
-        .nodes
-        .values()
+    let nodes: Vec<Node> = global_nodes
+        .iter()
         .enumerate()
         .map(|(i, n)| Node {
             id: NodeId(i as u32),
@@ -73,7 +73,7 @@ pub(crate) fn export(graph: &GlobalGraph, store: &SkeletonStore) -> (Graph, Vec<
         .collect();
     // Every edge, from both of its ends (a link inside a node once): oriented, then deduplicated.
     let mut oriented = Vec::new();
-    for (from, node) in graph.nodes.values().enumerate() {
+    for (from, node) in global_nodes.iter().enumerate() {
         for path in edges_from(graph, &view, node) {
             let last = path[path.len() - 1];
             let Some(to) = graph.node_at(last).and_then(dense_of) else {

@@ -1,10 +1,11 @@
 //! The global topological map: nodes with stable ids and a per-window index that finds what a
 //! scan's zone touches.
 //!
-//! Kept lean because it outlives the grid: a node holds only its kind and cells (its place and
-//! clearance are derived from them), and each window's index the node cells in it as 16-bit
-//! offsets. Edges are not stored at all: each is the skeleton chain between two node cells, so
-//! the skeleton and the nodes determine them, and [`export`](super::export) traces them.
+//! Kept lean because it outlives the grid: a node is stored as its kind, by id, and its cells
+//! in each window's index as 16-bit offsets with the node's id (a node's cells are the
+//! 8-connected cells of its id; its place and clearance are derived from them). Edges are not
+//! stored at all: each is the skeleton chain between two node cells, so the skeleton and the
+//! nodes determine them, and [`export`](super::export) traces them.
 
 use std::collections::BTreeMap;
 
@@ -13,8 +14,10 @@ use crate::topology::NodeKind;
 
 use super::fast_hash::FastMap;
 use super::skeleton_store::SkeletonStore;
+use super::view::{row_major_key, NEIGHBOURS};
 
-/// A node of the global map. Its id survives every scan that does not replace it.
+/// A node of the global map, as read from the graph (its cells are not stored with it). Its id
+/// survives every scan that does not replace it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GlobalNode {
     pub id: u32,
@@ -63,16 +66,18 @@ impl GlobalNode {
 /// What lies in one window: the cells of nodes there.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct WindowIndex {
-    /// (offset of a node cell in the window, its node), sorted by offset.
-    pub node_cells: Vec<(u16, u32)>,
+    /// Offsets of node cells in the window, sorted; `ids[i]` is the node of `offsets[i]`.
+    offsets: Vec<u16>,
+    ids: Vec<u32>,
 }
 
 /// The global graph, with the lookups the re-trace needs.
 #[derive(Clone, Debug)]
 pub(crate) struct GlobalGraph {
     pub geometry: WindowGeometry,
-    pub nodes: BTreeMap<u32, GlobalNode>,
-    pub index: FastMap<WindowKey, WindowIndex>,
+    /// Every node's kind, by id.
+    kinds: BTreeMap<u32, NodeKind>,
+    index: FastMap<WindowKey, WindowIndex>,
     pub next_node_id: u32,
 }
 
@@ -80,10 +85,14 @@ impl GlobalGraph {
     pub fn new(geometry: WindowGeometry) -> Self {
         Self {
             geometry,
-            nodes: BTreeMap::new(),
+            kinds: BTreeMap::new(),
             index: FastMap::default(),
             next_node_id: 0,
         }
+    }
+
+    pub fn node_count(&self) -> usize {
+        self.kinds.len()
     }
 
     /// The window of a cell and the cell's offset there (windows are at most 256 cells wide).
@@ -97,9 +106,9 @@ impl GlobalGraph {
     /// The node that has `cell`, if any.
     pub fn node_at(&self, cell: CellIndex) -> Option<u32> {
         let (key, offset) = self.locate(cell);
-        let cells = &self.index.get(&key)?.node_cells;
-        let i = cells.binary_search_by_key(&offset, |&(o, _)| o).ok()?;
-        Some(cells[i].1)
+        let window = self.index.get(&key)?;
+        let i = window.offsets.binary_search(&offset).ok()?;
+        Some(window.ids[i])
     }
 
     /// The node cells of window `key` with their nodes.
@@ -111,36 +120,87 @@ impl GlobalGraph {
         self.index
             .get(&key)
             .into_iter()
-            .flat_map(|w| w.node_cells.iter())
-            .map(move |&(o, id)| {
+            .flat_map(|w| w.offsets.iter().zip(&w.ids))
+            .map(move |(&o, &id)| {
                 let o = i64::from(o);
                 (CellIndex::new(first.x + o % n, first.y + o / n), id)
             })
     }
 
+    /// Node `id` read through one of its cells, `cell`: its cells are those of its id
+    /// 8-connected to it, in row-major order.
+    pub fn node(&self, id: u32, cell: CellIndex) -> Option<GlobalNode> {
+        let kind = *self.kinds.get(&id)?;
+        let mut cells = vec![cell];
+        let mut k = 0;
+        while k < cells.len() {
+            let c = cells[k];
+            for (dx, dy) in NEIGHBOURS {
+                let j = CellIndex::new(c.x + dx, c.y + dy);
+                if self.node_at(j) == Some(id) && !cells.contains(&j) {
+                    cells.push(j);
+                }
+            }
+            k += 1;
+        }
+        cells.sort_unstable_by_key(|&c| row_major_key(c));
+        Some(GlobalNode {
+            id,
+            kind,
+            cells: cells.into_boxed_slice(),
+        })
+    }
+
+    /// Every node, in id order.
+    pub fn nodes(&self) -> Vec<GlobalNode> {
+        let mut keys: Vec<WindowKey> = self.index.keys().copied().collect();
+        keys.sort_unstable();
+        let mut cells: Vec<(u32, (i64, i64), CellIndex)> = keys
+            .into_iter()
+            .flat_map(|key| self.node_cells_in(key))
+            .map(|(cell, id)| (id, row_major_key(cell), cell))
+            .collect();
+        cells.sort_unstable();
+        let mut nodes: Vec<GlobalNode> = Vec::with_capacity(self.kinds.len());
+        for part in cells.chunk_by(|a, b| a.0 == b.0) {
+            let id = part[0].0;
+            nodes.push(GlobalNode {
+                id,
+                kind: self.kinds[&id],
+                cells: part.iter().map(|&(_, _, c)| c).collect(),
+            });
+        }
+        nodes
+    }
+
+    /// Adds a node; its cells must be 8-connected and belong to no other node.
     pub fn insert_node(&mut self, node: GlobalNode) {
         for &cell in node.cells.iter() {
             let (key, offset) = self.locate(cell);
-            let cells = &mut self.index.entry(key).or_default().node_cells;
-            let at = cells.partition_point(|&(o, _)| o < offset);
+            let window = self.index.entry(key).or_default();
+            let at = window.offsets.partition_point(|&o| o < offset);
             debug_assert!(
-                cells.get(at).is_none_or(|&(o, _)| o != offset),
+                window.offsets.get(at) != Some(&offset),
                 "a cell belongs to one node"
             );
-            cells.insert(at, (offset, node.id));
+            window.offsets.insert(at, offset);
+            window.ids.insert(at, node.id);
         }
-        self.nodes.insert(node.id, node);
+        self.kinds.insert(node.id, node.kind);
     }
 
-    pub fn remove_node(&mut self, id: u32) -> Option<GlobalNode> {
-        let node = self.nodes.remove(&id)?;
+    /// Removes node `id`, found through its cell `cell`.
+    pub fn remove_node(&mut self, id: u32, cell: CellIndex) -> Option<GlobalNode> {
+        let node = self.node(id, cell)?;
+        self.kinds.remove(&id);
         for &cell in node.cells.iter() {
             let (key, offset) = self.locate(cell);
-            if let Some(index) = self.index.get_mut(&key) {
-                if let Some(i) = index.node_cells.iter().position(|&e| e == (offset, id)) {
-                    index.node_cells.remove(i);
+            if let Some(window) = self.index.get_mut(&key) {
+                if let Ok(i) = window.offsets.binary_search(&offset) {
+                    window.offsets.remove(i);
+                    window.ids.remove(i);
                 }
-                if index.node_cells.is_empty() {
+                if window.offsets.is_empty() {
                     self.index.remove(&key);
                 }
             }
@@ -159,17 +219,13 @@ impl GlobalGraph {
         // a value and a control byte); a B-tree entry by its key and value (its nodes' own
         // slack, up to half of each node, is not counted).
         use std::mem::size_of;
-        let nodes: usize = self
-            .nodes
-            .values()
-            .map(|n| 4 + size_of::<GlobalNode>() + n.cells.len() * size_of::<CellIndex>())
-            .sum();
+        let nodes = self.kinds.len() * (size_of::<u32>() + size_of::<NodeKind>());
         let index: usize = self.index.capacity()
             * (size_of::<WindowKey>() + size_of::<WindowIndex>() + 1)
             + self
                 .index
                 .values()
-                .map(|w| w.node_cells.capacity() * size_of::<(u16, u32)>())
+                .map(|w| 2 * w.offsets.capacity() + 4 * w.ids.capacity())
                 .sum::<usize>();
         [nodes, index]
     }
@@ -201,7 +257,15 @@ mod tests {
         assert_eq!(graph.node_at(c(-40, 5)), Some(3));
         let right: Vec<_> = graph.node_cells_in(WindowKey { x: 1, y: 0 }).collect();
         assert_eq!(right, [(c(100, 5), 7)]);
-        graph.remove_node(7);
+        // Read through either cell, the junction is both; all nodes come in id order.
+        assert_eq!(graph.node(7, c(100, 5)), graph.node(7, c(99, 5)));
+        assert_eq!(
+            graph.node(7, c(100, 5)).unwrap().cells[..],
+            [c(99, 5), c(100, 5)]
+        );
+        let ids: Vec<u32> = graph.nodes().iter().map(|n| n.id).collect();
+        assert_eq!(ids, [3, 7]);
+        graph.remove_node(7, c(100, 5));
         assert_eq!(graph.node_at(c(100, 5)), None);
         assert_eq!(graph.node_at(c(99, 5)), None);
         assert_eq!(graph.node_at(c(-40, 5)), Some(3));

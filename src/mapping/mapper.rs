@@ -397,9 +397,9 @@ impl Mapper {
         self.graph_with_ids().0
     }
 
-    /// The nodes of the global map by stable id.
-    pub fn nodes(&self) -> impl Iterator<Item = &GlobalNode> {
-        self.graph.nodes.values()
+    /// The nodes of the global map, in stable-id order.
+    pub fn nodes(&self) -> Vec<GlobalNode> {
+        self.graph.nodes()
     }
 
     /// The global skeleton as one raster (image order) and the cells it covers; `None` while
@@ -457,7 +457,7 @@ impl Mapper {
             topology_parts: TopologyParts {
                 skeleton_cells: self.store.cell_count(),
                 skeleton_bytes: self.store.bytes(),
-                nodes: self.graph.nodes.len(),
+                nodes: self.graph.node_count(),
                 node_bytes: nodes,
                 window_index_bytes: index,
             },

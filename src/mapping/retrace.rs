@@ -1,7 +1,7 @@
 //! The merge: replace the nodes the global graph had around a patched zone of the skeleton by
 //! those of the patched skeleton, walking its chains out to the nodes that did not change.
 
-use std::collections::BTreeSet;
+use std::collections::BTreeMap;
 
 use crate::grid::{CellIndex, CellRect};
 use crate::topology::NodeKind;
@@ -60,11 +60,11 @@ pub(crate) fn retrace(
     let mut stats = MergeStats::default();
     // 1. The nodes with a cell in the zone go. Edges need nothing: they are the chains between
     // node cells, and those outside the zone did not change.
-    let mut doomed = BTreeSet::new();
+    let mut doomed = BTreeMap::new();
     for key in store.window_keys_over(dirty) {
         for (cell, n) in graph.node_cells_in(key) {
             if dirty.contains(cell) {
-                doomed.insert(n);
+                doomed.entry(n).or_insert(cell);
             }
         }
     }
@@ -117,15 +117,16 @@ fn dense_cells_in(view: &SkeletonView, dirty: CellRect) -> Vec<CellIndex> {
         .collect()
 }
 
-/// Removes the doomed nodes, offering their ids to the nodes derived in their place.
+/// Removes the doomed nodes (by id, each with one of its cells), offering their ids to the nodes
+/// derived in their place.
 pub(super) fn retire(
     graph: &mut GlobalGraph,
-    doomed: &BTreeSet<u32>,
+    doomed: &BTreeMap<u32, CellIndex>,
     retired: &mut Vec<Retired>,
     stats: &mut MergeStats,
 ) {
-    for &n in doomed {
-        if let Some(node) = graph.remove_node(n) {
+    for (&n, &cell) in doomed {
+        if let Some(node) = graph.remove_node(n, cell) {
             stats.nodes_removed += 1;
             retired.push(Retired {
                 id: node.id,

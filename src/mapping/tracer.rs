@@ -1,7 +1,7 @@
 //! The tracer of the merge: nodes from the patched skeleton, with ids taken over from the nodes
 //! they replace, and its chains walked out to the nearest nodes (for rings, and for repairs).
 
-use std::collections::{BTreeSet, VecDeque};
+use std::collections::{BTreeMap, VecDeque};
 
 use crate::grid::CellIndex;
 use crate::topology::NodeKind;
@@ -72,9 +72,9 @@ impl Tracer<'_, '_> {
             view.touching(c).filter(|&j| view.degree(j) >= 3).collect()
         });
         // A surviving node here means the dirty zone missed a change: take it in.
-        let stale: BTreeSet<u32> = cluster
+        let stale: BTreeMap<u32, CellIndex> = cluster
             .iter()
-            .filter_map(|&c| self.graph.node_at(c))
+            .filter_map(|&c| Some((self.graph.node_at(c)?, c)))
             .collect();
         if !stale.is_empty() {
             self.stats.repairs += 1;

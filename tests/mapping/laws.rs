@@ -87,7 +87,11 @@ fn edge_shapes(graph: &Graph) -> Vec<Vec<(u32, u32)>> {
 
 /// Every node as (id, cells).
 pub fn snapshot(mapper: &Mapper) -> BTreeMap<u32, Vec<CellIndex>> {
-    mapper.nodes().map(|n| (n.id, n.cells.to_vec())).collect()
+    mapper
+        .nodes()
+        .into_iter()
+        .map(|n| (n.id, n.cells.to_vec()))
+        .collect()
 }
 
 /// Nodes wholly outside the scan's dirty rectangle keep their id and cells.
