@@ -536,14 +536,14 @@ fn a_big_loop_driven_twice_with_eviction_stays_one_loop() {
     let memory = mapper.memory();
     eprintln!("{summaries:?} {memory:?}");
     assert!(memory.windows_with_grid_max < memory.windows_total);
-    // Where the topology's bytes go: every part counted once; a forgetting store holds an
-    // offset, a clearance and a free radius for each skeleton cell.
+    // Where the topology's bytes go: every part counted once; a forgetting store chain-codes
+    // each skeleton cell with its clearance and free radius in under 12 bits.
     let parts = memory.topology_parts;
     assert_eq!(
         parts.skeleton_bytes + parts.node_bytes + parts.window_index_bytes,
         memory.topology_bytes
     );
-    assert!(parts.skeleton_bytes >= 4 * parts.skeleton_cells && parts.skeleton_cells > 0);
+    assert!(parts.skeleton_bytes * 8 < 12 * parts.skeleton_cells && parts.skeleton_cells > 0);
     assert_eq!(parts.nodes, summaries[1].nodes);
     assert_eq!(summaries[0], summaries[1], "the second lap changes nothing");
     // One loop, neither cut nor laid twice. (Ahead of the final pose, in the window being seen
@@ -628,11 +628,10 @@ fn evicted_windows_kept_as_states_map_the_loop_as_without_eviction() {
     }
     let (memory, runs) = (mapper.memory(), run_length.memory());
     eprintln!("{memory:?} {runs:?}");
-    // No free radii where the cells are kept: a forgetting store takes at least 4 bytes a cell.
+    // No free radii where the cells are kept: the chain codes take under a byte a cell.
     let parts = memory.topology_parts;
     assert!(
-        parts.skeleton_bytes >= 3 * parts.skeleton_cells
-            && parts.skeleton_bytes < 4 * parts.skeleton_cells,
+        parts.skeleton_cells > 0 && parts.skeleton_bytes < parts.skeleton_cells,
         "{parts:?}"
     );
     assert!(memory.windows_with_grid_max < memory.windows_total);

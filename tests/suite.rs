@@ -21,25 +21,22 @@ const EXPECTED: &[(&str, usize, &[&str])] = &[
     ("indents", 10, &[]),
     // The full tour, 3033 s of robot time: about 30 s in release, so it runs whole. Its first
     // 600 s pass; from the first revisit of a dropped window (about 1020 s) the incremental graph
-    // splits from the batch thinning (at the end 75 cycles against 78, Hausdorff 0.58 m), and the
-    // topology, counted as allocated, is 0.29 of the grid's bytes, not under 0.05.
+    // splits from the batch thinning (at the end 75 cycles against 78, Hausdorff 0.58 m).
     (
         "large_floor",
         3,
         &[
-            "topology_to_grid_ratio",
             "cycle_rank_equals_batch",
             "hausdorff_to_batch_m",
             "law: cycle_rank_equal",
         ],
     ),
     // The same tour with evicted cells kept run-length coded (an optional stage): the graph of
-    // a run without eviction, so it matches batch; the topology is still over 0.05 of the grid.
-    ("large_floor_run_length", 3, &["topology_to_grid_ratio"]),
+    // a run without eviction, so it matches batch.
+    ("large_floor_run_length", 3, &[]),
     // The same tour with each evicted cell kept only as its state (an optional stage): it comes
-    // back at its state's clamp, and that is enough to match batch; the topology is still over
-    // 0.05 of the grid.
-    ("large_floor_states", 3, &["topology_to_grid_ratio"]),
+    // back at its state's clamp, and that is enough to match batch.
+    ("large_floor_states", 3, &[]),
     ("noisy", 7, &[]),
     ("occlusion", 10, &[]),
     // The paper claims no boundary edges and no weak meet points: office has 4 and 3 (occlusion

@@ -183,6 +183,9 @@ impl GlobalGraph {
                 window.offsets.get(at) != Some(&offset),
                 "a cell belongs to one node"
             );
+            // Room for one more only: the index outlives the grid, slack would be most of it.
+            window.offsets.reserve_exact(1);
+            window.ids.reserve_exact(1);
             window.offsets.insert(at, offset);
             window.ids.insert(at, node.id);
         }

@@ -460,6 +460,7 @@ impl Mapper {
                 nodes: self.graph.node_count(),
                 node_bytes: nodes,
                 window_index_bytes: index,
+                decoded_windows_bytes_peak: self.store.decoded_bytes_peak(),
             },
             evicted_bytes_peak: self.evicted_bytes_peak,
         }

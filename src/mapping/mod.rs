@@ -45,6 +45,7 @@
 //! through the dirty rectangle (each is walked out to its nodes), not on the size of the map.
 
 mod batch;
+mod chain_code;
 mod export;
 mod fast_hash;
 mod global_graph;

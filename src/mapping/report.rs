@@ -34,13 +34,16 @@ pub struct MemoryReport {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
 pub struct TopologyParts {
     pub skeleton_cells: usize,
-    /// The per-window skeleton: cell offsets, clearances, free radii.
+    /// The per-window skeleton, chain-coded: cells, clearances, free radii.
     pub skeleton_bytes: usize,
     pub nodes: usize,
     /// Nodes with their cells.
     pub node_bytes: usize,
     /// Which node cells each window holds.
     pub window_index_bytes: usize,
+    /// Not in `topology_bytes`: the most bytes the skeleton's recently used windows took
+    /// decoded at once, scratch rebuilt from the packed ones.
+    pub decoded_windows_bytes_peak: usize,
 }
 
 /// The shape of a graph.

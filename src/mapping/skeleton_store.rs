@@ -1,8 +1,11 @@
-//! The global skeleton, kept per window as sorted cell offsets: it outlives the grid's cells.
+//! The global skeleton, kept per window as chain codes: it outlives the grid's cells.
+
+use std::cell::RefCell;
 
 use crate::grid::{CellIndex, CellRect, WindowGeometry, WindowKey};
 use crate::thinning::BitGrid;
 
+use super::chain_code::{self, CodedCell};
 use super::fast_hash::FastMap;
 
 /// Clearance is kept per skeleton cell in half cells, one byte; this value means "at least this
@@ -15,26 +18,81 @@ const FREE_RADIUS_UNMEASURED: u8 = u8::MAX;
 /// The largest window side the store packs: a cell's offset in its window fits 16 bits.
 pub const MAX_STORE_WINDOW_CELLS: u32 = 256;
 
-/// The skeleton of every window touched, sparse: a window's skeleton cells as sorted 16-bit
-/// offsets (row-major from its lower-left cell), each one's clearance in half cells and, once
-/// its window has dropped its grid, its free radius (see
+/// The skeleton of every window touched, sparse: a window's skeleton cells with each one's
+/// clearance in half cells and, once its window has dropped its grid, its free radius (see
 /// [`free_radius_quarter_cells`](Self::free_radius_quarter_cells)), kept only where windows
 /// forget their cells: a grid that keeps them (as runs or states) gives them back instead.
-/// Four bytes a skeleton cell (three without free radii), against two bytes a grid cell for the
-/// whole window.
+/// Each window is kept packed as chain codes ([`chain_code`]), a few bits a cell; the windows
+/// in use are read from a small cache of decoded ones, scratch that the packed windows can
+/// always rebuild.
 #[derive(Clone, Debug)]
 pub(crate) struct SkeletonStore {
     geometry: WindowGeometry,
     keeps_free_radii: bool,
-    windows: FastMap<WindowKey, WindowSkeleton>,
+    windows: FastMap<WindowKey, PackedWindow>,
+    cache: RefCell<DecodedWindows>,
 }
 
+#[derive(Clone, Debug)]
+struct PackedWindow {
+    code: Box<[u8]>,
+    cells: u32,
+}
+
+/// The most windows kept decoded: a thinned region and the chains walked out of it span a few.
+const DECODED_WINDOWS: usize = 16;
+
+/// Recently used windows, decoded: (offset, clearance, free radius) by offset, the free radius
+/// [`FREE_RADIUS_UNMEASURED`] where none is kept.
 #[derive(Clone, Debug, Default)]
-struct WindowSkeleton {
-    offsets: Vec<u16>,
-    clearance: Vec<u8>,
-    /// In quarter cells, rounded down; empty when the store keeps none.
-    free_radius: Vec<u8>,
+struct DecodedWindows {
+    entries: Vec<(WindowKey, u64, Vec<CodedCell>)>,
+    clock: u64,
+    bytes_peak: usize,
+}
+
+impl DecodedWindows {
+    /// The entry of `key`, made the most recent; decoded by `decode` when absent.
+    fn get(&mut self, key: WindowKey, decode: impl FnOnce() -> Vec<CodedCell>) -> &[CodedCell] {
+        self.clock += 1;
+        let i = match self.entries.iter().position(|e| e.0 == key) {
+            Some(i) => i,
+            None => self.put(key, decode()),
+        };
+        self.entries[i].1 = self.clock;
+        &self.entries[i].2
+    }
+
+    /// Puts `cells` as `key`'s entry, in place of the least recent when full; its index.
+    fn put(&mut self, key: WindowKey, mut cells: Vec<CodedCell>) -> usize {
+        cells.shrink_to_fit();
+        self.clock += 1;
+        let i = if let Some(i) = self.entries.iter().position(|e| e.0 == key) {
+            self.entries[i] = (key, self.clock, cells);
+            i
+        } else if self.entries.len() < DECODED_WINDOWS {
+            self.entries.push((key, self.clock, cells));
+            self.entries.len() - 1
+        } else {
+            let (i, _) = (self.entries.iter().enumerate())
+                .min_by_key(|(_, e)| e.1)
+                .expect("a full cache has entries");
+            self.entries[i] = (key, self.clock, cells);
+            i
+        };
+        let bytes = self.bytes();
+        self.bytes_peak = self.bytes_peak.max(bytes);
+        i
+    }
+
+    fn forget(&mut self, key: WindowKey) {
+        self.entries.retain(|e| e.0 != key);
+    }
+
+    fn bytes(&self) -> usize {
+        let cell = std::mem::size_of::<CodedCell>();
+        self.entries.iter().map(|e| cell * e.2.capacity()).sum()
+    }
 }
 
 /// A distance in cells² as half cells in a byte, `saturated` where there is none.
@@ -50,6 +108,7 @@ impl SkeletonStore {
             geometry,
             keeps_free_radii,
             windows: FastMap::default(),
+            cache: RefCell::default(),
         }
     }
 
@@ -68,19 +127,56 @@ impl SkeletonStore {
         )
     }
 
-    pub fn contains(&self, cell: CellIndex) -> bool {
-        let (key, offset) = self.locate(cell);
+    fn decode(&self, window: &PackedWindow) -> Vec<CodedCell> {
+        let n = self.geometry.window_cells();
+        let mut cells = chain_code::decode(&window.code, n, self.keeps_free_radii);
+        if !self.keeps_free_radii {
+            for cell in &mut cells {
+                cell.2 = FREE_RADIUS_UNMEASURED;
+            }
+        }
+        cells
+    }
+
+    /// `f` of window `key`'s cells, decoded; `None` for a window without skeleton.
+    fn read<R>(&self, key: WindowKey, f: impl FnOnce(&[CodedCell]) -> R) -> Option<R> {
+        let window = self.windows.get(&key)?;
+        let mut cache = self.cache.borrow_mut();
+        Some(f(cache.get(key, || self.decode(window))))
+    }
+
+    /// Keeps `cells` (sorted by offset) as window `key`'s skeleton.
+    fn write(&mut self, key: WindowKey, cells: Vec<CodedCell>) {
+        let cache = self.cache.get_mut();
+        if cells.is_empty() {
+            self.windows.remove(&key);
+            cache.forget(key);
+            return;
+        }
+        let n = self.geometry.window_cells();
+        let code = chain_code::encode(&cells, n, self.keeps_free_radii);
+        let count = cells.len() as u32;
         self.windows
-            .get(&key)
-            .is_some_and(|w| w.offsets.binary_search(&offset).is_ok())
+            .insert(key, PackedWindow { code, cells: count });
+        cache.put(key, cells);
+    }
+
+    /// The value of skeleton cell `cell` that `pick` takes, `None` off the skeleton.
+    fn value_at(&self, cell: CellIndex, pick: impl Fn(&CodedCell) -> u8) -> Option<u8> {
+        let (key, offset) = self.locate(cell);
+        self.read(key, |cells| {
+            let i = cells.binary_search_by_key(&offset, |c| c.0).ok()?;
+            Some(pick(&cells[i]))
+        })?
+    }
+
+    pub fn contains(&self, cell: CellIndex) -> bool {
+        self.value_at(cell, |_| 0).is_some()
     }
 
     /// Clearance of a skeleton cell in metres (infinite where saturated), `None` off the skeleton.
     pub fn clearance_m(&self, cell: CellIndex) -> Option<f64> {
-        let (key, offset) = self.locate(cell);
-        let window = self.windows.get(&key)?;
-        let i = window.offsets.binary_search(&offset).ok()?;
-        let half_cells = *window.clearance.get(i)?;
+        let half_cells = self.value_at(cell, |c| c.1)?;
         Some(if half_cells == CLEARANCE_SATURATED {
             f64::INFINITY
         } else {
@@ -92,10 +188,7 @@ impl SkeletonStore {
     /// unknown) when its window dropped its grid, in quarter cells rounded down: every cell
     /// strictly nearer was free. `None` off the skeleton or before the window dropped its grid.
     pub fn free_radius_quarter_cells(&self, cell: CellIndex) -> Option<u8> {
-        let (key, offset) = self.locate(cell);
-        let window = self.windows.get(&key)?;
-        let i = window.offsets.binary_search(&offset).ok()?;
-        let quarters = *window.free_radius.get(i)?;
+        let quarters = self.value_at(cell, |c| c.2)?;
         (quarters != FREE_RADIUS_UNMEASURED).then_some(quarters)
     }
 
@@ -108,18 +201,20 @@ impl SkeletonStore {
         most_cells: u8,
         free_sq_cells: impl Fn(CellIndex) -> Option<u64>,
     ) {
+        if !self.keeps_free_radii {
+            return;
+        }
         let most = 4.0 * f64::from(most_cells.min(63));
-        let n = self.geometry.window_cells() as i64;
-        let first = self.geometry.first_cell(key);
-        let Some(window) = self.windows.get_mut(&key) else {
+        let Some(mut cells) = self.read(key, <[CodedCell]>::to_vec) else {
             return;
         };
-        for (radius, &o) in window.free_radius.iter_mut().zip(&window.offsets) {
-            let cell = CellIndex::new(first.x + i64::from(o) % n, first.y + i64::from(o) / n);
+        for (offset, _, radius) in &mut cells {
+            let cell = self.cell_of(key, *offset);
             *radius = free_sq_cells(cell)
                 .map_or(most, |d2| (4.0 * (d2 as f64).sqrt()).floor().min(most))
                 as u8;
         }
+        self.write(key, cells);
     }
 
     /// Windows whose square meets `rect`, in key order.
@@ -134,45 +229,42 @@ impl SkeletonStore {
     }
 
     /// Every skeleton cell in `rect`, in no particular order.
-    pub fn cells_in(&self, rect: CellRect) -> impl Iterator<Item = CellIndex> + '_ {
-        self.window_keys_over(rect)
-            .into_iter()
-            .flat_map(move |key| {
-                self.windows
-                    .get(&key)
-                    .into_iter()
-                    .flat_map(move |w| w.offsets.iter().map(move |&o| self.cell_of(key, o)))
-                    .filter(move |&c| rect.contains(c))
-            })
+    pub fn cells_in(&self, rect: CellRect) -> Vec<CellIndex> {
+        let mut found = Vec::new();
+        for key in self.window_keys_over(rect) {
+            self.read(key, |cells| {
+                let inside = cells.iter().map(|c| self.cell_of(key, c.0));
+                found.extend(inside.filter(|&c| rect.contains(c)));
+            });
+        }
+        found
     }
 
     /// Every skeleton cell, in window-key order.
     pub fn all_cells(&self) -> Vec<CellIndex> {
-        let mut windows: Vec<(&WindowKey, &WindowSkeleton)> = self.windows.iter().collect();
+        let mut windows: Vec<(&WindowKey, &PackedWindow)> = self.windows.iter().collect();
         windows.sort_unstable_by_key(|(key, _)| **key);
         windows
             .into_iter()
-            .flat_map(|(&key, w)| w.offsets.iter().map(move |&o| self.cell_of(key, o)))
+            .flat_map(|(&key, w)| (self.decode(w).into_iter()).map(move |c| self.cell_of(key, c.0)))
             .collect()
     }
 
     pub fn cell_count(&self) -> usize {
-        self.windows.values().map(|w| w.offsets.len()).sum()
+        self.windows.values().map(|w| w.cells as usize).sum()
     }
 
-    /// Bytes of skeleton as allocated: the hash map's buckets (key, three vectors and a control
-    /// byte each) and the offsets', clearances' and free radii's capacity.
+    /// Bytes of skeleton as stored: the hash map's buckets (key, packed window and a control
+    /// byte each) and the chain codes.
     pub fn bytes(&self) -> usize {
-        let per_bucket =
-            std::mem::size_of::<WindowKey>() + std::mem::size_of::<WindowSkeleton>() + 1;
+        let per_bucket = std::mem::size_of::<WindowKey>() + std::mem::size_of::<PackedWindow>() + 1;
         self.windows.capacity() * per_bucket
-            + self
-                .windows
-                .values()
-                .map(|w| {
-                    2 * w.offsets.capacity() + w.clearance.capacity() + w.free_radius.capacity()
-                })
-                .sum::<usize>()
+            + self.windows.values().map(|w| w.code.len()).sum::<usize>()
+    }
+
+    /// The most bytes the decoded windows took at once (scratch, not in [`bytes`](Self::bytes)).
+    pub fn decoded_bytes_peak(&self) -> usize {
+        self.cache.borrow().bytes_peak
     }
 
     /// Replaces the skeleton in `zone` by the set cells of `skeleton` there. `skeleton` covers
@@ -211,29 +303,16 @@ impl SkeletonStore {
                     }
                 }
             }
-            let window = self.windows.entry(key).or_default();
-            let mut merged: Vec<(u16, u8, u8)> = (window.offsets.iter())
-                .zip(&window.clearance)
-                .enumerate()
-                .map(|(i, (&o, &c))| {
-                    let f = window.free_radius.get(i);
-                    (o, c, f.copied().unwrap_or(FREE_RADIUS_UNMEASURED))
-                })
-                .filter(|&(o, _, _)| {
-                    let cell =
-                        CellIndex::new(first.x + i64::from(o) % n, first.y + i64::from(o) / n);
-                    !part.contains(cell)
-                })
+            let old = self.read(key, <[CodedCell]>::to_vec).unwrap_or_default();
+            let mut merged: Vec<CodedCell> = old
+                .iter()
+                .copied()
+                .filter(|&(o, _, _)| !part.contains(self.cell_of(key, o)))
                 .collect();
             merged.extend(fresh);
             merged.sort_unstable_by_key(|&(o, _, _)| o);
-            window.offsets = merged.iter().map(|&(o, _, _)| o).collect();
-            window.clearance = merged.iter().map(|&(_, c, _)| c).collect();
-            if self.keeps_free_radii {
-                window.free_radius = merged.iter().map(|&(_, _, f)| f).collect();
-            }
-            if window.offsets.is_empty() {
-                self.windows.remove(&key);
+            if merged != old {
+                self.write(key, merged);
             }
         }
     }
@@ -247,5 +326,87 @@ impl SkeletonStore {
                 true,
             );
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A store of 10-cell windows holding the row y = 5 from x = 0 to 249 (25 windows, more
+    /// than are kept decoded), each cell's clearance x cells, saturated past x = 100.
+    fn row_store(keeps_free_radii: bool) -> SkeletonStore {
+        let geometry = WindowGeometry::new(0.1, 10);
+        let mut store = SkeletonStore::new(geometry, keeps_free_radii);
+        let raster = CellRect {
+            min: CellIndex::new(0, 0),
+            max: CellIndex::new(249, 9),
+        };
+        let mut skeleton = BitGrid::new(250, 10);
+        for x in 0..250 {
+            skeleton.set(x, 4, true);
+        }
+        store.replace_zone(raster, raster, &skeleton, |col, _| {
+            (col <= 100).then_some((col * col) as u64)
+        });
+        store
+    }
+
+    #[test]
+    fn every_window_reads_back_after_the_decoded_ones_moved_on() {
+        let store = row_store(false);
+        assert_eq!(store.cell_count(), 250);
+        assert_eq!(store.all_cells().len(), 250);
+        // Every window in turn, twice: each read past the sixteenth decodes a dropped one again.
+        for _ in 0..2 {
+            for x in 0..250 {
+                let cell = CellIndex::new(x, 5);
+                assert!(store.contains(cell) && !store.contains(CellIndex::new(x, 4)));
+                let expected = if x <= 100 {
+                    (2 * x) as f64 * 0.5 * 0.1
+                } else {
+                    f64::INFINITY
+                };
+                assert_eq!(store.clearance_m(cell), Some(expected), "x = {x}");
+                assert_eq!(store.free_radius_quarter_cells(cell), None);
+            }
+        }
+        let rect = CellRect {
+            min: CellIndex::new(95, 0),
+            max: CellIndex::new(104, 9),
+        };
+        let mut inside = store.cells_in(rect);
+        inside.sort_unstable();
+        assert_eq!(
+            inside,
+            (95..105).map(|x| CellIndex::new(x, 5)).collect::<Vec<_>>()
+        );
+        assert!(store.decoded_bytes_peak() <= DECODED_WINDOWS * 10 * 4);
+    }
+
+    #[test]
+    fn free_radii_are_kept_only_by_a_store_that_keeps_them() {
+        // Window 20 (x 200..209) is among the decoded ones: its reads see the new radii.
+        let key = WindowKey { x: 20, y: 0 };
+        let radius = |cell: CellIndex| Some((cell.x - 198) as u64);
+        let mut keeping = row_store(true);
+        let mut not = row_store(false);
+        assert_eq!(
+            keeping.free_radius_quarter_cells(CellIndex::new(200, 5)),
+            None
+        );
+        keeping.measure_free_radii(key, 40, radius);
+        not.measure_free_radii(key, 40, radius);
+        for x in 195..215 {
+            let cell = CellIndex::new(x, 5);
+            // 4 √(x − 198) quarter cells, rounded down.
+            let expected = (200..210)
+                .contains(&x)
+                .then(|| (4.0 * ((x - 198) as f64).sqrt()).floor() as u8);
+            assert_eq!(keeping.free_radius_quarter_cells(cell), expected, "x = {x}");
+            assert_eq!(not.free_radius_quarter_cells(cell), None);
+            assert_eq!(keeping.clearance_m(cell), not.clearance_m(cell));
+        }
+        assert!(keeping.bytes() > not.bytes());
     }
 }

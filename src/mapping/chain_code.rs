@@ -1,0 +1,283 @@
+//! A window's skeleton cells, packed as chain codes: how the store keeps them between uses.
+//!
+//! A skeleton is thin lines, so its cells are coded as paths: a path's first cell by its offset
+//! and values, every next one by the step from the one before (one bit when it keeps the
+//! previous step's direction) and its values as the change from the cell before (one bit when
+//! they are equal, as they are along most of a corridor). Lossless: decoding gives back every
+//! cell and value exactly.
+
+/// Steps to the 8 neighbours (dx, dy), by direction code.
+const STEPS: [(i64, i64); 8] = [
+    (0, 1),
+    (1, 1),
+    (1, 0),
+    (1, -1),
+    (0, -1),
+    (-1, -1),
+    (-1, 0),
+    (-1, 1),
+];
+
+/// One skeleton cell of a window: its offset (row-major from the window's lower-left cell) and
+/// the values kept with it (clearance, free radius).
+pub(crate) type CodedCell = (u16, u8, u8);
+
+struct BitWriter {
+    bytes: Vec<u8>,
+    bits: usize,
+}
+
+impl BitWriter {
+    fn put(&mut self, value: u32, width: u32) {
+        for i in (0..width).rev() {
+            if self.bits.is_multiple_of(8) {
+                self.bytes.push(0);
+            }
+            if value >> i & 1 == 1 {
+                let last = self.bytes.len() - 1;
+                self.bytes[last] |= 0x80 >> (self.bits % 8);
+            }
+            self.bits += 1;
+        }
+    }
+
+    /// A value's change from `previous`: `0`, `10s` for ±1, `110s` for ±2, else `111` and the
+    /// value itself.
+    fn put_change(&mut self, previous: u8, value: u8) {
+        let delta = i32::from(value) - i32::from(previous);
+        match delta.unsigned_abs() {
+            0 => self.put(0, 1),
+            1 => self.put(0b100 | u32::from(delta < 0), 3),
+            2 => self.put(0b1100 | u32::from(delta < 0), 4),
+            _ => {
+                self.put(0b111, 3);
+                self.put(u32::from(value), 8);
+            }
+        }
+    }
+}
+
+struct BitReader<'a> {
+    bytes: &'a [u8],
+    bit: usize,
+}
+
+impl BitReader<'_> {
+    fn get(&mut self, width: u32) -> u32 {
+        let mut value = 0;
+        for _ in 0..width {
+            let byte = self.bytes[self.bit / 8];
+            value = value << 1 | u32::from(byte >> (7 - self.bit % 8) & 1);
+            self.bit += 1;
+        }
+        value
+    }
+
+    fn get_change(&mut self, previous: u8) -> u8 {
+        let apply = |magnitude: i32, negative: u32| {
+            let delta = if negative == 1 { -magnitude } else { magnitude };
+            (i32::from(previous) + delta) as u8
+        };
+        if self.get(1) == 0 {
+            previous
+        } else if self.get(1) == 0 {
+            apply(1, self.get(1))
+        } else if self.get(1) == 0 {
+            apply(2, self.get(1))
+        } else {
+            self.get(8) as u8
+        }
+    }
+}
+
+/// What the third value (a free radius, quarter cells) of a cell is coded against: the previous
+/// cell's, moved by twice the change of the second (a clearance, half cells), as the two
+/// distances agree wherever the nearest cell that is not free is a wall. Not where either is
+/// saturated (255) or past the largest radius.
+fn third_guess(previous: (u8, u8), second: u8) -> u8 {
+    const MOST: i32 = 252;
+    let (a, b) = (i32::from(previous.0), i32::from(previous.1));
+    if a == 255 || b > MOST || second == 255 {
+        return previous.1;
+    }
+    (b + 2 * (i32::from(second) - a)).clamp(0, MOST) as u8
+}
+
+/// Packs `cells` (sorted by offset, distinct, in a window of `n × n` cells, `n` ≤ 256); the
+/// third value of each is kept only `with_third`.
+pub(crate) fn encode(cells: &[CodedCell], n: usize, with_third: bool) -> Box<[u8]> {
+    let mut out = BitWriter {
+        bytes: Vec::new(),
+        bits: 0,
+    };
+    let find = |offset: u16| cells.binary_search_by_key(&offset, |c| c.0).ok();
+    let mut taken = vec![false; cells.len()];
+    let neighbour = |offset: u16, d: usize| -> Option<u16> {
+        let (x, y) = (offset as usize % n, offset as usize / n);
+        let (dx, dy) = STEPS[d];
+        let (nx, ny) = (x as i64 + dx, y as i64 + dy);
+        let inside = (0..n as i64).contains(&nx) && (0..n as i64).contains(&ny);
+        inside.then(|| (ny as usize * n + nx as usize) as u16)
+    };
+    for start in 0..cells.len() {
+        if taken[start] {
+            continue;
+        }
+        taken[start] = true;
+        out.put(1, 1);
+        let (offset, a, b) = cells[start];
+        out.put(u32::from(offset), 16);
+        out.put(u32::from(a), 8);
+        if with_third {
+            out.put(u32::from(b), 8);
+        }
+        let (mut at, mut direction, mut values) = (start, 0usize, (a, b));
+        loop {
+            // The path goes on the way it went if it can, else by the first free neighbour.
+            let next = (0..8).map(|k| (direction + k) % 8).find_map(|d| {
+                let j = find(neighbour(cells[at].0, d)?)?;
+                (!taken[j]).then_some((d, j))
+            });
+            let Some((d, j)) = next else {
+                // The end: a turn to the direction it already had.
+                out.put(0b1000 | direction as u32, 4);
+                break;
+            };
+            if d == direction {
+                out.put(0, 1);
+            } else {
+                out.put(0b1000 | d as u32, 4);
+            }
+            taken[j] = true;
+            let (_, a, b) = cells[j];
+            out.put_change(values.0, a);
+            if with_third {
+                out.put_change(third_guess(values, a), b);
+            }
+            (at, direction, values) = (j, d, (a, b));
+        }
+    }
+    out.put(0, 1);
+    out.bytes.into_boxed_slice()
+}
+
+/// The cells [`encode`] packed, sorted by offset (the third value is 0 unless `with_third`).
+pub(crate) fn decode(code: &[u8], n: usize, with_third: bool) -> Vec<CodedCell> {
+    let mut input = BitReader {
+        bytes: code,
+        bit: 0,
+    };
+    let mut cells = Vec::new();
+    while input.get(1) == 1 {
+        let mut offset = input.get(16) as u16;
+        let a = input.get(8) as u8;
+        let b = if with_third { input.get(8) as u8 } else { 0 };
+        cells.push((offset, a, b));
+        let (mut direction, mut values) = (0usize, (a, b));
+        loop {
+            let d = if input.get(1) == 0 {
+                direction
+            } else {
+                let d = input.get(3) as usize;
+                if d == direction {
+                    break;
+                }
+                d
+            };
+            let (dx, dy) = STEPS[d];
+            let (x, y) = (offset as i64 % n as i64 + dx, offset as i64 / n as i64 + dy);
+            offset = (y * n as i64 + x) as u16;
+            let a = input.get_change(values.0);
+            let b = if with_third {
+                input.get_change(third_guess(values, a))
+            } else {
+                0
+            };
+            cells.push((offset, a, b));
+            (direction, values) = (d, (a, b));
+        }
+    }
+    cells.sort_unstable_by_key(|c| c.0);
+    cells
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    #[test]
+    fn a_straight_corridor_takes_about_two_bits_a_cell() {
+        // A horizontal line of 100 cells at one clearance, and a diagonal one beside it.
+        let mut cells: Vec<CodedCell> = (0..100).map(|x| (5 * 100 + x, 12, 40)).collect();
+        cells.extend((0..50).map(|k| ((40 + k) * 100 + k, 9, 30)));
+        cells.sort_unstable_by_key(|c| c.0);
+        let code = encode(&cells, 100, true);
+        assert_eq!(decode(&code, 100, true), cells);
+        // Two paths of 41 bits' start and end, then 3 bits a cell (step, two changes).
+        assert!(
+            code.len() <= (2 * 41 + 148 * 3) / 8 + 1,
+            "{} bytes",
+            code.len()
+        );
+    }
+
+    #[test]
+    fn a_free_radius_that_follows_the_clearance_costs_a_bit() {
+        // Away from a wall: clearance (half cells) up by one a cell, free radius (quarter
+        // cells) by two; then a radius cut short by unknown space, and the unmeasured value.
+        let ramp: Vec<CodedCell> = (0..60)
+            .map(|x| (x, 10 + x as u8, 20 + 2 * x as u8))
+            .collect();
+        let code = encode(&ramp, 100, true);
+        assert_eq!(decode(&code, 100, true), ramp);
+        // A start of 41 bits, an end of 4, and 1 + 3 + 1 bits a cell.
+        assert!(code.len() <= (45 + 59 * 5) / 8 + 1, "{} bytes", code.len());
+        let odd = vec![
+            (0, 10, 20),
+            (1, 11, 17),
+            (2, 12, 255),
+            (3, 255, 255),
+            (4, 13, 26),
+        ];
+        assert_eq!(decode(&encode(&odd, 100, true), 100, true), odd);
+    }
+
+    #[test]
+    fn paths_stop_at_the_window_edge_and_values_jump() {
+        // Cells on the last column and the first of the next row are not neighbours.
+        let cells = vec![(99, 0, 0), (100, 255, 3), (199, 7, 200), (200, 8, 1)];
+        for with_third in [true, false] {
+            let code = encode(&cells, 100, with_third);
+            let expected: Vec<CodedCell> = (cells.iter())
+                .map(|&(o, a, b)| (o, a, if with_third { b } else { 0 }))
+                .collect();
+            assert_eq!(decode(&code, 100, with_third), expected);
+        }
+        assert_eq!(decode(&encode(&[], 100, true), 100, true), []);
+    }
+
+    proptest! {
+        #[test]
+        fn decoding_gives_back_every_cell_and_value(
+            side in 1usize..=256,
+            raw in proptest::collection::vec((any::<u16>(), any::<u8>(), any::<u8>()), 0..400),
+            with_third in any::<bool>(),
+        ) {
+            let area = side * side;
+            let mut cells: Vec<CodedCell> = raw
+                .into_iter()
+                .map(|(o, a, b)| ((o as usize % area) as u16, a, b))
+                .collect();
+            cells.sort_unstable_by_key(|c| c.0);
+            cells.dedup_by_key(|c| c.0);
+            let code = encode(&cells, side, with_third);
+            if !with_third {
+                for c in &mut cells {
+                    c.2 = 0;
+                }
+            }
+            prop_assert_eq!(decode(&code, side, with_third), cells);
+        }
+    }
+}
