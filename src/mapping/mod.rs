@@ -27,12 +27,13 @@
 //!    changed. Edges are not stored: an edge is the skeleton chain between two node cells, so
 //!    the skeleton and the nodes determine them, and reading the graph traces them.
 //!
-//! Storage survives the grid's eviction: a window's skeleton is a sorted list of 16-bit cell
-//! offsets with a one-byte clearance and, where windows forget their cells, a one-byte free
-//! radius each (4 bytes a skeleton cell, else 3, where the grid takes 2 bytes every cell), and a
-//! node its kind and cells. As a window drops its grid (forgotten, the default, the paper's
-//! way), each of its skeleton cells gets its free radius: the distance to the nearest cell that
-//! was not free.
+//! Storage survives the grid's eviction: a window's skeleton cells, each with a clearance in
+//! half cells and, where windows forget their cells, a free radius in quarter cells, are packed
+//! as chain codes (a few bits a cell: a thin line's next cell is mostly one step on the way it
+//! went, with the values it had; the grid takes 2 bytes every cell), read through a small
+//! cache of decoded windows; a node is its kind, by id, and its cells in a per-window index.
+//! As a window drops its grid (forgotten, the default, the paper's way), each of its skeleton
+//! cells gets its free radius: the distance to the nearest cell that was not free.
 //! When the robot comes back (the scan's thinned region reaches the window, touched or not), the
 //! window starts from unknown cells seeded with the union of those open discs, free space the old
 //! grid had seen, so the scans of the revisit add to what was known instead of thinning a wedge
