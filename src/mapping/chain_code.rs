@@ -2,9 +2,10 @@
 //!
 //! A skeleton is thin lines, so its cells are coded as paths: a path's first cell by its offset
 //! and values, every next one by the step from the one before (one bit when it keeps the
-//! previous step's direction) and its values as the change from the cell before (one bit when
-//! they are equal, as they are along most of a corridor). Lossless: decoding gives back every
-//! cell and value exactly.
+//! previous step's direction) and its values as the change from a guess (one bit when it is
+//! right, as along most of a corridor): the cell before's value, and for the third value that
+//! moved as the second did (see [`third_guess`]). Steps never leave the window. Lossless:
+//! decoding gives back every cell and value exactly.
 
 /// Steps to the 8 neighbours (dx, dy), by direction code.
 const STEPS: [(i64, i64); 8] = [
@@ -207,14 +208,15 @@ mod tests {
     use proptest::prelude::*;
 
     #[test]
-    fn a_straight_corridor_takes_about_two_bits_a_cell() {
+    fn straight_and_diagonal_lines_take_three_bits_a_cell() {
         // A horizontal line of 100 cells at one clearance, and a diagonal one beside it.
         let mut cells: Vec<CodedCell> = (0..100).map(|x| (5 * 100 + x, 12, 40)).collect();
         cells.extend((0..50).map(|k| ((40 + k) * 100 + k, 9, 30)));
         cells.sort_unstable_by_key(|c| c.0);
         let code = encode(&cells, 100, true);
         assert_eq!(decode(&code, 100, true), cells);
-        // Two paths of 41 bits' start and end, then 3 bits a cell (step, two changes).
+        // Two paths, each 41 bits of start (flag, offset, two values: 33), first turn (4) and
+        // end (4), then 3 bits a cell (step, two changes).
         assert!(
             code.len() <= (2 * 41 + 148 * 3) / 8 + 1,
             "{} bytes",
@@ -244,8 +246,8 @@ mod tests {
     }
 
     #[test]
-    fn paths_stop_at_the_window_edge_and_values_jump() {
-        // Cells on the last column and the first of the next row are not neighbours.
+    fn cells_across_a_row_end_and_jumping_values_come_back() {
+        // The last cell of a row and the first of the next, values jumping by more than 2.
         let cells = vec![(99, 0, 0), (100, 255, 3), (199, 7, 200), (200, 8, 1)];
         for with_third in [true, false] {
             let code = encode(&cells, 100, with_third);

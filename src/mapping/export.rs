@@ -141,6 +141,9 @@ pub(crate) fn export(graph: &GlobalGraph, store: &SkeletonStore) -> (Graph, Vec<
 /// `extract_graph` draws them.
 fn edges_from(graph: &GlobalGraph, view: &SkeletonView, node: &GlobalNode) -> Vec<Vec<CellIndex>> {
     let cells = &node.cells;
+    // No chain is longer than the skeleton: a walk past that is a graph the merge left
+    // inconsistent (its repairs count says so), and is dropped rather than followed forever.
+    let longest = view.store.cell_count() + 1;
     let mut paths = Vec::new();
     for &a in cells.iter() {
         for next in view.linked(a) {
@@ -149,15 +152,17 @@ fn edges_from(graph: &GlobalGraph, view: &SkeletonView, node: &GlobalNode) -> Ve
             }
             let (mut previous, mut current) = (a, next);
             let mut path = vec![a];
-            while graph.node_at(current).is_none() {
+            while graph.node_at(current).is_none() && path.len() <= longest {
                 path.push(current);
                 match view.linked(current).find(|&j| j != previous) {
                     Some(following) => (previous, current) = (current, following),
                     None => break,
                 }
             }
-            path.push(current);
-            paths.push(path);
+            if graph.node_at(current).is_some() {
+                path.push(current);
+                paths.push(path);
+            }
         }
     }
     if cells.len() < 3 {
@@ -183,4 +188,116 @@ fn edges_from(graph: &GlobalGraph, view: &SkeletonView, node: &GlobalNode) -> Ve
         }
     }
     paths
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::WindowGeometry;
+    use crate::mapping::retrace::retrace;
+    use crate::topology::{extract_graph, ClearanceMap, NodeKind};
+
+    /// Each node as (kind, its cells) and each edge as (its ends' first cells, its cells), sorted:
+    /// a graph's shape, whatever its ids.
+    type Shape = (Vec<(String, Vec<Cell>)>, Vec<([Cell; 2], Vec<Cell>)>);
+
+    fn shape(graph: &Graph) -> Shape {
+        let mut nodes: Vec<(String, Vec<Cell>)> = (graph.nodes.iter())
+            .map(|n| (format!("{:?}", n.kind), n.cells.clone()))
+            .collect();
+        nodes.sort();
+        let mut edges: Vec<([Cell; 2], Vec<Cell>)> = (graph.edges.iter())
+            .map(|e| {
+                let first = |id: NodeId| graph.nodes[id.0 as usize].cells[0];
+                let mut ends = [first(e.from), first(e.to)];
+                ends.sort();
+                let mut cells = e.cells.clone();
+                cells.sort();
+                (ends, cells)
+            })
+            .collect();
+        edges.sort();
+        (nodes, edges)
+    }
+
+    #[test]
+    fn the_traced_edges_are_those_extract_graph_draws() {
+        // Windows of 10 cells, so lines cross seams: a ring with no junction, junctions linked
+        // to each other directly, a loop from a junction back to itself, a junction of eight
+        // cells round a hole (links inside it beyond a spanning tree are self-loops), a full
+        // 2 × 2 block, spurs, and a lone cell.
+        let art = [
+            "................................",
+            ".#####.........#................",
+            ".#...#.........#................",
+            ".#...#......####.....#..........",
+            ".#####.........#.....#..........",
+            "...............#....###.........",
+            "......#........#.....#..........",
+            ".....###.......#.....#.....#....",
+            "......#.........#.........###...",
+            "......#..........#......###.###.",
+            "......####.......##.......###...",
+            "......#..#........#........#....",
+            "......####........#.............",
+            "..................#.............",
+            "..#...............#...##........",
+            "..................#...##........",
+            "................................",
+        ];
+        let (width, height) = (art[0].len(), art.len());
+        let mut skeleton = BitGrid::new(width, height);
+        for (row, line) in art.iter().enumerate() {
+            for (col, c) in line.chars().enumerate() {
+                skeleton.set(col, row, c == '#');
+            }
+        }
+        let rect = CellRect {
+            min: CellIndex::new(0, 0),
+            max: CellIndex::new(width as i64 - 1, height as i64 - 1),
+        };
+        let geometry = WindowGeometry::new(0.1, 10);
+        let mut store = SkeletonStore::new(geometry, false);
+        store.replace_zone(rect, rect, &skeleton, |_, _| Some(9));
+        let mut graph = GlobalGraph::new(geometry);
+        let view = SkeletonView {
+            dense: &skeleton,
+            rect,
+            store: &store,
+        };
+        let stats = retrace(&mut graph, rect, &view, &store, 0.3);
+        assert_eq!(stats.repairs, 0);
+        let (ours, _) = export(&graph, &store);
+        // Thinned once, on the raster the export chose: the skeleton's bounding box.
+        let frame = ours.frame;
+        let (min_x, min_y) = (
+            (frame.origin_m[0] / 0.1).round() as usize,
+            (frame.origin_m[1] / 0.1).round() as usize,
+        );
+        let top_row = height - (min_y + frame.height);
+        let mut cropped = BitGrid::new(frame.width, frame.height);
+        for (col, row) in skeleton.iter_ones() {
+            cropped.set(col - min_x, row - top_row, true);
+        }
+        let no_walls = ClearanceMap::from_obstacles(&BitGrid::new(frame.width, frame.height), 0.1);
+        let theirs = extract_graph(&cropped, &frame, &no_walls);
+        assert_eq!(shape(&ours), shape(&theirs));
+        // What the picture holds, so that the comparison covers it.
+        for kind in [NodeKind::Ring, NodeKind::Isolated] {
+            assert_eq!(ours.count_kind(kind), 1, "{kind:?}");
+        }
+        assert!(
+            ours.nodes.iter().any(|n| n.cells.len() == 8),
+            "the junction round a hole"
+        );
+        let loops = |inner: bool| {
+            (ours.edges.iter()).any(|e| e.from == e.to && e.cells.is_empty() != inner)
+        };
+        assert!(
+            loops(true) && loops(false),
+            "a loop by a chain and one inside a junction"
+        );
+        let direct = (ours.edges.iter()).any(|e| e.from != e.to && e.cells.is_empty());
+        assert!(direct, "a direct link");
+    }
 }

@@ -55,9 +55,6 @@ impl GlobalNode {
     /// Clearance at its cell nearest [`position_m`](Self::position_m), metres (infinite with no
     /// obstacle in reach, NaN off the skeleton).
     pub(crate) fn clearance_m(&self, geometry: &WindowGeometry, store: &SkeletonStore) -> f64 {
-        if self.cells.is_empty() {
-            return f64::NAN;
-        }
         let (_, nearest) = Self::place(&self.cells, geometry);
         store.clearance_m(nearest).unwrap_or(f64::NAN)
     }
@@ -128,8 +125,11 @@ impl GlobalGraph {
     }
 
     /// Node `id` read through one of its cells, `cell`: its cells are those of its id
-    /// 8-connected to it, in row-major order.
+    /// 8-connected to it, in row-major order. `None` when `cell` is not the node's.
     pub fn node(&self, id: u32, cell: CellIndex) -> Option<GlobalNode> {
+        if self.node_at(cell) != Some(id) {
+            return None;
+        }
         let kind = *self.kinds.get(&id)?;
         let mut cells = vec![cell];
         let mut k = 0;
@@ -183,7 +183,8 @@ impl GlobalGraph {
                 window.offsets.get(at) != Some(&offset),
                 "a cell belongs to one node"
             );
-            // Room for one more only: the index outlives the grid, slack would be most of it.
+            // Room for one more only (and none left after a removal): the index outlives the
+            // grid, slack would be most of it.
             window.offsets.reserve_exact(1);
             window.ids.reserve_exact(1);
             window.offsets.insert(at, offset);
@@ -202,6 +203,8 @@ impl GlobalGraph {
                 if let Ok(i) = window.offsets.binary_search(&offset) {
                     window.offsets.remove(i);
                     window.ids.remove(i);
+                    window.offsets.shrink_to_fit();
+                    window.ids.shrink_to_fit();
                 }
                 if window.offsets.is_empty() {
                     self.index.remove(&key);

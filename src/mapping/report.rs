@@ -37,7 +37,7 @@ pub struct TopologyParts {
     /// The per-window skeleton, chain-coded: cells, clearances, free radii.
     pub skeleton_bytes: usize,
     pub nodes: usize,
-    /// Nodes with their cells.
+    /// Nodes: each one's id and kind (its cells are in the window index).
     pub node_bytes: usize,
     /// Which node cells each window holds.
     pub window_index_bytes: usize,

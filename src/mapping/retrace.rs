@@ -10,7 +10,7 @@ use super::fast_hash::FastSet;
 use super::global_graph::GlobalGraph;
 use super::skeleton_store::SkeletonStore;
 use super::tracer::Tracer;
-use super::view::SkeletonView;
+use super::view::{row_major_key, SkeletonView};
 
 /// What one merge changed.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
@@ -69,9 +69,14 @@ pub(crate) fn retrace(
         }
     }
     let mut retired = Vec::new();
-    retire(graph, &doomed, &mut retired, &mut stats);
+    let mut outside: Vec<CellIndex> = retire(graph, &doomed, &mut retired, &mut stats)
+        .into_iter()
+        .filter(|&c| !dirty.contains(c))
+        .collect();
+    outside.sort_unstable_by_key(|&c| row_major_key(c));
 
-    // 2. The nodes of the dirty zone, from the patched skeleton.
+    // 2. The nodes of the dirty zone, from the patched skeleton, and of what removed nodes had
+    // outside it (a junction whose cells there the zone's own cells do not reach).
     let cells: Vec<CellIndex> = dense_cells_in(view, dirty);
     let mut tracer = Tracer {
         graph,
@@ -82,7 +87,7 @@ pub(crate) fn retrace(
         visited: FastSet::default(),
     };
     let mut seen = FastSet::default();
-    for &cell in &cells {
+    for &cell in cells.iter().chain(&outside) {
         if tracer.graph.node_at(cell).is_some() {
             continue;
         }
@@ -118,15 +123,17 @@ fn dense_cells_in(view: &SkeletonView, dirty: CellRect) -> Vec<CellIndex> {
 }
 
 /// Removes the doomed nodes (by id, each with one of its cells), offering their ids to the nodes
-/// derived in their place.
+/// derived in their place; the cells they had.
 pub(super) fn retire(
     graph: &mut GlobalGraph,
     doomed: &BTreeMap<u32, CellIndex>,
     retired: &mut Vec<Retired>,
     stats: &mut MergeStats,
-) {
+) -> Vec<CellIndex> {
+    let mut cells = Vec::new();
     for (&n, &cell) in doomed {
         if let Some(node) = graph.remove_node(n, cell) {
+            cells.extend(node.cells.iter().copied());
             stats.nodes_removed += 1;
             retired.push(Retired {
                 id: node.id,
@@ -137,4 +144,5 @@ pub(super) fn retire(
             });
         }
     }
+    cells
 }

@@ -138,7 +138,8 @@ impl SkeletonStore {
         cells
     }
 
-    /// `f` of window `key`'s cells, decoded; `None` for a window without skeleton.
+    /// `f` of window `key`'s cells, decoded; `None` for a window without skeleton. `f` runs
+    /// while the cache is borrowed: it must not read the store.
     fn read<R>(&self, key: WindowKey, f: impl FnOnce(&[CodedCell]) -> R) -> Option<R> {
         let window = self.windows.get(&key)?;
         let mut cache = self.cache.borrow_mut();
