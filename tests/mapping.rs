@@ -276,7 +276,8 @@ mod random {
     use super::laws::{assert_ids_stable, assert_merge_laws, snapshot};
     use super::world::{config, frame, World};
     use thinmap::geom::Pose2;
-    use thinmap::mapping::Mapper;
+    use thinmap::grid::EvictedCells;
+    use thinmap::mapping::{Mapper, MappingConfig, MappingSettings};
 
     fn world_and_poses() -> impl Strategy<Value = (World, Vec<Pose2>)> {
         let boxes =
@@ -319,8 +320,20 @@ mod random {
         #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
 
         #[test]
-        fn merge_laws_hold_across_evictions_and_revisits((world, poses) in long_world_and_poses()) {
-            let mut mapper = Mapper::new(config(true));
+        fn merge_laws_hold_across_evictions_and_revisits(
+            (world, poses) in long_world_and_poses(),
+            // Windows of every size the store packs, so that chains cross many seams and the
+            // decoded windows change often; cells forgotten or kept as states.
+            window_cells in prop::sample::select(vec![16u32, 37, 100, 256]),
+            states in any::<bool>(),
+        ) {
+            let mut settings = MappingSettings::default();
+            settings.grid.evict_far_windows = true;
+            settings.grid.window_cells = window_cells;
+            if states {
+                settings.grid.evicted_cells = EvictedCells::States;
+            }
+            let mut mapper = Mapper::new(MappingConfig::try_from(settings).expect("valid settings"));
             for (i, &pose) in poses.iter().enumerate() {
                 let before = snapshot(&mapper);
                 let stats = mapper.process(&frame(&world, pose, i as f64), pose);
