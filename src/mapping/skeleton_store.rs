@@ -8,8 +8,8 @@ use crate::thinning::BitGrid;
 use super::chain_code::{self, CodedCell};
 use super::fast_hash::FastMap;
 
-/// Clearance is kept per skeleton cell in half cells, one byte; this value means "at least this
-/// far, or no obstacle in reach".
+/// Clearance is kept per skeleton cell in half cells, up to 254; this value means "at least
+/// this far, or no obstacle in reach".
 const CLEARANCE_SATURATED: u8 = u8::MAX;
 
 /// A skeleton cell's free radius before it was measured (its window has kept its grid).
