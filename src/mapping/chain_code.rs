@@ -7,17 +7,7 @@
 //! moved as the second did (see [`third_guess`]). Steps never leave the window. Lossless:
 //! decoding gives back every cell and value exactly.
 
-/// Steps to the 8 neighbours (dx, dy), by direction code.
-const STEPS: [(i64, i64); 8] = [
-    (0, 1),
-    (1, 1),
-    (1, 0),
-    (1, -1),
-    (0, -1),
-    (-1, -1),
-    (-1, 0),
-    (-1, 1),
-];
+use super::view::NEIGHBOURS as STEPS;
 
 /// One skeleton cell of a window: its offset (row-major from the window's lower-left cell) and
 /// the values kept with it (clearance, free radius).

@@ -1,12 +1,11 @@
 //! The global map as a [`Graph`] on one raster, the form every later stage reads.
 
-use std::collections::VecDeque;
-
 use crate::geom::RasterFrame;
 use crate::grid::{CellIndex, CellRect};
 use crate::thinning::BitGrid;
 use crate::topology::{
-    douglas_peucker, Cell, Edge, EdgeId, Graph, Node, NodeId, POLYLINE_TOLERANCE_CELLS,
+    douglas_peucker, links_beyond_spanning_tree, Cell, Edge, EdgeId, Graph, Node, NodeId,
+    POLYLINE_TOLERANCE_CELLS,
 };
 
 use super::global_graph::{GlobalGraph, GlobalNode};
@@ -73,8 +72,10 @@ pub(crate) fn export(graph: &GlobalGraph, store: &SkeletonStore) -> (Graph, Vec<
         .collect();
     // Every edge, from both of its ends (a link inside a node once): oriented, then deduplicated.
     let mut oriented = Vec::new();
+    // No chain is longer than the skeleton.
+    let longest = all.len() + 1;
     for (from, node) in global_nodes.iter().enumerate() {
-        for path in edges_from(graph, &view, node) {
+        for path in edges_from(graph, &view, node, longest) {
             let last = path[path.len() - 1];
             let Some(to) = graph.node_at(last).and_then(dense_of) else {
                 continue;
@@ -139,11 +140,15 @@ pub(crate) fn export(graph: &GlobalGraph, store: &SkeletonStore) -> (Graph, Vec<
 /// the chain out of each link to a cell that is not the node's, and the links between its own
 /// cells beyond a spanning tree of them (self-loops round holes smaller than the node), as
 /// `extract_graph` draws them.
-fn edges_from(graph: &GlobalGraph, view: &SkeletonView, node: &GlobalNode) -> Vec<Vec<CellIndex>> {
+/// No walk goes past `longest` cells: one that would is a graph the merge left inconsistent (its
+/// repairs count says so), and is dropped rather than followed forever.
+fn edges_from(
+    graph: &GlobalGraph,
+    view: &SkeletonView,
+    node: &GlobalNode,
+    longest: usize,
+) -> Vec<Vec<CellIndex>> {
     let cells = &node.cells;
-    // No chain is longer than the skeleton: a walk past that is a graph the merge left
-    // inconsistent (its repairs count says so), and is dropped rather than followed forever.
-    let longest = view.store.cell_count() + 1;
     let mut paths = Vec::new();
     for &a in cells.iter() {
         for next in view.linked(a) {
@@ -165,28 +170,10 @@ fn edges_from(graph: &GlobalGraph, view: &SkeletonView, node: &GlobalNode) -> Ve
             }
         }
     }
-    if cells.len() < 3 {
-        return paths;
-    }
     let local = |c: CellIndex| cells.iter().position(|&m| m == c);
-    let mut parent = vec![usize::MAX; cells.len()];
-    parent[0] = 0;
-    let mut queue = VecDeque::from([0]);
-    while let Some(k) = queue.pop_front() {
-        for j in view.linked(cells[k]).filter_map(local) {
-            if parent[j] == usize::MAX {
-                parent[j] = k;
-                queue.push_back(j);
-            }
-        }
-    }
-    for (k, &cell) in cells.iter().enumerate() {
-        for j in view.linked(cell).filter_map(local) {
-            if k < j && parent[j] != k && parent[k] != j {
-                paths.push(vec![cell, cells[j]]);
-            }
-        }
-    }
+    let inner =
+        links_beyond_spanning_tree(cells.len(), |k| view.linked(cells[k]).filter_map(local));
+    paths.extend(inner.into_iter().map(|(k, j)| vec![cells[k], cells[j]]));
     paths
 }
 

@@ -166,32 +166,17 @@ impl<'a> Groups<'a> {
                 }
             }
         }
-        if members.len() < 3 {
-            return; // too few cells for an inner cycle
-        }
-        // Breadth-first spanning tree over the group's own links (members are sorted).
+        // Members are sorted: a linked cell's index among them by binary search.
         let local = |i: usize| members.binary_search(&i).ok();
-        let mut parent = vec![usize::MAX; members.len()];
-        parent[0] = 0;
-        let mut queue = VecDeque::from([0]);
-        while let Some(k) = queue.pop_front() {
-            for j in adjacency.linked(members[k]).filter_map(local) {
-                if parent[j] == usize::MAX {
-                    parent[j] = k;
-                    queue.push_back(j);
-                }
-            }
-        }
-        for (k, &cell) in members.iter().enumerate() {
-            for j in adjacency.linked(cell).filter_map(local) {
-                if k < j && parent[j] != k && parent[k] != j {
-                    traced.push(Traced {
-                        from: group,
-                        to: group,
-                        path: vec![cell, members[j]],
-                    });
-                }
-            }
+        let inner = links_beyond_spanning_tree(members.len(), |k| {
+            adjacency.linked(members[k]).filter_map(local)
+        });
+        for (k, j) in inner {
+            traced.push(Traced {
+                from: group,
+                to: group,
+                path: vec![members[k], members[j]],
+            });
         }
     }
 
@@ -231,4 +216,32 @@ fn flood(start: usize, seen: &mut [bool], next: impl Fn(usize) -> Vec<usize>) ->
         }
     }
     reached
+}
+
+/// The links among a node's `n` cells beyond a breadth-first spanning tree of them from its
+/// first cell, each as (k, j) with k < j, in order of k: each closes a loop inside the node (a
+/// self-loop round a hole smaller than the node). `linked(k)` gives the indices of the node's
+/// cells linked to cell `k`.
+pub(crate) fn links_beyond_spanning_tree<I: Iterator<Item = usize>>(
+    n: usize,
+    linked: impl Fn(usize) -> I,
+) -> Vec<(usize, usize)> {
+    if n < 3 {
+        return Vec::new(); // too few cells for an inner cycle
+    }
+    let mut parent = vec![usize::MAX; n];
+    parent[0] = 0;
+    let mut queue = VecDeque::from([0]);
+    while let Some(k) = queue.pop_front() {
+        for j in linked(k) {
+            if parent[j] == usize::MAX {
+                parent[j] = k;
+                queue.push_back(j);
+            }
+        }
+    }
+    (0..n)
+        .flat_map(|k| linked(k).map(move |j| (k, j)))
+        .filter(|&(k, j)| k < j && parent[j] != k && parent[k] != j)
+        .collect()
 }

@@ -13,6 +13,7 @@ mod simplify;
 pub use assemble::POLYLINE_TOLERANCE_CELLS;
 pub use clearance::ClearanceMap;
 pub use extract::extract_graph;
+pub(crate) use extract::links_beyond_spanning_tree;
 pub use graph::{component_count, Cell, Edge, EdgeId, Graph, Node, NodeId, NodeKind};
 pub use simplify::douglas_peucker;
 
