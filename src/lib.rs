@@ -14,6 +14,7 @@
 //! and never knows whether they came from the simulator or a log. `grid`, `thinning` and `topology`
 //! need no physics: they are tested from ASCII grids and plain scans.
 
+mod bits;
 pub mod features;
 pub mod frame;
 pub mod gen;

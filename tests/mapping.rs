@@ -617,7 +617,8 @@ fn evicted_windows_kept_run_length_coded_map_exactly_as_without_eviction() {
 fn evicted_windows_kept_as_states_map_the_loop_as_without_eviction() {
     // The loop driven twice again, the cells kept only as states: each comes back at its
     // state's clamp, so the graph is the no-eviction one in shape, scan by scan, and within a
-    // cell of it in place, from a copy a fraction of the run-length one's size.
+    // cell of it in place, from a copy a tenth of the run-length one's size or less (coded row
+    // against row, the states take 726 bytes here against the runs' 19,188).
     let (world, mut poses) = big_loop();
     poses.extend(poses.clone());
     let mut reference = thinmap::mapping::Mapper::new(config(false));
@@ -649,7 +650,7 @@ fn evicted_windows_kept_as_states_map_the_loop_as_without_eviction() {
     );
     assert!(memory.windows_with_grid_max < memory.windows_total);
     assert!(
-        memory.evicted_bytes_peak > 0 && memory.evicted_bytes_peak * 2 < runs.evicted_bytes_peak,
+        memory.evicted_bytes_peak > 0 && memory.evicted_bytes_peak * 10 < runs.evicted_bytes_peak,
         "{memory:?} {runs:?}"
     );
 }

@@ -8,6 +8,7 @@
 mod error;
 pub mod index;
 mod insert;
+mod level_code;
 pub mod log_odds;
 mod occupancy_grid;
 mod ray;

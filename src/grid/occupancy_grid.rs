@@ -101,7 +101,10 @@ impl OccupancyGrid {
         let keep = match self.config.evicted_cells {
             EvictedCells::Forget => Keep::Nothing,
             EvictedCells::RunLength => Keep::Values,
-            EvictedCells::States => Keep::States(self.config.model),
+            EvictedCells::States => Keep::States {
+                model: self.config.model,
+                side: geometry.window_cells(),
+            },
         };
         // Counting only: the order of this walk reaches no output.
         self.windows

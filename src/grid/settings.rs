@@ -56,8 +56,8 @@ pub enum EvictedCells {
     /// Its log-odds, run-length coded (an optional stage, not the paper's): a scan near the
     /// window again restores them exactly, so eviction changes memory and nothing else.
     RunLength,
-    /// Each cell's state (free, occupied, unknown), run-length coded at a byte a run (an
-    /// optional stage, not the paper's): a scan near the window again restores each cell at
+    /// Each cell's state (free, occupied, unknown), coded row by row against the row before (an
+    /// optional stage, not the paper's; a few bits a row of a room): a scan near the window again restores each cell at
     /// the clamp of its state. The evidence's strength is lost, what thinning reads is not.
     States,
 }

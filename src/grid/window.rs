@@ -1,5 +1,6 @@
 use crate::geom::CellState;
 
+use super::level_code::{self, Level};
 use super::{LogOddsModel, WindowKey, UNOBSERVED};
 
 /// One window of the grid: its cells while it has them, and what is remembered once they are
@@ -20,14 +21,18 @@ pub(crate) struct Window {
     drops: u32,
 }
 
-/// A dropped window's cells, run-length coded.
+/// A dropped window's cells, packed.
 #[derive(Clone, Debug, PartialEq, Eq)]
 enum Packed {
-    /// The log-odds themselves.
+    /// The log-odds themselves, run-length coded.
     Values(Box<[Run]>),
-    /// Each cell as one of three levels, a byte a run: the top two bits index `levels`, the
-    /// low six hold the run's length − 1 (a room's row of free cells is one or two bytes).
-    Levels { levels: [i16; 3], runs: Box<[u8]> },
+    /// Each cell as one of three levels (index into `levels`), coded row by row against the row
+    /// before ([`level_code`]) in a window `side` cells wide.
+    Levels {
+        levels: [i16; 3],
+        side: usize,
+        code: Box<[u8]>,
+    },
 }
 
 /// `count` consecutive cells of log-odds `value`: four bytes, where a window's cells are mostly
@@ -37,9 +42,6 @@ struct Run {
     value: i16,
     count: u16,
 }
-
-/// The longest run a level byte holds.
-const LEVEL_RUN_MAX: usize = 64;
 
 fn pack(cells: &[i16]) -> Box<[Run]> {
     let mut runs: Vec<Run> = Vec::new();
@@ -52,55 +54,47 @@ fn pack(cells: &[i16]) -> Box<[Run]> {
     runs.into_boxed_slice()
 }
 
-/// Each cell's state as a level: 0 free, 1 occupied, 2 unknown, runs a byte each.
-fn pack_states(cells: &[i16], model: &LogOddsModel) -> Box<[u8]> {
-    let mut runs: Vec<u8> = Vec::new();
-    let mut last: Option<(u8, usize)> = None;
-    for &value in cells {
-        let level = match model.state(value) {
+/// Each cell's state as a level: 0 free, 1 occupied, 2 unknown.
+fn levels_of(cells: &[i16], model: &LogOddsModel) -> Vec<Level> {
+    (cells.iter())
+        .map(|&value| match model.state(value) {
             CellState::Free => 0,
             CellState::Occupied => 1,
             CellState::Unknown => 2,
-        };
-        match &mut last {
-            Some((l, count)) if *l == level && *count < LEVEL_RUN_MAX => *count += 1,
-            _ => {
-                if let Some((l, count)) = last {
-                    runs.push(l << 6 | (count - 1) as u8);
-                }
-                last = Some((level, 1));
-            }
-        }
-    }
-    if let Some((l, count)) = last {
-        runs.push(l << 6 | (count - 1) as u8);
-    }
-    runs.into_boxed_slice()
+        })
+        .collect()
 }
 
 impl Packed {
-    /// The runs as (value, length), in order.
-    fn runs(&self) -> impl Iterator<Item = (i16, usize)> + '_ {
-        // One of the two slices is empty: a chain rather than a boxed iterator per variant.
-        let (values, (levels, bytes)) = match self {
-            Packed::Values(runs) => (&runs[..], ([0; 3], &[][..])),
-            Packed::Levels { levels, runs } => (&[][..], (*levels, &runs[..])),
-        };
-        (values.iter().map(|r| (r.value, usize::from(r.count)))).chain(
-            (bytes.iter()).map(move |&b| (levels[usize::from(b >> 6)], usize::from(b & 63) + 1)),
-        )
+    fn unpack(&self) -> Box<[i16]> {
+        match self {
+            Packed::Values(runs) => (runs.iter())
+                .flat_map(|r| std::iter::repeat_n(r.value, usize::from(r.count)))
+                .collect(),
+            Packed::Levels { levels, side, code } => (level_code::decode(code, *side).iter())
+                .map(|&l| levels[usize::from(l)])
+                .collect(),
+        }
     }
 
-    fn unpack(&self) -> Box<[i16]> {
-        self.runs()
-            .flat_map(|(value, count)| std::iter::repeat_n(value, count))
-            .collect()
+    /// The value at `offset`, without unpacking the runs; a window of levels is decoded.
+    fn value_at(&self, offset: usize) -> Option<i16> {
+        match self {
+            Packed::Values(runs) => {
+                let mut start = 0;
+                runs.iter().find_map(|r| {
+                    start += usize::from(r.count);
+                    (offset < start).then_some(r.value)
+                })
+            }
+            Packed::Levels { .. } => self.unpack().get(offset).copied(),
+        }
     }
 
     fn bytes(&self) -> usize {
         match self {
             Packed::Values(runs) => runs.len() * std::mem::size_of::<Run>(),
-            Packed::Levels { levels, runs } => std::mem::size_of_val(levels) + runs.len(),
+            Packed::Levels { levels, code, .. } => std::mem::size_of_val(levels) + code.len(),
         }
     }
 }
@@ -115,7 +109,10 @@ pub(crate) enum Keep {
     /// model's lowest value, occupied at its highest, unknown unobserved. A kept free cell was
     /// free after every scan that saw it, so a stray hit of the revisit must not flip it, as it
     /// would one miss (measured: at one miss's strength the large floor's revisits lose a loop).
-    States(LogOddsModel),
+    States {
+        model: LogOddsModel,
+        side: usize,
+    },
 }
 
 impl Window {
@@ -160,9 +157,10 @@ impl Window {
         self.packed = match keep {
             Keep::Nothing => None,
             Keep::Values => Some(Packed::Values(pack(&cells))),
-            Keep::States(model) => Some(Packed::Levels {
+            Keep::States { model, side } => Some(Packed::Levels {
                 levels: [model.min, model.max, UNOBSERVED],
-                runs: pack_states(&cells, &model),
+                side,
+                code: level_code::encode(&levels_of(&cells, &model), side),
             }),
         };
         self.drops += 1;
@@ -180,14 +178,7 @@ impl Window {
         if let Some(cells) = &self.cells {
             return cells.get(offset).copied();
         }
-        let mut start = 0;
-        for (value, count) in self.packed.as_ref()?.runs() {
-            start += count;
-            if offset < start {
-                return Some(value);
-            }
-        }
-        None
+        self.packed.as_ref()?.value_at(offset)
     }
 
     /// Bytes of the run-length copy held now.
@@ -263,8 +254,7 @@ mod tests {
     fn dropped_cells_kept_as_states_come_back_at_their_states_clamp() {
         let model = LogOddsModel::new(&super::super::GridSettings::default());
         let (free, occupied) = (model.min, model.max);
-        // Free, occupied and unknown (unobserved or undecided) cells; a run longer than a byte
-        // holds.
+        // Free, occupied and unknown (unobserved or undecided) cells in a window of 100 × 100.
         let mut cells = vec![UNOBSERVED; 10_000];
         cells[0] = -100; // between the thresholds: unknown
         cells[1..131].fill(-415); // one miss: free
@@ -274,9 +264,10 @@ mod tests {
         cells[9_999] = 3560;
         let mut window = Window::new();
         window.cells_mut(cells.len()).copy_from_slice(&cells);
-        assert!(window.drop_cells(Keep::States(model)));
-        // Runs: 1, 64 + 64 + 3, 1 (the hit), 9866 unknown as 154 × 64 + 10, 1.
-        assert_eq!(window.packed_bytes(), 6 + 1 + 3 + 1 + 155 + 1);
+        assert!(window.drop_cells(Keep::States { model, side: 100 }));
+        // The three levels, then 156 bits: rows 0, 1, 2 and 99 coded (9, 24, 6, 21 bits), the
+        // 96 rows like the one before a bit each.
+        assert_eq!(window.packed_bytes(), 6 + 20);
         let expected: Vec<i16> = cells
             .iter()
             .map(|&v| match model.state(v) {
@@ -299,14 +290,15 @@ mod tests {
     proptest::proptest! {
         #![proptest_config(proptest::prelude::ProptestConfig::with_cases(256))]
 
-        /// Kept as states, every cell reads and comes back at its state's level, from one byte
-        /// a run of at most 64 cells of one state (plus the three levels).
+        /// Kept as states, every cell of a window of any side reads and comes back at its
+        /// state's level.
         #[test]
         fn states_round_trip_as_their_levels(
-            runs in proptest::collection::vec((0u8..4, 1usize..150), 0..40),
+            side in 1usize..=40,
+            runs in proptest::collection::vec((0u8..4, 1usize..150), 1..40),
         ) {
             let model = LogOddsModel::new(&super::super::GridSettings::default());
-            // Runs of values in the three states and between the thresholds.
+            // Runs of values in the three states and between the thresholds, laid row-major.
             let values = [UNOBSERVED, -2040, -415, -100, 0, 150, 868, 3560];
             let cells: Vec<i16> = runs
                 .iter()
@@ -315,29 +307,19 @@ mod tests {
                     let value = values[(usize::from(kind) * 2 + i % 2) % values.len()];
                     std::iter::repeat_n(value, count)
                 })
+                .cycle()
+                .take(side * side)
                 .collect();
             let level = |v: i16| match model.state(v) {
-                CellState::Free => (0, model.min),
-                CellState::Occupied => (1, model.max),
-                CellState::Unknown => (2, UNOBSERVED),
+                CellState::Free => model.min,
+                CellState::Occupied => model.max,
+                CellState::Unknown => UNOBSERVED,
             };
-            let expected: Vec<i16> = cells.iter().map(|&v| level(v).1).collect();
-            // Maximal runs of one level, each split into bytes of at most 64 cells.
-            let mut bytes = 0;
-            let mut i = 0;
-            while i < cells.len() {
-                let j = (i..cells.len()).find(|&j| level(cells[j]).0 != level(cells[i]).0);
-                let end = j.unwrap_or(cells.len());
-                bytes += (end - i).div_ceil(LEVEL_RUN_MAX);
-                i = end;
-            }
-            if cells.is_empty() {
-                return Ok(());
-            }
+            let expected: Vec<i16> = cells.iter().map(|&v| level(v)).collect();
             let mut window = Window::new();
             window.cells_mut(cells.len()).copy_from_slice(&cells);
-            proptest::prop_assert!(window.drop_cells(Keep::States(model)));
-            proptest::prop_assert_eq!(window.packed_bytes(), 6 + bytes);
+            let keep = Keep::States { model, side };
+            proptest::prop_assert!(window.drop_cells(keep));
             for (offset, &value) in expected.iter().enumerate() {
                 proptest::prop_assert_eq!(window.value_at(offset), Some(value));
             }

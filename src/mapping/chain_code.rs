@@ -8,76 +8,40 @@
 //! decoding gives back every cell and value exactly.
 
 use super::view::NEIGHBOURS as STEPS;
+use crate::bits::{BitReader, BitWriter};
 
 /// One skeleton cell of a window: its offset (row-major from the window's lower-left cell) and
 /// the values kept with it (clearance, free radius).
 pub(crate) type CodedCell = (u16, u8, u8);
 
-struct BitWriter {
-    bytes: Vec<u8>,
-    bits: usize,
-}
-
-impl BitWriter {
-    fn put(&mut self, value: u32, width: u32) {
-        for i in (0..width).rev() {
-            if self.bits.is_multiple_of(8) {
-                self.bytes.push(0);
-            }
-            if value >> i & 1 == 1 {
-                let last = self.bytes.len() - 1;
-                self.bytes[last] |= 0x80 >> (self.bits % 8);
-            }
-            self.bits += 1;
-        }
-    }
-
-    /// A value's change from `previous`: `0`, `10s` for ±1, `110s` for ±2, else `111` and the
-    /// value itself.
-    fn put_change(&mut self, previous: u8, value: u8) {
-        let delta = i32::from(value) - i32::from(previous);
-        match delta.unsigned_abs() {
-            0 => self.put(0, 1),
-            1 => self.put(0b100 | u32::from(delta < 0), 3),
-            2 => self.put(0b1100 | u32::from(delta < 0), 4),
-            _ => {
-                self.put(0b111, 3);
-                self.put(u32::from(value), 8);
-            }
+/// A value's change from `previous`: `0`, `10s` for ±1, `110s` for ±2, else `111` and the value
+/// itself.
+fn put_change(out: &mut BitWriter, previous: u8, value: u8) {
+    let delta = i32::from(value) - i32::from(previous);
+    match delta.unsigned_abs() {
+        0 => out.put(0, 1),
+        1 => out.put(0b100 | u32::from(delta < 0), 3),
+        2 => out.put(0b1100 | u32::from(delta < 0), 4),
+        _ => {
+            out.put(0b111, 3);
+            out.put(u32::from(value), 8);
         }
     }
 }
 
-struct BitReader<'a> {
-    bytes: &'a [u8],
-    bit: usize,
-}
-
-impl BitReader<'_> {
-    fn get(&mut self, width: u32) -> u32 {
-        let mut value = 0;
-        for _ in 0..width {
-            let byte = self.bytes[self.bit / 8];
-            value = value << 1 | u32::from(byte >> (7 - self.bit % 8) & 1);
-            self.bit += 1;
-        }
-        value
-    }
-
-    fn get_change(&mut self, previous: u8) -> u8 {
-        let apply = |magnitude: i32, negative: u32| {
-            let delta = if negative == 1 { -magnitude } else { magnitude };
-            (i32::from(previous) + delta) as u8
-        };
-        if self.get(1) == 0 {
-            previous
-        } else if self.get(1) == 0 {
-            apply(1, self.get(1))
-        } else if self.get(1) == 0 {
-            apply(2, self.get(1))
-        } else {
-            self.get(8) as u8
-        }
+fn get_change(input: &mut BitReader, previous: u8) -> u8 {
+    let apply = |magnitude: i32, negative: u32| {
+        let delta = if negative == 1 { -magnitude } else { magnitude };
+        (i32::from(previous) + delta) as u8
+    };
+    if input.get(1) == 0 {
+        previous
+    } else if input.get(1) == 0 {
+        apply(1, input.get(1))
+    } else if input.get(1) == 0 {
+        apply(2, input.get(1))
+    } else {
+        input.get(8) as u8
     }
 }
 
@@ -97,10 +61,7 @@ fn third_guess(previous: (u8, u8), second: u8) -> u8 {
 /// Packs `cells` (sorted by offset, distinct, in a window of `n × n` cells, `n` ≤ 256); the
 /// third value of each is kept only `with_third`.
 pub(crate) fn encode(cells: &[CodedCell], n: usize, with_third: bool) -> Box<[u8]> {
-    let mut out = BitWriter {
-        bytes: Vec::new(),
-        bits: 0,
-    };
+    let mut out = BitWriter::new();
     let find = |offset: u16| cells.binary_search_by_key(&offset, |c| c.0).ok();
     let mut taken = vec![false; cells.len()];
     let neighbour = |offset: u16, d: usize| -> Option<u16> {
@@ -141,23 +102,20 @@ pub(crate) fn encode(cells: &[CodedCell], n: usize, with_third: bool) -> Box<[u8
             }
             taken[j] = true;
             let (_, a, b) = cells[j];
-            out.put_change(values.0, a);
+            put_change(&mut out, values.0, a);
             if with_third {
-                out.put_change(third_guess(values, a), b);
+                put_change(&mut out, third_guess(values, a), b);
             }
             (at, direction, values) = (j, d, (a, b));
         }
     }
     out.put(0, 1);
-    out.bytes.into_boxed_slice()
+    out.finish()
 }
 
 /// The cells [`encode`] packed, sorted by offset (the third value is 0 unless `with_third`).
 pub(crate) fn decode(code: &[u8], n: usize, with_third: bool) -> Vec<CodedCell> {
-    let mut input = BitReader {
-        bytes: code,
-        bit: 0,
-    };
+    let mut input = BitReader::new(code);
     let mut cells = Vec::new();
     while input.get(1) == 1 {
         let mut offset = input.get(16) as u16;
@@ -178,9 +136,9 @@ pub(crate) fn decode(code: &[u8], n: usize, with_third: bool) -> Vec<CodedCell> 
             let (dx, dy) = STEPS[d];
             let (x, y) = (offset as i64 % n as i64 + dx, offset as i64 / n as i64 + dy);
             offset = (y * n as i64 + x) as u16;
-            let a = input.get_change(values.0);
+            let a = get_change(&mut input, values.0);
             let b = if with_third {
-                input.get_change(third_guess(values, a))
+                get_change(&mut input, third_guess(values, a))
             } else {
                 0
             };
