@@ -57,8 +57,9 @@ pub enum EvictedCells {
     /// window again restores them exactly, so eviction changes memory and nothing else.
     RunLength,
     /// Each cell's state (free, occupied, unknown), coded row by row against the row before (an
-    /// optional stage, not the paper's; a few bits a row of a room): a scan near the window again restores each cell at
-    /// the clamp of its state. The evidence's strength is lost, what thinning reads is not.
+    /// optional stage, not the paper's; a few bits a row of a room): a scan near the window
+    /// again restores each cell at the clamp of its state. The evidence's strength is lost,
+    /// what thinning reads is not.
     States,
 }
 
