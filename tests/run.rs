@@ -75,9 +75,19 @@ fn run_writes_a_report_and_a_graph_and_passes_its_checks() {
         "grid_bytes_full",
         "topology_bytes",
         "evicted_bytes_peak",
+        "kept_bytes",
     ] {
         assert!(report["memory"][key].is_u64(), "memory.{key}");
     }
+    let memory = &report["memory"];
+    assert_eq!(
+        memory["kept_bytes"].as_u64(),
+        Some(
+            memory["topology_bytes"].as_u64().unwrap()
+                + memory["evicted_bytes_peak"].as_u64().unwrap()
+        )
+    );
+    assert_eq!(report["evicted_cells_beside"], Value::Array(Vec::new()));
     assert_eq!(report["passed"], Value::Bool(true));
     assert_eq!(report["graph"]["cycles"], 1, "the loop around O");
     assert_eq!(report["incremental_vs_batch"]["cycle_rank_equal"], true);
@@ -468,4 +478,41 @@ fn a_fixed_scenario_and_seed_hash_to_recorded_values() {
         got.0,
         got.1
     );
+}
+
+#[test]
+fn a_mode_mapped_beside_the_run_reports_what_a_run_of_its_own_gives() {
+    // The large floor's first 700 s with windows dropped beyond 16.5 m (the least the
+    // thinned region allows), so that the tour comes
+    // back to some: forgetting, mapped beside a run that keeps states, reports the graph, the
+    // batch comparison and the memory that a run forgetting on its own does.
+    use thinmap::grid::EvictedCells::{Forget, States};
+    let path = repo("scenarios/large_floor.ron");
+    let base = Scenario::load(&path).unwrap();
+    let run = |own, beside| {
+        let mut spec = base.spec.clone();
+        spec.duration_s = 700.0;
+        spec.mapping.grid.keep_radius_m = 16.5;
+        spec.mapping.grid.evicted_cells = own;
+        spec.evicted_cells_beside = beside;
+        spec.checks.clear();
+        let scenario = Scenario::from_spec(spec, &path).unwrap();
+        run_scenario(&scenario, &RunOptions::default())
+            .unwrap()
+            .report
+    };
+    let together = run(States, vec![Forget]);
+    let alone = run(Forget, Vec::new());
+    let [beside] = &together.evicted_cells_beside[..] else {
+        panic!("one mode beside: {:?}", together.evicted_cells_beside);
+    };
+    assert_eq!(beside.evicted_cells, Forget);
+    assert_eq!(beside.graph, alone.graph);
+    assert_eq!(beside.incremental_vs_batch, alone.incremental_vs_batch);
+    assert_eq!(beside.memory, alone.memory);
+    assert!(alone.evicted_cells_beside.is_empty());
+    // Two mappers, not one reported twice: the run's own keeps states, and only the one
+    // beside keeps the free radii that forgetting seeds revisits from.
+    assert!(together.memory.evicted_bytes_peak > 0 && beside.memory.evicted_bytes_peak == 0);
+    assert!(together.memory.topology_bytes < beside.memory.topology_bytes);
 }

@@ -135,6 +135,20 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         g.cycles,
         report.run.collisions
     );
+    for other in &report.evicted_cells_beside {
+        let (g, c, m) = (&other.graph, &other.incremental_vs_batch, &other.memory);
+        say!(
+            "beside, evicted cells {}: {} cycles (cycle rank equal to batch: {}), {} junctions (batch: {}), Hausdorff to batch {:.2} m; keeps {} bytes, {:.4} of the full grid",
+            ron::to_string(&other.evicted_cells).unwrap_or_default(),
+            g.cycles,
+            c.cycle_rank_equal,
+            g.junctions,
+            c.junctions_batch,
+            c.hausdorff_m,
+            m.kept_bytes,
+            m.kept_bytes as f64 / m.grid_bytes_full.max(1) as f64,
+        );
+    }
     if !report.checks.is_empty() {
         say!("{}", check::format_table(&report.checks).trim_end());
     }

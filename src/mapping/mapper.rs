@@ -448,12 +448,13 @@ impl Mapper {
     pub fn memory(&self) -> MemoryReport {
         let grid = self.grid.memory();
         let [nodes, index] = self.graph.bytes_by_part();
+        let topology_bytes = self.store.bytes() + self.graph.bytes();
         MemoryReport {
             windows_total: grid.windows_total,
             windows_with_grid_max: self.windows_with_grid_max,
             grid_bytes_peak: self.grid_bytes_peak,
             grid_bytes_full: grid.grid_bytes_full,
-            topology_bytes: self.store.bytes() + self.graph.bytes(),
+            topology_bytes,
             topology_parts: TopologyParts {
                 skeleton_cells: self.store.cell_count(),
                 skeleton_bytes: self.store.bytes(),
@@ -463,6 +464,7 @@ impl Mapper {
                 decoded_windows_bytes_peak: self.store.decoded_bytes_peak(),
             },
             evicted_bytes_peak: self.evicted_bytes_peak,
+            kept_bytes: topology_bytes + self.evicted_bytes_peak,
         }
     }
 }

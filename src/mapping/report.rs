@@ -25,9 +25,12 @@ pub struct MemoryReport {
     pub topology_bytes: usize,
     /// Where `topology_bytes` go.
     pub topology_parts: TopologyParts,
-    /// The most bytes of run-length copies evicted windows held at once (0 unless the grid keeps
-    /// them, `evicted_cells: run_length` or `states`).
+    /// The most bytes of copies evicted windows held at once (0 unless the grid keeps them,
+    /// `evicted_cells: run_length` or `states`).
     pub evicted_bytes_peak: usize,
+    /// What the map keeps beside the grids near the robot: `topology_bytes` +
+    /// `evicted_bytes_peak`. What eviction saves is `grid_bytes_full` against this.
+    pub kept_bytes: usize,
 }
 
 /// The parts of [`MemoryReport::topology_bytes`], as allocated, and what they hold.

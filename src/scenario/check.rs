@@ -63,6 +63,9 @@ pub enum Metric {
     PerScanMsP99,
     /// The global topology's bytes over a full grid's bytes.
     TopologyToGridRatio,
+    /// What the map keeps beside the grids near the robot (the topology and any copies of
+    /// evicted cells, `memory.kept_bytes`) over a full grid's bytes.
+    KeptToGridRatio,
     /// Node appearances and disappearances in areas already seen.
     Flicker,
     /// Scans from the end of a named movable object's motion until the graph shows it: the first

@@ -6,6 +6,7 @@ use serde::Serialize;
 use super::check::CheckOutcome;
 use super::graphs::Claims;
 use crate::features::FeatureReport;
+use crate::grid::EvictedCells;
 use crate::mapping::{GraphSummary, IncrementalVsBatch, MemoryReport};
 
 /// The whole report, in the order it is written.
@@ -21,6 +22,9 @@ pub struct Report {
     pub memory: MemoryReport,
     pub incremental_vs_batch: IncrementalVsBatch,
     pub graph: GraphSummary,
+    /// The same frames mapped with each of the scenario's `evicted_cells_beside`, against the
+    /// same batch thinning (empty when it lists none).
+    pub evicted_cells_beside: Vec<BesideRun>,
     /// Claim counts of the thinning graph, the pruned one and both baselines (null when nothing
     /// was mapped).
     pub claims: Option<Claims>,
@@ -30,6 +34,15 @@ pub struct Report {
     #[serde(flatten)]
     pub features: FeatureReport,
     pub run: RunFacts,
+}
+
+/// The run's frames mapped again beside it, evicted windows keeping their cells another way.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct BesideRun {
+    pub evicted_cells: EvictedCells,
+    pub memory: MemoryReport,
+    pub incremental_vs_batch: IncrementalVsBatch,
+    pub graph: GraphSummary,
 }
 
 /// Topological stability: node appearances and disappearances in space already known, between

@@ -5,12 +5,14 @@ use std::time::Instant;
 use super::check::{Check, Metric};
 use super::graphs::{known_on, RunGraphs};
 use super::record::{hybrid_marks, RecordOptions, Recorded, Recording};
-use super::report::{peak_rss_mib, tenths_p50, Report, RunFacts, StabilityReport, Timing};
+use super::report::{
+    peak_rss_mib, tenths_p50, BesideRun, Report, RunFacts, StabilityReport, Timing,
+};
 use super::{PoseSourceSpec, Scenario, ScenarioError};
 use crate::features::FeatureRun;
 use crate::grid::LocalRaster;
 use crate::io::graph_json::GraphJson;
-use crate::mapping::{map_frames, MapRun};
+use crate::mapping::{map_frames, GraphSummary, IncrementalVsBatch, MapRun, Mapper};
 use crate::sim::SimEvent;
 use crate::thinning::BitGrid;
 use crate::topology::Graph;
@@ -89,6 +91,14 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         None => None,
     };
     let mut features = FeatureRun::new(&scenario.features, &scenario.landmarks);
+    let mut beside: Vec<Mapper> = (scenario.spec.evicted_cells_beside.iter())
+        .map(|&evicted_cells| {
+            let mut config = scenario.mapping.clone();
+            config.grid.evicted_cells = evicted_cells;
+            config.grid.settings.evicted_cells = evicted_cells;
+            Mapper::new(config)
+        })
+        .collect();
     let pose_source = scenario.spec.pose_source;
     let frames = sim.by_ref().filter_map(|event| match event {
         SimEvent::Scan { frame, .. } => {
@@ -104,6 +114,9 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         frames,
         scenario.mapping.clone(),
         |frame, world_from_robot, mapper, full_grid| {
+            for other in &mut beside {
+                other.process(frame, *world_from_robot);
+            }
             features.observe(frame, world_from_robot, Some(world));
             if let Some(recording) = &mut recording {
                 recording
@@ -140,6 +153,17 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         },
     )?;
     let stats = sim.stats().clone();
+    let evicted_cells_beside: Vec<BesideRun> = (beside.iter())
+        .map(|other| {
+            let graph = other.graph();
+            BesideRun {
+                evicted_cells: other.config().grid.evicted_cells,
+                memory: other.memory(),
+                incremental_vs_batch: IncrementalVsBatch::compare(&graph, &mapped.batch),
+                graph: GraphSummary::of(&graph),
+            }
+        })
+        .collect();
     let MapRun {
         graph,
         node_ids,
@@ -222,6 +246,9 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
             Metric::TopologyToGridRatio if memory.grid_bytes_full > 0 => {
                 memory.topology_bytes as f64 / memory.grid_bytes_full as f64
             }
+            Metric::KeptToGridRatio if memory.grid_bytes_full > 0 => {
+                memory.kept_bytes as f64 / memory.grid_bytes_full as f64
+            }
             Metric::Flicker if stability.snapshots > 1 => {
                 (stability.appearances + stability.disappearances) as f64
             }
@@ -264,6 +291,7 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         memory,
         incremental_vs_batch,
         graph: summary,
+        evicted_cells_beside,
         claims,
         stability,
         features: feature_report.clone(),

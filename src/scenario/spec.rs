@@ -2,6 +2,7 @@ use serde::{Deserialize, Serialize};
 
 use super::check::CheckSpec;
 use crate::features::{FeatureSettings, LandmarkSettings};
+use crate::grid::EvictedCells;
 use crate::mapping::MappingSettings;
 use crate::sim::{DriveSpec, LaserSpec, OdometrySpec, RobotSpec};
 use crate::truth::{ClaimSpec, GvgSpec};
@@ -48,6 +49,10 @@ pub struct ScenarioSpec {
     pub stability_tolerance_m: f64,
     /// What the run must show: each a metric, a graph and a bound (default: none).
     pub checks: Vec<CheckSpec>,
+    /// Other ways for evicted windows to keep their cells, each mapped beside the run's own
+    /// from the same frames and compared with the same batch thinning, in report.json's
+    /// `evicted_cells_beside`: a stage's effect beside the paper's way (default: none).
+    pub evicted_cells_beside: Vec<EvictedCells>,
 }
 
 /// The pose a run maps with.
@@ -82,6 +87,7 @@ impl Default for ScenarioSpec {
             snapshot_every_scans: 10,
             stability_tolerance_m: 0.3,
             checks: Vec::new(),
+            evicted_cells_beside: Vec::new(),
         }
     }
 }
