@@ -88,6 +88,11 @@ fn run_writes_a_report_and_a_graph_and_passes_its_checks() {
         )
     );
     assert_eq!(report["evicted_cells_beside"], Value::Array(Vec::new()));
+    // The clean occlusion world holds both of the paper's claims; the GVG has boundary edges.
+    let paper = &report["paper_claims"];
+    assert_eq!(paper["no_boundary_edges"]["holds"], true);
+    assert_eq!(paper["no_weak_meet_points"]["holds_pruned"], true);
+    assert!(paper["no_boundary_edges"]["gvg"].as_u64() >= Some(4));
     assert_eq!(report["passed"], Value::Bool(true));
     assert_eq!(report["graph"]["cycles"], 1, "the loop around O");
     assert_eq!(report["incremental_vs_batch"]["cycle_rank_equal"], true);

@@ -13,7 +13,8 @@ use std::time::Instant;
 use thinmap::scenario::{run_scenario, RunOptions, Scenario};
 
 /// Every scenario: the number of its checks that are asserted (all but timing), and those of
-/// them, with the merge laws (`law: …`), that are known to fail. Every other one must pass, and
+/// them, with the merge laws (`law: …`) and the paper's claims (`paper: …`, reported by the run
+/// rather than checked), that are known to fail. Every other one must pass, and
 /// a known failure that starts passing fails the test too, so this list stays true. A new
 /// scenario file runs anyway and fails here until it is listed.
 const EXPECTED: &[(&str, usize, &[&str])] = &[
@@ -21,16 +22,27 @@ const EXPECTED: &[(&str, usize, &[&str])] = &[
     ("indents", 10, &[]),
     // The full tour, 3033 s of robot time, with evicted cells kept as states (a named stage):
     // about 60 s in release with the two modes mapped beside it, so it runs whole. Forgetting,
-    // the paper's way, is reported beside and not judged (75 cycles against 78).
-    ("large_floor", 4, &[]),
-    ("noisy", 7, &[]),
+    // the paper's way, is reported beside and not judged (75 cycles against 78). Furniture
+    // shadows grow boundary edges and their meet points, as in the office.
+    ("large_floor", 4, BOTH_CLAIMS_FAIL),
+    // Maximal noise and odometry poses: branches into noise-made corners.
+    ("noisy", 7, BOTH_CLAIMS_FAIL),
     ("occlusion", 10, &[]),
     // The paper claims no boundary edges and no weak meet points: office has 4 and 3 (occlusion
-    // branches and noise, see the scenario's comments).
-    ("office", 23, &["boundary_edges", "weak_meet_points"]),
-    ("office_clean", 13, &[]),
+    // branches and noise, see the scenario's comments), the clean office 3 and 3.
+    ("office", 21, BOTH_CLAIMS_FAIL),
+    ("office_clean", 13, BOTH_CLAIMS_FAIL),
     ("rect_room", 7, &[]),
     ("t_junction", 8, &[]),
+];
+
+/// Both of the paper's claims fail, raw and pruned (the pruning stage removes indent branches,
+/// not branches into occlusion shadows or noise).
+const BOTH_CLAIMS_FAIL: &[&str] = &[
+    "paper: no_boundary_edges",
+    "paper: no_weak_meet_points",
+    "paper, pruned: no_boundary_edges",
+    "paper, pruned: no_weak_meet_points",
 ];
 
 const TIMING_CHECKS: &[&str] = &["per_scan_ms_p50", "per_scan_ms_p99", "feature_scans_per_s"];
@@ -101,15 +113,30 @@ fn run_one(path: &Path) -> Outcome {
     if ids.len() != output.node_ids.len() {
         failed.insert("law: stable ids unique".into());
     }
+    // The paper's claims are reported, not checked: their verdicts are listed here all the same.
+    if let Some(paper) = &report.paper_claims {
+        for (claim, verdict) in [
+            ("no_boundary_edges", paper.no_boundary_edges),
+            ("no_weak_meet_points", paper.no_weak_meet_points),
+        ] {
+            if !verdict.holds {
+                failed.insert(format!("paper: {claim}"));
+            }
+            if !verdict.holds_pruned {
+                failed.insert(format!("paper, pruned: {claim}"));
+            }
+        }
+    }
     let summary = format!(
-        "{name}: {} scans in {:.2} s, {asserted} checks asserted{}",
+        "{name}: {} scans in {:.2} s, {asserted} checks asserted{}; the paper's claims: {}",
         report.timing.scans,
         started.elapsed().as_secs_f64(),
         if timing.is_empty() {
             String::new()
         } else {
             format!("; timing (not asserted): {}", timing.join(", "))
-        }
+        },
+        (report.paper_claims.as_ref()).map_or_else(|| "not measured".into(), |p| p.summary())
     );
     Outcome {
         asserted,

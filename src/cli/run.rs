@@ -135,6 +135,9 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         g.cycles,
         report.run.collisions
     );
+    if let Some(paper) = &report.paper_claims {
+        say!("the paper's claims here: {}", paper.summary());
+    }
     for other in &report.evicted_cells_beside {
         let (g, c, m) = (&other.graph, &other.incremental_vs_batch, &other.memory);
         say!(

@@ -8,6 +8,7 @@ use super::graphs::Claims;
 use crate::features::FeatureReport;
 use crate::grid::EvictedCells;
 use crate::mapping::{GraphSummary, IncrementalVsBatch, MemoryReport};
+use crate::truth::ClaimCounts;
 
 /// The whole report, in the order it is written.
 #[derive(Clone, Debug, Serialize)]
@@ -28,12 +29,73 @@ pub struct Report {
     /// Claim counts of the thinning graph, the pruned one and both baselines (null when nothing
     /// was mapped).
     pub claims: Option<Claims>,
+    /// The paper's two claims about its graph, judged on those counts (null when nothing was
+    /// mapped). Not checks: a claim that fails here is reported, and the run's checks state
+    /// what is measured instead.
+    pub paper_claims: Option<PaperClaims>,
     pub stability: StabilityReport,
     /// `corners`, `lines` and `features`: both extractors scored against the truth each scan
     /// sees, and the landmarks. `features` (scans per second) is wall-clock, like `timing`.
     #[serde(flatten)]
     pub features: FeatureReport,
     pub run: RunFacts,
+}
+
+/// The paper's claims that its thinning graph, unlike the GVG, has no boundary edges and no weak
+/// meet points, as this run measures them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct PaperClaims {
+    pub no_boundary_edges: ClaimVerdict,
+    pub no_weak_meet_points: ClaimVerdict,
+}
+
+/// One claim of "none" on one run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct ClaimVerdict {
+    /// Whether the thinning graph, raw (the paper's method), has none.
+    pub holds: bool,
+    /// Whether it has none after the optional pruning stage.
+    pub holds_pruned: bool,
+    pub thinning: usize,
+    pub pruned: usize,
+    /// The GVG's count, which the paper says is not none (null without a GVG).
+    pub gvg: Option<usize>,
+}
+
+impl PaperClaims {
+    pub fn of(claims: &Claims) -> Self {
+        let verdict = |count: fn(&ClaimCounts) -> usize| ClaimVerdict {
+            holds: count(&claims.thinning) == 0,
+            holds_pruned: count(&claims.pruned) == 0,
+            thinning: count(&claims.thinning),
+            pruned: count(&claims.pruned),
+            gvg: claims.gvg.as_ref().map(count),
+        };
+        Self {
+            no_boundary_edges: verdict(|c| c.boundary_edges),
+            no_weak_meet_points: verdict(|c| c.weak_meet_points),
+        }
+    }
+
+    /// The claims in a line: `no boundary edges: FAILS raw (4), FAILS pruned (4); GVG 25; ...`.
+    pub fn summary(&self) -> String {
+        let one = |name: &str, v: &ClaimVerdict| {
+            let word = |holds: bool| if holds { "holds" } else { "FAILS" };
+            let gvg = v.gvg.map_or_else(String::new, |g| format!("; GVG {g}"));
+            format!(
+                "{name}: {} raw ({}), {} pruned ({}){gvg}",
+                word(v.holds),
+                v.thinning,
+                word(v.holds_pruned),
+                v.pruned
+            )
+        };
+        format!(
+            "{}; {}",
+            one("no boundary edges", &self.no_boundary_edges),
+            one("no weak meet points", &self.no_weak_meet_points)
+        )
+    }
 }
 
 /// The run's frames mapped again beside it, evicted windows keeping their cells another way.
@@ -110,7 +172,33 @@ pub struct RunFacts {
 
 #[cfg(test)]
 mod tests {
-    use super::tenths_p50;
+    use super::{tenths_p50, PaperClaims};
+    use crate::scenario::graphs::Claims;
+    use crate::truth::ClaimCounts;
+
+    #[test]
+    fn a_claim_of_none_fails_on_one_and_names_the_graph_it_fails_on() {
+        let counts = |boundary_edges, weak_meet_points| ClaimCounts {
+            boundary_edges,
+            weak_meet_points,
+            ..ClaimCounts::default()
+        };
+        let claims = Claims {
+            thinning: counts(1, 0),
+            pruned: counts(0, 0),
+            gvg: None,
+            grid_gvd: counts(9, 9),
+        };
+        let paper = PaperClaims::of(&claims);
+        let edges = paper.no_boundary_edges;
+        assert!(!edges.holds && edges.holds_pruned && edges.thinning == 1 && edges.gvg.is_none());
+        assert!(paper.no_weak_meet_points.holds && paper.no_weak_meet_points.holds_pruned);
+        assert_eq!(
+            paper.summary(),
+            "no boundary edges: FAILS raw (1), holds pruned (0); \
+             no weak meet points: holds raw (0), holds pruned (0)"
+        );
+    }
 
     #[test]
     fn tenths_take_the_median_of_each_end() {

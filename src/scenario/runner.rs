@@ -6,7 +6,7 @@ use super::check::{Check, Metric};
 use super::graphs::{known_on, RunGraphs};
 use super::record::{hybrid_marks, RecordOptions, Recorded, Recording};
 use super::report::{
-    peak_rss_mib, tenths_p50, BesideRun, Report, RunFacts, StabilityReport, Timing,
+    peak_rss_mib, tenths_p50, BesideRun, PaperClaims, Report, RunFacts, StabilityReport, Timing,
 };
 use super::{PoseSourceSpec, Scenario, ScenarioError};
 use crate::features::FeatureRun;
@@ -292,6 +292,7 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         incremental_vs_batch,
         graph: summary,
         evicted_cells_beside,
+        paper_claims: claims.as_ref().map(PaperClaims::of),
         claims,
         stability,
         features: feature_report.clone(),
