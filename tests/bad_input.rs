@@ -134,6 +134,36 @@ fn cases() -> Vec<Case> {
             &["s.ron", "free_below", "clamp_min_probability"],
         ),
         case(
+            "scenario unknown eviction mode beside",
+            &[
+                ("w.ron", room),
+                ("s.ron", &s("start: (x: 5, y: 4), evicted_cells_beside: [states, keep_all]")),
+            ],
+            SIM,
+            &["s.ron:1:", "keep_all", "forget"],
+        ),
+        case(
+            "scenario reference on a metric that compares nothing",
+            &[
+                ("w.ron", room),
+                (
+                    "s.ron",
+                    &s("start: (x: 5, y: 4), checks: [(metric: cycles, reference: gvg, bound: Equal(1))]"),
+                ),
+            ],
+            SIM,
+            &["s.ron", "check 0", "reference"],
+        ),
+        case(
+            "scenario negative junction tolerance",
+            &[
+                ("w.ron", room),
+                ("s.ron", &s("start: (x: 5, y: 4), claims: (junction_tolerance_m: -1)")),
+            ],
+            SIM,
+            &["s.ron", "junction_tolerance_m"],
+        ),
+        case(
             "scenario missing world",
             &[("s.ron", &s(""))],
             SIM,

@@ -521,3 +521,150 @@ fn a_mode_mapped_beside_the_run_reports_what_a_run_of_its_own_gives() {
     assert!(together.memory.evicted_bytes_peak > 0 && beside.memory.evicted_bytes_peak == 0);
     assert!(together.memory.topology_bytes < beside.memory.topology_bytes);
 }
+
+/// Every metric a check can name, each once. Adding a variant breaks the match below until it
+/// is listed here too.
+fn every_metric() -> Vec<thinmap::scenario::check::Metric> {
+    use thinmap::scenario::check::Metric::{self, *};
+    let all = vec![
+        BoundaryEdges,
+        WeakMeetPoints,
+        IndentMeetPoints,
+        FrontierEndPoints,
+        Junctions,
+        EndPoints,
+        Cycles,
+        CycleRank,
+        LoopAround,
+        MinClearanceM,
+        JunctionPrecision,
+        JunctionRecall,
+        HausdorffM,
+        HausdorffToBatchM,
+        CycleRankEqualsBatch,
+        CornerPrecision,
+        CornerRecall,
+        LandmarkDuplicates,
+        LandmarkPositionErrorM,
+        LandmarkOrientationErrorDeg,
+        FeatureNodes,
+        FeatureScansPerS,
+        PerScanMsP50,
+        PerScanMsP99,
+        TopologyToGridRatio,
+        KeptToGridRatio,
+        Flicker,
+        ScansToFollowChange,
+    ];
+    let listed = |m: &Metric| match m {
+        BoundaryEdges
+        | WeakMeetPoints
+        | IndentMeetPoints
+        | FrontierEndPoints
+        | Junctions
+        | EndPoints
+        | Cycles
+        | CycleRank
+        | LoopAround
+        | MinClearanceM
+        | JunctionPrecision
+        | JunctionRecall
+        | HausdorffM
+        | HausdorffToBatchM
+        | CycleRankEqualsBatch
+        | CornerPrecision
+        | CornerRecall
+        | LandmarkDuplicates
+        | LandmarkPositionErrorM
+        | LandmarkOrientationErrorDeg
+        | FeatureNodes
+        | FeatureScansPerS
+        | PerScanMsP50
+        | PerScanMsP99
+        | TopologyToGridRatio
+        | KeptToGridRatio
+        | Flicker
+        | ScansToFollowChange => true,
+    };
+    assert!(all.iter().all(listed));
+    all
+}
+
+#[test]
+fn every_metric_a_check_can_name_is_measured_on_a_run_and_judged_by_its_bound() {
+    // The clean occlusion run, one check of each metric that its bound cannot fail, then the
+    // same measurements against a bound just past each: a check is wired to a measurement, and
+    // its bound decides. Only `scans_to_follow_change` is unmeasured here: O never moves.
+    use thinmap::scenario::check::{Bound, Check, CheckSpec, GraphKind, Metric};
+    let path = clean_scenario();
+    let base = Scenario::load(&path).unwrap();
+    let mut spec = base.spec.clone();
+    spec.checks = every_metric()
+        .into_iter()
+        .map(|metric| CheckSpec {
+            metric,
+            graph: metric.is_graph_metric().then_some(GraphKind::Thinning),
+            object: matches!(metric, Metric::LoopAround | Metric::ScansToFollowChange)
+                .then(|| "O".to_owned()),
+            reference: metric.takes_reference().then_some(GraphKind::GridGvd),
+            bound: Bound::AtLeast(-1e9),
+        })
+        .collect();
+    let scenario = Scenario::from_spec(spec.clone(), &path).unwrap();
+    let report = run_scenario(&scenario, &RunOptions::default())
+        .unwrap()
+        .report;
+    assert_eq!(report.checks.len(), spec.checks.len());
+    for (outcome, check) in report.checks.iter().zip(&spec.checks) {
+        if check.metric == Metric::ScansToFollowChange {
+            assert!(outcome.measured.is_none() && !outcome.passed, "{outcome:?}");
+            continue;
+        }
+        let measured = outcome
+            .measured
+            .unwrap_or_else(|| panic!("{} is not measured", outcome.name));
+        assert!(outcome.passed, "{outcome:?}");
+        let past = Check::validate(
+            0,
+            &CheckSpec {
+                bound: Bound::AtLeast(measured + 1e-6),
+                ..check.clone()
+            },
+        )
+        .unwrap();
+        assert!(!past.judge(Some(measured)).passed, "{}", outcome.name);
+    }
+    let names: Vec<&str> = report.checks.iter().map(|c| c.name.as_str()).collect();
+    assert!(names.contains(&"junction_recall(grid_gvd)"), "{names:?}");
+}
+
+#[test]
+fn the_hybrid_maps_checks_fail_where_maximal_noise_breaks_its_corners() {
+    // The office's corner checks on the noisy run (maximal LMS200 noise, dropouts, odometry
+    // poses): scans lose most corners (recall about 0.3) and landmarks drift (about 5 cm).
+    use thinmap::scenario::check::CheckSpec;
+    let path = repo("scenarios/noisy.ron");
+    let mut spec = Scenario::load(&path).unwrap().spec;
+    spec.checks = [
+        "(metric: corner_recall, bound: AtLeast(0.85))",
+        "(metric: landmark_position_error_m, bound: AtMost(0.03))",
+    ]
+    .iter()
+    .map(|text| ron::from_str::<CheckSpec>(text).unwrap())
+    .collect();
+    let report = run_scenario(
+        &Scenario::from_spec(spec, &path).unwrap(),
+        &RunOptions::default(),
+    )
+    .unwrap()
+    .report;
+    let failed: Vec<(&str, Option<f64>)> = (report.checks.iter())
+        .filter(|c| !c.passed)
+        .map(|c| (c.name.as_str(), c.measured))
+        .collect();
+    assert_eq!(failed.len(), 2, "{failed:?}");
+    assert!(
+        failed.iter().all(|(_, m)| m.is_some()),
+        "measured, and out of bounds"
+    );
+}

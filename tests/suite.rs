@@ -32,8 +32,8 @@ const EXPECTED: &[(&str, usize, &[&str])] = &[
     // branches and noise, see the scenario's comments), the clean office 3 and 3.
     ("office", 21, BOTH_CLAIMS_FAIL),
     ("office_clean", 13, BOTH_CLAIMS_FAIL),
-    ("rect_room", 7, &[]),
-    ("t_junction", 8, &[]),
+    ("rect_room", 8, &[]),
+    ("t_junction", 12, &[]),
 ];
 
 /// Both of the paper's claims fail, raw and pruned (the pruning stage removes indent branches,

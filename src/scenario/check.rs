@@ -45,6 +45,15 @@ pub enum Metric {
     CycleRank,
     /// 1 when a cycle of the graph winds around the named object, else 0.
     LoopAround,
+    /// The smallest clearance on the graph, any node or edge cell, m.
+    MinClearanceM,
+    /// Of the graph's junctions, the share matched one to one to the reference graph's within
+    /// `claims.junction_tolerance_m` (1 when it has none).
+    JunctionPrecision,
+    /// Of the reference graph's junctions, the share matched (1 when it has none).
+    JunctionRecall,
+    /// Hausdorff distance between the graph's drawing and the reference graph's, m.
+    HausdorffM,
     /// Hausdorff distance between the incremental graph and the batch thinning of the final grid, m.
     HausdorffToBatchM,
     /// 1 when the incremental graph's cycle rank equals the batch thinning's, else 0.
@@ -66,7 +75,9 @@ pub enum Metric {
     /// What the map keeps beside the grids near the robot (the topology and any copies of
     /// evicted cells, `memory.kept_bytes`) over a full grid's bytes.
     KeptToGridRatio,
-    /// Node appearances and disappearances in areas already seen.
+    /// Node appearances and disappearances in areas already seen, between snapshots of the
+    /// graph (thinning or pruned; the baselines are drawn once, at the end, and are not
+    /// measured).
     Flicker,
     /// Scans from the end of a named movable object's motion until the graph shows it: the first
     /// snapshot from which the cycle rank differs, through the end of the run, from the last
@@ -88,6 +99,19 @@ impl Metric {
                 | Self::Cycles
                 | Self::CycleRank
                 | Self::LoopAround
+                | Self::MinClearanceM
+                | Self::JunctionPrecision
+                | Self::JunctionRecall
+                | Self::HausdorffM
+                | Self::Flicker
+        )
+    }
+
+    /// Whether the metric compares the graph with a reference graph.
+    pub fn takes_reference(self) -> bool {
+        matches!(
+            self,
+            Self::JunctionPrecision | Self::JunctionRecall | Self::HausdorffM
         )
     }
 
@@ -148,6 +172,10 @@ pub struct CheckSpec {
     /// The named world object, for `loop_around` (default: none).
     #[serde(default)]
     pub object: Option<String>,
+    /// The graph that `junction_precision`, `junction_recall` and `hausdorff_m` compare with
+    /// (default: gvg, the graph of the true walls).
+    #[serde(default)]
+    pub reference: Option<GraphKind>,
     pub bound: Bound,
 }
 
@@ -157,6 +185,8 @@ pub struct Check {
     pub metric: Metric,
     pub graph: Option<GraphKind>,
     pub object: Option<String>,
+    /// Set exactly for the metrics that compare two graphs.
+    pub reference: Option<GraphKind>,
     pub bound: Bound,
 }
 
@@ -175,6 +205,11 @@ pub enum CheckError {
         "check {index} (`{metric}`): bound values must be finite, with Between(lo, hi) lo <= hi"
     )]
     BadBound { index: usize, metric: String },
+    #[error(
+        "check {index} (`{metric}`): `reference` applies only to `junction_precision`, \
+         `junction_recall` and `hausdorff_m`"
+    )]
+    ReferenceOnOtherMetric { index: usize, metric: String },
 }
 
 impl Check {
@@ -192,6 +227,11 @@ impl Check {
             (Metric::LoopAround | Metric::ScansToFollowChange, Some(_)) | (_, None) => {}
             (_, Some(_)) => return Err(CheckError::ObjectOnOtherMetric { index, metric }),
         }
+        let reference = match (spec.metric.takes_reference(), spec.reference) {
+            (true, reference) => Some(reference.unwrap_or(GraphKind::Gvg)),
+            (false, None) => None,
+            (false, Some(_)) => return Err(CheckError::ReferenceOnOtherMetric { index, metric }),
+        };
         let values = spec.bound.values();
         let ordered = !matches!(spec.bound, Bound::Between(lo, hi) if lo > hi);
         if !values.iter().all(|v| v.is_finite()) || !ordered {
@@ -201,15 +241,18 @@ impl Check {
             metric: spec.metric,
             graph,
             object: spec.object.clone(),
+            reference,
             bound: spec.bound,
         })
     }
 
-    /// A name for tables: the metric, with the object for `loop_around`.
+    /// A name for tables: the metric, with the object for `loop_around` or the reference graph
+    /// of a comparison (`junction_recall(gvg)`).
     pub fn name(&self) -> String {
-        match &self.object {
-            Some(object) => format!("{}({object})", self.metric.name()),
-            None => self.metric.name(),
+        match (&self.object, self.reference) {
+            (Some(object), _) => format!("{}({object})", self.metric.name()),
+            (None, Some(reference)) => format!("{}({})", self.metric.name(), reference.name()),
+            (None, None) => self.metric.name(),
         }
     }
 
@@ -328,6 +371,31 @@ mod tests {
         assert!(matches!(err, Err(CheckError::ObjectOnOtherMetric { .. })));
         let err = Check::validate(0, &spec("(metric: junctions, bound: Between(2, 1))"));
         assert!(matches!(err, Err(CheckError::BadBound { .. })));
+    }
+
+    #[test]
+    fn comparisons_take_a_reference_graph_and_name_it_and_nothing_else_takes_one() {
+        let c =
+            Check::validate(0, &spec("(metric: junction_recall, bound: AtLeast(0.9))")).unwrap();
+        assert_eq!(
+            (c.graph, c.reference),
+            (Some(GraphKind::Thinning), Some(GraphKind::Gvg))
+        );
+        assert_eq!(c.name(), "junction_recall(gvg)");
+        let c = Check::validate(
+            0,
+            &spec("(metric: hausdorff_m, graph: pruned, reference: grid_gvd, bound: AtMost(1))"),
+        )
+        .unwrap();
+        assert_eq!(c.name(), "hausdorff_m(grid_gvd)");
+        let err = Check::validate(
+            3,
+            &spec("(metric: junctions, reference: gvg, bound: Equal(1))"),
+        );
+        assert!(matches!(
+            err,
+            Err(CheckError::ReferenceOnOtherMetric { index: 3, .. })
+        ));
     }
 
     #[test]

@@ -9,7 +9,8 @@ use crate::grid::{CellIndex, LocalRaster, OccupancyGrid};
 use crate::thinning::BitGrid;
 use crate::topology::Graph;
 use crate::truth::{
-    grid_gvd, prune_indent_branches, ClaimCounts, ClaimSettings, GvgSettings, TruthError,
+    grid_gvd, hausdorff_m, match_junctions, min_clearance_m, prune_indent_branches, ClaimCounts,
+    ClaimSettings, GvgSettings, TruthError,
 };
 use crate::world::World;
 
@@ -91,6 +92,80 @@ impl RunGraphs {
                 None => None,
             },
             grid_gvd: ClaimCounts::of(&self.grid_gvd, settings, Some(&self.unknown_on_batch))?,
+        })
+    }
+}
+
+/// `graph_measures` in report.json: what each graph measures that is not a count (`gvg` null
+/// without a GVG).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct GraphMeasures {
+    pub thinning: GraphMeasure,
+    pub pruned: GraphMeasure,
+    pub gvg: Option<GraphMeasure>,
+    pub grid_gvd: GraphMeasure,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct GraphMeasure {
+    /// The smallest clearance on the graph, m (null for an empty graph).
+    pub min_clearance_m: Option<f64>,
+    /// The graph against the GVG of the true walls (null for the GVG, or without one).
+    pub versus_gvg: Option<Versus>,
+}
+
+/// A graph against a reference graph.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Versus {
+    /// Of the graph's junctions, the share matched one to one to the reference's within
+    /// `claims.junction_tolerance_m` (1 when it has none).
+    pub junction_precision: f64,
+    /// Of the reference's junctions, the share matched (1 when it has none).
+    pub junction_recall: f64,
+    /// Hausdorff distance between the two drawings, m (null when one is empty).
+    pub hausdorff_m: Option<f64>,
+}
+
+impl RunGraphs {
+    /// `kind` against `reference`; `None` when either graph is missing.
+    pub fn versus(
+        &self,
+        kind: GraphKind,
+        reference: GraphKind,
+        settings: &ClaimSettings,
+    ) -> Result<Option<Versus>, TruthError> {
+        let (Some(graph), Some(reference)) = (self.get(kind), self.get(reference)) else {
+            return Ok(None);
+        };
+        let matched = match_junctions(graph, reference, settings.junction_tolerance_m())?;
+        // Sampled every half cell: within a quarter cell of the continuous distance.
+        let distance = hausdorff_m(graph, reference, graph.frame.resolution_m / 2.0)?;
+        Ok(Some(Versus {
+            junction_precision: matched.precision,
+            junction_recall: matched.recall,
+            hausdorff_m: Some(distance.symmetric_m()).filter(|d| d.is_finite()),
+        }))
+    }
+
+    /// Every graph's measures.
+    pub fn measures(&self, settings: &ClaimSettings) -> Result<GraphMeasures, TruthError> {
+        let measure = |kind: GraphKind, graph: &Graph| -> Result<GraphMeasure, TruthError> {
+            Ok(GraphMeasure {
+                min_clearance_m: Some(min_clearance_m(graph)).filter(|c| c.is_finite()),
+                versus_gvg: match kind {
+                    GraphKind::Gvg => None,
+                    _ => self.versus(kind, GraphKind::Gvg, settings)?,
+                },
+            })
+        };
+        Ok(GraphMeasures {
+            thinning: measure(GraphKind::Thinning, &self.thinning)?,
+            pruned: measure(GraphKind::Pruned, &self.pruned)?,
+            gvg: match &self.gvg {
+                Some(gvg) => Some(measure(GraphKind::Gvg, gvg)?),
+                None => None,
+            },
+            grid_gvd: measure(GraphKind::GridGvd, &self.grid_gvd)?,
         })
     }
 }

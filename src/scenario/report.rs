@@ -4,7 +4,7 @@
 use serde::Serialize;
 
 use super::check::CheckOutcome;
-use super::graphs::Claims;
+use super::graphs::{Claims, GraphMeasures};
 use crate::features::FeatureReport;
 use crate::grid::EvictedCells;
 use crate::mapping::{GraphSummary, IncrementalVsBatch, MemoryReport};
@@ -33,6 +33,10 @@ pub struct Report {
     /// mapped). Not checks: a claim that fails here is reported, and the run's checks state
     /// what is measured instead.
     pub paper_claims: Option<PaperClaims>,
+    /// What each graph measures beside the counts: its smallest clearance, and against the GVG
+    /// of the true walls its junction precision and recall and the Hausdorff distance (null
+    /// when nothing was mapped).
+    pub graph_measures: Option<GraphMeasures>,
     pub stability: StabilityReport,
     /// `corners`, `lines` and `features`: both extractors scored against the truth each scan
     /// sees, and the landmarks. `features` (scans per second) is wall-clock, like `timing`.
@@ -113,8 +117,12 @@ pub struct BesideRun {
 pub struct StabilityReport {
     pub snapshot_every_scans: usize,
     pub snapshots: usize,
+    /// Of the thinning graph, raw.
     pub appearances: usize,
     pub disappearances: usize,
+    /// Of each snapshot after the pruning stage.
+    pub pruned_appearances: usize,
+    pub pruned_disappearances: usize,
 }
 
 #[derive(Clone, Copy, Debug, Serialize)]

@@ -2,7 +2,7 @@
 
 use std::time::Instant;
 
-use super::check::{Check, Metric};
+use super::check::{Check, GraphKind, Metric};
 use super::graphs::{known_on, RunGraphs};
 use super::record::{hybrid_marks, RecordOptions, Recorded, Recording};
 use super::report::{
@@ -16,7 +16,9 @@ use crate::mapping::{map_frames, GraphSummary, IncrementalVsBatch, MapRun, Mappe
 use crate::sim::SimEvent;
 use crate::thinning::BitGrid;
 use crate::topology::Graph;
-use crate::truth::{loop_around_object, stability, StabilityStep};
+use crate::truth::{
+    loop_around_object, min_clearance_m, prune_indent_branches, stability, StabilityStep,
+};
 
 /// How a run differs from its scenario file.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -71,8 +73,10 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
     // Only the last snapshot is kept whole (flicker compares consecutive ones) and, of the
     // others, what change-following reads: memory stays bounded over long runs.
     let mut snapshots: Vec<Snapshot> = Vec::new();
-    let mut previous: Option<(Graph, Option<BitGrid>)> = None;
-    let (mut appearances, mut disappearances) = (0usize, 0usize);
+    // The last snapshot, raw and pruned, with its known cells.
+    let mut previous: Option<(Graph, Graph, Option<BitGrid>)> = None;
+    // Node appearances and disappearances, raw and pruned.
+    let mut flicker = [[0usize; 2]; 2];
     let tolerance_m = scenario.spec.stability_tolerance_m;
     let truth_error = |source| ScenarioError::Truth {
         path: scenario.path.clone(),
@@ -127,27 +131,40 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
             if every > 0 && scans.is_multiple_of(every) {
                 let graph = mapper.graph();
                 let known = known_on(mapper.grid(), &graph.frame);
-                if let Some((last, last_known)) = &previous {
-                    let steps = [
-                        StabilityStep {
-                            graph: last,
-                            known: last_known.as_ref(),
-                        },
-                        StabilityStep {
-                            graph: &graph,
-                            known: known.as_ref(),
-                        },
-                    ];
-                    let step = stability(&steps, tolerance_m).map_err(truth_error)?;
-                    appearances += step.appearances;
-                    disappearances += step.disappearances;
+                let unknown = known.as_ref().map(|k| {
+                    let mut u = k.clone();
+                    u.invert();
+                    u
+                });
+                let pruned = prune_indent_branches(&graph, &scenario.claims, unknown.as_ref())
+                    .map_err(truth_error)?;
+                if let Some((last, last_pruned, last_known)) = &previous {
+                    for (counts, before, now) in flicker
+                        .iter_mut()
+                        .zip([(last, &graph), (last_pruned, &pruned)])
+                        .map(|(c, (b, n))| (c, b, n))
+                    {
+                        let steps = [
+                            StabilityStep {
+                                graph: before,
+                                known: last_known.as_ref(),
+                            },
+                            StabilityStep {
+                                graph: now,
+                                known: known.as_ref(),
+                            },
+                        ];
+                        let step = stability(&steps, tolerance_m).map_err(truth_error)?;
+                        counts[0] += step.appearances;
+                        counts[1] += step.disappearances;
+                    }
                 }
                 snapshots.push(Snapshot {
                     scans,
                     time_s: frame.time_s,
                     cycle_rank: graph.cycle_rank(),
                 });
-                previous = Some((graph, known));
+                previous = Some((graph, pruned, known));
             }
             Ok(())
         },
@@ -194,11 +211,17 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         Some(g) => Some(g.claims(&scenario.claims).map_err(truth_error)?),
         None => None,
     };
+    let graph_measures = match &graphs {
+        Some(g) => Some(g.measures(&scenario.claims).map_err(truth_error)?),
+        None => None,
+    };
     let stability = StabilityReport {
         snapshot_every_scans: every,
         snapshots: snapshots.len(),
-        appearances,
-        disappearances,
+        appearances: flicker[0][0],
+        disappearances: flicker[0][1],
+        pruned_appearances: flicker[1][0],
+        pruned_disappearances: flicker[1][1],
     };
     let (first_tenth, last_tenth) = tenths_p50(&scan_ms);
     let timing = Timing {
@@ -233,6 +256,25 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
                     let around = loop_around_object(graph, world, name).ok()?;
                     Some(f64::from(u8::from(around.is_some())))
                 }
+                Metric::MinClearanceM => Some(min_clearance_m(graph)).filter(|c| c.is_finite()),
+                // The baselines are drawn once, from the run's end: they have no snapshots.
+                Metric::Flicker if stability.snapshots > 1 => match kind {
+                    GraphKind::Thinning => count(stability.appearances + stability.disappearances),
+                    GraphKind::Pruned => {
+                        count(stability.pruned_appearances + stability.pruned_disappearances)
+                    }
+                    GraphKind::Gvg | GraphKind::GridGvd => None,
+                },
+                Metric::JunctionPrecision | Metric::JunctionRecall | Metric::HausdorffM => {
+                    let versus = (graphs.as_ref()?)
+                        .versus(kind, check.reference?, &scenario.claims)
+                        .ok()??;
+                    match check.metric {
+                        Metric::JunctionPrecision => Some(versus.junction_precision),
+                        Metric::JunctionRecall => Some(versus.junction_recall),
+                        _ => versus.hausdorff_m,
+                    }
+                }
                 _ => None,
             };
         }
@@ -248,9 +290,6 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
             }
             Metric::KeptToGridRatio if memory.grid_bytes_full > 0 => {
                 memory.kept_bytes as f64 / memory.grid_bytes_full as f64
-            }
-            Metric::Flicker if stability.snapshots > 1 => {
-                (stability.appearances + stability.disappearances) as f64
             }
             Metric::CornerPrecision => feature_metrics.corner_precision?,
             Metric::CornerRecall => feature_metrics.corner_recall?,
@@ -294,6 +333,7 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         evicted_cells_beside,
         paper_claims: claims.as_ref().map(PaperClaims::of),
         claims,
+        graph_measures,
         stability,
         features: feature_report.clone(),
         run: RunFacts {

@@ -14,6 +14,9 @@ pub struct ClaimSpec {
     /// τ: a dead-end branch ending within clearance(junction) + τ of its junction was grown by a
     /// shallow indent (m) (default: 0.3).
     pub indent_tolerance_m: f64,
+    /// Two junctions this close are the same one when a graph's junctions are matched against a
+    /// reference graph's (m) (default: 0.5, a corridor's half width).
+    pub junction_tolerance_m: f64,
 }
 
 impl Default for ClaimSpec {
@@ -21,6 +24,7 @@ impl Default for ClaimSpec {
         Self {
             boundary_clearance_cells: 1.5,
             indent_tolerance_m: 0.3,
+            junction_tolerance_m: 0.5,
         }
     }
 }
@@ -30,6 +34,7 @@ impl Default for ClaimSpec {
 pub struct ClaimSettings {
     boundary_clearance_cells: f64,
     indent_tolerance_m: f64,
+    junction_tolerance_m: f64,
 }
 
 impl ClaimSettings {
@@ -42,6 +47,11 @@ impl ClaimSettings {
     pub fn indent_tolerance_m(&self) -> f64 {
         self.indent_tolerance_m
     }
+
+    /// The junction matching tolerance in metres.
+    pub fn junction_tolerance_m(&self) -> f64 {
+        self.junction_tolerance_m
+    }
 }
 
 impl Default for ClaimSettings {
@@ -50,6 +60,7 @@ impl Default for ClaimSettings {
         Self {
             boundary_clearance_cells: spec.boundary_clearance_cells,
             indent_tolerance_m: spec.indent_tolerance_m,
+            junction_tolerance_m: spec.junction_tolerance_m,
         }
     }
 }
@@ -64,6 +75,7 @@ impl TryFrom<ClaimSpec> for ClaimSettings {
                 spec.boundary_clearance_cells,
             )?,
             indent_tolerance_m: non_negative("indent_tolerance_m", spec.indent_tolerance_m)?,
+            junction_tolerance_m: non_negative("junction_tolerance_m", spec.junction_tolerance_m)?,
         })
     }
 }
