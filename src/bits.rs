@@ -64,8 +64,10 @@ impl<'a> BitReader<'a> {
     }
 
     pub(crate) fn get_gamma(&mut self) -> u32 {
+        // At most 31 zeros: a cut or corrupt code past its end reads zeros, and a value's
+        // first bit must still fit.
         let mut zeros = 0;
-        while self.get(1) == 0 && zeros < u32::BITS {
+        while zeros < u32::BITS - 1 && self.get(1) == 0 {
             zeros += 1;
         }
         (1 << zeros) | self.get(zeros)

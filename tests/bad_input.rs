@@ -155,10 +155,10 @@ fn cases() -> Vec<Case> {
             &["s.ron", "check 0", "reference"],
         ),
         case(
-            "scenario negative junction tolerance",
+            "scenario junction tolerance of zero",
             &[
                 ("w.ron", room),
-                ("s.ron", &s("start: (x: 5, y: 4), claims: (junction_tolerance_m: -1)")),
+                ("s.ron", &s("start: (x: 5, y: 4), claims: (junction_tolerance_m: 0)")),
             ],
             SIM,
             &["s.ron", "junction_tolerance_m"],

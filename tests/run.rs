@@ -522,8 +522,8 @@ fn a_mode_mapped_beside_the_run_reports_what_a_run_of_its_own_gives() {
     assert!(together.memory.topology_bytes < beside.memory.topology_bytes);
 }
 
-/// Every metric a check can name, each once. Adding a variant breaks the match below until it
-/// is listed here too.
+/// Every metric a check can name, each once. The exhaustive match below stops compiling when a
+/// variant is added: a reminder to list it here too (Rust cannot list an enum's variants).
 fn every_metric() -> Vec<thinmap::scenario::check::Metric> {
     use thinmap::scenario::check::Metric::{self, *};
     let all = vec![
@@ -556,7 +556,7 @@ fn every_metric() -> Vec<thinmap::scenario::check::Metric> {
         Flicker,
         ScansToFollowChange,
     ];
-    let listed = |m: &Metric| match m {
+    let _reminder = |m: Metric| match m {
         BoundaryEdges
         | WeakMeetPoints
         | IndentMeetPoints
@@ -584,9 +584,8 @@ fn every_metric() -> Vec<thinmap::scenario::check::Metric> {
         | TopologyToGridRatio
         | KeptToGridRatio
         | Flicker
-        | ScansToFollowChange => true,
+        | ScansToFollowChange => {}
     };
-    assert!(all.iter().all(listed));
     all
 }
 

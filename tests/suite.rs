@@ -10,21 +10,36 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::Instant;
 
+use thinmap::scenario::check::Metric;
 use thinmap::scenario::{run_scenario, RunOptions, Scenario};
 
 /// Every scenario: the number of its checks that are asserted (all but timing), and those of
-/// them, with the merge laws (`law: …`) and the paper's claims (`paper: …`, reported by the run
-/// rather than checked), that are known to fail. Every other one must pass, and
+/// them, with the merge laws (`law: …`), the paper's claims (`paper: …`, reported by the run
+/// rather than checked) and the modes mapped beside the run (`beside …`, judged by the run's own
+/// batch and memory checks), that are known to fail. Every other one must pass, and
 /// a known failure that starts passing fails the test too, so this list stays true. A new
 /// scenario file runs anyway and fails here until it is listed.
 const EXPECTED: &[(&str, usize, &[&str])] = &[
     ("dynamic_door", 4, &[]),
     ("indents", 10, &[]),
     // The full tour, 3033 s of robot time, with evicted cells kept as states (a named stage):
-    // about 60 s in release with the two modes mapped beside it, so it runs whole. Forgetting,
-    // the paper's way, is reported beside and not judged (75 cycles against 78). Furniture
-    // shadows grow boundary edges and their meet points, as in the office.
-    ("large_floor", 4, BOTH_CLAIMS_FAIL),
+    // about 60 s in release with the two modes mapped beside it, so it runs whole. Beside it,
+    // forgetting (the paper's way) splits from the batch from the first revisit (75 cycles
+    // against 78, Hausdorff 0.58 m), and the run-length copies keep a fifth of the full grid.
+    // Furniture shadows grow boundary edges and their meet points, as in the office.
+    (
+        "large_floor",
+        4,
+        &[
+            "beside forget: cycle_rank_equals_batch",
+            "beside forget: hausdorff_to_batch_m",
+            "beside run_length: kept_to_grid_ratio",
+            "paper: no_boundary_edges",
+            "paper: no_weak_meet_points",
+            "paper, pruned: no_boundary_edges",
+            "paper, pruned: no_weak_meet_points",
+        ],
+    ),
     // Maximal noise and odometry poses: branches into noise-made corners.
     ("noisy", 7, BOTH_CLAIMS_FAIL),
     ("occlusion", 10, &[]),
@@ -112,6 +127,25 @@ fn run_one(path: &Path) -> Outcome {
     let ids: BTreeSet<u32> = output.node_ids.iter().copied().collect();
     if ids.len() != output.node_ids.len() {
         failed.insert("law: stable ids unique".into());
+    }
+    // The modes mapped beside the run, judged by the run's own batch and memory checks.
+    for other in &report.evicted_cells_beside {
+        let (versus, memory) = (&other.incremental_vs_batch, &other.memory);
+        for check in &scenario.checks {
+            let measured = match check.metric {
+                Metric::CycleRankEqualsBatch => f64::from(u8::from(versus.cycle_rank_equal)),
+                Metric::HausdorffToBatchM => versus.hausdorff_m,
+                Metric::TopologyToGridRatio => {
+                    memory.topology_bytes as f64 / memory.grid_bytes_full as f64
+                }
+                Metric::KeptToGridRatio => memory.kept_bytes as f64 / memory.grid_bytes_full as f64,
+                _ => continue,
+            };
+            if !check.judge(Some(measured)).passed {
+                let mode = ron::to_string(&other.evicted_cells).unwrap();
+                failed.insert(format!("beside {mode}: {}", check.name()));
+            }
+        }
     }
     // The paper's claims are reported, not checked: their verdicts are listed here all the same.
     if let Some(paper) = &report.paper_claims {

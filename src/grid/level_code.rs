@@ -133,6 +133,7 @@ fn get_step(input: &mut BitReader) -> Step {
 
 /// Packs `levels` (`n × n`, row-major, each below 3).
 pub(crate) fn encode(levels: &[Level], n: usize) -> Box<[u8]> {
+    debug_assert_eq!(levels.len(), n * n);
     let mut out = BitWriter::new();
     let first_reference = vec![FIRST_REFERENCE; n];
     for (r, row) in levels.chunks_exact(n).enumerate() {
@@ -194,11 +195,17 @@ fn get_first_level(input: &mut BitReader, previous: Level) -> Level {
 
 /// The levels [`encode`] packed, `n × n` of them.
 pub(crate) fn decode(code: &[u8], n: usize) -> Vec<Level> {
+    decode_rows(code, n, n)
+}
+
+/// The first `rows` rows of what [`encode`] packed (rows are decoded in order, each from the
+/// one before).
+pub(crate) fn decode_rows(code: &[u8], n: usize, rows: usize) -> Vec<Level> {
     let mut input = BitReader::new(code);
-    let mut levels: Vec<Level> = Vec::with_capacity(n * n);
+    let mut levels: Vec<Level> = Vec::with_capacity(n * rows);
     let mut reference = vec![FIRST_REFERENCE; n];
     let mut row = Vec::with_capacity(n);
-    for _ in 0..n {
+    for _ in 0..rows.min(n) {
         if input.get(1) == 0 {
             levels.extend_from_slice(&reference);
             continue;
@@ -226,7 +233,8 @@ pub(crate) fn decode(code: &[u8], n: usize) -> Vec<Level> {
                     None => (n as i64, level),
                 },
             };
-            // A corrupt code could point outside the row or back: it ends the row there.
+            // A corrupt code could point outside the row or back: the change is kept inside
+            // the row, past the last one, so decoding always ends with n × n levels.
             let c = c.clamp(cursor as i64 + 1, n as i64) as usize;
             row.resize(c, level);
             if c >= n {

@@ -114,7 +114,7 @@ impl OccupancyGrid {
         let geometry = &self.config.geometry;
         let model = &self.config.model;
         let window_cells = geometry.window_cells() as i64;
-        // Windows whose cells are kept run-length coded, unpacked once for this region.
+        // Windows whose cells are kept packed (log-odds or states), unpacked once for this region.
         let mut unpacked: Vec<(WindowKey, Box<[i16]>)> = Vec::new();
         for row in 0..height {
             let y = max.y - row as i64;

@@ -77,7 +77,8 @@ impl Packed {
         }
     }
 
-    /// The value at `offset`, without unpacking the runs; a window of levels is decoded.
+    /// The value at `offset`, without unpacking the runs; a window of levels is decoded up to
+    /// the offset's row.
     fn value_at(&self, offset: usize) -> Option<i16> {
         match self {
             Packed::Values(runs) => {
@@ -87,7 +88,11 @@ impl Packed {
                     (offset < start).then_some(r.value)
                 })
             }
-            Packed::Levels { .. } => self.unpack().get(offset).copied(),
+            Packed::Levels { levels, side, code } => {
+                let rows = (offset / (*side).max(1) + 1).min(*side);
+                let decoded = level_code::decode_rows(code, *side, rows);
+                decoded.get(offset).map(|&l| levels[usize::from(l)])
+            }
         }
     }
 
@@ -133,14 +138,14 @@ impl Window {
         self.cells.as_deref_mut()
     }
 
-    /// The cells, restored from their runs or (re)created unobserved when the window has none.
+    /// The cells, restored from their copy or (re)created unobserved when the window has none.
     pub(crate) fn cells_mut(&mut self, cells_per_window: usize) -> &mut [i16] {
         self.restore();
         self.cells
             .get_or_insert_with(|| vec![UNOBSERVED; cells_per_window].into_boxed_slice())
     }
 
-    /// Unpacks the cells kept run-length coded, if any; returns whether it did.
+    /// Unpacks the cells kept packed (log-odds or states), if any; returns whether it did.
     pub(crate) fn restore(&mut self) -> bool {
         let Some(packed) = self.packed.take() else {
             return false;
@@ -167,12 +172,12 @@ impl Window {
         true
     }
 
-    /// A copy of the cells kept run-length coded, if that is how the window holds them.
+    /// A copy of the cells kept packed, if that is how the window holds them.
     pub(crate) fn unpacked(&self) -> Option<Box<[i16]>> {
         self.packed.as_ref().map(Packed::unpack)
     }
 
-    /// The log-odds at `offset`, from the cells or their runs; `None` when the window has
+    /// The log-odds at `offset`, from the cells or their packed copy; `None` when the window has
     /// neither (never touched, or dropped and forgotten).
     pub(crate) fn value_at(&self, offset: usize) -> Option<i16> {
         if let Some(cells) = &self.cells {
@@ -181,7 +186,7 @@ impl Window {
         self.packed.as_ref()?.value_at(offset)
     }
 
-    /// Bytes of the run-length copy held now.
+    /// Bytes of the packed copy held now.
     pub(crate) fn packed_bytes(&self) -> usize {
         self.packed.as_ref().map_or(0, Packed::bytes)
     }

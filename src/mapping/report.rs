@@ -28,8 +28,10 @@ pub struct MemoryReport {
     /// The most bytes of copies evicted windows held at once (0 unless the grid keeps them,
     /// `evicted_cells: run_length` or `states`).
     pub evicted_bytes_peak: usize,
-    /// What the map keeps beside the grids near the robot: `topology_bytes` +
-    /// `evicted_bytes_peak`. What eviction saves is `grid_bytes_full` against this.
+    /// What the map keeps beside the grids near the robot: the topology at the end plus the
+    /// most copies of evicted cells held at once (`topology_bytes` + `evicted_bytes_peak`; the
+    /// two need not peak together, so this bounds what is held at once from above). What
+    /// eviction saves is `grid_bytes_full` against this.
     pub kept_bytes: usize,
 }
 

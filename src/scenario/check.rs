@@ -72,8 +72,8 @@ pub enum Metric {
     PerScanMsP99,
     /// The global topology's bytes over a full grid's bytes.
     TopologyToGridRatio,
-    /// What the map keeps beside the grids near the robot (the topology and any copies of
-    /// evicted cells, `memory.kept_bytes`) over a full grid's bytes.
+    /// What the map keeps beside the grids near the robot (the topology at the end and the most
+    /// copies of evicted cells held at once, `memory.kept_bytes`) over a full grid's bytes.
     KeptToGridRatio,
     /// Node appearances and disappearances in areas already seen, between snapshots of the
     /// graph (thinning or pruned; the baselines are drawn once, at the end, and are not
@@ -210,6 +210,11 @@ pub enum CheckError {
          `junction_recall` and `hausdorff_m`"
     )]
     ReferenceOnOtherMetric { index: usize, metric: String },
+    #[error(
+        "check {index} (`flicker`): `graph` must be thinning or pruned; the baselines are \
+         drawn once, at the end, and have no snapshots"
+    )]
+    FlickerOnBaseline { index: usize },
 }
 
 impl Check {
@@ -226,6 +231,11 @@ impl Check {
             }
             (Metric::LoopAround | Metric::ScansToFollowChange, Some(_)) | (_, None) => {}
             (_, Some(_)) => return Err(CheckError::ObjectOnOtherMetric { index, metric }),
+        }
+        if spec.metric == Metric::Flicker
+            && matches!(graph, Some(GraphKind::Gvg | GraphKind::GridGvd))
+        {
+            return Err(CheckError::FlickerOnBaseline { index });
         }
         let reference = match (spec.metric.takes_reference(), spec.reference) {
             (true, reference) => Some(reference.unwrap_or(GraphKind::Gvg)),
@@ -395,6 +405,11 @@ mod tests {
         assert!(matches!(
             err,
             Err(CheckError::ReferenceOnOtherMetric { index: 3, .. })
+        ));
+        let err = Check::validate(1, &spec("(metric: flicker, graph: gvg, bound: Equal(0))"));
+        assert!(matches!(
+            err,
+            Err(CheckError::FlickerOnBaseline { index: 1 })
         ));
     }
 

@@ -3,7 +3,7 @@
 use std::time::Instant;
 
 use super::check::{Check, GraphKind, Metric};
-use super::graphs::{known_on, RunGraphs};
+use super::graphs::{known_on, unknown_on, RunGraphs};
 use super::record::{hybrid_marks, RecordOptions, Recorded, Recording};
 use super::report::{
     peak_rss_mib, tenths_p50, BesideRun, PaperClaims, Report, RunFacts, StabilityReport, Timing,
@@ -131,11 +131,9 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
             if every > 0 && scans.is_multiple_of(every) {
                 let graph = mapper.graph();
                 let known = known_on(mapper.grid(), &graph.frame);
-                let unknown = known.as_ref().map(|k| {
-                    let mut u = k.clone();
-                    u.invert();
-                    u
-                });
+                // Pruned as the reported pruned graph is: frontier by the full grid's unknown
+                // cells, not by the windows the mapper dropped.
+                let unknown = unknown_on(full_grid, &graph.frame);
                 let pruned = prune_indent_branches(&graph, &scenario.claims, unknown.as_ref())
                     .map_err(truth_error)?;
                 if let Some((last, last_pruned, last_known)) = &previous {
@@ -257,7 +255,7 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
                     Some(f64::from(u8::from(around.is_some())))
                 }
                 Metric::MinClearanceM => Some(min_clearance_m(graph)).filter(|c| c.is_finite()),
-                // The baselines are drawn once, from the run's end: they have no snapshots.
+                // The baselines are drawn once, from the run's end (their checks are refused).
                 Metric::Flicker if stability.snapshots > 1 => match kind {
                     GraphKind::Thinning => count(stability.appearances + stability.disappearances),
                     GraphKind::Pruned => {

@@ -75,7 +75,7 @@ impl TryFrom<ClaimSpec> for ClaimSettings {
                 spec.boundary_clearance_cells,
             )?,
             indent_tolerance_m: non_negative("indent_tolerance_m", spec.indent_tolerance_m)?,
-            junction_tolerance_m: non_negative("junction_tolerance_m", spec.junction_tolerance_m)?,
+            junction_tolerance_m: positive("junction_tolerance_m", spec.junction_tolerance_m)?,
         })
     }
 }
@@ -144,6 +144,18 @@ impl TryFrom<GvgSpec> for GvgSettings {
         Ok(Self {
             arc_tolerance_m,
             drop_unbounded_face: spec.drop_unbounded_face,
+        })
+    }
+}
+
+fn positive(field: &'static str, value: f64) -> Result<f64, TruthError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(TruthError::Setting {
+            field,
+            value,
+            expected: "a finite value > 0",
         })
     }
 }
