@@ -667,3 +667,62 @@ fn the_hybrid_maps_checks_fail_where_maximal_noise_breaks_its_corners() {
         "measured, and out of bounds"
     );
 }
+
+#[test]
+fn the_hybrid_maps_checks_fail_on_maps_that_break_them() {
+    // The office's hybrid-map checks on office runs whose settings break each: every corner seen
+    // once is its own landmark (duplicates), none is ever confirmed (no feature nodes), and a
+    // loose extractor takes bends of noise for corners (precision). The unchanged office passes
+    // all three (the suite runs it).
+    use thinmap::scenario::check::CheckSpec;
+    use thinmap::scenario::ScenarioSpec;
+    let path = repo("scenarios/office.ron");
+    let base = Scenario::load(&path).unwrap().spec;
+    let duplicates = |s: &mut ScenarioSpec| {
+        s.landmarks.association_distance_m = 0.001;
+        s.landmarks.confirm_observations = 1;
+    };
+    let unconfirmed = |s: &mut ScenarioSpec| s.landmarks.confirm_observations = 100_000;
+    let loose = |s: &mut ScenarioSpec| {
+        let f = &mut s.features;
+        (f.corner_angle_tolerance_deg, f.corner_gap_m) = (44.0, 1.5);
+        (
+            f.min_line_points,
+            f.min_line_length_m,
+            f.slope_tolerance_deg,
+        ) = (2, 0.0, 80.0);
+    };
+    let cases: [(&str, &dyn Fn(&mut ScenarioSpec), &str); 3] = [
+        (
+            "duplicates",
+            &duplicates,
+            "(metric: landmark_duplicates, bound: Equal(0))",
+        ),
+        (
+            "feature nodes",
+            &unconfirmed,
+            "(metric: feature_nodes, bound: AtLeast(4))",
+        ),
+        (
+            "precision",
+            &loose,
+            "(metric: corner_precision, bound: AtLeast(0.95))",
+        ),
+    ];
+    for (name, change, check) in cases {
+        let mut spec = base.clone();
+        change(&mut spec);
+        spec.checks = vec![ron::from_str::<CheckSpec>(check).unwrap()];
+        let report = run_scenario(
+            &Scenario::from_spec(spec, &path).unwrap(),
+            &RunOptions::default(),
+        )
+        .unwrap()
+        .report;
+        let outcome = &report.checks[0];
+        assert!(
+            !outcome.passed && outcome.measured.is_some(),
+            "{name}: {outcome:?}"
+        );
+    }
+}
