@@ -692,7 +692,8 @@ fn the_hybrid_maps_checks_fail_on_maps_that_break_them() {
             f.slope_tolerance_deg,
         ) = (2, 0.0, 80.0);
     };
-    let cases: [(&str, &dyn Fn(&mut ScenarioSpec), &str); 3] = [
+    type Change<'a> = &'a dyn Fn(&mut ScenarioSpec);
+    let cases: [(&str, Change, &str); 3] = [
         (
             "duplicates",
             &duplicates,
