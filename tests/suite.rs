@@ -10,8 +10,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::Instant;
 
-use thinmap::scenario::check::Metric;
-use thinmap::scenario::{run_scenario, RunOptions, Scenario};
+use thinmap::scenario::{mapping_metric, run_scenario, RunOptions, Scenario};
 
 /// Every scenario: the number of its checks that are asserted (all but timing), and those of
 /// them, with the merge laws (`law: …`), the paper's claims (`paper: …`, reported by the run
@@ -130,16 +129,11 @@ fn run_one(path: &Path) -> Outcome {
     }
     // The modes mapped beside the run, judged by the run's own batch and memory checks.
     for other in &report.evicted_cells_beside {
-        let (versus, memory) = (&other.incremental_vs_batch, &other.memory);
         for check in &scenario.checks {
-            let measured = match check.metric {
-                Metric::CycleRankEqualsBatch => f64::from(u8::from(versus.cycle_rank_equal)),
-                Metric::HausdorffToBatchM => versus.hausdorff_m,
-                Metric::TopologyToGridRatio => {
-                    memory.topology_bytes as f64 / memory.grid_bytes_full as f64
-                }
-                Metric::KeptToGridRatio => memory.kept_bytes as f64 / memory.grid_bytes_full as f64,
-                _ => continue,
+            let Some(measured) =
+                mapping_metric(check.metric, &other.incremental_vs_batch, &other.memory)
+            else {
+                continue;
             };
             if !check.judge(Some(measured)).passed {
                 let mode = ron::to_string(&other.evicted_cells).unwrap();

@@ -15,6 +15,6 @@ pub use error::ScenarioError;
 pub use graphs::{Claims, RunGraphs};
 pub use record::{hybrid_marks, RecordOptions, Recorded, Recording};
 pub use report::{peak_rss_mib, Report, RunFacts, StabilityReport, Timing};
-pub use runner::{run_scenario, RunOptions, RunOutput};
+pub use runner::{mapping_metric, run_scenario, RunOptions, RunOutput};
 pub use setup::{ron_options, Scenario};
 pub use spec::{PoseSourceSpec, ScenarioSpec, StartSpec};

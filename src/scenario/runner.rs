@@ -12,7 +12,7 @@ use super::{PoseSourceSpec, Scenario, ScenarioError};
 use crate::features::FeatureRun;
 use crate::grid::LocalRaster;
 use crate::io::graph_json::GraphJson;
-use crate::mapping::{map_frames, GraphSummary, IncrementalVsBatch, MapRun, Mapper};
+use crate::mapping::{map_frames, GraphSummary, IncrementalVsBatch, MapRun, Mapper, MemoryReport};
 use crate::sim::SimEvent;
 use crate::thinning::BitGrid;
 use crate::topology::Graph;
@@ -47,6 +47,25 @@ pub struct RunOutput {
     pub recorded: Option<Recorded>,
     /// Each scan's mapping time, ms (wall-clock), for the timing plot.
     pub scan_ms: Vec<f64>,
+}
+
+/// The metrics of a mapping against its batch thinning and of its memory, for the run's own
+/// mapping and for those beside it; `None` for any other metric, or a ratio to an empty grid.
+pub fn mapping_metric(
+    metric: Metric,
+    versus: &IncrementalVsBatch,
+    memory: &MemoryReport,
+) -> Option<f64> {
+    let of_full = |bytes: usize| {
+        (memory.grid_bytes_full > 0).then(|| bytes as f64 / memory.grid_bytes_full as f64)
+    };
+    match metric {
+        Metric::HausdorffToBatchM => Some(versus.hausdorff_m),
+        Metric::CycleRankEqualsBatch => Some(f64::from(u8::from(versus.cycle_rank_equal))),
+        Metric::TopologyToGridRatio => of_full(memory.topology_bytes),
+        Metric::KeptToGridRatio => of_full(memory.kept_bytes),
+        _ => None,
+    }
 }
 
 /// Runs a scenario to its end. Errors are the scenario's (a start pose in collision).
@@ -137,10 +156,7 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
                 let pruned = prune_indent_branches(&graph, &scenario.claims, unknown.as_ref())
                     .map_err(truth_error)?;
                 if let Some((last, last_pruned, last_known)) = &previous {
-                    for (counts, before, now) in flicker
-                        .iter_mut()
-                        .zip([(last, &graph), (last_pruned, &pruned)])
-                        .map(|(c, (b, n))| (c, b, n))
+                    for (graph_index, before, now) in [(0, last, &graph), (1, last_pruned, &pruned)]
                     {
                         let steps = [
                             StabilityStep {
@@ -153,8 +169,8 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
                             },
                         ];
                         let step = stability(&steps, tolerance_m).map_err(truth_error)?;
-                        counts[0] += step.appearances;
-                        counts[1] += step.disappearances;
+                        flicker[graph_index][0] += step.appearances;
+                        flicker[graph_index][1] += step.disappearances;
                     }
                 }
                 snapshots.push(Snapshot {
@@ -276,19 +292,12 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
                 _ => None,
             };
         }
+        if let Some(measured) = mapping_metric(check.metric, &incremental_vs_batch, &memory) {
+            return Some(measured);
+        }
         Some(match check.metric {
-            Metric::HausdorffToBatchM => incremental_vs_batch.hausdorff_m,
-            Metric::CycleRankEqualsBatch => {
-                f64::from(u8::from(incremental_vs_batch.cycle_rank_equal))
-            }
             Metric::PerScanMsP50 => timing.per_scan_ms_p50,
             Metric::PerScanMsP99 => timing.per_scan_ms_p99,
-            Metric::TopologyToGridRatio if memory.grid_bytes_full > 0 => {
-                memory.topology_bytes as f64 / memory.grid_bytes_full as f64
-            }
-            Metric::KeptToGridRatio if memory.grid_bytes_full > 0 => {
-                memory.kept_bytes as f64 / memory.grid_bytes_full as f64
-            }
             Metric::CornerPrecision => feature_metrics.corner_precision?,
             Metric::CornerRecall => feature_metrics.corner_recall?,
             Metric::LandmarkDuplicates => feature_metrics.landmark_duplicates?,
