@@ -11,6 +11,7 @@ use std::time::Instant;
 use serde::Serialize;
 
 use crate::features::{FeatureParams, FeatureReport, FeatureRun, LandmarkParams};
+use crate::hybrid::hybrid_map;
 use crate::io::carmen_read::{CarmenError, CarmenReader, LaserParams, LogOptions, PoseSource};
 use crate::io::graph_json::GraphJson;
 use crate::io::mcap_out::McapOutError;
@@ -225,8 +226,9 @@ pub fn replay_log(
             }
         },
     )?;
-    let graph_json = features.hybrid_graph_json(&map.graph, &map.node_ids);
-    let (corners, feature_nodes_m) = hybrid_marks(&features, &graph_json);
+    let hybrid = hybrid_map(&map.graph, &map.node_ids, &features.confirmed_landmarks());
+    let graph_json = GraphJson::from_hybrid(&hybrid);
+    let (corners, feature_nodes_m) = hybrid_marks(&features, &hybrid);
     let title = path.display().to_string();
     let recorded = match recording {
         Some(recording) => Some(

@@ -9,9 +9,11 @@ use thinmap::features::{
     ScanFeatures, ScanPoints, VisibleWall,
 };
 use thinmap::frame::{LaserScan, SensorFrame};
-use thinmap::geom::{wrap_angle, Pose2};
-use thinmap::hybrid::attach_feature_nodes;
-use thinmap::io::graph_json::{parse_graph_json, EdgeJson, GraphJson, NodeJson};
+use thinmap::geom::{wrap_angle, Pose2, RasterFrame};
+use thinmap::hybrid::{
+    attach_feature_nodes, hybrid_map, HybridEdge, HybridKind, HybridMap, HybridNode,
+};
+use thinmap::io::graph_json::{parse_graph_json, GraphJson, NodeJson};
 use thinmap::topology::NodeKind;
 use thinmap::world::{Solid, SolidKind, World};
 
@@ -741,34 +743,36 @@ fn landmarks_weigh_each_sighting_by_its_spread() {
     assert!(ignored.all().is_empty());
 }
 
-fn node(id: u32, x: f64, y: f64) -> NodeJson {
-    NodeJson {
+fn node(id: u32, x: f64, y: f64) -> HybridNode {
+    HybridNode {
         id,
-        kind: NodeKind::End.into(),
-        x,
-        y,
+        kind: HybridKind::Topology(NodeKind::End),
+        position_m: [x, y],
         clearance_m: Some(0.5),
-        corner: None,
     }
 }
 
-fn edge(id: u32, from: u32, to: u32, polyline: Vec<[f64; 2]>) -> EdgeJson {
-    let length_m = polyline.windows(2).map(|w| dist(w[0], w[1])).sum();
-    EdgeJson {
+fn edge(id: u32, from: u32, to: u32, polyline_m: Vec<[f64; 2]>) -> HybridEdge {
+    let length_m = polyline_m.windows(2).map(|w| dist(w[0], w[1])).sum();
+    HybridEdge {
         id,
         from,
         to,
         length_m,
-        min_clearance_m: Some(0.4),
-        mean_clearance_m: Some(0.6),
-        polyline,
+        min_clearance_m: 0.4,
+        mean_clearance_m: 0.6,
+        polyline_m,
     }
 }
 
-fn graph_json(nodes: Vec<NodeJson>, edges: Vec<EdgeJson>) -> GraphJson {
-    GraphJson {
-        resolution_m: 0.1,
-        origin: [0.0, 0.0],
+fn hybrid_of(nodes: Vec<HybridNode>, edges: Vec<HybridEdge>) -> HybridMap {
+    HybridMap {
+        frame: RasterFrame {
+            width: 0,
+            height: 0,
+            resolution_m: 0.1,
+            origin_m: [0.0, 0.0],
+        },
         nodes,
         edges,
     }
@@ -789,7 +793,7 @@ fn landmarks_at(points: &[[f64; 2]]) -> Vec<Landmark> {
 #[test]
 fn feature_nodes_split_the_nearest_edge_at_the_closest_point() {
     // An L-shaped edge 0 → 1 and a short edge 1 → 2.
-    let base = graph_json(
+    let base = hybrid_of(
         vec![node(0, 0.0, 0.0), node(1, 2.0, 2.0), node(7, 3.0, 2.0)],
         vec![
             edge(0, 0, 1, vec![[0.0, 0.0], [2.0, 0.0], [2.0, 2.0]]),
@@ -799,7 +803,11 @@ fn feature_nodes_split_the_nearest_edge_at_the_closest_point() {
     let landmarks = landmarks_at(&[[2.5, 1.5], [1.0, -0.4]]);
     let hybrid = attach_feature_nodes(&base, &landmarks);
     assert_eq!(hybrid.feature_node_count(), 2);
-    let features: Vec<&NodeJson> = hybrid.nodes.iter().filter(|n| n.corner.is_some()).collect();
+    let (file, base_file) = (
+        GraphJson::from_hybrid(&hybrid),
+        GraphJson::from_hybrid(&base),
+    );
+    let features: Vec<&NodeJson> = file.nodes.iter().filter(|n| n.corner.is_some()).collect();
     // Ids after the largest node id, in landmark order; each node on the edge, its corner apart.
     assert_eq!(
         (features[0].id, features[0].x, features[0].y),
@@ -824,7 +832,7 @@ fn feature_nodes_split_the_nearest_edge_at_the_closest_point() {
     let pieces: Vec<(u32, u32, u32, Vec<[f64; 2]>)> = hybrid
         .edges
         .iter()
-        .map(|e| (e.id, e.from, e.to, e.polyline.clone()))
+        .map(|e| (e.id, e.from, e.to, e.polyline_m.clone()))
         .collect();
     assert_eq!(
         pieces,
@@ -837,33 +845,33 @@ fn feature_nodes_split_the_nearest_edge_at_the_closest_point() {
     );
     let lengths: f64 = [0, 2, 3].iter().map(|&k| hybrid.edges[k].length_m).sum();
     assert!((lengths - 4.0).abs() < 1e-9);
-    assert_eq!(hybrid.edges[2].min_clearance_m, Some(0.4));
-    assert_eq!(hybrid.cycle_rank(), base.cycle_rank());
-    assert_eq!(hybrid.component_count(), base.component_count());
+    assert_eq!(file.edges[2].min_clearance_m, Some(0.4));
+    assert_eq!(file.cycle_rank(), base_file.cycle_rank());
+    assert_eq!(file.component_count(), base_file.component_count());
 
     // The file: feature nodes carry their kind and corner; topology nodes are unchanged.
-    let text = hybrid.to_json_string();
+    let text = file.to_json_string();
     assert!(text.contains(r#"{"id":8,"kind":"feature","x":2.0,"y":1.5,"clearance_m":null,"corner":{"x":2.5,"y":1.5,"alpha":45.0,"kind":"concave","observations":1}}"#), "{text}");
     assert!(text.contains(r#"{"id":0,"kind":"end","x":0.0,"y":0.0,"clearance_m":0.5}"#));
     assert_eq!(
         parse_graph_json(&text, std::path::Path::new("h.json")).unwrap(),
-        hybrid
+        file
     );
     // A graph with no edge has nowhere to put a feature node.
-    let bare = graph_json(vec![node(0, 0.0, 0.0)], Vec::new());
+    let bare = hybrid_of(vec![node(0, 0.0, 0.0)], Vec::new());
     assert_eq!(attach_feature_nodes(&bare, &landmarks), bare);
 }
 
 #[test]
 fn feature_nodes_reattach_after_a_merge_replaces_the_edge() {
     let landmarks = landmarks_at(&[[1.0, 0.3], [3.0, -0.3], [5.0, 0.2]]);
-    let before = graph_json(
+    let before = hybrid_of(
         vec![node(0, 0.0, 0.0), node(1, 6.0, 0.0)],
         vec![edge(0, 0, 1, vec![[0.0, 0.0], [6.0, 0.0]])],
     );
     // The merge replaces the stretch: a junction at (3, 0.1) with a new branch north, the edge
     // gone and two new ones in its place.
-    let after = graph_json(
+    let after = hybrid_of(
         vec![
             node(0, 0.0, 0.0),
             node(1, 6.0, 0.0),
@@ -880,20 +888,20 @@ fn feature_nodes_reattach_after_a_merge_replaces_the_edge() {
         let hybrid = attach_feature_nodes(graph, &landmarks);
         assert_eq!(hybrid.feature_node_count(), landmarks.len());
         for l in &landmarks {
-            let holding = hybrid
-                .nodes
-                .iter()
-                .filter(|n| n.corner.is_some_and(|c| c.x == l.x_m && c.y == l.y_m))
+            let holding = (hybrid.nodes.iter())
+                .filter(|n| n.kind == HybridKind::Feature(*l))
                 .count();
             assert_eq!(holding, 1, "{l:?}");
         }
         // Every feature node has degree 2: it sits inside an edge of this graph.
-        for n in hybrid.nodes.iter().filter(|n| n.corner.is_some()) {
+        let features = hybrid.nodes.iter();
+        for n in features.filter(|n| matches!(n.kind, HybridKind::Feature(_))) {
             let degree = hybrid.edges.iter().filter(|e| e.from == n.id).count()
                 + hybrid.edges.iter().filter(|e| e.to == n.id).count();
             assert_eq!(degree, 2, "{n:?}");
         }
-        assert_eq!(hybrid.cycle_rank(), graph.cycle_rank());
+        let rank = |map: &HybridMap| GraphJson::from_hybrid(map).cycle_rank();
+        assert_eq!(rank(&hybrid), rank(graph));
     }
 }
 
@@ -987,9 +995,9 @@ fn office_feature_figures() {
             mapper.process(&frame, world_from_robot);
         }
         let (graph, ids) = mapper.graph_with_ids();
-        let hybrid = run.hybrid_graph_json(&graph, &ids);
+        let hybrid = hybrid_map(&graph, &ids, &run.confirmed_landmarks());
         let report = run.report();
-        let metrics = run.metrics(Some(&hybrid));
+        let metrics = run.metrics(Some(hybrid.feature_node_count()));
         println!(
             "{corner_point:?}: {}",
             serde_json::to_string_pretty(&report).unwrap()

@@ -14,8 +14,6 @@ use super::visible::{true_corners, visible_truth, TrueCorner};
 use super::{Extractor, FeatureParams, Landmark};
 use crate::frame::SensorFrame;
 use crate::geom::Pose2;
-use crate::io::graph_json::GraphJson;
-use crate::topology::Graph;
 use crate::world::World;
 
 /// Extraction, scoring and landmarks over the frames of one run.
@@ -130,15 +128,6 @@ impl FeatureRun {
         self.store.confirmed().copied().collect()
     }
 
-    /// The hybrid map: `graph` in `graph.json` form with the mapper's stable node ids (`ids`, by
-    /// node index), and a feature node for every confirmed landmark (see
-    /// [`crate::hybrid::attach_feature_nodes`]). Derived afresh from the landmarks on every call,
-    /// so whatever the global merge did to the graph, each landmark has exactly one node on it.
-    pub fn hybrid_graph_json(&self, graph: &Graph, ids: &[u32]) -> GraphJson {
-        let base = GraphJson::from_graph_with_ids(graph, ids);
-        crate::hybrid::attach_feature_nodes(&base, &self.confirmed_landmarks())
-    }
-
     /// The figures of `report.json` (`corners`, `lines`, `features`).
     pub fn report(&self) -> FeatureReport {
         let per_scan = |t: &CornerTally| CornerScanReport {
@@ -228,13 +217,13 @@ impl FeatureRun {
 
     /// The figures the scenario checks read. `hybrid` is the run's hybrid map, for the feature
     /// node count.
-    pub fn metrics(&self, hybrid: Option<&GraphJson>) -> FeatureMetrics {
+    pub fn metrics(&self, feature_nodes: Option<usize>) -> FeatureMetrics {
         let report = self.report();
         FeatureMetrics {
             corner_precision: report.corners.per_scan.precision,
             corner_recall: report.corners.per_scan.recall,
             landmark_duplicates: report.corners.landmarks.duplicates.map(|d| d as f64),
-            feature_nodes: hybrid.map(|g| g.feature_node_count() as f64),
+            feature_nodes: feature_nodes.map(|n| n as f64),
         }
     }
 }

@@ -1,11 +1,17 @@
-//! Poses, angles, raster frames and segment distance: the units and frames every other module speaks.
+//! Poses, angles, the one cell space (world, grid cells, raster cells) and segment distance: the
+//! units and frames every other module speaks.
 
 mod angle;
+mod cells;
 mod pose;
-mod raster;
+mod rounding;
 mod segment;
 
 pub use angle::wrap_angle;
+pub use cells::{
+    link_mask, raster_step, row_major_key, Cell, CellIndex, CellRect, CellState, RasterFrame,
+    MAX_RASTER_CELLS, NEIGHBOURS,
+};
 pub use pose::Pose2;
-pub use raster::{CellState, RasterFrame};
-pub use segment::point_segment_distance;
+pub use rounding::{round_m, ROUNDING_M};
+pub use segment::{point_segment_distance, polyline_length_m, resample};

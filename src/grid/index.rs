@@ -1,18 +1,6 @@
 use serde::{Deserialize, Serialize};
 
-/// A cell of the global grid: integer coordinates, x with +x and y up (cell `(i, j)` covers
-/// `[i·cell_m, (i+1)·cell_m) × [j·cell_m, (j+1)·cell_m)` in the world).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
-pub struct CellIndex {
-    pub x: i64,
-    pub y: i64,
-}
-
-impl CellIndex {
-    pub const fn new(x: i64, y: i64) -> Self {
-        Self { x, y }
-    }
-}
+pub use crate::geom::{CellIndex, CellRect};
 
 /// A window's integer coordinates: window `(i, j)` holds cells `i·n .. (i+1)·n` on x and
 /// likewise on y, for windows of `n × n` cells.
@@ -20,43 +8,6 @@ impl CellIndex {
 pub struct WindowKey {
     pub x: i64,
     pub y: i64,
-}
-
-/// An axis-aligned rectangle of cells, both corners included.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub struct CellRect {
-    pub min: CellIndex,
-    pub max: CellIndex,
-}
-
-impl CellRect {
-    /// The one-cell rectangle.
-    pub fn of_cell(cell: CellIndex) -> Self {
-        Self {
-            min: cell,
-            max: cell,
-        }
-    }
-
-    /// Grows the rectangle to cover `cell`.
-    pub fn include(&mut self, cell: CellIndex) {
-        self.min = CellIndex::new(self.min.x.min(cell.x), self.min.y.min(cell.y));
-        self.max = CellIndex::new(self.max.x.max(cell.x), self.max.y.max(cell.y));
-    }
-
-    pub fn contains(&self, cell: CellIndex) -> bool {
-        (self.min.x..=self.max.x).contains(&cell.x) && (self.min.y..=self.max.y).contains(&cell.y)
-    }
-
-    /// Columns; saturates for rectangles spanning the whole i64 range.
-    pub fn width(&self) -> u64 {
-        self.max.x.abs_diff(self.min.x).saturating_add(1)
-    }
-
-    /// Rows; saturates for rectangles spanning the whole i64 range.
-    pub fn height(&self) -> u64 {
-        self.max.y.abs_diff(self.min.y).saturating_add(1)
-    }
 }
 
 /// Where cells and windows lie in the world: the cell size and the window size. Cells map to
@@ -97,18 +48,12 @@ impl WindowGeometry {
     /// The cell containing a world point; points on an edge belong to the cell above or right.
     /// Non-finite coordinates saturate (floor of NaN gives cell 0), so callers check finiteness.
     pub fn cell_of_point(&self, point_in_world: [f64; 2]) -> CellIndex {
-        CellIndex::new(
-            (point_in_world[0] / self.cell_m).floor() as i64,
-            (point_in_world[1] / self.cell_m).floor() as i64,
-        )
+        CellIndex::of_point(point_in_world, self.cell_m)
     }
 
     /// World position of a cell's centre.
     pub fn cell_center(&self, cell: CellIndex) -> [f64; 2] {
-        [
-            (cell.x as f64 + 0.5) * self.cell_m,
-            (cell.y as f64 + 0.5) * self.cell_m,
-        ]
+        cell.center_m(self.cell_m)
     }
 
     /// The window holding a cell.

@@ -1,7 +1,6 @@
 //! Extraction of a rectangle of cells as bit rasters, the input of thinning.
 
-use crate::geom::{CellState, RasterFrame};
-use crate::io::MAX_RASTER_CELLS;
+use crate::geom::{CellState, RasterFrame, MAX_RASTER_CELLS};
 use crate::thinning::BitGrid;
 
 use super::window::Window;
@@ -24,7 +23,7 @@ pub struct LocalRaster {
 impl LocalRaster {
     /// The grid cell at (`col`, `row`) of the raster.
     pub fn cell_at(&self, col: usize, row: usize) -> CellIndex {
-        CellIndex::new(self.cells.min.x + col as i64, self.cells.max.y - row as i64)
+        self.cells.cell_at(col, row)
     }
 
     /// The state at (`col`, `row`), `None` outside the raster.
@@ -117,7 +116,7 @@ impl OccupancyGrid {
         // Windows whose cells are kept packed (log-odds or states), unpacked once for this region.
         let mut unpacked: Vec<(WindowKey, Box<[i16]>)> = Vec::new();
         for row in 0..height {
-            let y = max.y - row as i64;
+            let y = cells.y_of(row);
             let mut col = 0;
             while col < width {
                 let first = CellIndex::new(min.x + col as i64, y);

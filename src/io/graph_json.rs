@@ -9,7 +9,7 @@
 //! ```
 //! `kind` is `"end"`, `"junction"`, `"isolated"` or `"ring"` (the node on a junction-free loop);
 //! see [`NodeKind`]. Nodes and edges in id order, one to a line; every length and coordinate rounded to 0.1 mm
-//! ([`ROUNDING_M`]) so the bytes are the same on every machine. A clearance is `null` where it is
+//! ([`crate::geom::ROUNDING_M`]) so the bytes are the same on every machine. A clearance is `null` where it is
 //! infinite (a map with no obstacle).
 //!
 //! A hybrid map (see [`crate::hybrid`]) adds feature nodes, optional for readers:
@@ -25,10 +25,9 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::features::CornerKind;
+use crate::geom::round_m;
+use crate::hybrid::{HybridKind, HybridMap};
 use crate::topology::{component_count, Graph, NodeId, NodeKind};
-
-/// The step every length in the file is rounded to (m).
-pub const ROUNDING_M: f64 = 1e-4;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GraphJson {
@@ -118,10 +117,10 @@ pub enum GraphJsonError {
     },
 }
 
-pub(crate) fn round_m(value: f64) -> f64 {
-    let rounded = (value / ROUNDING_M).round() * ROUNDING_M;
-    // Print 0.3, not 0.30000000000000004, and never -0.
-    let rounded: f64 = format!("{rounded:.4}").parse().unwrap_or(rounded);
+/// Degrees to 0.01°, the angular counterpart of the file's 0.1 mm.
+fn round_deg(value: f64) -> f64 {
+    let rounded = (value * 100.0).round() / 100.0;
+    let rounded: f64 = format!("{rounded:.2}").parse().unwrap_or(rounded);
     if rounded == 0.0 {
         0.0
     } else {
@@ -135,29 +134,45 @@ fn finite_m(value: f64) -> Option<f64> {
 
 impl GraphJson {
     pub fn from_graph(graph: &Graph) -> Self {
+        Self::from_hybrid(&HybridMap::topology(graph, &[]))
+    }
+
+    /// The file form of a hybrid map: every length and coordinate rounded to 0.1 mm, infinite
+    /// clearances `null`, a feature node's corner in degrees.
+    pub fn from_hybrid(map: &HybridMap) -> Self {
         let point = |p: [f64; 2]| [round_m(p[0]), round_m(p[1])];
+        let node = |n: &crate::hybrid::HybridNode| {
+            let (kind, corner) = match n.kind {
+                HybridKind::Topology(kind) => (kind.into(), None),
+                HybridKind::Feature(landmark) => (
+                    NodeJsonKind::Feature,
+                    Some(CornerJson {
+                        x: round_m(landmark.x_m),
+                        y: round_m(landmark.y_m),
+                        alpha: round_deg(landmark.alpha_rad.to_degrees()),
+                        kind: landmark.kind,
+                        observations: landmark.observations,
+                    }),
+                ),
+            };
+            NodeJson {
+                id: n.id,
+                kind,
+                x: round_m(n.position_m[0]),
+                y: round_m(n.position_m[1]),
+                clearance_m: n.clearance_m.and_then(finite_m),
+                corner,
+            }
+        };
         Self {
-            resolution_m: graph.frame.resolution_m,
-            origin: graph.frame.origin_m,
-            nodes: graph
-                .nodes
-                .iter()
-                .map(|n| NodeJson {
-                    id: n.id.0,
-                    kind: n.kind.into(),
-                    x: round_m(n.position_m[0]),
-                    y: round_m(n.position_m[1]),
-                    clearance_m: finite_m(n.clearance_m),
-                    corner: None,
-                })
-                .collect(),
-            edges: graph
-                .edges
-                .iter()
+            resolution_m: map.frame.resolution_m,
+            origin: map.frame.origin_m,
+            nodes: map.nodes.iter().map(node).collect(),
+            edges: (map.edges.iter())
                 .map(|e| EdgeJson {
-                    id: e.id.0,
-                    from: e.from.0,
-                    to: e.to.0,
+                    id: e.id,
+                    from: e.from,
+                    to: e.to,
                     length_m: round_m(e.length_m),
                     min_clearance_m: finite_m(e.min_clearance_m),
                     mean_clearance_m: finite_m(e.mean_clearance_m),
@@ -165,26 +180,6 @@ impl GraphJson {
                 })
                 .collect(),
         }
-    }
-
-    /// As [`from_graph`](Self::from_graph), node `i` of `graph.nodes` numbered `node_ids[i]`: the
-    /// mapper's stable ids, so that runs can be compared node by node. A node without one keeps
-    /// its graph id.
-    pub fn from_graph_with_ids(graph: &Graph, node_ids: &[u32]) -> Self {
-        let stable: BTreeMap<u32, u32> = (graph.nodes.iter())
-            .zip(node_ids)
-            .map(|(node, &id)| (node.id.0, id))
-            .collect();
-        let renumber = |id: u32| stable.get(&id).copied().unwrap_or(id);
-        let mut json = Self::from_graph(graph);
-        for node in &mut json.nodes {
-            node.id = renumber(node.id);
-        }
-        for edge in &mut json.edges {
-            edge.from = renumber(edge.from);
-            edge.to = renumber(edge.to);
-        }
-        json
     }
 
     pub fn feature_node_count(&self) -> usize {
@@ -261,11 +256,9 @@ mod tests {
     use super::*;
 
     #[test]
-    fn rounds_to_a_tenth_of_a_millimetre() {
-        assert_eq!(round_m(0.1 + 0.2), 0.3);
-        assert_eq!(round_m(1.234_56), 1.2346);
-        assert_eq!(round_m(-0.000_01).to_string(), "0");
+    fn infinite_clearances_are_null() {
         assert_eq!(finite_m(f64::INFINITY), None);
+        assert_eq!(finite_m(0.123_456), Some(0.1235));
     }
 
     #[test]

@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::MAX_RASTER_CELLS;
+use crate::geom::MAX_RASTER_CELLS;
 use crate::thinning::BitGrid;
 
 /// A greyscale image in image order (row 0 at the top).

@@ -7,8 +7,8 @@
 //! moved as the second did (see [`third_guess`]). Steps never leave the window. Lossless:
 //! decoding gives back every cell and value exactly.
 
-use super::view::NEIGHBOURS as STEPS;
 use crate::bits::{BitReader, BitWriter};
+use crate::geom::NEIGHBOURS as STEPS;
 
 /// One skeleton cell of a window: its offset (row-major from the window's lower-left cell) and
 /// the values kept with it (clearance, free radius).

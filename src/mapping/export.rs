@@ -4,13 +4,14 @@ use crate::geom::RasterFrame;
 use crate::grid::{CellIndex, CellRect};
 use crate::thinning::BitGrid;
 use crate::topology::{
-    douglas_peucker, links_beyond_spanning_tree, Cell, Edge, EdgeId, Graph, Node, NodeId,
+    chain_edge, links_beyond_spanning_tree, listed_backwards, Graph, Node, NodeId,
     POLYLINE_TOLERANCE_CELLS,
 };
 
 use super::global_graph::{GlobalGraph, GlobalNode};
 use super::skeleton_store::SkeletonStore;
-use super::view::{row_major_key, SkeletonView};
+use super::view::SkeletonView;
+use crate::geom::row_major_key;
 
 /// The global graph on the raster that bounds its skeleton, plus each node's stable id (by
 /// index). Nodes are in the order of their stable ids; edges are oriented and sorted as
@@ -45,8 +46,6 @@ pub(crate) fn export(graph: &GlobalGraph, store: &SkeletonStore) -> (Graph, Vec<
         resolution_m: cell_m,
         origin_m: [bounds.min.x as f64 * cell_m, bounds.min.y as f64 * cell_m],
     };
-    let raster_cell =
-        |c: CellIndex| Cell::new((c.x - bounds.min.x) as usize, (bounds.max.y - c.y) as usize);
     let empty = BitGrid::new(0, 0);
     let view = SkeletonView {
         dense: &empty,
@@ -67,7 +66,7 @@ pub(crate) fn export(graph: &GlobalGraph, store: &SkeletonStore) -> (Graph, Vec<
             kind: n.kind,
             position_m: n.position_m(&geometry),
             clearance_m: n.clearance_m(&geometry, store),
-            cells: n.cells.iter().map(|&c| raster_cell(c)).collect(),
+            cells: n.cells.iter().map(|&c| bounds.raster_cell(c)).collect(),
         })
         .collect();
     // Every edge, from both of its ends (a link inside a node once): oriented, then deduplicated.
@@ -75,18 +74,17 @@ pub(crate) fn export(graph: &GlobalGraph, store: &SkeletonStore) -> (Graph, Vec<
     // No chain is longer than the skeleton.
     let longest = all.len() + 1;
     for (from, node) in global_nodes.iter().enumerate() {
-        for path in edges_from(graph, &view, node, longest) {
+        for mut path in edges_from(graph, &view, node, longest) {
             let last = path[path.len() - 1];
             let Some(to) = graph.node_at(last).and_then(dense_of) else {
                 continue;
             };
             let from = from as u32;
-            let keys: Vec<(i64, i64)> = path.iter().map(|&c| row_major_key(c)).collect();
-            let reversed: Vec<(i64, i64)> = keys.iter().rev().copied().collect();
-            if from > to || (from == to && reversed < keys) {
-                let mut path = path;
+            let mut keys: Vec<(i64, i64)> = path.iter().map(|&c| row_major_key(c)).collect();
+            if listed_backwards(from, to, &keys) {
+                keys.reverse();
                 path.reverse();
-                oriented.push((to, from, reversed, path));
+                oriented.push((to, from, keys, path));
             } else {
                 oriented.push((from, to, keys, path));
             }
@@ -100,30 +98,15 @@ pub(crate) fn export(graph: &GlobalGraph, store: &SkeletonStore) -> (Graph, Vec<
         .into_iter()
         .enumerate()
         .map(|(id, (from, to, _, path))| {
-            let (start, end) = (&nodes[from as usize], &nodes[to as usize]);
             let inner = &path[1..path.len() - 1];
-            let mut points = vec![start.position_m];
-            points.extend(path.iter().map(|&c| geometry.cell_center(c)));
-            points.push(end.position_m);
-            points.dedup();
-            let length_m = points
-                .windows(2)
-                .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
-                .sum();
-            let samples: Vec<f64> = std::iter::once(start.clearance_m)
-                .chain(inner.iter().map(|&c| clearance(c)))
-                .chain(std::iter::once(end.clearance_m))
-                .collect();
-            Edge {
-                id: EdgeId(id as u32),
-                from: NodeId(from),
-                to: NodeId(to),
-                cells: inner.iter().map(|&c| raster_cell(c)).collect(),
-                length_m,
-                polyline_m: douglas_peucker(&points, tolerance_m),
-                min_clearance_m: samples.iter().copied().fold(f64::INFINITY, f64::min),
-                mean_clearance_m: samples.iter().sum::<f64>() / samples.len() as f64,
-            }
+            chain_edge(
+                id,
+                (&nodes[from as usize], &nodes[to as usize]),
+                path.iter().map(|&c| geometry.cell_center(c)),
+                inner.iter().map(|&c| clearance(c)),
+                inner.iter().map(|&c| bounds.raster_cell(c)).collect(),
+                tolerance_m,
+            )
         })
         .collect();
     (
@@ -182,6 +165,7 @@ mod tests {
     use super::*;
     use crate::grid::WindowGeometry;
     use crate::mapping::retrace::retrace;
+    use crate::topology::Cell;
     use crate::topology::{extract_graph, ClearanceMap, NodeKind};
 
     /// Each node as (kind, its cells) and each edge as (its ends' first cells, its cells), sorted:

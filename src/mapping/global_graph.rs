@@ -14,7 +14,7 @@ use crate::topology::NodeKind;
 
 use super::fast_hash::FastMap;
 use super::skeleton_store::SkeletonStore;
-use super::view::{row_major_key, NEIGHBOURS};
+use crate::geom::{row_major_key, NEIGHBOURS};
 
 /// A node of the global map, as read from the graph (its cells are not stored with it). Its id
 /// survives every scan that does not replace it.

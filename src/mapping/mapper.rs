@@ -165,10 +165,7 @@ impl Mapper {
             let forgot = (self.grid.window_info(other)).is_some_and(|w| !w.has_grid && w.drops > 0);
             if other != key && forgot {
                 self.for_each_remembered_free(other, reach, |cell| {
-                    let (col, row) = (
-                        (cell.x - reach.min.x) as usize,
-                        (reach.max.y - cell.y) as usize,
-                    );
+                    let (col, row) = reach.col_row(cell);
                     not_free.set(col, row, false);
                 });
             }
@@ -176,10 +173,8 @@ impl Mapper {
         let distance = ClearanceMap::from_obstacles(&not_free, geometry.cell_m());
         self.store
             .measure_free_radii(key, SEED_REACH_CELLS as u8, |cell| {
-                distance.distance_sq_cells(
-                    (cell.x - reach.min.x) as usize,
-                    (reach.max.y - cell.y) as usize,
-                )
+                let (col, row) = reach.col_row(cell);
+                distance.distance_sq_cells(col, row)
             });
     }
 
@@ -488,7 +483,7 @@ fn fill_rect(grid: &mut BitGrid, raster: CellRect, rect: CellRect) {
     }
     let (c0, c1) = ((x0 - raster.min.x) as usize, (x1 - raster.min.x) as usize);
     for y in y0..=y1 {
-        let words = grid.row_words_mut((raster.max.y - y) as usize);
+        let words = grid.row_words_mut(raster.row_of(y));
         for (w, word) in words.iter_mut().enumerate().take(c1 / 64 + 1).skip(c0 / 64) {
             let lo = (c0.max(64 * w) - 64 * w) as u32;
             let hi = (c1.min(64 * w + 63) - 64 * w) as u32;

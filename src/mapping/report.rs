@@ -133,17 +133,16 @@ pub fn hausdorff_m(a: &Graph, b: &Graph) -> f64 {
         bounds.include(c);
     }
     let (width, height) = (bounds.width() as usize, bounds.height() as usize);
-    let at = |c: CellIndex| ((c.x - bounds.min.x) as usize, (bounds.max.y - c.y) as usize);
     let directed = |from: &[CellIndex], to: &[CellIndex]| {
         let mut targets = BitGrid::new(width, height);
         for &c in to {
-            let (col, row) = at(c);
+            let (col, row) = bounds.col_row(c);
             targets.set(col, row, true);
         }
         let distance = ClearanceMap::from_obstacles(&targets, a.frame.resolution_m);
         from.iter()
             .map(|&c| {
-                let (col, row) = at(c);
+                let (col, row) = bounds.col_row(c);
                 distance.clearance_m(col, row)
             })
             .fold(0.0, f64::max)

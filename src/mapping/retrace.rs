@@ -10,7 +10,8 @@ use super::fast_hash::FastSet;
 use super::global_graph::GlobalGraph;
 use super::skeleton_store::SkeletonStore;
 use super::tracer::Tracer;
-use super::view::{row_major_key, SkeletonView};
+use super::view::SkeletonView;
+use crate::geom::row_major_key;
 
 /// What one merge changed.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
@@ -117,7 +118,7 @@ fn dense_cells_in(view: &SkeletonView, dirty: CellRect) -> Vec<CellIndex> {
     let rect = view.rect;
     view.dense
         .iter_ones()
-        .map(|(col, row)| CellIndex::new(rect.min.x + col as i64, rect.max.y - row as i64))
+        .map(|(col, row)| rect.cell_at(col, row))
         .filter(|&c| dirty.contains(c))
         .collect()
 }

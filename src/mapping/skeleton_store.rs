@@ -293,9 +293,8 @@ impl SkeletonStore {
             let part = CellRect { min: lo, max: hi };
             let mut fresh: Vec<(u16, u8, u8)> = Vec::new();
             for y in lo.y..=hi.y {
-                let row = (raster.max.y - y) as usize;
                 for x in lo.x..=hi.x {
-                    let col = (x - raster.min.x) as usize;
+                    let (col, row) = raster.col_row(CellIndex::new(x, y));
                     if skeleton.get(col, row) {
                         let clearance =
                             half_cells(clearance_sq_cells(col, row), CLEARANCE_SATURATED);
@@ -321,11 +320,8 @@ impl SkeletonStore {
     /// Sets, in `dense` (which covers `raster` in image order), every skeleton cell of `raster`.
     pub fn fill(&self, raster: CellRect, dense: &mut BitGrid) {
         for cell in self.cells_in(raster) {
-            dense.set(
-                (cell.x - raster.min.x) as usize,
-                (raster.max.y - cell.y) as usize,
-                true,
-            );
+            let (col, row) = raster.col_row(cell);
+            dense.set(col, row, true);
         }
     }
 }

@@ -9,7 +9,8 @@ use crate::topology::NodeKind;
 use super::fast_hash::FastSet;
 use super::global_graph::{GlobalGraph, GlobalNode};
 use super::retrace::{retire, MergeStats, Retired};
-use super::view::{row_major_key, SkeletonView};
+use super::view::SkeletonView;
+use crate::geom::row_major_key;
 
 pub(super) struct Tracer<'g, 'v> {
     pub(super) graph: &'g mut GlobalGraph,

@@ -9,7 +9,7 @@ use crate::features::FeatureRun;
 use crate::frame::SensorFrame;
 use crate::geom::{Pose2, RasterFrame};
 use crate::grid::{LocalRaster, OccupancyGrid};
-use crate::io::graph_json::{GraphJson, NodeJsonKind};
+use crate::hybrid::{HybridKind, HybridMap};
 use crate::io::mcap_out::{McapOutError, RunRecorder, WORLD_FRAME};
 use crate::render::{
     BuildAnimation, CornerMark, GraphLayer, MapFigure, MapRaster, Mark, MarkKind, Overlay,
@@ -237,10 +237,10 @@ fn map_raster(raster: &LocalRaster) -> MapRaster {
         width: c1 - c0 + 1,
         height: r1 - r0 + 1,
         resolution_m: f.resolution_m,
-        // Rows run from the top: the bottom row kept is r1.
+        // The bottom row kept is r1.
         origin_m: [
             f.origin_m[0] + c0 as f64 * f.resolution_m,
-            f.origin_m[1] + (f.height - 1 - r1) as f64 * f.resolution_m,
+            f.row_bottom_y_m(r1),
         ],
     };
     let cells = (r0..=r1)
@@ -252,10 +252,7 @@ fn map_raster(raster: &LocalRaster) -> MapRaster {
 
 /// What the figure draws of the hybrid map: the confirmed landmarks as corners, and where their
 /// feature nodes sit in `graph_json`.
-pub fn hybrid_marks(
-    features: &FeatureRun,
-    graph_json: &GraphJson,
-) -> (Vec<CornerMark>, Vec<[f64; 2]>) {
+pub fn hybrid_marks(features: &FeatureRun, hybrid: &HybridMap) -> (Vec<CornerMark>, Vec<[f64; 2]>) {
     let corners = features
         .confirmed_landmarks()
         .iter()
@@ -265,11 +262,9 @@ pub fn hybrid_marks(
             kind: l.kind,
         })
         .collect();
-    let feature_nodes_m = graph_json
-        .nodes
-        .iter()
-        .filter(|n| n.kind == NodeJsonKind::Feature)
-        .map(|n| [n.x, n.y])
+    let feature_nodes_m = (hybrid.nodes.iter())
+        .filter(|n| matches!(n.kind, HybridKind::Feature(_)))
+        .map(|n| n.position_m)
         .collect();
     (corners, feature_nodes_m)
 }

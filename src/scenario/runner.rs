@@ -11,6 +11,7 @@ use super::report::{
 use super::{PoseSourceSpec, Scenario, ScenarioError};
 use crate::features::FeatureRun;
 use crate::grid::LocalRaster;
+use crate::hybrid::hybrid_map;
 use crate::io::graph_json::GraphJson;
 use crate::mapping::{map_frames, GraphSummary, IncrementalVsBatch, MapRun, Mapper, MemoryReport};
 use crate::sim::SimEvent;
@@ -249,8 +250,9 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         peak_rss_mib: peak_rss_mib(),
     };
 
-    let graph_json = features.hybrid_graph_json(&graph, &node_ids);
-    let feature_metrics = features.metrics(Some(&graph_json));
+    let hybrid = hybrid_map(&graph, &node_ids, &features.confirmed_landmarks());
+    let graph_json = GraphJson::from_hybrid(&hybrid);
+    let feature_metrics = features.metrics(Some(hybrid.feature_node_count()));
     let feature_report = features.report();
     let measure = |check: &Check| -> Option<f64> {
         let count = |n: usize| Some(n as f64);
@@ -353,7 +355,7 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
             distance_m: stats.distance_m,
         },
     };
-    let (corners, feature_nodes_m) = hybrid_marks(&features, &graph_json);
+    let (corners, feature_nodes_m) = hybrid_marks(&features, &hybrid);
     let recorded = match recording {
         Some(recording) => {
             let overlay = options

@@ -20,7 +20,7 @@ pub struct ClearanceMap {
 }
 
 /// Marks "no obstacle in this line or anywhere": larger than any squared distance in a raster of
-/// at most [`crate::io::MAX_RASTER_CELLS`] cells.
+/// at most [`crate::geom::MAX_RASTER_CELLS`] cells.
 const NO_OBSTACLE: u64 = u64::MAX;
 /// The same for the first pass's distances in rows, which saturate below it.
 const NO_OBSTACLE_ROWS: u32 = u32::MAX;

@@ -3,7 +3,7 @@
 use std::collections::VecDeque;
 
 use super::adjacency::Adjacency;
-use super::assemble::assemble;
+use super::assemble::{assemble, Traced};
 use super::{ClearanceMap, Graph, NodeKind};
 use crate::geom::RasterFrame;
 use crate::thinning::BitGrid;
@@ -53,7 +53,13 @@ pub fn extract_graph(skeleton: &BitGrid, frame: &RasterFrame, clearance: &Cleara
             groups.trace_from(group, &mut in_chain, &mut traced);
         }
     }
-    assemble(&adjacency, &groups, traced, frame, clearance)
+    assemble(
+        &adjacency,
+        (&groups.members, &groups.kinds),
+        traced,
+        frame,
+        clearance,
+    )
 }
 
 /// Node candidates as groups of cell indices, and which group owns each cell.
@@ -62,13 +68,6 @@ pub(super) struct Groups<'a> {
     owner: Vec<usize>,
     pub members: Vec<Vec<usize>>,
     pub kinds: Vec<NodeKind>,
-}
-
-/// One edge as found: its two groups and the cells from one node cell to the other, inclusive.
-pub(super) struct Traced {
-    pub from: usize,
-    pub to: usize,
-    pub path: Vec<usize>,
 }
 
 impl<'a> Groups<'a> {

@@ -3,32 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
+pub use crate::geom::Cell;
 use crate::geom::RasterFrame;
-
-/// A raster cell, ordered row-major (row first), the order in which ids are handed out.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
-pub struct Cell {
-    pub row: u32,
-    pub col: u32,
-}
-
-impl Cell {
-    pub fn new(col: usize, row: usize) -> Self {
-        // Rasters are limited to `io::MAX_RASTER_CELLS` (< 2³²) cells, so both fit.
-        Self {
-            row: row as u32,
-            col: col as u32,
-        }
-    }
-
-    pub fn col(self) -> usize {
-        self.col as usize
-    }
-
-    pub fn row(self) -> usize {
-        self.row as usize
-    }
-}
 
 /// A node's index in [`Graph::nodes`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
@@ -81,6 +57,31 @@ pub struct Edge {
     /// Minimum and mean clearance over the edge's cells and its two nodes (m).
     pub min_clearance_m: f64,
     pub mean_clearance_m: f64,
+}
+
+impl Edge {
+    /// An edge whose clearance is summarised from `clearance_samples` (metres, taken along it,
+    /// its two nodes included): every graph of the bench, thinned or exact, measures edges so.
+    pub fn measured(
+        id: EdgeId,
+        (from, to): (NodeId, NodeId),
+        cells: Vec<Cell>,
+        length_m: f64,
+        polyline_m: Vec<[f64; 2]>,
+        clearance_samples: &[f64],
+    ) -> Self {
+        Self {
+            id,
+            from,
+            to,
+            cells,
+            length_m,
+            polyline_m,
+            min_clearance_m: (clearance_samples.iter().copied()).fold(f64::INFINITY, f64::min),
+            mean_clearance_m: clearance_samples.iter().sum::<f64>()
+                / clearance_samples.len() as f64,
+        }
+    }
 }
 
 /// A topological graph on a raster. Self-loops and parallel edges are allowed: they are what the

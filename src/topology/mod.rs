@@ -11,6 +11,7 @@ mod graph;
 mod simplify;
 
 pub use assemble::POLYLINE_TOLERANCE_CELLS;
+pub(crate) use assemble::{chain_edge, listed_backwards};
 pub use clearance::ClearanceMap;
 pub use extract::extract_graph;
 pub(crate) use extract::links_beyond_spanning_tree;

@@ -2,7 +2,7 @@
 //! pieces through degree-2 vertices become edges, a closed chain with no node gets a ring node.
 
 use super::parabola::Site;
-use crate::geom::RasterFrame;
+use crate::geom::{polyline_length_m, resample, RasterFrame};
 use crate::topology::{Cell, Edge, EdgeId, Graph, Node, NodeId, NodeKind};
 
 /// One curve of the diagram: its two vertices, its shape from `ends[0]` to `ends[1]`, and the
@@ -212,16 +212,14 @@ fn assemble(
                 }
             }
             cells.retain(|c| !start.cells.contains(c) && !end.cells.contains(c));
-            Edge {
-                id: EdgeId(id as u32),
-                from: NodeId(from),
-                to: NodeId(to),
+            Edge::measured(
+                EdgeId(id as u32),
+                (NodeId(from), NodeId(to)),
                 cells,
-                length_m: polyline_length_m(&polyline_m),
+                polyline_length_m(&polyline_m),
                 polyline_m,
-                min_clearance_m: samples.iter().copied().fold(f64::INFINITY, f64::min),
-                mean_clearance_m: samples.iter().sum::<f64>() / samples.len() as f64,
-            }
+                &samples,
+            )
         })
         .collect();
     Graph {
@@ -259,32 +257,4 @@ fn lexicographic(a: &[[f64; 2]], b: &[[f64; 2]]) -> std::cmp::Ordering {
         }
     }
     a.len().cmp(&b.len())
-}
-
-pub(crate) fn polyline_length_m(points: &[[f64; 2]]) -> f64 {
-    points
-        .windows(2)
-        .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
-        .sum()
-}
-
-/// Points along `points` at most `step_m` apart, including every vertex of it.
-pub(crate) fn resample(points: &[[f64; 2]], step_m: f64) -> Vec<[f64; 2]> {
-    let mut out: Vec<[f64; 2]> = points.first().copied().into_iter().collect();
-    for w in points.windows(2) {
-        let length = (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]);
-        let n = if step_m > 0.0 && length.is_finite() {
-            (length / step_m).ceil().clamp(1.0, 1e6) as usize
-        } else {
-            1
-        };
-        for k in 1..=n {
-            let t = k as f64 / n as f64;
-            out.push([
-                w[0][0] + t * (w[1][0] - w[0][0]),
-                w[0][1] + t * (w[1][1] - w[0][1]),
-            ]);
-        }
-    }
-    out
 }

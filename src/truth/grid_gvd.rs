@@ -25,7 +25,7 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
 use super::TruthError;
-use crate::geom::RasterFrame;
+use crate::geom::{raster_step, RasterFrame};
 use crate::thinning::BitGrid;
 use crate::topology::{extract_graph, ClearanceMap, Graph};
 
@@ -155,28 +155,20 @@ fn brushfire(obstacles: &BitGrid) -> Vec<u32> {
 
 /// Sequential thinning of a thin set to one cell's width (see the module doc).
 fn thin_sequentially(grid: &mut BitGrid) {
-    // Neighbours counter-clockwise from east: E, NE, N, NW, W, SW, S, SE.
-    const RING: [(isize, isize); 8] = [
-        (1, 0),
-        (1, -1),
-        (0, -1),
-        (-1, -1),
-        (-1, 0),
-        (-1, 1),
-        (0, 1),
-        (1, 1),
-    ];
+    // Neighbours counter-clockwise from east (E, NE, N, NW, W, SW, S, SE), as Yokoi's
+    // connectivity number counts them: the table's north-first clockwise order run backwards.
+    let ring: [(isize, isize); 8] = std::array::from_fn(|k| raster_step((10 - k) % 8));
     loop {
         let mut changed = false;
         let cells: Vec<(usize, usize)> = grid.iter_ones().collect();
         for (col, row) in cells {
-            let x = RING.map(|(dc, dr)| grid.get_signed(col as isize + dc, row as isize + dr));
+            let x = ring.map(|(dc, dr)| grid.get_signed(col as isize + dc, row as isize + dr));
             let neighbours: Vec<usize> = (0..8).filter(|&k| x[k]).collect();
             // An end: one neighbour, or two that touch each other (the tip of a staircase).
             let tip = match neighbours[..] {
                 [_] => true,
                 [a, b] => {
-                    let (pa, pb) = (RING[a], RING[b]);
+                    let (pa, pb) = (ring[a], ring[b]);
                     (pa.0 - pb.0).abs() <= 1 && (pa.1 - pb.1).abs() <= 1
                 }
                 _ => false,

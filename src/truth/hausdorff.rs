@@ -2,9 +2,8 @@
 
 use std::collections::BTreeMap;
 
-use super::chains::resample;
 use super::TruthError;
-use crate::geom::point_segment_distance;
+use crate::geom::{point_segment_distance, resample};
 use crate::topology::Graph;
 
 /// The two directed distances (m): `a_to_b_m` = the farthest any point of a lies from b.

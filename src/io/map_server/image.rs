@@ -3,8 +3,8 @@
 use std::path::Path;
 
 use super::MapServerError;
+use crate::geom::MAX_RASTER_CELLS;
 use crate::io::pgm::parse_pgm;
-use crate::io::MAX_RASTER_CELLS;
 
 /// Pixels in image order, each `[shade, alpha]` on 0-255 (colour averaged over its channels).
 pub(super) struct Shades {
