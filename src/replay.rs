@@ -14,12 +14,13 @@ use crate::features::{FeatureParams, FeatureReport, FeatureRun, LandmarkParams};
 use crate::hybrid::hybrid_map;
 use crate::io::carmen_read::{CarmenError, CarmenReader, LaserParams, LogOptions, PoseSource};
 use crate::io::graph_json::GraphJson;
-use crate::io::mcap_out::McapOutError;
 use crate::mapping::{
     map_frames, GraphSummary, IncrementalVsBatch, MapRun, MappingConfig, MappingSettings,
     MemoryReport,
 };
-use crate::scenario::{hybrid_marks, ron_options, RecordOptions, Recorded, Recording};
+use crate::record::mcap_out::McapOutError;
+use crate::record::{hybrid_marks, RecordOptions, Recorded, Recording};
+use crate::scenario::ron_options;
 use crate::world::syntax_message;
 
 /// Metres: the default longest range mapped (`--max-range`); longer readings are no-returns.

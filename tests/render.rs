@@ -7,7 +7,7 @@ use std::io::Cursor;
 use thinmap::features::CornerKind;
 use thinmap::frame::LaserScan;
 use thinmap::geom::{CellState, Pose2, RasterFrame};
-use thinmap::io::mcap_out::{RunRecorder, TOPICS};
+use thinmap::record::mcap_out::{RunRecorder, TOPICS};
 use thinmap::render::{
     colour, indent_study_plot, timing_plot, BuildAnimation, CornerMark, FigureLimits, GraphLayer,
     IndentSample, MapFigure, MapRaster, Mark, MarkKind, Overlay,

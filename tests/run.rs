@@ -340,7 +340,7 @@ fn a_run_draws_its_map_animates_its_build_and_records_for_foxglove() {
     // The same run through the library gives the figure's geometry, to find pixels by metres.
     let scenario = Scenario::load(&clean_scenario()).unwrap();
     let options = RunOptions {
-        record: Some(thinmap::scenario::RecordOptions {
+        record: Some(thinmap::record::RecordOptions {
             overlay: Some(thinmap::scenario::GraphKind::Gvg),
             ..Default::default()
         }),

@@ -4,10 +4,10 @@ use std::process::ExitCode;
 use anyhow::Context;
 use thinmap::io::carmen_read::{LogOptions, LogSettings, PoseSource};
 use thinmap::mapping::MappingConfig;
+use thinmap::record::RecordOptions;
 use thinmap::replay::{
     default_mapping_settings, load_mapping_settings, replay_log, with_overrides, ReplayOutput,
 };
-use thinmap::scenario::RecordOptions;
 
 use super::out_dir::OutDir;
 

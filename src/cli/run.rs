@@ -2,10 +2,9 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Context;
+use thinmap::record::{RecordOptions, Recorded};
 use thinmap::render::{timing_plot, FigureLimits};
-use thinmap::scenario::{
-    check, run_scenario, GraphKind, RecordOptions, Recorded, RunOptions, Scenario,
-};
+use thinmap::scenario::{check, run_scenario, GraphKind, RunOptions, Scenario};
 
 use super::out_dir::OutDir;
 

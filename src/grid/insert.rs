@@ -5,6 +5,7 @@ use std::collections::HashMap;
 use crate::frame::LaserScan;
 use crate::geom::Pose2;
 
+use super::occupancy_grid::ScanScratch;
 use super::window::Window;
 use super::{CellIndex, CellRay, CellRect, GridConfig, OccupancyGrid, WindowKey};
 
@@ -36,15 +37,6 @@ const BLOCKS: u8 = 4;
 /// Positions farther from the origin than this many cells are rejected: far beyond any map, and
 /// well inside the range where `f64` cell coordinates still have sub-cell precision.
 const MAX_COORDINATE_CELLS: f64 = 1e12;
-
-/// Per-scan working memory, kept between scans.
-#[derive(Clone, Debug, Default)]
-pub(crate) struct ScanScratch {
-    /// Beam ends relative to the laser's cell, in cells, and whether they are hits.
-    ends: Vec<([f64; 2], bool)>,
-    /// One flag byte per cell of the scan's bounding rectangle, row-major from its lower left.
-    flags: Vec<u8>,
-}
 
 impl OccupancyGrid {
     /// Inserts one scan taken at `world_from_robot`.

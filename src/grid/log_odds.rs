@@ -8,8 +8,6 @@
 
 use crate::geom::CellState;
 
-use super::GridSettings;
-
 /// Quantization steps per log-odds unit.
 pub const LOG_ODDS_STEPS_PER_UNIT: f64 = 1024.0;
 
@@ -45,18 +43,6 @@ pub struct LogOddsModel {
 }
 
 impl LogOddsModel {
-    /// Quantizes checked settings (probabilities strictly inside (0, 1)).
-    pub(crate) fn new(s: &GridSettings) -> Self {
-        Self {
-            hit: log_odds_of(s.hit_probability),
-            miss: log_odds_of(s.miss_probability),
-            min: log_odds_of(s.clamp_min_probability),
-            max: log_odds_of(s.clamp_max_probability),
-            free_below: log_odds_of(s.free_below),
-            occupied_above: log_odds_of(s.occupied_above),
-        }
-    }
-
     /// Adds `delta` to a cell; an unobserved cell starts from the prior p = 0.5 (log-odds 0).
     #[inline]
     pub fn update(&self, value: i16, delta: i16) -> i16 {
@@ -89,8 +75,17 @@ impl LogOddsModel {
 mod tests {
     use super::*;
 
+    /// OctoMap's model: hit 0.7, miss 0.4, clamped to [0.12, 0.97], thresholds 0.45 and 0.55
+    /// (the grid settings' defaults, which `grid::settings` checks give this model).
     fn model() -> LogOddsModel {
-        LogOddsModel::new(&GridSettings::default())
+        LogOddsModel {
+            hit: log_odds_of(0.7),
+            miss: log_odds_of(0.4),
+            min: log_odds_of(0.12),
+            max: log_odds_of(0.97),
+            free_below: log_odds_of(0.45),
+            occupied_above: log_odds_of(0.55),
+        }
     }
 
     #[test]

@@ -22,8 +22,6 @@ pub use insert::InsertStats;
 pub use log_odds::{LogOddsModel, UNOBSERVED};
 pub use occupancy_grid::{GridMemory, OccupancyGrid};
 pub use ray::CellRay;
-pub use region::LocalRaster;
+pub use region::{known_on, unknown_on, LocalRaster};
 pub use settings::{EvictedCells, GridConfig, GridSettings};
 pub use window::WindowInfo;
-
-pub(crate) use insert::ScanScratch;

@@ -4,8 +4,8 @@ use crate::geom::CellState;
 
 use super::window::{Keep, Window};
 use super::{
-    CellIndex, CellRect, EvictedCells, GridConfig, ScanScratch, WindowGeometry, WindowInfo,
-    WindowKey, UNOBSERVED,
+    CellIndex, CellRect, EvictedCells, GridConfig, WindowGeometry, WindowInfo, WindowKey,
+    UNOBSERVED,
 };
 
 /// The occupancy grid: log-odds cells in square windows, created on first touch in a hash map
@@ -216,4 +216,13 @@ impl std::fmt::Debug for OccupancyGrid {
             .field("memory", &self.memory())
             .finish_non_exhaustive()
     }
+}
+
+/// Per-scan working memory, kept between scans.
+#[derive(Clone, Debug, Default)]
+pub(super) struct ScanScratch {
+    /// Beam ends relative to the laser's cell, in cells, and whether they are hits.
+    pub(super) ends: Vec<([f64; 2], bool)>,
+    /// One flag byte per cell of the scan's bounding rectangle, row-major from its lower left.
+    pub(super) flags: Vec<u8>,
 }

@@ -186,3 +186,33 @@ impl OccupancyGrid {
         }
     }
 }
+
+/// The unknown cells of `grid` on `frame` (a frame on the grid's lattice); `None` for an empty
+/// frame.
+pub fn unknown_on(grid: &OccupancyGrid, frame: &RasterFrame) -> Option<BitGrid> {
+    let (min, max) = cells_of(grid, frame)?;
+    grid.region(min, max).ok().map(|r| r.unknown)
+}
+
+/// The known (free or occupied) cells of `grid` on `frame`.
+pub fn known_on(grid: &OccupancyGrid, frame: &RasterFrame) -> Option<BitGrid> {
+    let mut known = unknown_on(grid, frame)?;
+    known.invert();
+    Some(known)
+}
+
+fn cells_of(grid: &OccupancyGrid, frame: &RasterFrame) -> Option<(CellIndex, CellIndex)> {
+    if frame.width == 0 || frame.height == 0 {
+        return None;
+    }
+    let cell_m = grid.geometry().cell_m();
+    let min = CellIndex::new(
+        (frame.origin_m[0] / cell_m).round() as i64,
+        (frame.origin_m[1] / cell_m).round() as i64,
+    );
+    let max = CellIndex::new(
+        min.x + frame.width as i64 - 1,
+        min.y + frame.height as i64 - 1,
+    );
+    Some((min, max))
+}

@@ -1,5 +1,6 @@
 use serde::{Deserialize, Serialize};
 
+use super::log_odds::log_odds_of;
 use super::{GridSettingsError, LogOddsModel, WindowGeometry};
 
 /// The occupancy grid's settings as written in scenario files; [`GridConfig::try_from`] checks them.
@@ -80,6 +81,21 @@ impl Default for GridSettings {
             evict_far_windows: true,
             keep_radius_m: 20.0,
             evicted_cells: EvictedCells::Forget,
+        }
+    }
+}
+
+impl GridSettings {
+    /// The inverse sensor model and thresholds in log-odds steps (probabilities strictly inside
+    /// (0, 1): checked settings).
+    pub(crate) fn log_odds_model(&self) -> LogOddsModel {
+        LogOddsModel {
+            hit: log_odds_of(self.hit_probability),
+            miss: log_odds_of(self.miss_probability),
+            min: log_odds_of(self.clamp_min_probability),
+            max: log_odds_of(self.clamp_max_probability),
+            free_below: log_odds_of(self.free_below),
+            occupied_above: log_odds_of(self.occupied_above),
         }
     }
 }
@@ -188,7 +204,7 @@ impl TryFrom<GridSettings> for GridConfig {
         // Quantized, a threshold must still lie strictly inside the clamp, or a cell as sure as
         // the grid lets it be would not read free (occupied), and cells kept as states would
         // come back unknown.
-        let model = LogOddsModel::new(&s);
+        let model = s.log_odds_model();
         check(
             "free_below",
             s.free_below,
@@ -220,8 +236,11 @@ mod tests {
     use super::*;
 
     #[test]
-    fn defaults_are_valid() {
+    fn defaults_are_valid_and_octomaps_model() {
         assert!(GridConfig::try_from(GridSettings::default()).is_ok());
+        let m = GridSettings::default().log_odds_model();
+        assert_eq!((m.hit, m.miss, m.min, m.max), (868, -415, -2040, 3560));
+        assert_eq!((m.free_below, m.occupied_above), (-205, 205));
     }
 
     #[test]

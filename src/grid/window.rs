@@ -257,7 +257,7 @@ mod tests {
 
     #[test]
     fn dropped_cells_kept_as_states_come_back_at_their_states_clamp() {
-        let model = LogOddsModel::new(&super::super::GridSettings::default());
+        let model = super::super::GridSettings::default().log_odds_model();
         let (free, occupied) = (model.min, model.max);
         // Free, occupied and unknown (unobserved or undecided) cells in a window of 100 × 100.
         let mut cells = vec![UNOBSERVED; 10_000];
@@ -302,7 +302,7 @@ mod tests {
             side in 1usize..=40,
             runs in proptest::collection::vec((0u8..4, 1usize..150), 1..40),
         ) {
-            let model = LogOddsModel::new(&super::super::GridSettings::default());
+            let model = super::super::GridSettings::default().log_odds_model();
             // Runs of values in the three states and between the thresholds, laid row-major.
             let values = [UNOBSERVED, -2040, -415, -100, 0, 150, 868, 3560];
             let cells: Vec<i16> = runs

@@ -5,7 +5,6 @@ pub mod carmen;
 pub mod carmen_read;
 pub mod graph_json;
 pub mod map_server;
-pub mod mcap_out;
 pub mod pgm;
 
 pub use atomic::write_atomically;

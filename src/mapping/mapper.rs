@@ -14,8 +14,9 @@ use super::export::export;
 use super::fast_hash::{FastMap, FastSet};
 use super::global_graph::{GlobalGraph, GlobalNode};
 use super::report::{MemoryReport, TopologyParts};
-use super::retrace::{retrace, MergeStats};
+use super::retrace::retrace;
 use super::skeleton_store::SkeletonStore;
+use super::tracer::MergeStats;
 use super::view::SkeletonView;
 use super::MappingConfig;
 

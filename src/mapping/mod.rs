@@ -65,7 +65,7 @@ pub use mapper::{LocalPatch, Mapper, ScanStats};
 pub use report::{
     hausdorff_m, GraphSummary, IncrementalVsBatch, MemoryReport, ScanTiming, TopologyParts,
 };
-pub use retrace::MergeStats;
 pub use run::{map_frames, MapRun};
 pub use settings::{MappingConfig, MappingSettings, MappingSettingsError};
 pub use skeleton_store::MAX_STORE_WINDOW_CELLS;
+pub use tracer::MergeStats;

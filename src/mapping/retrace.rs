@@ -9,43 +9,9 @@ use crate::topology::NodeKind;
 use super::fast_hash::FastSet;
 use super::global_graph::GlobalGraph;
 use super::skeleton_store::SkeletonStore;
-use super::tracer::Tracer;
+use super::tracer::{retire, MergeStats, Tracer};
 use super::view::SkeletonView;
 use crate::geom::row_major_key;
-
-/// What one merge changed.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
-pub struct MergeStats {
-    /// Nodes taken out (they had a cell in the dirty zone).
-    pub nodes_removed: usize,
-    /// Nodes traced anew; those that took over a removed node's id are `nodes_kept_id`.
-    pub nodes_added: usize,
-    pub nodes_kept_id: usize,
-    /// Chains that ended on a cell that was no node although its degree is not 2: the zone was
-    /// too small for the change. Each one becomes a node; zero in every test.
-    pub repairs: usize,
-}
-
-impl MergeStats {
-    /// Nodes with a new id: appeared in this scan (the flicker count's births).
-    pub fn nodes_appeared(&self) -> usize {
-        self.nodes_added - self.nodes_kept_id
-    }
-
-    /// Removed nodes whose id no re-derived node took: vanished in this scan.
-    pub fn nodes_vanished(&self) -> usize {
-        self.nodes_removed - self.nodes_kept_id
-    }
-}
-
-/// A replaced node, offered for id reuse.
-pub(super) struct Retired {
-    pub(super) id: u32,
-    pub(super) kind: NodeKind,
-    pub(super) anchor: CellIndex,
-    pub(super) position_m: [f64; 2],
-    pub(super) taken: bool,
-}
 
 /// Re-derives the nodes around `dirty`, whose skeleton was just patched. `dirty` must contain the
 /// patched zone grown by two cells (a cell's links depend on its 3 × 3 neighbourhood, and a
@@ -121,29 +87,4 @@ fn dense_cells_in(view: &SkeletonView, dirty: CellRect) -> Vec<CellIndex> {
         .map(|(col, row)| rect.cell_at(col, row))
         .filter(|&c| dirty.contains(c))
         .collect()
-}
-
-/// Removes the doomed nodes (by id, each with one of its cells), offering their ids to the nodes
-/// derived in their place; the cells they had.
-pub(super) fn retire(
-    graph: &mut GlobalGraph,
-    doomed: &BTreeMap<u32, CellIndex>,
-    retired: &mut Vec<Retired>,
-    stats: &mut MergeStats,
-) -> Vec<CellIndex> {
-    let mut cells = Vec::new();
-    for (&n, &cell) in doomed {
-        if let Some(node) = graph.remove_node(n, cell) {
-            cells.extend(node.cells.iter().copied());
-            stats.nodes_removed += 1;
-            retired.push(Retired {
-                id: node.id,
-                kind: node.kind,
-                anchor: node.cells[0],
-                position_m: node.position_m(&graph.geometry),
-                taken: false,
-            });
-        }
-    }
-    cells
 }

@@ -4,8 +4,7 @@
 use serde::Serialize;
 
 use super::GraphKind;
-use crate::geom::RasterFrame;
-use crate::grid::{CellIndex, LocalRaster, OccupancyGrid};
+use crate::grid::{LocalRaster, OccupancyGrid};
 use crate::thinning::BitGrid;
 use crate::topology::Graph;
 use crate::truth::{
@@ -51,7 +50,7 @@ impl RunGraphs {
         claims: &ClaimSettings,
         gvg: &GvgSettings,
     ) -> Result<Self, TruthError> {
-        let unknown_on_thinning = unknown_on(full_grid, &thinning.frame);
+        let unknown_on_thinning = crate::grid::unknown_on(full_grid, &thinning.frame);
         let pruned = prune_indent_branches(&thinning, claims, unknown_on_thinning.as_ref())?;
         let (gvg, gvg_error) = match world.gvg(&batch.frame, gvg) {
             Ok(graph) => (Some(graph), None),
@@ -179,34 +178,4 @@ impl Claims {
             GraphKind::GridGvd => Some(&self.grid_gvd),
         }
     }
-}
-
-/// The unknown cells of `grid` on `frame` (a frame on the grid's lattice); `None` for an empty
-/// frame.
-pub fn unknown_on(grid: &OccupancyGrid, frame: &RasterFrame) -> Option<BitGrid> {
-    let (min, max) = cells_of(grid, frame)?;
-    grid.region(min, max).ok().map(|r| r.unknown)
-}
-
-/// The known (free or occupied) cells of `grid` on `frame`.
-pub fn known_on(grid: &OccupancyGrid, frame: &RasterFrame) -> Option<BitGrid> {
-    let mut known = unknown_on(grid, frame)?;
-    known.invert();
-    Some(known)
-}
-
-fn cells_of(grid: &OccupancyGrid, frame: &RasterFrame) -> Option<(CellIndex, CellIndex)> {
-    if frame.width == 0 || frame.height == 0 {
-        return None;
-    }
-    let cell_m = grid.geometry().cell_m();
-    let min = CellIndex::new(
-        (frame.origin_m[0] / cell_m).round() as i64,
-        (frame.origin_m[1] / cell_m).round() as i64,
-    );
-    let max = CellIndex::new(
-        min.x + frame.width as i64 - 1,
-        min.y + frame.height as i64 - 1,
-    );
-    Some((min, max))
 }

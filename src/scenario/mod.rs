@@ -4,7 +4,6 @@
 pub mod check;
 mod error;
 mod graphs;
-mod record;
 mod report;
 mod runner;
 mod setup;
@@ -13,7 +12,6 @@ mod spec;
 pub use check::{Check, CheckOutcome, GraphKind};
 pub use error::ScenarioError;
 pub use graphs::{Claims, RunGraphs};
-pub use record::{hybrid_marks, RecordOptions, Recorded, Recording};
 pub use report::{peak_rss_mib, Report, RunFacts, StabilityReport, Timing};
 pub use runner::{mapping_metric, run_scenario, RunOptions, RunOutput};
 pub use setup::{ron_options, Scenario};

@@ -3,17 +3,18 @@
 use std::time::Instant;
 
 use super::check::{Check, GraphKind, Metric};
-use super::graphs::{known_on, unknown_on, RunGraphs};
-use super::record::{hybrid_marks, RecordOptions, Recorded, Recording};
+use super::graphs::RunGraphs;
 use super::report::{
     peak_rss_mib, tenths_p50, BesideRun, PaperClaims, Report, RunFacts, StabilityReport, Timing,
 };
 use super::{PoseSourceSpec, Scenario, ScenarioError};
 use crate::features::FeatureRun;
 use crate::grid::LocalRaster;
+use crate::grid::{known_on, unknown_on};
 use crate::hybrid::hybrid_map;
 use crate::io::graph_json::GraphJson;
 use crate::mapping::{map_frames, GraphSummary, IncrementalVsBatch, MapRun, Mapper, MemoryReport};
+use crate::record::{hybrid_marks, RecordOptions, Recorded, Recording};
 use crate::sim::SimEvent;
 use crate::thinning::BitGrid;
 use crate::topology::Graph;

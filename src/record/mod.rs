@@ -2,22 +2,24 @@
 //! frames and the trajectory, taken scan by scan; and the final figure. Simulated and replayed
 //! runs share it.
 
+pub mod mcap_out;
+
 use std::io::Cursor;
 
-use super::GraphKind;
 use crate::features::FeatureRun;
 use crate::frame::SensorFrame;
 use crate::geom::{Pose2, RasterFrame};
 use crate::grid::{LocalRaster, OccupancyGrid};
 use crate::hybrid::{HybridKind, HybridMap};
-use crate::io::mcap_out::{McapOutError, RunRecorder, WORLD_FRAME};
 use crate::render::{
     BuildAnimation, CornerMark, GraphLayer, MapFigure, MapRaster, Mark, MarkKind, Overlay,
 };
 use crate::topology::Graph;
 use crate::truth::frontier_end_points;
+use mcap_out::{McapOutError, RunRecorder, WORLD_FRAME};
 
-use super::graphs::unknown_on;
+use crate::grid::unknown_on;
+use crate::truth::GraphKind;
 
 /// Maps up to this many cells go to `/map` at the full rate.
 const MAP_CELLS_AT_FULL_RATE: usize = 50_000;
