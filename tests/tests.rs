@@ -1,5 +1,6 @@
 //! One integration test binary, a module per capability (as ripgrep does): one link, one run.
 
+mod architecture;
 mod bad_input;
 mod carmen;
 mod features;

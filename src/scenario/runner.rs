@@ -1,26 +1,29 @@
 //! Running a scenario: simulate, map every scan, compare with batch thinning, judge the checks.
 
+use std::borrow::Cow;
 use std::time::Instant;
 
 use super::check::{Check, GraphKind, Metric};
-use super::graphs::RunGraphs;
+use super::graphs::{Claims, RunGraphs};
 use super::report::{
     peak_rss_mib, tenths_p50, BesideRun, PaperClaims, Report, RunFacts, StabilityReport, Timing,
 };
 use super::{PoseSourceSpec, Scenario, ScenarioError};
-use crate::features::FeatureRun;
-use crate::grid::LocalRaster;
-use crate::grid::{known_on, unknown_on};
+use crate::features::{FeatureMetrics, FeatureReport, FeatureRun};
+use crate::grid::{known_on, unknown_on, LocalRaster, OccupancyGrid};
 use crate::hybrid::hybrid_map;
 use crate::io::graph_json::GraphJson;
 use crate::mapping::{map_frames, GraphSummary, IncrementalVsBatch, MapRun, Mapper, MemoryReport};
+use crate::record::mcap_out::McapOutError;
 use crate::record::{hybrid_marks, RecordOptions, Recorded, Recording};
 use crate::sim::SimEvent;
 use crate::thinning::BitGrid;
 use crate::topology::Graph;
 use crate::truth::{
     loop_around_object, min_clearance_m, prune_indent_branches, stability, StabilityStep,
+    TruthError,
 };
+use crate::world::World;
 
 /// How a run differs from its scenario file.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -70,45 +73,22 @@ pub fn mapping_metric(
     }
 }
 
-/// Runs a scenario to its end. Errors are the scenario's (a start pose in collision).
+/// Runs a scenario to its end: map the simulated frames (with the modes beside and the flicker
+/// tracked as it goes), draw and measure the graphs, judge the checks, report and record.
+/// Errors are the scenario's (a start pose in collision).
 pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutput, ScenarioError> {
     let started = Instant::now();
-    let shifted;
-    let world = if options.shift_m == [0.0, 0.0] {
-        &scenario.world
-    } else {
-        shifted = scenario.world.translated(options.shift_m);
-        &shifted
-    };
+    let world = shifted_world(scenario, options);
     let mut config = scenario.config.clone();
     config.start.x += options.shift_m[0];
     config.start.y += options.shift_m[1];
     config.drive = config.drive.translated(options.shift_m);
     let mut sim =
-        crate::sim::Simulation::new(world, config).map_err(|source| ScenarioError::Start {
+        crate::sim::Simulation::new(&world, config).map_err(|source| ScenarioError::Start {
             path: scenario.path.clone(),
             source,
         })?;
-
-    let every = scenario.spec.snapshot_every_scans;
-    // Only the last snapshot is kept whole (flicker compares consecutive ones) and, of the
-    // others, what change-following reads: memory stays bounded over long runs.
-    let mut snapshots: Vec<Snapshot> = Vec::new();
-    // The last snapshot, raw and pruned, with its known cells.
-    let mut previous: Option<(Graph, Graph, Option<BitGrid>)> = None;
-    // Node appearances and disappearances, raw and pruned.
-    let mut flicker = [[0usize; 2]; 2];
-    let tolerance_m = scenario.spec.stability_tolerance_m;
-    let truth_error = |source| ScenarioError::Truth {
-        path: scenario.path.clone(),
-        section: "claims",
-        source,
-    };
-    let mut scans = 0usize;
-    let record_error = |source| ScenarioError::Record {
-        path: scenario.path.clone(),
-        source,
-    };
+    let record_error = |source| record_error(scenario, source);
     let walls: Vec<[[f64; 2]; 2]> = world.wall_segments().iter().map(|s| [s.a, s.b]).collect();
     let seam_m = scenario.mapping.grid.geometry.window_m();
     let mut recording = match &options.record {
@@ -116,14 +96,8 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         None => None,
     };
     let mut features = FeatureRun::new(&scenario.features, &scenario.landmarks);
-    let mut beside: Vec<Mapper> = (scenario.spec.evicted_cells_beside.iter())
-        .map(|&evicted_cells| {
-            let mut config = scenario.mapping.clone();
-            config.grid.evicted_cells = evicted_cells;
-            config.grid.settings.evicted_cells = evicted_cells;
-            Mapper::new(config)
-        })
-        .collect();
+    let mut beside = mappers_beside(scenario);
+    let mut flicker = FlickerTracker::new(scenario);
     let pose_source = scenario.spec.pose_source;
     let frames = sim.by_ref().filter_map(|event| match event {
         SimEvent::Scan { frame, .. } => {
@@ -142,61 +116,17 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
             for other in &mut beside {
                 other.process(frame, *world_from_robot);
             }
-            features.observe(frame, world_from_robot, Some(world));
+            features.observe(frame, world_from_robot, Some(&world));
             if let Some(recording) = &mut recording {
                 recording
                     .on_scan(frame, world_from_robot, full_grid, || mapper.graph())
                     .map_err(record_error)?;
             }
-            scans += 1;
-            if every > 0 && scans.is_multiple_of(every) {
-                let graph = mapper.graph();
-                let known = known_on(mapper.grid(), &graph.frame);
-                // Pruned as the reported pruned graph is: frontier by the full grid's unknown
-                // cells, not by the windows the mapper dropped.
-                let unknown = unknown_on(full_grid, &graph.frame);
-                let pruned = prune_indent_branches(&graph, &scenario.claims, unknown.as_ref())
-                    .map_err(truth_error)?;
-                if let Some((last, last_pruned, last_known)) = &previous {
-                    for (graph_index, before, now) in [(0, last, &graph), (1, last_pruned, &pruned)]
-                    {
-                        let steps = [
-                            StabilityStep {
-                                graph: before,
-                                known: last_known.as_ref(),
-                            },
-                            StabilityStep {
-                                graph: now,
-                                known: known.as_ref(),
-                            },
-                        ];
-                        let step = stability(&steps, tolerance_m).map_err(truth_error)?;
-                        flicker[graph_index][0] += step.appearances;
-                        flicker[graph_index][1] += step.disappearances;
-                    }
-                }
-                snapshots.push(Snapshot {
-                    scans,
-                    time_s: frame.time_s,
-                    cycle_rank: graph.cycle_rank(),
-                });
-                previous = Some((graph, pruned, known));
-            }
-            Ok(())
+            flicker.after_scan(frame.time_s, mapper, full_grid)
         },
     )?;
     let stats = sim.stats().clone();
-    let evicted_cells_beside: Vec<BesideRun> = (beside.iter())
-        .map(|other| {
-            let graph = other.graph();
-            BesideRun {
-                evicted_cells: other.config().grid.evicted_cells,
-                memory: other.memory(),
-                incremental_vs_batch: IncrementalVsBatch::compare(&graph, &mapped.batch),
-                graph: GraphSummary::of(&graph),
-            }
-        })
-        .collect();
+    let evicted_cells_beside = beside_runs(&beside, &mapped.batch);
     let MapRun {
         graph,
         node_ids,
@@ -209,13 +139,14 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         full_grid,
         raster,
     } = mapped;
+    let truth_error = |source| truth_error(scenario, source);
     let graphs = match &raster {
         Some(raster) => Some(
             RunGraphs::new(
                 graph.clone(),
                 &full_grid,
                 raster,
-                world,
+                &world,
                 &scenario.claims,
                 &scenario.gvg,
             )
@@ -231,14 +162,6 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         Some(g) => Some(g.measures(&scenario.claims).map_err(truth_error)?),
         None => None,
     };
-    let stability = StabilityReport {
-        snapshot_every_scans: every,
-        snapshots: snapshots.len(),
-        appearances: flicker[0][0],
-        disappearances: flicker[0][1],
-        pruned_appearances: flicker[1][0],
-        pruned_disappearances: flicker[1][1],
-    };
     let (first_tenth, last_tenth) = tenths_p50(&scan_ms);
     let timing = Timing {
         scans: scan_timing.scans,
@@ -250,92 +173,31 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         wall_time_s: started.elapsed().as_secs_f64(),
         peak_rss_mib: peak_rss_mib(),
     };
-
     let hybrid = hybrid_map(&graph, &node_ids, &features.confirmed_landmarks());
     let graph_json = GraphJson::from_hybrid(&hybrid);
-    let feature_metrics = features.metrics(Some(hybrid.feature_node_count()));
-    let feature_report = features.report();
-    let measure = |check: &Check| -> Option<f64> {
-        let count = |n: usize| Some(n as f64);
-        if let Some(kind) = check.graph {
-            let claim = claims.as_ref()?.get(kind)?;
-            let graph = graphs.as_ref()?.get(kind)?;
-            return match check.metric {
-                Metric::BoundaryEdges => count(claim.boundary_edges),
-                Metric::WeakMeetPoints => count(claim.weak_meet_points),
-                Metric::IndentMeetPoints => count(claim.indent_meet_points),
-                Metric::FrontierEndPoints => count(claim.frontier_end_points),
-                Metric::Junctions => count(claim.junctions),
-                Metric::EndPoints => count(graph.degrees().iter().filter(|&&d| d == 1).count()),
-                Metric::Cycles | Metric::CycleRank => count(claim.cycles),
-                Metric::LoopAround => {
-                    let name = check.object.as_deref()?;
-                    let around = loop_around_object(graph, world, name).ok()?;
-                    Some(f64::from(u8::from(around.is_some())))
-                }
-                Metric::MinClearanceM => Some(min_clearance_m(graph)).filter(|c| c.is_finite()),
-                // The baselines are drawn once, from the run's end (their checks are refused).
-                Metric::Flicker if stability.snapshots > 1 => match kind {
-                    GraphKind::Thinning => count(stability.appearances + stability.disappearances),
-                    GraphKind::Pruned => {
-                        count(stability.pruned_appearances + stability.pruned_disappearances)
-                    }
-                    GraphKind::Gvg | GraphKind::GridGvd => None,
-                },
-                Metric::JunctionPrecision | Metric::JunctionRecall | Metric::HausdorffM => {
-                    let versus = (graphs.as_ref()?)
-                        .versus(kind, check.reference?, &scenario.claims)
-                        .ok()??;
-                    match check.metric {
-                        Metric::JunctionPrecision => Some(versus.junction_precision),
-                        Metric::JunctionRecall => Some(versus.junction_recall),
-                        _ => versus.hausdorff_m,
-                    }
-                }
-                _ => None,
-            };
-        }
-        if let Some(measured) = mapping_metric(check.metric, &incremental_vs_batch, &memory) {
-            return Some(measured);
-        }
-        Some(match check.metric {
-            Metric::PerScanMsP50 => timing.per_scan_ms_p50,
-            Metric::PerScanMsP99 => timing.per_scan_ms_p99,
-            Metric::CornerPrecision => feature_metrics.corner_precision?,
-            Metric::CornerRecall => feature_metrics.corner_recall?,
-            Metric::LandmarkDuplicates => feature_metrics.landmark_duplicates?,
-            Metric::FeatureNodes => feature_metrics.feature_nodes?,
-            Metric::LandmarkPositionErrorM => {
-                feature_report.corners.landmarks.mean_position_error_m?
-            }
-            Metric::LandmarkOrientationErrorDeg => {
-                feature_report
-                    .corners
-                    .landmarks
-                    .mean_orientation_error_deg?
-            }
-            Metric::FeatureScansPerS => feature_report.features.scans_per_s?,
-            Metric::ScansToFollowChange => {
-                let object = world
-                    .movables
-                    .iter()
-                    .find(|m| Some(&m.name) == check.object.as_ref())?;
-                scans_to_follow_change(&snapshots, object.motion.active_interval_s()?)? as f64
-            }
-            _ => return None,
-        })
+    let measured = Measured {
+        scenario,
+        world: &world,
+        claims: claims.as_ref(),
+        graphs: graphs.as_ref(),
+        stability: flicker.report(),
+        snapshots: &flicker.snapshots,
+        versus: &incremental_vs_batch,
+        memory: &memory,
+        timing: &timing,
+        features: features.metrics(Some(hybrid.feature_node_count())),
+        feature_report: features.report(),
     };
-    let checks: Vec<_> = scenario
-        .checks
-        .iter()
-        .map(|check| check.judge(measure(check)))
+    let checks: Vec<_> = (scenario.checks.iter())
+        .map(|check| check.judge(measured.measure(check)))
         .collect();
-
     let report = Report {
         scenario: scenario.path.display().to_string(),
         seed: scenario.config.seed,
         passed: checks.iter().all(|c| c.passed),
         checks,
+        stability: measured.stability,
+        features: measured.feature_report.clone(),
         timing,
         memory,
         incremental_vs_batch,
@@ -344,8 +206,6 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         paper_claims: claims.as_ref().map(PaperClaims::of),
         claims,
         graph_measures,
-        stability,
-        features: feature_report.clone(),
         run: RunFacts {
             pose_source: match scenario.spec.pose_source {
                 PoseSourceSpec::Truth => "truth",
@@ -356,28 +216,23 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
             distance_m: stats.distance_m,
         },
     };
-    let (corners, feature_nodes_m) = hybrid_marks(&features, &hybrid);
     let recorded = match recording {
         Some(recording) => {
-            let overlay = options
-                .record
-                .as_ref()
+            let overlay = (options.record.as_ref())
                 .and_then(|r| r.overlay)
                 .and_then(|kind| graphs.as_ref()?.get(kind));
+            let (corners, feature_nodes_m) = hybrid_marks(&features, &hybrid);
             let title = scenario.path.display().to_string();
-            Some(
-                recording
-                    .finish(
-                        title,
-                        &graph,
-                        &full_grid,
-                        raster.as_ref(),
-                        overlay,
-                        corners,
-                        &feature_nodes_m,
-                    )
-                    .map_err(record_error)?,
-            )
+            let finished = recording.finish(
+                title,
+                &graph,
+                &full_grid,
+                raster.as_ref(),
+                overlay,
+                corners,
+                &feature_nodes_m,
+            );
+            Some(finished.map_err(record_error)?)
         }
         None => None,
     };
@@ -392,6 +247,230 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         recorded,
         scan_ms,
     })
+}
+
+fn truth_error(scenario: &Scenario, source: TruthError) -> ScenarioError {
+    ScenarioError::Truth {
+        path: scenario.path.clone(),
+        section: "claims",
+        source,
+    }
+}
+
+fn record_error(scenario: &Scenario, source: McapOutError) -> ScenarioError {
+    ScenarioError::Record {
+        path: scenario.path.clone(),
+        source,
+    }
+}
+
+/// The scenario's world, moved by `--shift`.
+fn shifted_world<'a>(scenario: &'a Scenario, options: &RunOptions) -> Cow<'a, World> {
+    if options.shift_m == [0.0, 0.0] {
+        Cow::Borrowed(&scenario.world)
+    } else {
+        Cow::Owned(scenario.world.translated(options.shift_m))
+    }
+}
+
+/// A mapper for each of the scenario's `evicted_cells_beside`, fed the run's frames.
+fn mappers_beside(scenario: &Scenario) -> Vec<Mapper> {
+    (scenario.spec.evicted_cells_beside.iter())
+        .map(|&evicted_cells| {
+            let mut config = scenario.mapping.clone();
+            config.grid.evicted_cells = evicted_cells;
+            config.grid.settings.evicted_cells = evicted_cells;
+            Mapper::new(config)
+        })
+        .collect()
+}
+
+/// What the mappers beside the run made, against the run's own batch thinning.
+fn beside_runs(beside: &[Mapper], batch: &Graph) -> Vec<BesideRun> {
+    (beside.iter())
+        .map(|other| {
+            let graph = other.graph();
+            BesideRun {
+                evicted_cells: other.config().grid.evicted_cells,
+                memory: other.memory(),
+                incremental_vs_batch: IncrementalVsBatch::compare(&graph, batch),
+                graph: GraphSummary::of(&graph),
+            }
+        })
+        .collect()
+}
+
+/// The global graph every `snapshot_every_scans` scans: the snapshots change-following reads,
+/// and node appearances and disappearances between consecutive ones, raw and pruned.
+struct FlickerTracker<'a> {
+    scenario: &'a Scenario,
+    scans: usize,
+    /// Only the last snapshot is kept whole (flicker compares consecutive ones) and, of the
+    /// others, what change-following reads: memory stays bounded over long runs.
+    snapshots: Vec<Snapshot>,
+    /// The last snapshot, raw and pruned, with its known cells.
+    previous: Option<(Graph, Graph, Option<BitGrid>)>,
+    /// `[raw, pruned]` × `[appearances, disappearances]`.
+    counts: [[usize; 2]; 2],
+}
+
+impl<'a> FlickerTracker<'a> {
+    fn new(scenario: &'a Scenario) -> Self {
+        Self {
+            scenario,
+            scans: 0,
+            snapshots: Vec::new(),
+            previous: None,
+            counts: [[0; 2]; 2],
+        }
+    }
+
+    /// Counts a scan just mapped; on a snapshot's scan, compares the graph with the last one.
+    fn after_scan(
+        &mut self,
+        time_s: f64,
+        mapper: &Mapper,
+        full_grid: &OccupancyGrid,
+    ) -> Result<(), ScenarioError> {
+        self.scans += 1;
+        let every = self.scenario.spec.snapshot_every_scans;
+        if every == 0 || !self.scans.is_multiple_of(every) {
+            return Ok(());
+        }
+        let truth_error = |source| truth_error(self.scenario, source);
+        let graph = mapper.graph();
+        let known = known_on(mapper.grid(), &graph.frame);
+        // Pruned as the reported pruned graph is: frontier by the full grid's unknown
+        // cells, not by the windows the mapper dropped.
+        let unknown = unknown_on(full_grid, &graph.frame);
+        let pruned = prune_indent_branches(&graph, &self.scenario.claims, unknown.as_ref())
+            .map_err(truth_error)?;
+        if let Some((last, last_pruned, last_known)) = &self.previous {
+            for (graph_index, before, now) in [(0, last, &graph), (1, last_pruned, &pruned)] {
+                let steps = [
+                    StabilityStep {
+                        graph: before,
+                        known: last_known.as_ref(),
+                    },
+                    StabilityStep {
+                        graph: now,
+                        known: known.as_ref(),
+                    },
+                ];
+                let tolerance_m = self.scenario.spec.stability_tolerance_m;
+                let step = stability(&steps, tolerance_m).map_err(truth_error)?;
+                self.counts[graph_index][0] += step.appearances;
+                self.counts[graph_index][1] += step.disappearances;
+            }
+        }
+        self.snapshots.push(Snapshot {
+            scans: self.scans,
+            time_s,
+            cycle_rank: graph.cycle_rank(),
+        });
+        self.previous = Some((graph, pruned, known));
+        Ok(())
+    }
+
+    fn report(&self) -> StabilityReport {
+        StabilityReport {
+            snapshot_every_scans: self.scenario.spec.snapshot_every_scans,
+            snapshots: self.snapshots.len(),
+            appearances: self.counts[0][0],
+            disappearances: self.counts[0][1],
+            pruned_appearances: self.counts[1][0],
+            pruned_disappearances: self.counts[1][1],
+        }
+    }
+}
+
+/// Everything a check can measure, once the run is over.
+struct Measured<'a> {
+    scenario: &'a Scenario,
+    world: &'a World,
+    claims: Option<&'a Claims>,
+    graphs: Option<&'a RunGraphs>,
+    stability: StabilityReport,
+    snapshots: &'a [Snapshot],
+    versus: &'a IncrementalVsBatch,
+    memory: &'a MemoryReport,
+    timing: &'a Timing,
+    features: FeatureMetrics,
+    feature_report: FeatureReport,
+}
+
+impl Measured<'_> {
+    /// What `check` measures; `None` where it was not measured.
+    fn measure(&self, check: &Check) -> Option<f64> {
+        match check.graph {
+            Some(kind) => self.on_graph(check, kind),
+            None => mapping_metric(check.metric, self.versus, self.memory)
+                .or_else(|| self.on_run(check)),
+        }
+    }
+
+    fn on_graph(&self, check: &Check, kind: GraphKind) -> Option<f64> {
+        let count = |n: usize| Some(n as f64);
+        let claim = self.claims?.get(kind)?;
+        let graph = self.graphs?.get(kind)?;
+        let stability = &self.stability;
+        match check.metric {
+            Metric::BoundaryEdges => count(claim.boundary_edges),
+            Metric::WeakMeetPoints => count(claim.weak_meet_points),
+            Metric::IndentMeetPoints => count(claim.indent_meet_points),
+            Metric::FrontierEndPoints => count(claim.frontier_end_points),
+            Metric::Junctions => count(claim.junctions),
+            Metric::EndPoints => count(graph.degrees().iter().filter(|&&d| d == 1).count()),
+            Metric::Cycles | Metric::CycleRank => count(claim.cycles),
+            Metric::LoopAround => {
+                let name = check.object.as_deref()?;
+                let around = loop_around_object(graph, self.world, name).ok()?;
+                Some(f64::from(u8::from(around.is_some())))
+            }
+            Metric::MinClearanceM => Some(min_clearance_m(graph)).filter(|c| c.is_finite()),
+            // The baselines are drawn once, from the run's end (their checks are refused).
+            Metric::Flicker if stability.snapshots > 1 => match kind {
+                GraphKind::Thinning => count(stability.appearances + stability.disappearances),
+                GraphKind::Pruned => {
+                    count(stability.pruned_appearances + stability.pruned_disappearances)
+                }
+                GraphKind::Gvg | GraphKind::GridGvd => None,
+            },
+            Metric::JunctionPrecision | Metric::JunctionRecall | Metric::HausdorffM => {
+                let versus = (self.graphs?)
+                    .versus(kind, check.reference?, &self.scenario.claims)
+                    .ok()??;
+                match check.metric {
+                    Metric::JunctionPrecision => Some(versus.junction_precision),
+                    Metric::JunctionRecall => Some(versus.junction_recall),
+                    _ => versus.hausdorff_m,
+                }
+            }
+            _ => None,
+        }
+    }
+
+    fn on_run(&self, check: &Check) -> Option<f64> {
+        let landmarks = &self.feature_report.corners.landmarks;
+        match check.metric {
+            Metric::PerScanMsP50 => Some(self.timing.per_scan_ms_p50),
+            Metric::PerScanMsP99 => Some(self.timing.per_scan_ms_p99),
+            Metric::CornerPrecision => self.features.corner_precision,
+            Metric::CornerRecall => self.features.corner_recall,
+            Metric::LandmarkDuplicates => self.features.landmark_duplicates,
+            Metric::FeatureNodes => self.features.feature_nodes,
+            Metric::LandmarkPositionErrorM => landmarks.mean_position_error_m,
+            Metric::LandmarkOrientationErrorDeg => landmarks.mean_orientation_error_deg,
+            Metric::FeatureScansPerS => self.feature_report.features.scans_per_s,
+            Metric::ScansToFollowChange => {
+                let object = (self.world.movables.iter())
+                    .find(|m| Some(&m.name) == check.object.as_ref())?;
+                let active = object.motion.active_interval_s()?;
+                scans_to_follow_change(self.snapshots, active).map(|n| n as f64)
+            }
+            _ => None,
+        }
+    }
 }
 
 /// The global graph every `snapshot_every_scans` scans, as change-following reads it.
