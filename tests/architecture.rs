@@ -21,6 +21,14 @@ const LAYERS: &[&[&str]] = &[
     &["sweep"],
 ];
 
+/// The mapping stack consumes frames and never knows whether they came from the simulator or a
+/// log, nor what the truth is: these modules import neither the world nor the simulator
+/// (scoring against a world is `truth`'s).
+const TRUTH_BLIND: &[&str] = &[
+    "grid", "thinning", "topology", "features", "mapping", "hybrid",
+];
+const TRUTH: &[&str] = &["world", "sim"];
+
 /// A module path inside the crate (`["mapping", "view"]`), and the file that holds it.
 type Modules = BTreeMap<Vec<String>, PathBuf>;
 
@@ -233,6 +241,22 @@ fn modules_import_only_lower_layers() {
         against.is_empty(),
         "imports against the layers:\n{}",
         against.join("\n")
+    );
+}
+
+#[test]
+fn the_mapping_stack_never_sees_the_truth() {
+    let seeing: Vec<String> = imports()
+        .into_iter()
+        .filter(|(from, to)| {
+            TRUTH_BLIND.contains(&from[0].as_str()) && TRUTH.contains(&to[0].as_str())
+        })
+        .map(|(from, to)| format!("{} -> {}", from.join("::"), to.join("::")))
+        .collect();
+    assert!(
+        seeing.is_empty(),
+        "the mapping stack imports the truth:\n{}",
+        seeing.join("\n")
     );
 }
 

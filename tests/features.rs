@@ -4,9 +4,8 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use proptest::prelude::*;
 use thinmap::features::{
-    true_corners as world_corners, visible_truth, Corner, CornerKind, CornerPoint, Extractor,
-    FeatureParams, FeatureRun, Landmark, LandmarkParams, LandmarkSettings, LandmarkStore,
-    ScanFeatures, ScanPoints, VisibleWall,
+    Corner, CornerKind, CornerPoint, Extractor, FeatureParams, FeatureRun, Landmark,
+    LandmarkParams, LandmarkSettings, LandmarkStore, ScanFeatures, ScanPoints, VisibleWall,
 };
 use thinmap::frame::{LaserScan, SensorFrame};
 use thinmap::geom::{wrap_angle, Pose2, RasterFrame};
@@ -15,6 +14,7 @@ use thinmap::hybrid::{
 };
 use thinmap::io::graph_json::{parse_graph_json, GraphJson, NodeJson};
 use thinmap::topology::NodeKind;
+use thinmap::truth::{true_corners as world_corners, visible_truth};
 use thinmap::world::{Solid, SolidKind, World};
 
 const BOTH: [Extractor; 2] = [Extractor::Paper, Extractor::SplitMerge];

@@ -31,6 +31,5 @@ pub use segment::segment_by_slope;
 pub use settings::{CornerPoint, FeatureParams, FeatureSettings, FeatureSettingsError};
 pub use split_merge::split_and_merge;
 pub use visible::{
-    true_corners, visible_truth, TrueCorner, VisibleTruth, VisibleWall, CORNER_REACH_M,
-    RIGHT_ANGLE_TOLERANCE_RAD,
+    FeatureTruth, TrueCorner, VisibleTruth, VisibleWall, CORNER_REACH_M, RIGHT_ANGLE_TOLERANCE_RAD,
 };

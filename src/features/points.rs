@@ -78,10 +78,7 @@ impl ScanPoints {
     }
 }
 
-pub(crate) fn distance(a: [f64; 2], b: [f64; 2]) -> f64 {
-    // Not `hypot`: its overflow care costs several times a square root, on every point pair.
-    ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt()
-}
+pub(crate) use crate::geom::point_distance as distance;
 
 #[cfg(test)]
 mod tests {

@@ -10,11 +10,10 @@ use super::score::{
     corner_errors, score_corners, score_lines, CornerTally, LineTally, CORNER_GATE_M,
     CORNER_GATE_RAD,
 };
-use super::visible::{true_corners, visible_truth, TrueCorner};
+use super::visible::{FeatureTruth, TrueCorner};
 use super::{Extractor, FeatureParams, Landmark};
 use crate::frame::SensorFrame;
 use crate::geom::Pose2;
-use crate::world::World;
 
 /// Extraction, scoring and landmarks over the frames of one run.
 ///
@@ -61,7 +60,7 @@ impl FeatureRun {
         &mut self,
         frame: &SensorFrame,
         world_from_robot: &Pose2,
-        truth: Option<&World>,
+        truth: Option<&dyn FeatureTruth>,
     ) {
         let scan = &frame.scan;
         let started = Instant::now();
@@ -85,18 +84,9 @@ impl FeatureRun {
         let Some(world) = truth.filter(|_| true_from_laser.is_finite()) else {
             return;
         };
-        let corners = self
-            .truth_corners
-            .get_or_insert_with(|| true_corners(world));
+        let corners = self.truth_corners.get_or_insert_with(|| world.corners());
         self.ever_seen.resize(corners.len(), false);
-        let seen = visible_truth(
-            world,
-            corners,
-            &true_from_laser,
-            scan,
-            frame.time_s,
-            &self.params,
-        );
+        let seen = world.visible(corners, &true_from_laser, scan, frame.time_s, &self.params);
         for &i in &seen.corners {
             if let Some(flag) = self.ever_seen.get_mut(i) {
                 *flag = true;

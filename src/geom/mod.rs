@@ -14,4 +14,4 @@ pub use cells::{
 };
 pub use pose::Pose2;
 pub use rounding::{round_m, ROUNDING_M};
-pub use segment::{point_segment_distance, polyline_length_m, resample};
+pub use segment::{point_distance, point_segment_distance, polyline_length_m, resample};

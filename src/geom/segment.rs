@@ -1,3 +1,9 @@
+/// Distance between two points, in their units.
+pub fn point_distance(a: [f64; 2], b: [f64; 2]) -> f64 {
+    // Not `hypot`: its overflow care costs several times a square root, on every point pair.
+    ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt()
+}
+
 /// Distance from `p` to the segment `a`–`b` (to the point when `a == b`), in the points' units.
 pub fn point_segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
     let (dx, dy) = (b[0] - a[0], b[1] - a[1]);

@@ -116,7 +116,7 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
             for other in &mut beside {
                 other.process(frame, *world_from_robot);
             }
-            features.observe(frame, world_from_robot, Some(&world));
+            features.observe(frame, world_from_robot, Some(&*world));
             if let Some(recording) = &mut recording {
                 recording
                     .on_scan(frame, world_from_robot, full_grid, || mapper.graph())
