@@ -4,7 +4,7 @@ use std::borrow::Cow;
 use std::time::Instant;
 
 use super::check::{Check, GraphKind, Metric};
-use super::graphs::{Claims, RunGraphs};
+use super::graphs::{Claims, GraphMeasures, RunGraphs};
 use super::report::{
     peak_rss_mib, tenths_p50, BesideRun, PaperClaims, Report, RunFacts, StabilityReport, Timing,
 };
@@ -16,7 +16,8 @@ use crate::io::graph_json::GraphJson;
 use crate::mapping::{map_frames, GraphSummary, IncrementalVsBatch, MapRun, Mapper, MemoryReport};
 use crate::record::mcap_out::McapOutError;
 use crate::record::{hybrid_marks, RecordOptions, Recorded, Recording};
-use crate::sim::SimEvent;
+use crate::render::CornerMark;
+use crate::sim::{SimEvent, Simulation};
 use crate::thinning::BitGrid;
 use crate::topology::Graph;
 use crate::truth::{
@@ -88,102 +89,35 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
             path: scenario.path.clone(),
             source,
         })?;
-    let record_error = |source| record_error(scenario, source);
     let walls: Vec<[[f64; 2]; 2]> = world.wall_segments().iter().map(|s| [s.a, s.b]).collect();
     let seam_m = scenario.mapping.grid.geometry.window_m();
     let mut recording = match &options.record {
-        Some(record) => Some(Recording::new(record.clone(), walls, seam_m).map_err(record_error)?),
-        None => None,
-    };
-    let mut features = FeatureRun::new(&scenario.features, &scenario.landmarks);
-    let mut beside = mappers_beside(scenario);
-    let mut flicker = FlickerTracker::new(scenario);
-    let pose_source = scenario.spec.pose_source;
-    let frames = sim.by_ref().filter_map(|event| match event {
-        SimEvent::Scan { frame, .. } => {
-            let world_from_robot = match pose_source {
-                PoseSourceSpec::Truth => frame.truth.unwrap_or(frame.odom),
-                PoseSourceSpec::Odometry => frame.odom,
-            };
-            Some(Ok((frame, world_from_robot)))
-        }
-        _ => None,
-    });
-    let mapped = map_frames(
-        frames,
-        scenario.mapping.clone(),
-        |frame, world_from_robot, mapper, full_grid| {
-            for other in &mut beside {
-                other.process(frame, *world_from_robot);
-            }
-            features.observe(frame, world_from_robot, Some(&*world));
-            if let Some(recording) = &mut recording {
-                recording
-                    .on_scan(frame, world_from_robot, full_grid, || mapper.graph())
-                    .map_err(record_error)?;
-            }
-            flicker.after_scan(frame.time_s, mapper, full_grid)
-        },
-    )?;
-    let stats = sim.stats().clone();
-    let evicted_cells_beside = beside_runs(&beside, &mapped.batch);
-    let MapRun {
-        graph,
-        node_ids,
-        batch,
-        scan_timing,
-        scan_ms,
-        memory,
-        incremental_vs_batch,
-        summary,
-        full_grid,
-        raster,
-    } = mapped;
-    let truth_error = |source| truth_error(scenario, source);
-    let graphs = match &raster {
-        Some(raster) => Some(
-            RunGraphs::new(
-                graph.clone(),
-                &full_grid,
-                raster,
-                &world,
-                &scenario.claims,
-                &scenario.gvg,
-            )
-            .map_err(truth_error)?,
+        Some(record) => Some(
+            Recording::new(record.clone(), walls, seam_m)
+                .map_err(|source| record_error(scenario, source))?,
         ),
         None => None,
     };
-    let claims = match &graphs {
-        Some(g) => Some(g.claims(&scenario.claims).map_err(truth_error)?),
-        None => None,
-    };
-    let graph_measures = match &graphs {
-        Some(g) => Some(g.measures(&scenario.claims).map_err(truth_error)?),
-        None => None,
-    };
-    let (first_tenth, last_tenth) = tenths_p50(&scan_ms);
-    let timing = Timing {
-        scans: scan_timing.scans,
-        per_scan_ms_p50: scan_timing.per_scan_ms_p50,
-        per_scan_ms_p99: scan_timing.per_scan_ms_p99,
-        per_scan_ms_p50_first_tenth: first_tenth,
-        per_scan_ms_p50_last_tenth: last_tenth,
-        sim_time_s: stats.sim_time_s,
-        wall_time_s: started.elapsed().as_secs_f64(),
-        peak_rss_mib: peak_rss_mib(),
-    };
-    let hybrid = hybrid_map(&graph, &node_ids, &features.confirmed_landmarks());
-    let graph_json = GraphJson::from_hybrid(&hybrid);
+    let mapped = map_simulation(scenario, &world, &mut sim, &mut recording)?;
+    let stats = sim.stats().clone();
+    let Mapped {
+        map,
+        features,
+        flicker,
+        beside,
+    } = mapped;
+    let drawn = Drawn::new(scenario, &world, &map)?;
+    let timing = timing_of(&map, stats.sim_time_s, started);
+    let hybrid = hybrid_map(&map.graph, &map.node_ids, &features.confirmed_landmarks());
     let measured = Measured {
         scenario,
         world: &world,
-        claims: claims.as_ref(),
-        graphs: graphs.as_ref(),
+        claims: drawn.claims.as_ref(),
+        graphs: drawn.graphs.as_ref(),
         stability: flicker.report(),
         snapshots: &flicker.snapshots,
-        versus: &incremental_vs_batch,
-        memory: &memory,
+        versus: &map.incremental_vs_batch,
+        memory: &map.memory,
         timing: &timing,
         features: features.metrics(Some(hybrid.feature_node_count())),
         feature_report: features.report(),
@@ -199,18 +133,15 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         stability: measured.stability,
         features: measured.feature_report.clone(),
         timing,
-        memory,
-        incremental_vs_batch,
-        graph: summary,
-        evicted_cells_beside,
-        paper_claims: claims.as_ref().map(PaperClaims::of),
-        claims,
-        graph_measures,
+        memory: map.memory,
+        incremental_vs_batch: map.incremental_vs_batch,
+        graph: map.summary,
+        evicted_cells_beside: beside,
+        paper_claims: drawn.claims.as_ref().map(PaperClaims::of),
+        claims: drawn.claims,
+        graph_measures: drawn.measures,
         run: RunFacts {
-            pose_source: match scenario.spec.pose_source {
-                PoseSourceSpec::Truth => "truth",
-                PoseSourceSpec::Odometry => "odometry",
-            },
+            pose_source: scenario.spec.pose_source.name(),
             shift_m: options.shift_m,
             collisions: stats.collisions,
             distance_m: stats.distance_m,
@@ -220,33 +151,152 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         Some(recording) => {
             let overlay = (options.record.as_ref())
                 .and_then(|r| r.overlay)
-                .and_then(|kind| graphs.as_ref()?.get(kind));
-            let (corners, feature_nodes_m) = hybrid_marks(&features, &hybrid);
-            let title = scenario.path.display().to_string();
-            let finished = recording.finish(
-                title,
-                &graph,
-                &full_grid,
-                raster.as_ref(),
-                overlay,
-                corners,
-                &feature_nodes_m,
-            );
-            Some(finished.map_err(record_error)?)
+                .and_then(|kind| drawn.graphs.as_ref()?.get(kind));
+            let marks = hybrid_marks(&features, &hybrid);
+            let finished = finish_recording(scenario, recording, &map, overlay, marks);
+            Some(finished.map_err(|source| record_error(scenario, source))?)
         }
         None => None,
     };
     Ok(RunOutput {
         report,
-        graph,
-        node_ids,
-        graph_json,
-        batch,
-        graphs,
-        raster,
+        graph: map.graph,
+        node_ids: map.node_ids,
+        graph_json: GraphJson::from_hybrid(&hybrid),
+        batch: map.batch,
+        graphs: drawn.graphs,
+        raster: map.raster,
         recorded,
-        scan_ms,
+        scan_ms: map.scan_ms,
     })
+}
+
+/// The run's timing: per-scan figures of the mapping, the simulated and the wall-clock time.
+fn timing_of(map: &MapRun, sim_time_s: f64, started: Instant) -> Timing {
+    let (first_tenth, last_tenth) = tenths_p50(&map.scan_ms);
+    Timing {
+        scans: map.scan_timing.scans,
+        per_scan_ms_p50: map.scan_timing.per_scan_ms_p50,
+        per_scan_ms_p99: map.scan_timing.per_scan_ms_p99,
+        per_scan_ms_p50_first_tenth: first_tenth,
+        per_scan_ms_p50_last_tenth: last_tenth,
+        sim_time_s,
+        wall_time_s: started.elapsed().as_secs_f64(),
+        peak_rss_mib: peak_rss_mib(),
+    }
+}
+
+/// The final figure and the recording's end: the map with `overlay` drawn over it, the
+/// confirmed corners and the feature nodes (`marks`).
+fn finish_recording(
+    scenario: &Scenario,
+    recording: Recording,
+    map: &MapRun,
+    overlay: Option<&Graph>,
+    (corners, feature_nodes_m): (Vec<CornerMark>, Vec<[f64; 2]>),
+) -> Result<Recorded, McapOutError> {
+    recording.finish(
+        scenario.path.display().to_string(),
+        &map.graph,
+        &map.full_grid,
+        map.raster.as_ref(),
+        overlay,
+        corners,
+        &feature_nodes_m,
+    )
+}
+
+/// What mapping a simulation gave: the map, the features over it, the flicker tracked and the
+/// modes mapped beside.
+struct Mapped<'a> {
+    map: MapRun,
+    features: FeatureRun,
+    flicker: FlickerTracker<'a>,
+    beside: Vec<BesideRun>,
+}
+
+/// Maps every scan of `sim` at the scenario's pose source, with the features, the recording,
+/// the mappers beside and the flicker fed scan by scan.
+fn map_simulation<'a>(
+    scenario: &'a Scenario,
+    world: &World,
+    sim: &mut Simulation,
+    recording: &mut Option<Recording>,
+) -> Result<Mapped<'a>, ScenarioError> {
+    let mut features = FeatureRun::new(&scenario.features, &scenario.landmarks);
+    let mut beside = mappers_beside(scenario);
+    let mut flicker = FlickerTracker::new(scenario);
+    let pose_source = scenario.spec.pose_source;
+    let frames = sim.by_ref().filter_map(|event| match event {
+        SimEvent::Scan { frame, .. } => {
+            let world_from_robot = match pose_source {
+                PoseSourceSpec::Truth => frame.truth.unwrap_or(frame.odom),
+                PoseSourceSpec::Odometry => frame.odom,
+            };
+            Some(Ok((frame, world_from_robot)))
+        }
+        _ => None,
+    });
+    let map = map_frames(
+        frames,
+        scenario.mapping.clone(),
+        |frame, world_from_robot, mapper, full_grid| {
+            for other in &mut beside {
+                other.process(frame, *world_from_robot);
+            }
+            features.observe(frame, world_from_robot, Some(world));
+            if let Some(recording) = recording {
+                recording
+                    .on_scan(frame, world_from_robot, full_grid, || mapper.graph())
+                    .map_err(|source| record_error(scenario, source))?;
+            }
+            flicker.after_scan(frame.time_s, mapper, full_grid)
+        },
+    )?;
+    let beside = beside_runs(&beside, &map.batch);
+    Ok(Mapped {
+        map,
+        features,
+        flicker,
+        beside,
+    })
+}
+
+/// The four graphs of a run's end, their claim counts and measures; `None` when nothing was
+/// mapped.
+struct Drawn {
+    graphs: Option<RunGraphs>,
+    claims: Option<Claims>,
+    measures: Option<GraphMeasures>,
+}
+
+impl Drawn {
+    fn new(scenario: &Scenario, world: &World, map: &MapRun) -> Result<Self, ScenarioError> {
+        let truth_error = |source| truth_error(scenario, source);
+        let Some(raster) = &map.raster else {
+            return Ok(Self {
+                graphs: None,
+                claims: None,
+                measures: None,
+            });
+        };
+        let graphs = RunGraphs::new(
+            map.graph.clone(),
+            &map.full_grid,
+            raster,
+            world,
+            &scenario.claims,
+            &scenario.gvg,
+        )
+        .map_err(truth_error)?;
+        let claims = graphs.claims(&scenario.claims).map_err(truth_error)?;
+        let measures = graphs.measures(&scenario.claims).map_err(truth_error)?;
+        Ok(Self {
+            graphs: Some(graphs),
+            claims: Some(claims),
+            measures: Some(measures),
+        })
+    }
 }
 
 fn truth_error(scenario: &Scenario, source: TruthError) -> ScenarioError {

@@ -66,6 +66,16 @@ pub enum PoseSourceSpec {
     Odometry,
 }
 
+impl PoseSourceSpec {
+    /// The name the scenario file and report.json give it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Truth => "truth",
+            Self::Odometry => "odometry",
+        }
+    }
+}
+
 impl Default for ScenarioSpec {
     fn default() -> Self {
         Self {
