@@ -4,7 +4,6 @@
 //! The log is streamed: one line is read at a time and each scan is mapped as it comes, so a
 //! long log needs no more memory than its map.
 
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -12,7 +11,7 @@ use serde::Serialize;
 
 use crate::features::{FeatureParams, FeatureReport, FeatureRun, LandmarkParams};
 use crate::hybrid::hybrid_map;
-use crate::io::carmen_read::{CarmenError, CarmenReader, LaserParams, LogOptions, PoseSource};
+use crate::io::carmen_read::{CarmenError, CarmenReader, LogOptions, LogSummary, PoseSource};
 use crate::io::graph_json::GraphJson;
 use crate::mapping::{
     map_frames, GraphSummary, IncrementalVsBatch, MapRun, MappingConfig, MappingSettings,
@@ -116,22 +115,8 @@ pub struct ReplayReport {
 #[derive(Clone, Debug, Serialize)]
 pub struct LogFacts {
     pub path: String,
-    /// Lines read, blank and comment lines included.
-    pub lines: u64,
-    /// Scan lines (FLASER, ROBOTLASER1) read; every one is mapped.
-    pub scans: usize,
-    pub odom_lines: usize,
-    pub truepos_lines: usize,
-    pub param_lines: usize,
-    pub comment_lines: usize,
-    /// Lines of types the reader does not map from (NEFF, RLASER, SYNC…), by type.
-    pub skipped: BTreeMap<String, usize>,
-    /// Malformed lines skipped (`--lenient`; without it the first one is an error).
-    pub skipped_malformed: usize,
-    /// The first of them, for a look at the file.
-    pub first_malformed_line: Option<u64>,
-    /// The front laser's PARAM lines, as far as the log gave them.
-    pub laser: LaserParams,
+    #[serde(flatten)]
+    pub read: LogSummary,
 }
 
 /// How the log was read.
@@ -163,6 +148,21 @@ pub struct ReplayTiming {
     /// `log_duration_s / wall_time_s`: how much faster than the robot the replay ran; null
     /// where either is unknown or zero.
     pub real_time_factor: Option<f64>,
+}
+
+impl ReplayTiming {
+    fn of(map: &MapRun, log_duration_s: Option<f64>, wall_time_s: f64) -> Self {
+        Self {
+            scans: map.scan_timing.scans,
+            per_scan_ms_p50: map.scan_timing.per_scan_ms_p50,
+            per_scan_ms_p99: map.scan_timing.per_scan_ms_p99,
+            log_duration_s,
+            wall_time_s,
+            real_time_factor: log_duration_s
+                .filter(|_| wall_time_s > 0.0)
+                .map(|d| d / wall_time_s),
+        }
+    }
 }
 
 /// Everything a replay produced.
@@ -229,43 +229,30 @@ pub fn replay_log(
     )?;
     let hybrid = hybrid_map(&map.graph, &map.node_ids, &features.confirmed_landmarks());
     let graph_json = GraphJson::from_hybrid(&hybrid);
-    let (corners, feature_nodes_m) = hybrid_marks(&features, &hybrid);
-    let title = path.display().to_string();
     let recorded = match recording {
-        Some(recording) => Some(
-            recording
-                .finish(
-                    title,
-                    &map.graph,
-                    &map.full_grid,
-                    map.raster.as_ref(),
-                    None,
-                    corners,
-                    &feature_nodes_m,
-                )
-                .map_err(record_error)?,
-        ),
+        Some(recording) => {
+            let (corners, feature_nodes_m) = hybrid_marks(&features, &hybrid);
+            let title = path.display().to_string();
+            let (grid, raster) = (&map.full_grid, map.raster.as_ref());
+            let finished = recording.finish(
+                title,
+                &map.graph,
+                grid,
+                raster,
+                None,
+                corners,
+                &feature_nodes_m,
+            );
+            Some(finished.map_err(record_error)?)
+        }
         None => None,
     };
-    let wall_time_s = started.elapsed().as_secs_f64();
     let summary = reader.into_summary();
-    let log_duration_s = summary.duration_s();
-    let real_time_factor = log_duration_s
-        .filter(|_| wall_time_s > 0.0)
-        .map(|d| d / wall_time_s);
+    let timing = ReplayTiming::of(&map, summary.duration_s(), started.elapsed().as_secs_f64());
     let report = ReplayReport {
         log: LogFacts {
             path: path.display().to_string(),
-            lines: summary.lines,
-            scans: summary.scans,
-            odom_lines: summary.odom_lines,
-            truepos_lines: summary.truepos_lines,
-            param_lines: summary.param_lines,
-            comment_lines: summary.comment_lines,
-            skipped: summary.skipped,
-            skipped_malformed: summary.malformed_lines,
-            first_malformed_line: summary.first_malformed_line,
-            laser: summary.laser,
+            read: summary,
         },
         replay: ReplayFacts {
             poses,
@@ -274,14 +261,7 @@ pub fn replay_log(
             max_range_m: settings.grid.max_range_m,
             lenient: options.lenient,
         },
-        timing: ReplayTiming {
-            scans: map.scan_timing.scans,
-            per_scan_ms_p50: map.scan_timing.per_scan_ms_p50,
-            per_scan_ms_p99: map.scan_timing.per_scan_ms_p99,
-            log_duration_s,
-            wall_time_s,
-            real_time_factor,
-        },
+        timing,
         memory: map.memory,
         incremental_vs_batch: map.incremental_vs_batch,
         graph: map.summary,

@@ -114,11 +114,11 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<ExitCode> {
         g.edges,
         g.cycles
     );
-    if r.log.skipped_malformed > 0 {
+    if r.log.read.malformed_lines > 0 {
         say!(
             "skipped {} malformed lines (the first on line {})",
-            r.log.skipped_malformed,
-            r.log.first_malformed_line.unwrap_or(0)
+            r.log.read.malformed_lines,
+            r.log.read.first_malformed_line.unwrap_or(0)
         );
     }
     say!("wrote {}", out.path().display());

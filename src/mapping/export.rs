@@ -46,18 +46,8 @@ pub(crate) fn export(graph: &GlobalGraph, store: &SkeletonStore) -> (Graph, Vec<
         resolution_m: cell_m,
         origin_m: [bounds.min.x as f64 * cell_m, bounds.min.y as f64 * cell_m],
     };
-    let empty = BitGrid::new(0, 0);
-    let view = SkeletonView {
-        dense: &empty,
-        rect: CellRect {
-            min: CellIndex::new(1, 1),
-            max: CellIndex::new(0, 0),
-        },
-        store,
-    };
     let global_nodes = graph.nodes();
     let stable_ids: Vec<u32> = global_nodes.iter().map(|n| n.id).collect();
-    let dense_of = |id: u32| stable_ids.binary_search(&id).ok().map(|i| i as u32);
     let nodes: Vec<Node> = global_nodes
         .iter()
         .enumerate()
@@ -69,29 +59,8 @@ pub(crate) fn export(graph: &GlobalGraph, store: &SkeletonStore) -> (Graph, Vec<
             cells: n.cells.iter().map(|&c| bounds.raster_cell(c)).collect(),
         })
         .collect();
-    // Every edge, from both of its ends (a link inside a node once): oriented, then deduplicated.
-    let mut oriented = Vec::new();
     // No chain is longer than the skeleton.
-    let longest = all.len() + 1;
-    for (from, node) in global_nodes.iter().enumerate() {
-        for mut path in edges_from(graph, &view, node, longest) {
-            let last = path[path.len() - 1];
-            let Some(to) = graph.node_at(last).and_then(dense_of) else {
-                continue;
-            };
-            let from = from as u32;
-            let mut keys: Vec<(i64, i64)> = path.iter().map(|&c| row_major_key(c)).collect();
-            if listed_backwards(from, to, &keys) {
-                keys.reverse();
-                path.reverse();
-                oriented.push((to, from, keys, path));
-            } else {
-                oriented.push((from, to, keys, path));
-            }
-        }
-    }
-    oriented.sort_unstable_by(|a, b| (a.0, a.1, &a.2).cmp(&(b.0, b.1, &b.2)));
-    oriented.dedup_by(|a, b| (a.0, a.1, &a.2) == (b.0, b.1, &b.2));
+    let oriented = oriented_chains(graph, store, &global_nodes, &stable_ids, all.len() + 1);
     let tolerance_m = POLYLINE_TOLERANCE_CELLS * cell_m;
     let clearance = |c: CellIndex| store.clearance_m(c).unwrap_or(f64::NAN);
     let edges = oriented
@@ -117,6 +86,52 @@ pub(crate) fn export(graph: &GlobalGraph, store: &SkeletonStore) -> (Graph, Vec<
         },
         stable_ids,
     )
+}
+
+/// A chain between two nodes as the export lists it: from and to (dense ids), its cells'
+/// row-major keys and its cells.
+type OrientedChain = (u32, u32, Vec<(i64, i64)>, Vec<CellIndex>);
+
+/// Every edge, from both of its ends (a link inside a node once): oriented as `extract_graph`
+/// orients them, sorted, and deduplicated. Nodes are numbered by their index in `stable_ids`.
+fn oriented_chains(
+    graph: &GlobalGraph,
+    store: &SkeletonStore,
+    global_nodes: &[GlobalNode],
+    stable_ids: &[u32],
+    longest: usize,
+) -> Vec<OrientedChain> {
+    let empty = BitGrid::new(0, 0);
+    let view = SkeletonView {
+        dense: &empty,
+        rect: CellRect {
+            min: CellIndex::new(1, 1),
+            max: CellIndex::new(0, 0),
+        },
+        store,
+    };
+    let dense_of = |id: u32| stable_ids.binary_search(&id).ok().map(|i| i as u32);
+    let mut oriented = Vec::new();
+    for (from, node) in global_nodes.iter().enumerate() {
+        for mut path in edges_from(graph, &view, node, longest) {
+            let last = path[path.len() - 1];
+            let Some(to) = graph.node_at(last).and_then(dense_of) else {
+                continue;
+            };
+            let from = from as u32;
+            let mut keys: Vec<(i64, i64)> = path.iter().map(|&c| row_major_key(c)).collect();
+            if listed_backwards(from, to, &keys) {
+                keys.reverse();
+                path.reverse();
+                oriented.push((to, from, keys, path));
+            } else {
+                oriented.push((from, to, keys, path));
+            }
+        }
+    }
+    oriented.sort_unstable_by(|a, b| (a.0, a.1, &a.2).cmp(&(b.0, b.1, &b.2)));
+    oriented.dedup_by(|a, b| (a.0, a.1, &a.2) == (b.0, b.1, &b.2));
+    oriented
 }
 
 /// The edges that leave `node`, each as its path of cells from a cell of `node` to a node cell:

@@ -44,7 +44,8 @@ impl LaserParams {
 }
 
 /// What a read saw besides the frames: counts by line type, the log's time span, its laser
-/// parameters. Complete once the reader has returned its last frame.
+/// parameters. Complete once the reader has returned its last frame. Serialized as a replay's
+/// `report.json` `log` section has it (the time span is in `timing`).
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct LogSummary {
     /// Lines read, blank and comment lines included.
@@ -59,10 +60,12 @@ pub struct LogSummary {
     /// Lines of other types (NEFF, RLASER, SYNC…), by tag: skipped.
     pub skipped: BTreeMap<String, usize>,
     /// Malformed lines skipped in lenient mode.
+    #[serde(rename = "skipped_malformed")]
     pub malformed_lines: usize,
     /// The first of them, for a message.
     pub first_malformed_line: Option<u64>,
     /// Earliest and latest scan timestamps, seconds.
+    #[serde(skip)]
     pub scan_time_span_s: Option<(f64, f64)>,
     pub laser: LaserParams,
 }
