@@ -78,6 +78,18 @@ impl ScanPoints {
     }
 }
 
+#[cfg(test)]
+impl ScanPoints {
+    /// Points a scan from the origin saw, one a beam: the unit tests' scans.
+    pub(crate) fn seen_from_origin(points_m: Vec<[f64; 2]>) -> Self {
+        Self {
+            beams: (0..points_m.len()).collect(),
+            points_m,
+            viewpoint_m: [0.0, 0.0],
+        }
+    }
+}
+
 pub(crate) use crate::geom::point_distance as distance;
 
 #[cfg(test)]

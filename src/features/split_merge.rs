@@ -135,11 +135,7 @@ mod tests {
     use super::*;
 
     fn points(points_m: Vec<[f64; 2]>) -> ScanPoints {
-        ScanPoints {
-            beams: (0..points_m.len()).collect(),
-            points_m,
-            viewpoint_m: [0.0, 0.0],
-        }
+        ScanPoints::seen_from_origin(points_m)
     }
 
     #[test]
