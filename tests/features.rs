@@ -4,7 +4,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use proptest::prelude::*;
 use thinmap::features::{
-    Corner, CornerKind, CornerPoint, Extractor, FeatureParams, FeatureRun, Landmark,
+    Corner, CornerKind, CornerPoint, Extractor, FeatureParams, FeatureRun, FeatureTruth, Landmark,
     LandmarkParams, LandmarkSettings, LandmarkStore, ScanFeatures, ScanPoints, VisibleWall,
 };
 use thinmap::frame::{LaserScan, SensorFrame};
@@ -14,7 +14,7 @@ use thinmap::hybrid::{
 };
 use thinmap::io::graph_json::{parse_graph_json, GraphJson, NodeJson};
 use thinmap::topology::NodeKind;
-use thinmap::truth::{true_corners as world_corners, visible_truth};
+use thinmap::truth::true_corners as world_corners;
 use thinmap::world::{Solid, SolidKind, World};
 
 const BOTH: [Extractor; 2] = [Extractor::Paper, Extractor::SplitMerge];
@@ -573,14 +573,7 @@ fn a_corner_behind_a_box_is_not_visible() {
 
     let pose = Pose2::new(3.0, 1.5, 2.5_f64.atan2(3.0));
     let scan = lms200(&Vec::new(), pose);
-    let seen = visible_truth(
-        &world,
-        &corners,
-        &pose,
-        &scan,
-        0.0,
-        &FeatureParams::default(),
-    );
+    let seen = world.visible(&corners, &pose, &scan, 0.0, &FeatureParams::default());
     let seen_points: Vec<[f64; 2]> = seen.corners.iter().map(|&i| corners[i].point_m).collect();
     let visible = |p: [f64; 2]| seen_points.iter().any(|q| dist(*q, p) < 1e-9);
     assert!(visible([6.0, 0.0]), "{seen_points:?}");
@@ -607,14 +600,7 @@ fn a_corner_behind_a_box_is_not_visible() {
     // With the box gone, (6, 4) is in plain view.
     let open = walled_room(&[]);
     let open_corners = world_corners(&open);
-    let seen = visible_truth(
-        &open,
-        &open_corners,
-        &pose,
-        &scan,
-        0.0,
-        &FeatureParams::default(),
-    );
+    let seen = open.visible(&open_corners, &pose, &scan, 0.0, &FeatureParams::default());
     assert!(seen
         .corners
         .iter()

@@ -36,5 +36,5 @@ pub use matching::{greedy_match, match_junctions, JunctionMatch};
 pub use prune::prune_indent_branches;
 pub use settings::{ClaimSettings, ClaimSpec, GvgSettings, GvgSpec};
 pub use stability::{stability, Stability, StabilityStep};
-pub use visible::{true_corners, visible_truth};
+pub use visible::true_corners;
 pub use winding::{loop_around, loop_around_object, LoopAround};

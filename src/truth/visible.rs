@@ -15,23 +15,6 @@ use crate::world::{Segment, World};
 /// Endpoints closer than this are the same vertex when chaining wall segments (metres).
 const SNAP_M: f64 = 1e-6;
 
-impl FeatureTruth for World {
-    fn corners(&self) -> Vec<TrueCorner> {
-        true_corners(self)
-    }
-
-    fn visible(
-        &self,
-        corners: &[TrueCorner],
-        world_from_laser: &Pose2,
-        scan: &LaserScan,
-        time_s: f64,
-        params: &FeatureParams,
-    ) -> VisibleTruth {
-        visible_truth(self, corners, world_from_laser, scan, time_s, params)
-    }
-}
-
 /// The right-angle corners of `world`'s static outline, in wall-segment order.
 pub fn true_corners(world: &World) -> Vec<TrueCorner> {
     let walls = world.wall_segments();
@@ -79,97 +62,104 @@ pub fn true_corners(world: &World) -> Vec<TrueCorner> {
     out
 }
 
-/// Casts the scan's beams from `world_from_laser` at the world as it stands at `time_s` (movable
-/// objects occlude and count as walls) and returns the walls they hit and the corners of `corners`
-/// both of whose walls are hit within [`CORNER_REACH_M`] of the vertex.
-///
-/// Ray-casting with the scan's own beams ties the truth to what this scan could resolve: a wall
-/// stretch between two beams, or beyond the maximum range, is not seen.
-pub fn visible_truth(
-    world: &World,
-    corners: &[TrueCorner],
-    world_from_laser: &Pose2,
-    scan: &LaserScan,
-    time_s: f64,
-    params: &FeatureParams,
-) -> VisibleTruth {
-    let origin = world_from_laser.translation();
-    let movable: Vec<Segment> = world
-        .movables
-        .iter()
-        .flat_map(|m| m.solid_at(time_s).boundary)
-        .collect();
-    let statics = world.wall_segments();
-    // Every beam's nearest hit: which wall (static index, or statics.len() + movable index) and
-    // where. Walls beyond the maximum range by their nearest point are skipped.
-    let reach = |s: &Segment| point_segment_distance(origin, s.a, s.b) < scan.max_range_m;
-    let candidates: Vec<(usize, Segment)> = statics
-        .iter()
-        .chain(&movable)
-        .copied()
-        .enumerate()
-        .filter(|(_, s)| reach(s))
-        .collect();
-    let mut hits: Vec<Option<(usize, [f64; 2])>> = Vec::with_capacity(scan.ranges_m.len());
-    for beam in 0..scan.ranges_m.len() {
-        let (sin, cos) = (world_from_laser.theta + scan.beam_angle_rad(beam)).sin_cos();
-        let direction = [cos, sin];
-        let nearest = candidates
+impl FeatureTruth for World {
+    fn corners(&self) -> Vec<TrueCorner> {
+        true_corners(self)
+    }
+
+    /// Casts the scan's beams from `world_from_laser` at the world as it stands at `time_s` (movable
+    /// objects occlude and count as walls) and returns the walls they hit and the corners of `corners`
+    /// both of whose walls are hit within [`CORNER_REACH_M`] of the vertex.
+    ///
+    /// Ray-casting with the scan's own beams ties the truth to what this scan could resolve: a wall
+    /// stretch between two beams, or beyond the maximum range, is not seen.
+    fn visible(
+        &self,
+        corners: &[TrueCorner],
+        world_from_laser: &Pose2,
+        scan: &LaserScan,
+        time_s: f64,
+        params: &FeatureParams,
+    ) -> VisibleTruth {
+        let world = self;
+        let origin = world_from_laser.translation();
+        let movable: Vec<Segment> = world
+            .movables
             .iter()
-            .filter_map(|(k, s)| ray_hit(origin, direction, s).map(|t| (t, *k)))
-            .min_by(|a, b| a.0.total_cmp(&b.0));
-        hits.push(
-            nearest
-                .filter(|(t, _)| *t < scan.max_range_m)
-                .map(|(t, k)| {
-                    (
-                        k,
-                        [origin[0] + t * direction[0], origin[1] + t * direction[1]],
-                    )
-                }),
-        );
-    }
-
-    let mut walls = Vec::new();
-    let mut beam = 0;
-    while beam < hits.len() {
-        let Some((k, start_m)) = hits[beam] else {
-            beam += 1;
-            continue;
-        };
-        let mut last = beam;
-        while matches!(hits.get(last + 1), Some(Some((next, _))) if *next == k) {
-            last += 1;
+            .flat_map(|m| m.solid_at(time_s).boundary)
+            .collect();
+        let statics = world.wall_segments();
+        // Every beam's nearest hit: which wall (static index, or statics.len() + movable index) and
+        // where. Walls beyond the maximum range by their nearest point are skipped.
+        let reach = |s: &Segment| point_segment_distance(origin, s.a, s.b) < scan.max_range_m;
+        let candidates: Vec<(usize, Segment)> = statics
+            .iter()
+            .chain(&movable)
+            .copied()
+            .enumerate()
+            .filter(|(_, s)| reach(s))
+            .collect();
+        let mut hits: Vec<Option<(usize, [f64; 2])>> = Vec::with_capacity(scan.ranges_m.len());
+        for beam in 0..scan.ranges_m.len() {
+            let (sin, cos) = (world_from_laser.theta + scan.beam_angle_rad(beam)).sin_cos();
+            let direction = [cos, sin];
+            let nearest = candidates
+                .iter()
+                .filter_map(|(k, s)| ray_hit(origin, direction, s).map(|t| (t, *k)))
+                .min_by(|a, b| a.0.total_cmp(&b.0));
+            hits.push(
+                nearest
+                    .filter(|(t, _)| *t < scan.max_range_m)
+                    .map(|(t, k)| {
+                        (
+                            k,
+                            [origin[0] + t * direction[0], origin[1] + t * direction[1]],
+                        )
+                    }),
+            );
         }
-        let end_m = hits[last].map_or(start_m, |(_, p)| p);
-        let beams = last - beam + 1;
-        walls.push(VisibleWall {
-            start_m,
-            end_m,
-            beams,
-            is_line: beams >= params.min_line_points
-                && distance(start_m, end_m) >= params.min_line_length_m,
-            wall: (k < statics.len()).then_some(k),
-        });
-        beam = last + 1;
-    }
 
-    let reaches = |wall: usize, vertex: [f64; 2]| {
-        walls.iter().any(|w| {
-            w.is_line
-                && w.wall == Some(wall)
-                && distance(w.start_m, vertex).min(distance(w.end_m, vertex)) <= CORNER_REACH_M
-        })
-    };
-    let seen = corners
-        .iter()
-        .enumerate()
-        .filter(|(_, c)| reaches(c.arms[0], c.point_m) && reaches(c.arms[1], c.point_m))
-        .map(|(i, _)| i)
-        .collect();
-    VisibleTruth {
-        walls,
-        corners: seen,
+        let mut walls = Vec::new();
+        let mut beam = 0;
+        while beam < hits.len() {
+            let Some((k, start_m)) = hits[beam] else {
+                beam += 1;
+                continue;
+            };
+            let mut last = beam;
+            while matches!(hits.get(last + 1), Some(Some((next, _))) if *next == k) {
+                last += 1;
+            }
+            let end_m = hits[last].map_or(start_m, |(_, p)| p);
+            let beams = last - beam + 1;
+            walls.push(VisibleWall {
+                start_m,
+                end_m,
+                beams,
+                is_line: beams >= params.min_line_points
+                    && distance(start_m, end_m) >= params.min_line_length_m,
+                wall: (k < statics.len()).then_some(k),
+            });
+            beam = last + 1;
+        }
+
+        let reaches = |wall: usize, vertex: [f64; 2]| {
+            walls.iter().any(|w| {
+                w.is_line
+                    && w.wall == Some(wall)
+                    && distance(w.start_m, vertex).min(distance(w.end_m, vertex)) <= CORNER_REACH_M
+            })
+        };
+        let seen = corners
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| reaches(c.arms[0], c.point_m) && reaches(c.arms[1], c.point_m))
+            .map(|(i, _)| i)
+            .collect();
+        VisibleTruth {
+            walls,
+            corners: seen,
+        }
     }
 }
 
