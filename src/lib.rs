@@ -25,6 +25,7 @@ pub mod io;
 pub mod mapping;
 pub mod render;
 pub mod replay;
+pub mod ron_file;
 pub mod scenario;
 pub mod sim;
 pub mod study;

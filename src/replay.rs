@@ -18,8 +18,8 @@ use crate::mapping::{
     map_frames, GraphSummary, IncrementalVsBatch, MapRun, MappingConfig, MappingSettings,
     MemoryReport,
 };
+use crate::ron_file::RonFileError;
 use crate::scenario::{hybrid_marks, ron_options, RecordOptions, Recorded, Recording};
-use crate::world::syntax_message;
 
 /// Metres: the default longest range mapped (`--max-range`); longer readings are no-returns.
 /// The LMS200 logs write no-returns at 81.83 or 81.91 m and read up to about 50 m, but beyond
@@ -58,38 +58,10 @@ pub fn with_overrides(
     settings
 }
 
-/// Why a settings file could not be read.
-#[derive(Debug, thiserror::Error)]
-pub enum SettingsFileError {
-    #[error("{}: cannot read settings file", path.display())]
-    Io {
-        path: PathBuf,
-        source: std::io::Error,
-    },
-    #[error("{}:{line}:{column}: {message}", path.display())]
-    Syntax {
-        path: PathBuf,
-        line: usize,
-        column: usize,
-        message: String,
-    },
-}
-
 /// Reads a RON file holding [`MappingSettings`] (every field optional), with the scenario files'
 /// RON options and error messages.
-pub fn load_mapping_settings(path: &Path) -> Result<MappingSettings, SettingsFileError> {
-    let text = std::fs::read_to_string(path).map_err(|source| SettingsFileError::Io {
-        path: path.to_owned(),
-        source,
-    })?;
-    ron_options()
-        .from_str(&text)
-        .map_err(|e| SettingsFileError::Syntax {
-            path: path.to_owned(),
-            line: e.span.start.line,
-            column: e.span.start.col,
-            message: syntax_message(&text, &e),
-        })
+pub fn load_mapping_settings(path: &Path) -> Result<MappingSettings, RonFileError> {
+    crate::ron_file::load(path, &ron_options())
 }
 
 /// `report.json` of a replay: deterministic for a log and its settings except `timing`.

@@ -38,6 +38,14 @@ const SIM: &[&str] = &["sim", "@/s.ron", "--log", "@/x.log"];
 const THIN: &[&str] = &["thin", "@/m.pgm", "@/out.pgm"];
 const GRAPH_YAML: &[&str] = &["graph", "@/m.yaml", "--json", "@/g.json"];
 const REPLAY: &[&str] = &["replay", "@/x.log", "--out", "@/out"];
+const REPLAY_SETTINGS: &[&str] = &[
+    "replay",
+    "@/x.log",
+    "--out",
+    "@/out",
+    "--settings",
+    "@/m.ron",
+];
 
 fn scenario(body: &str) -> Vec<u8> {
     format!("(world: \"w.ron\", {body})").into_bytes()
@@ -86,19 +94,29 @@ fn cases() -> Vec<Case> {
                 ("s.ron", &s("\n  duration_s: 5\n  seed: 3")),
             ],
             SIM,
-            &["s.ron:3:3:"],
+            // The missing comma's place: the token after it, with the field before it.
+            &["s.ron:3:3: `duration_s`: Expected comma (at `seed`)"],
         ),
         case(
             "scenario unknown field",
             &[("w.ron", room), ("s.ron", &s("speed: 3"))],
             SIM,
-            &["s.ron:1:", "speed"],
+            &["s.ron:1:18: `speed`: Unexpected field named `speed`", "(at `speed`)"],
         ),
         case(
             "scenario wrong type",
             &[("w.ron", room), ("s.ron", &s(r#"duration_s: "long""#))],
             SIM,
-            &["s.ron:1:", "duration_s"],
+            &["s.ron:1:30: `duration_s`: Expected float (at `\"long\"`)"],
+        ),
+        case(
+            "scenario missing field",
+            &[
+                ("w.ron", room),
+                ("s.ron", &s("start: (x: 5, y: 4), checks: [(metric: cycles)]")),
+            ],
+            SIM,
+            &["s.ron:1:63: `checks[0].bound`: Unexpected missing field named `bound`"],
         ),
         case(
             "scenario NaN",
@@ -193,7 +211,7 @@ fn cases() -> Vec<Case> {
                 ("s.ron", &s("")),
             ],
             SIM,
-            &["w.ron:1:36:"],
+            &["w.ron:1:36: `walls[0].points`: Expected comma (at `thickness`)"],
         ),
         case(
             "world unknown field",
@@ -205,7 +223,7 @@ fn cases() -> Vec<Case> {
                 ("s.ron", &s("")),
             ],
             SIM,
-            &["w.ron:1:", "colour"],
+            &["w.ron:1:41: `boxes[0].colour`: Unexpected field named `colour`"],
         ),
         case(
             "world wrong type",
@@ -214,7 +232,7 @@ fn cases() -> Vec<Case> {
                 ("s.ron", &s("")),
             ],
             SIM,
-            &["w.ron:1:", "size"],
+            &["w.ron:1:33: `boxes[0].size`:", "(at `\"big\"`)"],
         ),
         case(
             "world NaN",
@@ -269,6 +287,32 @@ fn cases() -> Vec<Case> {
             ],
             SIM,
             &["w.ron", "polygons[0].points", "intersects itself"],
+        ),
+        // Mapping settings RON (through `thinmap replay --settings`).
+        case(
+            "settings wrong type",
+            &[
+                ("x.log", good_log.as_bytes()),
+                ("m.ron", b"(grid: (cell_m: 0.1,\n  max_range_m: \"far\"))"),
+            ],
+            REPLAY_SETTINGS,
+            &["m.ron:2:16: `grid.max_range_m`: Expected float (at `\"far\"`)"],
+        ),
+        case(
+            "settings syntax",
+            &[
+                ("x.log", good_log.as_bytes()),
+                ("m.ron", b"(grid: (cell_m: 0.1\n  max_range_m: 8))"),
+            ],
+            REPLAY_SETTINGS,
+            &["m.ron:2:3: `grid.cell_m`: Expected comma (at `max_range_m`)"],
+        ),
+        // Sweep RON (through `thinmap sweep`).
+        case(
+            "sweep syntax",
+            &[("sw.ron", b"(worlds: [Scenario(\"a.ron\")]\n  seeds: [1])")],
+            &["sweep", "@/sw.ron", "--out", "@/out"],
+            &["sw.ron:2:3: `worlds`: Expected comma (at `seeds`)"],
         ),
         // PGM (through `thinmap thin`).
         case(

@@ -5,6 +5,7 @@ use crate::features::FeatureSettingsError;
 use crate::io::map_server::MapServerError;
 use crate::io::mcap_out::McapOutError;
 use crate::mapping::MappingSettingsError;
+use crate::ron_file::RonFileError;
 use crate::sim::{SettingsError, SimError};
 use crate::truth::TruthError;
 use crate::world::WorldError;
@@ -13,18 +14,9 @@ use crate::world::WorldError;
 /// cause, where there is one, is the error's `source` (print the chain, as `{:#}` does).
 #[derive(Debug, thiserror::Error)]
 pub enum ScenarioError {
-    #[error("{}: cannot read scenario file", path.display())]
-    Io {
-        path: PathBuf,
-        source: std::io::Error,
-    },
-    #[error("{}:{line}:{column}: {message}", path.display())]
-    Syntax {
-        path: PathBuf,
-        line: usize,
-        column: usize,
-        message: String,
-    },
+    // Not `#[from]`: a second `From` would leave the runner's `?` in closures ambiguous.
+    #[error(transparent)]
+    File(RonFileError),
     #[error("{}", path.display())]
     Setting {
         path: PathBuf,

@@ -6,10 +6,11 @@ use crate::features::{FeatureParams, LandmarkParams};
 use crate::geom::{CellState, Pose2};
 use crate::io::map_server::load_map_server;
 use crate::mapping::MappingConfig;
+use crate::ron_file::RonFile;
 use crate::sim::settings::in_range;
 use crate::sim::{DriveScript, Laser, Odometry, Robot, SettingsError, SimConfig, Simulation};
 use crate::truth::{ClaimSettings, GvgSettings, TruthError};
-use crate::world::{syntax_message, World};
+use crate::world::World;
 
 /// A loaded scenario: its spec (for the sections later stages read), its world and the
 /// validated simulation settings. The CLI may override the seed and duration before starting.
@@ -30,25 +31,14 @@ pub struct Scenario {
 /// Scenario files are read with `implicit_some`, so optional fields take plain values
 /// (`graph: gvg`, not `graph: Some(gvg)`).
 pub fn ron_options() -> ron::Options {
-    ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
+    crate::ron_file::implicit_some()
 }
 
 impl Scenario {
     /// Reads a scenario file and the world it names.
     pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
-            path: path.to_owned(),
-            source,
-        })?;
-        let spec: ScenarioSpec =
-            ron_options()
-                .from_str(&text)
-                .map_err(|e| ScenarioError::Syntax {
-                    path: path.to_owned(),
-                    line: e.span.start.line,
-                    column: e.span.start.col,
-                    message: syntax_message(&text, &e),
-                })?;
+        let file = RonFile::read(path).map_err(ScenarioError::File)?;
+        let spec: ScenarioSpec = file.parse(&ron_options()).map_err(ScenarioError::File)?;
         Scenario::from_spec(spec, path)
     }
 

@@ -1,6 +1,7 @@
 use std::path::PathBuf;
 
 use crate::gen::GenError;
+use crate::ron_file::RonFileError;
 use crate::scenario::ScenarioError;
 
 /// Why a sweep could not be planned, run or reported. Every variant names the file it is about
@@ -12,13 +13,8 @@ pub enum SweepError {
         path: PathBuf,
         source: std::io::Error,
     },
-    #[error("{}:{line}:{column}: {message}", path.display())]
-    Syntax {
-        path: PathBuf,
-        line: usize,
-        column: usize,
-        message: String,
-    },
+    #[error(transparent)]
+    File(#[from] RonFileError),
     #[error("{}:{line}: `{field}` is empty, expected at least one entry", path.display())]
     Empty {
         path: PathBuf,

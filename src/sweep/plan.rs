@@ -10,8 +10,9 @@ use serde_json::Value;
 use super::spec::{ParametersSpec, SweepSpec, WorldEntry};
 use super::SweepError;
 use crate::gen::{FloorPlan, GenSettings, Indent};
+use crate::ron_file::RonFile;
 use crate::scenario::{ron_options, Scenario, ScenarioSpec};
-use crate::world::{syntax_message, World, WorldSpec};
+use crate::world::{World, WorldSpec};
 
 /// One parameter set: dotted path → value, sorted by path so keys do not depend on file order.
 type Parameters = BTreeMap<String, Value>;
@@ -86,19 +87,9 @@ impl Shard {
 impl Plan {
     /// Reads a sweep file, loads or generates its worlds and validates every run.
     pub fn load(path: &Path) -> Result<Plan, SweepError> {
-        let text = std::fs::read_to_string(path).map_err(|source| SweepError::Io {
-            path: path.to_owned(),
-            source,
-        })?;
-        let spec: SweepSpec = ron_options()
-            .from_str(&text)
-            .map_err(|e| SweepError::Syntax {
-                path: path.to_owned(),
-                line: e.span.start.line,
-                column: e.span.start.col,
-                message: syntax_message(&text, &e),
-            })?;
-        Plan::from_spec(&spec, path, &text)
+        let file = RonFile::read(path)?;
+        let spec: SweepSpec = file.parse(&ron_options())?;
+        Plan::from_spec(&spec, path, &file.text)
     }
 
     /// Checks `spec`; `path` anchors scenario paths and names the file in errors, `text` (the
@@ -275,12 +266,13 @@ fn plan_world(
                 message,
             };
             let world_text = plan.world_ron(&[]);
-            let world_spec: WorldSpec =
-                ron::from_str(&world_text).map_err(|e| unloadable(e.to_string()))?;
+            let world_spec: WorldSpec = RonFile::from_text(&scenario_path, world_text)
+                .parse(&ron::Options::default())
+                .map_err(|e| unloadable(e.to_string()))?;
             let world = World::from_spec(&world_spec, &scenario_path)
                 .map_err(|e| unloadable(e.to_string()))?;
-            let spec: ScenarioSpec = ron_options()
-                .from_str(&plan.scenario_ron("", &[]))
+            let spec: ScenarioSpec = RonFile::from_text(&scenario_path, plan.scenario_ron("", &[]))
+                .parse(&ron_options())
                 .map_err(|e| unloadable(e.to_string()))?;
             let junctions_m = plan.junctions.iter().map(|j| j.point_m).collect();
             (scenario_path, spec, world, junctions_m, plan.indents)

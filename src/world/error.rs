@@ -1,21 +1,13 @@
 use std::path::PathBuf;
 
+use crate::ron_file::RonFileError;
+
 /// Why a world could not be loaded. Every variant names the file; `field` is the item's path in
 /// the file, e.g. `boxes[2].size`.
 #[derive(Debug, thiserror::Error)]
 pub enum WorldError {
-    #[error("{}: cannot read world file", path.display())]
-    Io {
-        path: PathBuf,
-        source: std::io::Error,
-    },
-    #[error("{}:{line}:{column}: {message}", path.display())]
-    Syntax {
-        path: PathBuf,
-        line: usize,
-        column: usize,
-        message: String,
-    },
+    #[error(transparent)]
+    File(#[from] RonFileError),
     #[error("{}: `{field}` is {value}, expected a finite number", path.display())]
     NotFinite {
         path: PathBuf,

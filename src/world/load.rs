@@ -6,21 +6,15 @@ use super::movable::loop_length_m;
 use super::polygon::{first_self_intersection, signed_area2};
 use super::solid::{wall, MAX_WALL_TURN_DEG};
 use super::spec::{MotionSpec, ShapeSpec};
+use crate::ron_file::RonFile;
+
 use super::{Motion, Movable, Solid, SolidKind, World, WorldError, WorldSpec, MAX_COORDINATE_M};
 
 impl World {
     /// Reads and validates a RON world file.
     pub fn load(path: &Path) -> Result<World, WorldError> {
-        let text = std::fs::read_to_string(path).map_err(|source| WorldError::Io {
-            path: path.to_owned(),
-            source,
-        })?;
-        let spec: WorldSpec = ron::from_str(&text).map_err(|e| WorldError::Syntax {
-            path: path.to_owned(),
-            line: e.span.start.line,
-            column: e.span.start.col,
-            message: syntax_message(&text, &e),
-        })?;
+        let file = RonFile::read(path)?;
+        let spec: WorldSpec = file.parse(&ron::Options::default())?;
         World::from_spec(&spec, path)
     }
 
@@ -101,31 +95,6 @@ impl World {
             });
         }
         Ok(World::new(path.to_owned(), solids, movables))
-    }
-}
-
-/// A RON error's message with the text it points at, since serde's messages ("Expected
-/// float") do not say which field they were reading.
-pub(crate) fn syntax_message(text: &str, e: &ron::error::SpannedError) -> String {
-    // RON's own word for an empty file is "Expected opening `(`", which hides the cause.
-    let blank = |l: &str| l.trim().is_empty() || l.trim_start().starts_with("//");
-    if text.lines().all(blank) {
-        return "empty file: expected a RON value, `( ... )`".to_owned();
-    }
-    let line = text
-        .lines()
-        .nth(e.span.start.line.saturating_sub(1))
-        .unwrap_or("");
-    let chars: Vec<char> = line.chars().collect();
-    let at = e.span.start.col.saturating_sub(1).min(chars.len());
-    let from = at.saturating_sub(40);
-    let to = (at + 20).min(chars.len());
-    let excerpt: String = chars[from..to].iter().collect();
-    let excerpt = excerpt.trim();
-    if excerpt.is_empty() {
-        e.code.to_string()
-    } else {
-        format!("{} (near `{excerpt}`)", e.code)
     }
 }
 

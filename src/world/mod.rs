@@ -17,7 +17,6 @@ mod truth;
 
 pub use error::WorldError;
 pub use geometry::{World, MAX_COORDINATE_M};
-pub(crate) use load::syntax_message;
 pub use movable::{Motion, Movable};
 pub use occupancy::{merge_rectangles, CellRect};
 pub use solid::{Part, Segment, Solid, SolidKind};
