@@ -23,6 +23,7 @@ pub mod grid;
 pub mod hybrid;
 pub mod io;
 pub mod mapping;
+pub mod out_of_range;
 pub mod render;
 pub mod replay;
 pub mod ron_file;

@@ -122,22 +122,22 @@ fn cases() -> Vec<Case> {
             "scenario NaN",
             &[("w.ron", room), ("s.ron", &s("start: (x: NaN)"))],
             SIM,
-            &["s.ron", "start.x"],
+            &["s.ron:1: start.x = NaN: expected a number in [-1000, 1000]"],
         ),
         case(
             "scenario infinite",
             &[("w.ron", room), ("s.ron", &s("duration_s: inf"))],
             SIM,
-            &["s.ron", "duration_s"],
+            &["s.ron:1: duration_s = inf: expected a number in [0, 1000000]"],
         ),
         case(
             "scenario out of range",
             &[
                 ("w.ron", room),
-                ("s.ron", &s("start: (x: 5, y: 4), laser: (beams: 0)")),
+                ("s.ron", &s("start: (x: 5, y: 4),\n laser: (beams: 0)")),
             ],
             SIM,
-            &["s.ron", "laser.beams"],
+            &["s.ron:2: laser.beams = 0: expected a number in [2, 4000]"],
         ),
         case(
             "scenario threshold on the clamp once quantized",
@@ -149,7 +149,7 @@ fn cases() -> Vec<Case> {
                 ),
             ],
             SIM,
-            &["s.ron", "free_below", "clamp_min_probability"],
+            &["s.ron:1: mapping.grid.free_below = 0.1200001: expected a probability", "clamp_min_probability"],
         ),
         case(
             "scenario unknown eviction mode beside",
@@ -179,7 +179,28 @@ fn cases() -> Vec<Case> {
                 ("s.ron", &s("start: (x: 5, y: 4), claims: (junction_tolerance_m: 0)")),
             ],
             SIM,
-            &["s.ron", "junction_tolerance_m"],
+            &["s.ron:1: claims.junction_tolerance_m = 0: expected a finite number > 0"],
+        ),
+        case(
+            "scenario bound out of order",
+            &[
+                ("w.ron", room),
+                (
+                    "s.ron",
+                    &s("start: (x: 5, y: 4), checks: [\n (metric: cycles, bound: Between(2, 1))]"),
+                ),
+            ],
+            SIM,
+            &["s.ron:2: checks[0].bound.1 = 1: expected a number ≥ lo = 2"],
+        ),
+        case(
+            "settings out of range",
+            &[
+                ("x.log", good_log.as_bytes()),
+                ("m.ron", b"(margin_m: 0)"),
+            ],
+            REPLAY_SETTINGS,
+            &["margin_m = 0: expected a length in [0.2, 102.4] metres"],
         ),
         case(
             "scenario missing world",
@@ -241,7 +262,7 @@ fn cases() -> Vec<Case> {
                 ("s.ron", &s("")),
             ],
             SIM,
-            &["w.ron", "boxes[0].center.0", "finite"],
+            &["w.ron:1: boxes[0].center.0 = NaN: expected a finite number in [-1000, 1000]"],
         ),
         case(
             "world infinite",
@@ -250,16 +271,16 @@ fn cases() -> Vec<Case> {
                 ("s.ron", &s("")),
             ],
             SIM,
-            &["w.ron", "circles[0].radius"],
+            &["w.ron:1: circles[0].radius = inf: expected a size in (0, 1000]"],
         ),
         case(
             "world negative size",
             &[
-                ("w.ron", b"(boxes: [(center: (1, 1), size: (-1, 1))])"),
+                ("w.ron", b"(boxes: [(center: (1, 1),\n  size: (-1, 1))])"),
                 ("s.ron", &s("")),
             ],
             SIM,
-            &["w.ron", "boxes[0].size.0", "-1"],
+            &["w.ron:2: boxes[0].size.0 = -1: expected a size in (0, 1000]"],
         ),
         case(
             "world 10^6 m",
@@ -268,7 +289,7 @@ fn cases() -> Vec<Case> {
                 ("s.ron", &s("")),
             ],
             SIM,
-            &["w.ron", "boxes[0].size.0", "1000"],
+            &["w.ron:1: boxes[0].size.0 = 1000000: expected a size in (0, 1000]"],
         ),
         case(
             "world empty",

@@ -318,17 +318,14 @@ fn settings_outside_their_bounds_are_refused() {
             size_m: (0.0, 5.0),
             ..GenSpec::default()
         }),
-        GenError::OutOfRange {
-            field: "size_m.0",
-            ..
-        }
+        GenError::OutOfRange(e) if e.field == "size_m.0"
     ));
     assert!(matches!(
         bad(GenSpec {
             indent_depths_m: vec![0.2, 3.0],
             ..GenSpec::default()
         }),
-        GenError::IndentDepth { index: 1, .. }
+        GenError::OutOfRange(e) if e.field == "indent_depths_m[1]"
     ));
     let s = GenSettings::try_from(&GenSpec {
         rooms: Some(10_000),

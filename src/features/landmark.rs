@@ -3,6 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::settings::{count_error, real_error};
 use super::{Corner, CornerKind, FeatureSettingsError};
 use crate::geom::wrap_angle;
 
@@ -67,22 +68,14 @@ impl TryFrom<LandmarkSettings> for LandmarkParams {
             if value.is_finite() && ok {
                 Ok(value)
             } else {
-                Err(FeatureSettingsError::Real {
-                    field,
-                    value,
-                    expected,
-                })
+                Err(real_error(field, value, expected))
             }
         };
         let d = s.association_distance_m;
         let a = s.association_angle_deg;
         let noise = s.position_noise_m;
         if s.confirm_observations == 0 {
-            return Err(FeatureSettingsError::Count {
-                field: "confirm_observations",
-                value: 0,
-                expected: ">= 1",
-            });
+            return Err(count_error("confirm_observations", 0, ">= 1"));
         }
         Ok(Self {
             association_distance_m: real("association_distance_m", d, "> 0", d > 0.0)?,

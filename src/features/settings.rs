@@ -1,5 +1,4 @@
 use serde::{Deserialize, Serialize};
-use thiserror::Error;
 
 /// Feature-extraction settings as written in a scenario file: angles in degrees, lengths in metres.
 ///
@@ -99,21 +98,17 @@ impl Default for FeatureParams {
     }
 }
 
-/// A feature setting outside its bounds.
-#[derive(Clone, Debug, PartialEq, Error)]
-pub enum FeatureSettingsError {
-    #[error("feature setting `{field}` is {value}, expected a finite value {expected}")]
-    Real {
-        field: &'static str,
-        value: f64,
-        expected: &'static str,
-    },
-    #[error("feature setting `{field}` is {value}, expected {expected}")]
-    Count {
-        field: &'static str,
-        value: usize,
-        expected: &'static str,
-    },
+/// A feature setting outside its bounds: the crate's one range error.
+pub type FeatureSettingsError = crate::out_of_range::OutOfRange;
+
+/// A real setting outside `expected` (`> 0`, `in (0, 45)`).
+pub(crate) fn real_error(field: &str, value: f64, expected: &str) -> FeatureSettingsError {
+    FeatureSettingsError::new(field, value, format!("a finite number {expected}"))
+}
+
+/// A count outside `expected` (`>= 2`).
+pub(crate) fn count_error(field: &str, value: usize, expected: &str) -> FeatureSettingsError {
+    FeatureSettingsError::new(field, value as f64, format!("a count {expected}"))
 }
 
 fn real(
@@ -125,11 +120,7 @@ fn real(
     if value.is_finite() && ok(value) {
         Ok(value)
     } else {
-        Err(FeatureSettingsError::Real {
-            field,
-            value,
-            expected,
-        })
+        Err(real_error(field, value, expected))
     }
 }
 
@@ -142,11 +133,7 @@ fn count(
     if ok(value) {
         Ok(value)
     } else {
-        Err(FeatureSettingsError::Count {
-            field,
-            value,
-            expected,
-        })
+        Err(count_error(field, value, expected))
     }
 }
 
@@ -207,7 +194,7 @@ mod tests {
         let err = FeatureParams::try_from(bad).unwrap_err();
         assert_eq!(
             err.to_string(),
-            "feature setting `corner_angle_tolerance_deg` is 60, expected a finite value in (0, 45)"
+            "corner_angle_tolerance_deg = 60: expected a finite number in (0, 45)"
         );
         let bad = FeatureSettings {
             slope_window: 1,
@@ -215,11 +202,7 @@ mod tests {
         };
         assert!(matches!(
             FeatureParams::try_from(bad),
-            Err(FeatureSettingsError::Count {
-                field: "slope_window",
-                value: 1,
-                ..
-            })
+            Err(e) if e.field == "slope_window" && e.value == 1.0
         ));
         let bad = FeatureSettings {
             point_gap_m: f64::NAN,

@@ -74,17 +74,8 @@ pub struct GenSettings {
     pub furniture: bool,
 }
 
-fn in_range(field: &'static str, value: f64, min: f64, max: f64) -> Result<f64, GenError> {
-    if value.is_finite() && value >= min && value <= max {
-        Ok(value)
-    } else {
-        Err(GenError::OutOfRange {
-            field,
-            value,
-            min,
-            max,
-        })
-    }
+fn in_range(field: &str, value: f64, min: f64, max: f64) -> Result<f64, GenError> {
+    Ok(crate::out_of_range::in_range(field, value, min, max)?)
 }
 
 impl TryFrom<&GenSpec> for GenSettings {
@@ -96,16 +87,12 @@ impl TryFrom<&GenSpec> for GenSettings {
             .iter()
             .enumerate()
             .map(|(index, &value)| {
-                if value.is_finite() && (MIN_INDENT_DEPTH_M..=MAX_INDENT_DEPTH_M).contains(&value) {
-                    Ok(value)
-                } else {
-                    Err(GenError::IndentDepth {
-                        index,
-                        value,
-                        min: MIN_INDENT_DEPTH_M,
-                        max: MAX_INDENT_DEPTH_M,
-                    })
-                }
+                in_range(
+                    &format!("indent_depths_m[{index}]"),
+                    value,
+                    MIN_INDENT_DEPTH_M,
+                    MAX_INDENT_DEPTH_M,
+                )
             })
             .collect::<Result<Vec<f64>, GenError>>()?;
         Ok(GenSettings {

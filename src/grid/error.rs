@@ -1,16 +1,7 @@
 use super::CellIndex;
 
-/// A grid setting outside its valid range.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("grid setting `{field}` = {value}: expected {bound}")]
-pub struct GridSettingsError {
-    /// The field's name as written in settings files.
-    pub field: &'static str,
-    /// The rejected value.
-    pub value: f64,
-    /// The bound it broke, in words, e.g. "a finite number in (0, 10]".
-    pub bound: String,
-}
+/// A grid setting outside its valid range: the crate's one range error.
+pub type GridSettingsError = crate::out_of_range::OutOfRange;
 
 /// A request the grid cannot answer.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]

@@ -115,11 +115,7 @@ fn check(
     if ok && value.is_finite() {
         Ok(())
     } else {
-        Err(GridSettingsError {
-            field,
-            value,
-            bound: bound(),
-        })
+        Err(GridSettingsError::new(field, value, bound()))
     }
 }
 
@@ -254,7 +250,7 @@ mod tests {
         assert_eq!(err.field, "keep_radius_m");
         assert_eq!(
             err.to_string(),
-            "grid setting `keep_radius_m` = 5: expected a radius ≥ max_range_m = 8 metres"
+            "keep_radius_m = 5: expected a radius ≥ max_range_m = 8 metres"
         );
         let nan = GridSettings {
             cell_m: f64::NAN,

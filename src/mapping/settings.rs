@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::grid::{GridConfig, GridSettings, GridSettingsError};
+use crate::grid::{GridConfig, GridSettings};
 
 use super::MAX_STORE_WINDOW_CELLS;
 
@@ -37,20 +37,9 @@ impl Default for MappingSettings {
     }
 }
 
-/// A mapping setting outside its valid range.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-pub enum MappingSettingsError {
-    #[error(transparent)]
-    Grid(#[from] GridSettingsError),
-    #[error("mapping setting `{field}` = {value}: expected {bound}")]
-    Field {
-        /// The field's name as written in settings files.
-        field: &'static str,
-        value: f64,
-        /// The bound it broke, in words.
-        bound: String,
-    },
-}
+/// A mapping setting outside its valid range (the crate's one range error); `field` is its
+/// path in a settings file, e.g. `grid.cell_m`.
+pub type MappingSettingsError = crate::out_of_range::OutOfRange;
 
 /// The most cells the zone and the margin may each add around a scan.
 const MAX_GROWTH_CELLS: f64 = 1024.0;
@@ -91,11 +80,7 @@ fn check(
     if ok && value.is_finite() {
         Ok(())
     } else {
-        Err(MappingSettingsError::Field {
-            field,
-            value,
-            bound: bound(),
-        })
+        Err(MappingSettingsError::new(field, value, bound()))
     }
 }
 
@@ -103,7 +88,7 @@ impl TryFrom<MappingSettings> for MappingConfig {
     type Error = MappingSettingsError;
 
     fn try_from(s: MappingSettings) -> Result<Self, Self::Error> {
-        let grid = GridConfig::try_from(s.grid.clone())?;
+        let grid = GridConfig::try_from(s.grid.clone()).map_err(|e| e.within("grid"))?;
         let cell_m = grid.geometry.cell_m();
         let window_cells = s.grid.window_cells;
         check(
@@ -177,13 +162,7 @@ mod tests {
             ..MappingSettings::default()
         };
         let err = MappingConfig::try_from(bad).unwrap_err();
-        assert!(matches!(
-            err,
-            MappingSettingsError::Field {
-                field: "margin_m",
-                ..
-            }
-        ));
+        assert_eq!(err.field, "margin_m");
         let mut near = MappingSettings::default();
         near.grid.keep_radius_m = 10.0;
         let err = MappingConfig::try_from(near).unwrap_err();

@@ -4,6 +4,8 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
+use crate::out_of_range::OutOfRange;
+
 /// The graphs a run measures, side by side.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -201,10 +203,10 @@ pub enum CheckError {
          `scans_to_follow_change`"
     )]
     ObjectOnOtherMetric { index: usize, metric: String },
-    #[error(
-        "check {index} (`{metric}`): bound values must be finite, with Between(lo, hi) lo <= hi"
-    )]
-    BadBound { index: usize, metric: String },
+    /// A bound value that is not finite, or `Between(lo, hi)` with lo > hi; the field is the
+    /// value's path in the scenario file, `checks[2].bound.1`.
+    #[error(transparent)]
+    BadBound(OutOfRange),
     #[error(
         "check {index} (`{metric}`): `reference` applies only to `junction_precision`, \
          `junction_recall` and `hausdorff_m`"
@@ -242,10 +244,17 @@ impl Check {
             (false, None) => None,
             (false, Some(_)) => return Err(CheckError::ReferenceOnOtherMetric { index, metric }),
         };
+        let field = |k: usize| format!("checks[{index}].bound.{k}");
         let values = spec.bound.values();
-        let ordered = !matches!(spec.bound, Bound::Between(lo, hi) if lo > hi);
-        if !values.iter().all(|v| v.is_finite()) || !ordered {
-            return Err(CheckError::BadBound { index, metric });
+        if let Some(k) = values.iter().position(|v| !v.is_finite()) {
+            let error = OutOfRange::new(field(k), values[k], "a finite number");
+            return Err(CheckError::BadBound(error));
+        }
+        if let Bound::Between(lo, hi) = spec.bound {
+            if lo > hi {
+                let error = OutOfRange::new(field(1), hi, format!("a number ≥ lo = {lo}"));
+                return Err(CheckError::BadBound(error));
+            }
         }
         Ok(Check {
             metric: spec.metric,
@@ -380,7 +389,15 @@ mod tests {
         );
         assert!(matches!(err, Err(CheckError::ObjectOnOtherMetric { .. })));
         let err = Check::validate(0, &spec("(metric: junctions, bound: Between(2, 1))"));
-        assert!(matches!(err, Err(CheckError::BadBound { .. })));
+        match err {
+            Err(CheckError::BadBound(e)) => {
+                assert_eq!(
+                    e.to_string(),
+                    "checks[0].bound.1 = 1: expected a number ≥ lo = 2"
+                )
+            }
+            other => panic!("{other:?}"),
+        }
     }
 
     #[test]

@@ -1,12 +1,11 @@
 use std::path::PathBuf;
 
 use super::check::CheckError;
-use crate::features::FeatureSettingsError;
 use crate::io::map_server::MapServerError;
 use crate::io::mcap_out::McapOutError;
-use crate::mapping::MappingSettingsError;
-use crate::ron_file::RonFileError;
-use crate::sim::{SettingsError, SimError};
+use crate::out_of_range::{Located, OutOfRange};
+use crate::ron_file::{RonFile, RonFileError};
+use crate::sim::SimError;
 use crate::truth::TruthError;
 use crate::world::WorldError;
 
@@ -17,11 +16,9 @@ pub enum ScenarioError {
     // Not `#[from]`: a second `From` would leave the runner's `?` in closures ambiguous.
     #[error(transparent)]
     File(RonFileError),
-    #[error("{}", path.display())]
-    Setting {
-        path: PathBuf,
-        source: SettingsError,
-    },
+    /// A setting outside its bounds; `error.field` is its path in the scenario file.
+    #[error("{at}: {error}")]
+    OutOfRange { at: Located, error: OutOfRange },
     #[error("{}: `world` is not set, expected the path of a world file relative to the scenario", path.display())]
     NoWorld { path: PathBuf },
     #[error("{}: world `{}` is neither a RON world file (.ron) nor a map_server map (.yaml)", path.display(), world.display())]
@@ -33,26 +30,11 @@ pub enum ScenarioError {
         path: PathBuf,
         source: MapServerError,
     },
-    #[error("{}: `mapping`", path.display())]
-    Mapping {
-        path: PathBuf,
-        source: MappingSettingsError,
-    },
-    #[error("{}: `features`", path.display())]
-    Features {
-        path: PathBuf,
-        source: FeatureSettingsError,
-    },
     #[error("{}: `{section}`", path.display())]
     Truth {
         path: PathBuf,
         section: &'static str,
         source: TruthError,
-    },
-    #[error("{}: `landmarks`", path.display())]
-    Landmarks {
-        path: PathBuf,
-        source: FeatureSettingsError,
     },
     #[error("{}: `checks`", path.display())]
     Check { path: PathBuf, source: CheckError },
@@ -66,4 +48,31 @@ pub enum ScenarioError {
     Record { path: PathBuf, source: McapOutError },
     #[error("{}: `start`", path.display())]
     Start { path: PathBuf, source: SimError },
+}
+
+impl ScenarioError {
+    /// A setting of the scenario file at `path` outside its bounds (its line found later).
+    pub(crate) fn out_of_range(path: &std::path::Path, error: OutOfRange) -> ScenarioError {
+        ScenarioError::OutOfRange {
+            at: Located {
+                path: path.to_owned(),
+                line: None,
+            },
+            error,
+        }
+    }
+
+    /// Puts the line of the field on an out-of-range error found after parsing `file`.
+    pub(crate) fn located(self, file: &RonFile) -> ScenarioError {
+        match self {
+            ScenarioError::OutOfRange { at, error } => ScenarioError::OutOfRange {
+                at: Located {
+                    line: file.line_of(&error.field),
+                    ..at
+                },
+                error,
+            },
+            other => other,
+        }
+    }
 }

@@ -1,11 +1,12 @@
 use std::path::{Path, PathBuf};
 
-use super::check::Check;
+use super::check::{Check, CheckError};
 use super::{ScenarioError, ScenarioSpec};
 use crate::features::{FeatureParams, LandmarkParams};
 use crate::geom::{CellState, Pose2};
 use crate::io::map_server::load_map_server;
 use crate::mapping::MappingConfig;
+use crate::out_of_range::OutOfRange;
 use crate::ron_file::RonFile;
 use crate::sim::settings::in_range;
 use crate::sim::{DriveScript, Laser, Odometry, Robot, SettingsError, SimConfig, Simulation};
@@ -39,7 +40,7 @@ impl Scenario {
     pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
         let file = RonFile::read(path).map_err(ScenarioError::File)?;
         let spec: ScenarioSpec = file.parse(&ron_options()).map_err(ScenarioError::File)?;
-        Scenario::from_spec(spec, path)
+        Scenario::from_spec(spec, path).map_err(|e| e.located(&file))
     }
 
     /// Validates a spec; `path` names the file in errors and anchors the world's path.
@@ -60,9 +61,9 @@ impl Scenario {
         path: &Path,
         world: World,
     ) -> Result<Scenario, ScenarioError> {
-        let setting = |source: SettingsError| ScenarioError::Setting {
-            path: path.to_owned(),
-            source,
+        let setting = |error: SettingsError| ScenarioError::out_of_range(path, error);
+        let section = |name: &'static str| {
+            move |error: OutOfRange| ScenarioError::out_of_range(path, error.within(name))
         };
         let start = Pose2::new(
             in_range("start.x", spec.start.x, -1e3, 1e3).map_err(setting)?,
@@ -88,38 +89,30 @@ impl Scenario {
             100.0,
         )
         .map_err(setting)?;
-        let mapping = MappingConfig::try_from(spec.mapping.clone()).map_err(|source| {
-            ScenarioError::Mapping {
-                path: path.to_owned(),
-                source,
-            }
-        })?;
-        let features =
-            FeatureParams::try_from(spec.features).map_err(|source| ScenarioError::Features {
-                path: path.to_owned(),
-                source,
-            })?;
+        let mapping = MappingConfig::try_from(spec.mapping.clone()).map_err(section("mapping"))?;
+        let features = FeatureParams::try_from(spec.features).map_err(section("features"))?;
         let checks = spec
             .checks
             .iter()
             .enumerate()
             .map(|(i, c)| Check::validate(i, c))
             .collect::<Result<Vec<_>, _>>()
-            .map_err(|source| ScenarioError::Check {
-                path: path.to_owned(),
-                source,
+            .map_err(|source| match source {
+                CheckError::BadBound(error) => ScenarioError::out_of_range(path, error),
+                source => ScenarioError::Check {
+                    path: path.to_owned(),
+                    source,
+                },
             })?;
-        let landmarks = LandmarkParams::try_from(spec.landmarks).map_err(|source| {
-            ScenarioError::Landmarks {
-                path: path.to_owned(),
-                source,
-            }
-        })?;
-        let truth = |section| {
-            move |source: TruthError| ScenarioError::Truth {
-                path: path.to_owned(),
-                section,
-                source,
+        let landmarks = LandmarkParams::try_from(spec.landmarks).map_err(section("landmarks"))?;
+        let truth = |name| {
+            move |source: TruthError| match source {
+                TruthError::Setting(error) => section(name)(error),
+                source => ScenarioError::Truth {
+                    path: path.to_owned(),
+                    section: name,
+                    source,
+                },
             }
         };
         let claims = ClaimSettings::try_from(spec.claims.clone()).map_err(truth("claims"))?;
@@ -152,10 +145,7 @@ impl Scenario {
     /// Overrides the duration (seconds), with the file's bounds.
     pub fn set_duration(&mut self, duration_s: f64) -> Result<(), ScenarioError> {
         self.config.duration_s =
-            check_duration(duration_s).map_err(|source| ScenarioError::Setting {
-                path: self.path.clone(),
-                source,
-            })?;
+            check_duration(duration_s).map_err(|e| ScenarioError::out_of_range(&self.path, e))?;
         Ok(())
     }
 

@@ -94,24 +94,21 @@ impl TryFrom<&DriveSpec> for DriveScript {
 
     fn try_from(s: &DriveSpec) -> Result<Self, SettingsError> {
         let mut steps = Vec::with_capacity(s.script.len());
-        for step in &s.script {
+        for (i, step) in s.script.iter().enumerate() {
+            let field = |name: &str| format!("drive.script[{i}].{name}");
             steps.push(VelocityStep {
-                v_m_s: in_range("drive.script.v_m_s", step.v_m_s, -10.0, 10.0)?,
-                omega_deg_s: in_range(
-                    "drive.script.omega_deg_s",
-                    step.omega_deg_s,
-                    -3600.0,
-                    3600.0,
-                )?,
-                duration_s: in_range("drive.script.duration_s", step.duration_s, 0.0, 1e7)?,
+                v_m_s: in_range(&field("v_m_s"), step.v_m_s, -10.0, 10.0)?,
+                omega_deg_s: in_range(&field("omega_deg_s"), step.omega_deg_s, -3600.0, 3600.0)?,
+                duration_s: in_range(&field("duration_s"), step.duration_s, 0.0, 1e7)?,
             });
         }
         let mut waypoints = Vec::with_capacity(s.waypoints.len());
-        for w in &s.waypoints {
+        for (i, w) in s.waypoints.iter().enumerate() {
+            let field = |name: &str| format!("drive.waypoints[{i}].{name}");
             waypoints.push(Waypoint {
-                x: in_range("drive.waypoints.x", w.x, -1e3, 1e3)?,
-                y: in_range("drive.waypoints.y", w.y, -1e3, 1e3)?,
-                speed_m_s: in_range("drive.waypoints.speed_m_s", w.speed_m_s, 0.01, 10.0)?,
+                x: in_range(&field("x"), w.x, -1e3, 1e3)?,
+                y: in_range(&field("y"), w.y, -1e3, 1e3)?,
+                speed_m_s: in_range(&field("speed_m_s"), w.speed_m_s, 0.01, 10.0)?,
             });
         }
         Ok(DriveScript {

@@ -1,36 +1,7 @@
-/// A setting outside its bounds; `field` is its path in the scenario file, e.g. `laser.beams`.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum SettingsError {
-    #[error("`{field}` is {value}, expected a number in [{min}, {max}]")]
-    OutOfRange {
-        field: &'static str,
-        value: f64,
-        min: f64,
-        max: f64,
-    },
-    #[error("`{field}` is {value}, expected one of {allowed:?}")]
-    NotAllowed {
-        field: &'static str,
-        value: f64,
-        allowed: &'static [f64],
-    },
-}
+//! Simulator settings are checked with the crate's one range error; `field` is the setting's
+//! path in the scenario file, e.g. `laser.beams`.
 
-/// Checks that `value` is finite and within [`min`, `max`].
-pub(crate) fn in_range(
-    field: &'static str,
-    value: f64,
-    min: f64,
-    max: f64,
-) -> Result<f64, SettingsError> {
-    if value.is_finite() && value >= min && value <= max {
-        Ok(value)
-    } else {
-        Err(SettingsError::OutOfRange {
-            field,
-            value,
-            min,
-            max,
-        })
-    }
-}
+/// A simulator setting outside its bounds.
+pub type SettingsError = crate::out_of_range::OutOfRange;
+
+pub(crate) use crate::out_of_range::in_range;

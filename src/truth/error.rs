@@ -2,15 +2,13 @@
 
 use thiserror::Error;
 
+use crate::out_of_range::OutOfRange;
+
 #[derive(Debug, Error)]
 pub enum TruthError {
     /// A setting out of its bounds.
-    #[error("truth setting `{field}` = {value} is out of bounds: expected {expected}")]
-    Setting {
-        field: &'static str,
-        value: f64,
-        expected: &'static str,
-    },
+    #[error(transparent)]
+    Setting(#[from] OutOfRange),
     /// A wall segment coordinate that is not finite or too large for the Voronoi input.
     #[error(
         "wall segment {segment}: coordinate {value_m} m cannot be a Voronoi input: \

@@ -1,5 +1,6 @@
 //! Hausdorff distance between two graphs' drawings: how far the one strays from the other.
 
+use crate::out_of_range::OutOfRange;
 use std::collections::BTreeMap;
 
 use super::chains::resample;
@@ -28,11 +29,11 @@ impl Hausdorff {
 /// an empty one is infinitely far from a non-empty one.
 pub fn hausdorff_m(a: &Graph, b: &Graph, step_m: f64) -> Result<Hausdorff, TruthError> {
     if !(step_m.is_finite() && step_m > 0.0) {
-        return Err(TruthError::Setting {
-            field: "step_m",
-            value: step_m,
-            expected: "a finite value > 0",
-        });
+        return Err(TruthError::Setting(OutOfRange::new(
+            "step_m",
+            step_m,
+            "a finite number > 0",
+        )));
     }
     let (segments_a, segments_b) = (segments_of(a), segments_of(b));
     Ok(Hausdorff {

@@ -2,6 +2,7 @@
 
 use super::claims::junctions;
 use super::TruthError;
+use crate::out_of_range::OutOfRange;
 use crate::topology::{Graph, NodeId};
 
 /// The pairs (graph junction, reference junction, distance in m) and the rates.
@@ -62,11 +63,11 @@ pub fn greedy_match(
     tolerance_m: f64,
 ) -> Result<Vec<(usize, usize, f64)>, TruthError> {
     if !(tolerance_m.is_finite() && tolerance_m > 0.0) {
-        return Err(TruthError::Setting {
-            field: "tolerance_m",
-            value: tolerance_m,
-            expected: "a finite value > 0",
-        });
+        return Err(TruthError::Setting(OutOfRange::new(
+            "tolerance_m",
+            tolerance_m,
+            "a finite number > 0",
+        )));
     }
     let key = |p: [f64; 2]| {
         (

@@ -1,5 +1,6 @@
 //! Settings of the claim metrics and of the exact GVG: serde specs and their validated forms.
 
+use crate::out_of_range::OutOfRange;
 use serde::{Deserialize, Serialize};
 
 use super::TruthError;
@@ -135,11 +136,11 @@ impl TryFrom<GvgSpec> for GvgSettings {
     fn try_from(spec: GvgSpec) -> Result<Self, TruthError> {
         let arc_tolerance_m = spec.arc_tolerance_m;
         if !(arc_tolerance_m.is_finite() && arc_tolerance_m > 0.0) {
-            return Err(TruthError::Setting {
-                field: "arc_tolerance_m",
-                value: arc_tolerance_m,
-                expected: "a finite value > 0",
-            });
+            return Err(TruthError::Setting(OutOfRange::new(
+                "arc_tolerance_m",
+                arc_tolerance_m,
+                "a finite number > 0",
+            )));
         }
         Ok(Self {
             arc_tolerance_m,
@@ -152,11 +153,11 @@ fn positive(field: &'static str, value: f64) -> Result<f64, TruthError> {
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {
-        Err(TruthError::Setting {
+        Err(TruthError::Setting(OutOfRange::new(
             field,
             value,
-            expected: "a finite value > 0",
-        })
+            "a finite number > 0",
+        )))
     }
 }
 
@@ -164,10 +165,10 @@ fn non_negative(field: &'static str, value: f64) -> Result<f64, TruthError> {
     if value.is_finite() && value >= 0.0 {
         Ok(value)
     } else {
-        Err(TruthError::Setting {
+        Err(TruthError::Setting(OutOfRange::new(
             field,
             value,
-            expected: "a finite value ≥ 0",
-        })
+            "a finite number ≥ 0",
+        )))
     }
 }

@@ -1,6 +1,7 @@
 use std::path::PathBuf;
 
-use crate::ron_file::RonFileError;
+use crate::out_of_range::{Located, OutOfRange};
+use crate::ron_file::{RonFile, RonFileError};
 
 /// Why a world could not be loaded. Every variant names the file; `field` is the item's path in
 /// the file, e.g. `boxes[2].size`.
@@ -8,26 +9,10 @@ use crate::ron_file::RonFileError;
 pub enum WorldError {
     #[error(transparent)]
     File(#[from] RonFileError),
-    #[error("{}: `{field}` is {value}, expected a finite number", path.display())]
-    NotFinite {
-        path: PathBuf,
-        field: String,
-        value: f64,
-    },
-    #[error("{}: `{field}` is {value}, expected more than {bound}", path.display())]
-    TooSmall {
-        path: PathBuf,
-        field: String,
-        value: f64,
-        bound: f64,
-    },
-    #[error("{}: `{field}` is {value}, beyond the limit of ±{bound} m (a world is at most a few buildings)", path.display())]
-    TooLarge {
-        path: PathBuf,
-        field: String,
-        value: f64,
-        bound: f64,
-    },
+    /// A number outside its range (a world is at most a few buildings: ±`MAX_COORDINATE_M`).
+    // Boxed: a scenario's error holds its world's.
+    #[error("{at}: {error}")]
+    OutOfRange { at: Located, error: Box<OutOfRange> },
     #[error("{}: `{field}` has {found} points, expected at least {min}", path.display())]
     TooFewPoints {
         path: PathBuf,
@@ -58,4 +43,20 @@ pub enum WorldError {
         expected: usize,
         found: usize,
     },
+}
+
+impl WorldError {
+    /// Puts the line of the field on an out-of-range error found after parsing `file`.
+    pub(crate) fn located(self, file: &RonFile) -> WorldError {
+        match self {
+            WorldError::OutOfRange { at, error } => WorldError::OutOfRange {
+                at: Located {
+                    line: file.line_of(&error.field),
+                    ..at
+                },
+                error,
+            },
+            other => other,
+        }
+    }
 }

@@ -6,6 +6,7 @@ use super::movable::loop_length_m;
 use super::polygon::{first_self_intersection, signed_area2};
 use super::solid::{wall, MAX_WALL_TURN_DEG};
 use super::spec::{MotionSpec, ShapeSpec};
+use crate::out_of_range::{Located, OutOfRange};
 use crate::ron_file::RonFile;
 
 use super::{Motion, Movable, Solid, SolidKind, World, WorldError, WorldSpec, MAX_COORDINATE_M};
@@ -15,7 +16,7 @@ impl World {
     pub fn load(path: &Path) -> Result<World, WorldError> {
         let file = RonFile::read(path)?;
         let spec: WorldSpec = file.parse(&ron::Options::default())?;
-        World::from_spec(&spec, path)
+        World::from_spec(&spec, path).map_err(|e| e.located(&file))
     }
 
     /// Validates a spec; `path` names the file in errors.
@@ -107,36 +108,30 @@ impl Validator<'_> {
         self.path.to_owned()
     }
 
+    fn out_of_range(&self, field: &str, value: f64, expected: String) -> WorldError {
+        WorldError::OutOfRange {
+            at: Located {
+                path: self.path(),
+                line: None,
+            },
+            error: Box::new(OutOfRange::new(field, value, expected)),
+        }
+    }
+
     fn number(&self, field: &str, value: f64) -> Result<f64, WorldError> {
-        if !value.is_finite() {
-            return Err(WorldError::NotFinite {
-                path: self.path(),
-                field: field.to_owned(),
-                value,
-            });
+        if value.is_finite() && value.abs() <= MAX_COORDINATE_M {
+            return Ok(value);
         }
-        if value.abs() > MAX_COORDINATE_M {
-            return Err(WorldError::TooLarge {
-                path: self.path(),
-                field: field.to_owned(),
-                value,
-                bound: MAX_COORDINATE_M,
-            });
-        }
-        Ok(value)
+        let m = MAX_COORDINATE_M;
+        Err(self.out_of_range(field, value, format!("a finite number in [-{m}, {m}]")))
     }
 
     fn size(&self, field: &str, value: f64) -> Result<f64, WorldError> {
-        let value = self.number(field, value)?;
-        if value <= 0.0 {
-            return Err(WorldError::TooSmall {
-                path: self.path(),
-                field: field.to_owned(),
-                value,
-                bound: 0.0,
-            });
+        if value.is_finite() && value > 0.0 && value <= MAX_COORDINATE_M {
+            return Ok(value);
         }
-        Ok(value)
+        let m = MAX_COORDINATE_M;
+        Err(self.out_of_range(field, value, format!("a size in (0, {m}]")))
     }
 
     fn point(&self, field: &str, p: (f64, f64)) -> Result<[f64; 2], WorldError> {

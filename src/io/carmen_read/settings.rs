@@ -1,5 +1,4 @@
 use serde::{Deserialize, Serialize};
-use thiserror::Error;
 
 use crate::frame::SensorFrame;
 use crate::geom::Pose2;
@@ -84,14 +83,8 @@ impl Default for LogOptions {
     }
 }
 
-/// A log setting outside its bounds.
-#[derive(Clone, Debug, PartialEq, Error)]
-#[error("log setting `{field}` is {value}, expected a finite value {expected}")]
-pub struct LogSettingsError {
-    pub field: &'static str,
-    pub value: f64,
-    pub expected: &'static str,
-}
+/// A log setting outside its bounds: the crate's one range error.
+pub type LogSettingsError = crate::out_of_range::OutOfRange;
 
 fn checked(
     field: &'static str,
@@ -102,11 +95,11 @@ fn checked(
     if value.is_finite() && ok(value) {
         Ok(value)
     } else {
-        Err(LogSettingsError {
+        Err(LogSettingsError::new(
             field,
             value,
-            expected,
-        })
+            format!("a finite number {expected}"),
+        ))
     }
 }
 
@@ -172,14 +165,14 @@ mod tests {
         ];
         let fields: Vec<_> = bad
             .into_iter()
-            .map(|s| LogOptions::try_from(s).map_err(|e| e.field))
+            .map(|s| LogOptions::try_from(s).map_err(|e| e.field.clone()))
             .collect();
         assert_eq!(
             fields,
             [
-                Err("first_beam_angle_deg"),
-                Err("max_range_m"),
-                Err("front_laser_offset_m")
+                Err("first_beam_angle_deg".to_owned()),
+                Err("max_range_m".to_owned()),
+                Err("front_laser_offset_m".to_owned())
             ]
         );
     }
