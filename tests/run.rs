@@ -431,7 +431,7 @@ fn a_change_in_the_shadow_of_an_object_is_not_followed() {
     std::fs::write(&path, scenario).unwrap();
     let run = run_scenario(&Scenario::load(&path).unwrap(), &RunOptions::default()).unwrap();
     let follow = &run.report.checks[0];
-    assert_eq!(follow.name, "scans_to_follow_change(door)");
+    assert_eq!(follow.name(), "scans_to_follow_change(door)");
     assert_eq!((follow.measured, follow.passed), (None, false));
     assert_eq!(run.report.graph.cycles, 1, "the loop around O stays");
 }
@@ -621,7 +621,7 @@ fn every_metric_a_check_can_name_is_measured_on_a_run_and_judged_by_its_bound() 
         }
         let measured = outcome
             .measured
-            .unwrap_or_else(|| panic!("{} is not measured", outcome.name));
+            .unwrap_or_else(|| panic!("{} is not measured", outcome.name()));
         assert!(outcome.passed, "{outcome:?}");
         let past = Check::validate(
             0,
@@ -631,10 +631,13 @@ fn every_metric_a_check_can_name_is_measured_on_a_run_and_judged_by_its_bound() 
             },
         )
         .unwrap();
-        assert!(!past.judge(Some(measured)).passed, "{}", outcome.name);
+        assert!(!past.judge(Some(measured)).passed, "{}", outcome.name());
     }
-    let names: Vec<&str> = report.checks.iter().map(|c| c.name.as_str()).collect();
-    assert!(names.contains(&"junction_recall(grid_gvd)"), "{names:?}");
+    let names: Vec<String> = report.checks.iter().map(|c| c.name()).collect();
+    assert!(
+        names.iter().any(|n| n == "junction_recall(grid_gvd)"),
+        "{names:?}"
+    );
 }
 
 #[test]
@@ -657,9 +660,9 @@ fn the_hybrid_maps_checks_fail_where_maximal_noise_breaks_its_corners() {
     )
     .unwrap()
     .report;
-    let failed: Vec<(&str, Option<f64>)> = (report.checks.iter())
+    let failed: Vec<(String, Option<f64>)> = (report.checks.iter())
         .filter(|c| !c.passed)
-        .map(|c| (c.name.as_str(), c.measured))
+        .map(|c| (c.name(), c.measured))
         .collect();
     assert_eq!(failed.len(), 2, "{failed:?}");
     assert!(

@@ -268,34 +268,75 @@ impl Check {
     /// A name for tables: the metric, with the object for `loop_around` or the reference graph
     /// of a comparison (`junction_recall(gvg)`).
     pub fn name(&self) -> String {
-        match (&self.object, self.reference) {
-            (Some(object), _) => format!("{}({object})", self.metric.name()),
-            (None, Some(reference)) => format!("{}({})", self.metric.name(), reference.name()),
-            (None, None) => self.metric.name(),
-        }
+        check_name(self.metric, self.object.as_deref(), self.reference)
     }
 
     /// Judges a measurement; a metric the run could not measure fails.
     pub fn judge(&self, measured: Option<f64>) -> CheckOutcome {
         CheckOutcome {
-            name: self.name(),
-            graph: self.graph.map(GraphKind::name),
+            metric: self.metric,
+            graph: self.graph,
+            object: self.object.clone(),
+            reference: self.reference,
             measured,
-            bound: self.bound.to_string(),
+            bound: self.bound,
             passed: measured.is_some_and(|m| self.bound.holds(m)),
         }
     }
 }
 
-/// One line of the report's `checks`.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+fn check_name(metric: Metric, object: Option<&str>, reference: Option<GraphKind>) -> String {
+    match (object, reference) {
+        (Some(object), _) => format!("{}({object})", metric.name()),
+        (None, Some(reference)) => format!("{}({})", metric.name(), reference.name()),
+        (None, None) => metric.name(),
+    }
+}
+
+/// One line of the report's `checks`, typed: what is measured on which graph, so a list of
+/// outcomes can be matched on (the suite's known failures are `(Metric, GraphKind)` pairs).
+/// Serialized as it always was: `name`, `graph`, `measured`, `bound` and `passed`, with the
+/// name and the bound as text.
+#[derive(Clone, Debug, PartialEq)]
 pub struct CheckOutcome {
-    pub name: String,
-    pub graph: Option<&'static str>,
+    pub metric: Metric,
+    pub graph: Option<GraphKind>,
+    pub object: Option<String>,
+    pub reference: Option<GraphKind>,
     /// None when the run could not measure it (which fails the check).
     pub measured: Option<f64>,
-    pub bound: String,
+    pub bound: Bound,
     pub passed: bool,
+}
+
+impl CheckOutcome {
+    /// As [`Check::name`]: `loop_around(O)`, `junction_recall(gvg)`.
+    pub fn name(&self) -> String {
+        check_name(self.metric, self.object.as_deref(), self.reference)
+    }
+}
+
+/// The report's form of a [`CheckOutcome`].
+#[derive(Serialize)]
+struct CheckOutcomeJson {
+    name: String,
+    graph: Option<&'static str>,
+    measured: Option<f64>,
+    bound: String,
+    passed: bool,
+}
+
+impl Serialize for CheckOutcome {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        CheckOutcomeJson {
+            name: self.name(),
+            graph: self.graph.map(GraphKind::name),
+            measured: self.measured,
+            bound: self.bound.to_string(),
+            passed: self.passed,
+        }
+        .serialize(serializer)
+    }
 }
 
 /// The check table `thinmap run` prints.
@@ -304,15 +345,15 @@ pub fn format_table(outcomes: &[CheckOutcome]) -> String {
         .iter()
         .map(|o| {
             [
-                o.name.clone(),
-                o.graph.unwrap_or("-").to_owned(),
+                o.name(),
+                o.graph.map_or("-", GraphKind::name).to_owned(),
                 o.measured.map_or("not measured".into(), |m| {
                     format!("{m:.4}")
                         .trim_end_matches('0')
                         .trim_end_matches('.')
                         .to_owned()
                 }),
-                o.bound.clone(),
+                o.bound.to_string(),
                 if o.passed { "pass" } else { "FAIL" }.to_owned(),
             ]
         })
@@ -445,6 +486,24 @@ mod tests {
             "{table}"
         );
         assert!(table.lines().nth(2).unwrap().ends_with("pass"));
+    }
+
+    #[test]
+    fn an_outcome_is_typed_but_reported_as_text() {
+        let c = Check::validate(
+            0,
+            &spec("(metric: junction_recall, graph: pruned, bound: Between(0.5, 1))"),
+        )
+        .unwrap();
+        let outcome = c.judge(Some(0.75));
+        assert_eq!(
+            (outcome.metric, outcome.graph),
+            (Metric::JunctionRecall, Some(GraphKind::Pruned))
+        );
+        assert_eq!(
+            serde_json::to_string(&outcome).unwrap(),
+            r#"{"name":"junction_recall(gvg)","graph":"pruned","measured":0.75,"bound":"in [0.5, 1]","passed":true}"#
+        );
     }
 
     #[test]
