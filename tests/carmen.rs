@@ -6,12 +6,13 @@ use std::io::Write;
 use std::path::Path;
 
 use thinmap::frame::SensorFrame;
+
+use crate::shared_path;
 use thinmap::io::carmen_read::{
     read_log, CarmenError, CarmenLog, CarmenReader, FieldProblem, LineKind, LogOptions,
     LogSettings, PoseSource,
 };
 
-const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data");
 const MIXED: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/tests/fixtures/carmen/mixed.log"
@@ -350,7 +351,7 @@ fn a_log_without_scans_is_an_error() {
 #[test]
 fn intel_corrected_log_has_910_scans() {
     let log = read_log(
-        &Path::new(DATA).join("intel/intel-corrected.log.gz"),
+        &shared_path("data/intel/intel-corrected.log.gz"),
         LogOptions::default(),
     )
     .unwrap();
@@ -380,7 +381,7 @@ fn intel_corrected_log_has_910_scans() {
 #[test]
 fn fr079_corrected_log_has_4791_scans_of_360_readings() {
     let log = read_log(
-        &Path::new(DATA).join("fr079/freiburg-079-corrected.log.gz"),
+        &shared_path("data/fr079/freiburg-079-corrected.log.gz"),
         LogOptions::default(),
     )
     .unwrap();
@@ -415,7 +416,7 @@ fn raw_intel_log_has_13631_scans_with_odom_based_poses() {
         poses: PoseSource::Odometry,
         ..LogOptions::default()
     };
-    let log = read_log(&Path::new(DATA).join("intel/intel.clf.gz"), options).unwrap();
+    let log = read_log(&shared_path("data/intel/intel.clf.gz"), options).unwrap();
     assert_eq!(log.frames.len(), 13_631);
     assert_eq!(log.summary.odom_lines, 26_915);
     // In this log the scan line's pose is odometry at the scan's time, so the ODOM stream
@@ -467,7 +468,7 @@ fn map_cells(frames: &[SensorFrame], turn_deg: f64, ahead_m: f64) -> usize {
 #[test]
 fn intel_corrected_poses_fit_the_first_beam_at_minus_90() {
     let intel = read_log(
-        &Path::new(DATA).join("intel/intel-corrected.log.gz"),
+        &shared_path("data/intel/intel-corrected.log.gz"),
         LogOptions::default(),
     )
     .unwrap();
@@ -483,7 +484,7 @@ fn intel_corrected_poses_fit_the_first_beam_at_minus_90() {
 #[test]
 fn fr079_corrected_poses_are_laser_poses() {
     let fr = read_log(
-        &Path::new(DATA).join("fr079/freiburg-079-corrected.log.gz"),
+        &shared_path("data/fr079/freiburg-079-corrected.log.gz"),
         LogOptions::default(),
     )
     .unwrap();
@@ -534,14 +535,14 @@ fn raw_intel_odometry_matches_the_benchmark_relations() {
         poses: PoseSource::Odometry,
         ..LogOptions::default()
     };
-    let log = read_log(&Path::new(DATA).join("intel/intel.clf.gz"), options).unwrap();
+    let log = read_log(&shared_path("data/intel/intel.clf.gz"), options).unwrap();
     let micros = |t: f64| (t * 1e6).round() as i64;
     let by_time: std::collections::BTreeMap<i64, thinmap::geom::Pose2> = log
         .frames
         .iter()
         .map(|f| (micros(f.time_s), PoseSource::Odometry.world_from_robot(f)))
         .collect();
-    let relations = std::fs::read_to_string(Path::new(DATA).join("intel/intel.relations")).unwrap();
+    let relations = std::fs::read_to_string(shared_path("data/intel/intel.relations")).unwrap();
     let (mut n, mut sum_m, mut sum_rad) = (0usize, 0.0, 0.0);
     for line in relations.lines() {
         let v: Vec<f64> = line
@@ -569,7 +570,7 @@ fn raw_fr079_log_takes_the_laser_offset_from_the_settings() {
         ..LogSettings::default()
     };
     let options = LogOptions::try_from(settings).unwrap();
-    let log = read_log(&Path::new(DATA).join("fr079/fr079.clf.gz"), options).unwrap();
+    let log = read_log(&shared_path("data/fr079/fr079.clf.gz"), options).unwrap();
     assert_eq!(log.frames.len(), 4934);
     assert_eq!(log.summary.param_lines, 0);
     let duration_s = log.summary.duration_s().unwrap();

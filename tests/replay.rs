@@ -409,7 +409,7 @@ fn the_intel_graph_loops_around_the_buildings_inner_blocks() {
     use thinmap::mapping::MappingConfig;
     use thinmap::replay::{default_mapping_settings, replay_log};
 
-    let log = repo("../shared/data/intel/intel-corrected.log.gz");
+    let log = crate::shared_path("data/intel/intel-corrected.log.gz");
     let mapping = MappingConfig::try_from(default_mapping_settings()).unwrap();
     let output = replay_log(&log, LogOptions::default(), mapping, None).unwrap();
     assert_eq!(output.report.timing.scans, 910, "every scan is used");

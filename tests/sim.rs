@@ -582,11 +582,8 @@ fn shipped_scenarios_load_and_name_their_objects() {
 
 #[test]
 fn map_server_raster_becomes_a_world_of_merged_rectangles() {
-    let path = Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../shared/data/tb3_sandbox.pgm"
-    ));
-    let image = thinmap::io::pgm::read_pgm(path).unwrap();
+    let path = crate::shared_path("data/tb3_sandbox.pgm");
+    let image = thinmap::io::pgm::read_pgm(&path).unwrap();
     // Trinary map: 0 occupied, 205 unknown, 254 free.
     let occupied: Vec<bool> = image.pixels.iter().map(|&p| p < 50).collect();
     let cells = occupied.iter().filter(|&&o| o).count();

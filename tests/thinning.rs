@@ -9,14 +9,9 @@ use rand_chacha::ChaCha8Rng;
 use thinmap::io::pgm;
 use thinmap::thinning::{thin, thin_reference, BitGrid, Thinner};
 
-/// `../shared/golden/thinning` beside the repository; `THINMAP_SHARED_DIR` names another
-/// `shared` folder (a git worktree does not sit beside it).
+/// `../shared/golden/thinning` beside the repository.
 fn golden_dir() -> PathBuf {
-    let shared = std::env::var_os("THINMAP_SHARED_DIR").map_or_else(
-        || Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared"),
-        PathBuf::from,
-    );
-    shared.join("golden/thinning")
+    crate::shared_path("golden/thinning")
 }
 
 /// The golden cases, `(name, NAME.in.pgm, NAME.zs.pgm)`, sorted by name.

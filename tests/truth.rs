@@ -12,7 +12,6 @@ use thinmap::thinning::BitGrid;
 use thinmap::topology::{extract_graph, ClearanceMap, Graph};
 use thinmap::world::{Solid, SolidKind, World};
 
-pub const GOLDEN: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/golden/thinning");
 pub const CELL_M: f64 = 0.05;
 /// The goldens have no scale of their own: 0.1 m cells make corridor_indents a corridor 2 m wide.
 pub const GOLDEN_CELL_M: f64 = 0.1;
@@ -32,7 +31,7 @@ pub fn complement(grid: &BitGrid) -> BitGrid {
 
 /// A golden image's set cells (`NAME.in.pgm`: free space; `NAME.zs.pgm`: OpenCV's skeleton).
 pub fn golden(name: &str) -> BitGrid {
-    read_pgm(&PathBuf::from(GOLDEN).join(name))
+    read_pgm(&crate::shared_path(&format!("golden/thinning/{name}")))
         .unwrap()
         .threshold(128)
 }

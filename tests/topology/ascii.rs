@@ -3,7 +3,7 @@
 use thinmap::thinning::BitGrid;
 use thinmap::topology::{Graph, NodeKind};
 
-use super::laws::{check_laws, graph_of, GOLDEN};
+use super::laws::{check_laws, golden, graph_of};
 
 fn graph(art: &str) -> (BitGrid, Graph) {
     let skeleton = BitGrid::from_ascii(art, "o");
@@ -59,7 +59,7 @@ fn the_t_of_the_paper() {
 #[test]
 fn the_golden_t_shape_thins_to_one_junction_and_three_ends() {
     let read = |ext: &str| {
-        thinmap::io::pgm::read_pgm(&std::path::Path::new(GOLDEN).join(format!("t_shape.{ext}.pgm")))
+        thinmap::io::pgm::read_pgm(&golden(&format!("t_shape.{ext}.pgm")))
             .unwrap()
             .threshold(128)
     };

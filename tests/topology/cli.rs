@@ -10,8 +10,8 @@ use thinmap::io::pgm::read_pgm;
 use thinmap::thinning::{thin_reference, BitGrid};
 use thinmap::topology::NodeKind;
 
-use super::laws::{components_8, holes, GOLDEN};
-use super::map_server::TB3;
+use super::laws::{components_8, golden, holes};
+use super::map_server::tb3;
 
 fn thinmap(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_thinmap"))
@@ -99,9 +99,9 @@ fn assert_well_formed(svg: &str) {
 #[test]
 fn graphs_a_map_server_map() {
     let dir = tempfile::tempdir().unwrap();
-    let (graph, svg) = graph(Path::new(TB3), dir.path(), &[]);
+    let (graph, svg) = graph(&tb3(), dir.path(), &[]);
     assert_eq!((graph.resolution_m, graph.origin), (0.05, [-10.0, -10.0]));
-    let map = load_map_server(Path::new(TB3)).unwrap();
+    let map = load_map_server(&tb3()).unwrap();
     check_against(&graph, &map.grid_of(CellState::Free));
     // The sandbox's free space is a hexagon round a 3 × 3 grid of pillars: 9 loops.
     assert_eq!(graph.cycle_rank(), 9);
@@ -116,7 +116,7 @@ fn graphs_a_map_server_map() {
 #[test]
 fn graphs_a_golden_pgm_byte_stably() {
     let dir = tempfile::tempdir().unwrap();
-    let map = Path::new(GOLDEN).join("office_200.in.pgm");
+    let map = golden("office_200.in.pgm");
     let (graph, svg) = graph(&map, dir.path(), &["--resolution", "0.1"]);
     assert_eq!((graph.resolution_m, graph.origin), (0.1, [0.0, 0.0]));
     check_against(&graph, &read_pgm(&map).unwrap().threshold(128));

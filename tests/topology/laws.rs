@@ -1,6 +1,6 @@
 //! The laws every skeleton graph obeys, checked on every golden skeleton and on random grids.
 
-use std::path::Path;
+use std::path::PathBuf;
 
 use proptest::prelude::*;
 use thinmap::geom::RasterFrame;
@@ -8,7 +8,10 @@ use thinmap::io::pgm::read_pgm;
 use thinmap::thinning::{thin_reference, BitGrid};
 use thinmap::topology::{extract_graph, ClearanceMap, Graph, NodeKind};
 
-pub const GOLDEN: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/golden/thinning");
+/// A file of the golden thinning cases, `../shared/golden/thinning/NAME` (the folder for "").
+pub fn golden(name: &str) -> PathBuf {
+    crate::shared_path(&format!("golden/thinning/{name}"))
+}
 
 pub fn frame_of(grid: &BitGrid, resolution_m: f64) -> RasterFrame {
     RasterFrame {
@@ -33,7 +36,7 @@ pub fn graph_of(skeleton: &BitGrid, free: &BitGrid) -> Graph {
 }
 
 fn golden_cases() -> Vec<(String, BitGrid, BitGrid)> {
-    let mut names: Vec<_> = std::fs::read_dir(GOLDEN)
+    let mut names: Vec<_> = std::fs::read_dir(golden(""))
         .expect("the golden folder ../shared/golden/thinning")
         .filter_map(|e| {
             let name = e.ok()?.file_name().to_string_lossy().into_owned();
@@ -49,7 +52,7 @@ fn golden_cases() -> Vec<(String, BitGrid, BitGrid)> {
         .into_iter()
         .map(|name| {
             let read = |ext: &str| {
-                read_pgm(&Path::new(GOLDEN).join(format!("{name}.{ext}.pgm")))
+                read_pgm(&golden(&format!("{name}.{ext}.pgm")))
                     .unwrap()
                     .threshold(128)
             };

@@ -5,10 +5,10 @@ use std::path::{Path, PathBuf};
 use thinmap::geom::CellState::{self, Free, Occupied, Unknown};
 use thinmap::io::map_server::{load_map_server, save_map_server};
 
-pub const TB3: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../shared/data/tb3_sandbox.yaml"
-);
+/// The TurtleBot3 sandbox map, `../shared/data/tb3_sandbox.yaml`.
+pub fn tb3() -> PathBuf {
+    crate::shared_path("data/tb3_sandbox.yaml")
+}
 
 fn write(dir: &Path, name: &str, bytes: &[u8]) -> PathBuf {
     let path = dir.join(name);
@@ -22,7 +22,7 @@ fn count(cells: &[CellState], state: CellState) -> usize {
 
 #[test]
 fn reads_the_tb3_sandbox_and_round_trips_every_cell() {
-    let map = load_map_server(Path::new(TB3)).unwrap();
+    let map = load_map_server(&tb3()).unwrap();
     assert_eq!((map.frame.width, map.frame.height), (384, 384));
     assert_eq!(map.frame.resolution_m, 0.05);
     assert_eq!(map.frame.origin_m, [-10.0, -10.0]);
