@@ -38,6 +38,14 @@ const SIM: &[&str] = &["sim", "@/s.ron", "--log", "@/x.log"];
 const THIN: &[&str] = &["thin", "@/m.pgm", "@/out.pgm"];
 const GRAPH_YAML: &[&str] = &["graph", "@/m.yaml", "--json", "@/g.json"];
 const REPLAY: &[&str] = &["replay", "@/x.log", "--out", "@/out"];
+const REPLAY_SETTINGS: &[&str] = &[
+    "replay",
+    "@/x.log",
+    "--out",
+    "@/out",
+    "--settings",
+    "@/m.ron",
+];
 
 fn scenario(body: &str) -> Vec<u8> {
     format!("(world: \"w.ron\", {body})").into_bytes()
@@ -86,40 +94,50 @@ fn cases() -> Vec<Case> {
                 ("s.ron", &s("\n  duration_s: 5\n  seed: 3")),
             ],
             SIM,
-            &["s.ron:3:3:"],
+            // The missing comma's place: the token after it, with the field before it.
+            &["s.ron:3:3: `duration_s`: Expected comma (at `seed`)"],
         ),
         case(
             "scenario unknown field",
             &[("w.ron", room), ("s.ron", &s("speed: 3"))],
             SIM,
-            &["s.ron:1:", "speed"],
+            &["s.ron:1:18: `speed`: Unexpected field named `speed`", "(at `speed`)"],
         ),
         case(
             "scenario wrong type",
             &[("w.ron", room), ("s.ron", &s(r#"duration_s: "long""#))],
             SIM,
-            &["s.ron:1:", "duration_s"],
+            &["s.ron:1:30: `duration_s`: Expected float (at `\"long\"`)"],
+        ),
+        case(
+            "scenario missing field",
+            &[
+                ("w.ron", room),
+                ("s.ron", &s("start: (x: 5, y: 4), checks: [(metric: cycles)]")),
+            ],
+            SIM,
+            &["s.ron:1:63: `checks[0].bound`: Unexpected missing field named `bound`"],
         ),
         case(
             "scenario NaN",
             &[("w.ron", room), ("s.ron", &s("start: (x: NaN)"))],
             SIM,
-            &["s.ron", "start.x"],
+            &["s.ron:1: start.x = NaN: expected a number in [-1000, 1000]"],
         ),
         case(
             "scenario infinite",
             &[("w.ron", room), ("s.ron", &s("duration_s: inf"))],
             SIM,
-            &["s.ron", "duration_s"],
+            &["s.ron:1: duration_s = inf: expected a number in [0, 1000000]"],
         ),
         case(
             "scenario out of range",
             &[
                 ("w.ron", room),
-                ("s.ron", &s("start: (x: 5, y: 4), laser: (beams: 0)")),
+                ("s.ron", &s("start: (x: 5, y: 4),\n laser: (beams: 0)")),
             ],
             SIM,
-            &["s.ron", "laser.beams"],
+            &["s.ron:2: laser.beams = 0: expected a number in [2, 4000]"],
         ),
         case(
             "scenario threshold on the clamp once quantized",
@@ -131,7 +149,7 @@ fn cases() -> Vec<Case> {
                 ),
             ],
             SIM,
-            &["s.ron", "free_below", "clamp_min_probability"],
+            &["s.ron:1: mapping.grid.free_below = 0.1200001: expected a probability", "clamp_min_probability"],
         ),
         case(
             "scenario unknown eviction mode beside",
@@ -161,7 +179,28 @@ fn cases() -> Vec<Case> {
                 ("s.ron", &s("start: (x: 5, y: 4), claims: (junction_tolerance_m: 0)")),
             ],
             SIM,
-            &["s.ron", "junction_tolerance_m"],
+            &["s.ron:1: claims.junction_tolerance_m = 0: expected a finite number > 0"],
+        ),
+        case(
+            "scenario bound out of order",
+            &[
+                ("w.ron", room),
+                (
+                    "s.ron",
+                    &s("start: (x: 5, y: 4), checks: [\n (metric: cycles, bound: Between(2, 1))]"),
+                ),
+            ],
+            SIM,
+            &["s.ron:2: checks[0].bound.1 = 1: expected a number ≥ lo = 2"],
+        ),
+        case(
+            "settings out of range",
+            &[
+                ("x.log", good_log.as_bytes()),
+                ("m.ron", b"(margin_m: 0)"),
+            ],
+            REPLAY_SETTINGS,
+            &["margin_m = 0: expected a length in [0.2, 102.4] metres"],
         ),
         case(
             "scenario missing world",
@@ -193,7 +232,7 @@ fn cases() -> Vec<Case> {
                 ("s.ron", &s("")),
             ],
             SIM,
-            &["w.ron:1:36:"],
+            &["w.ron:1:36: `walls[0].points`: Expected comma (at `thickness`)"],
         ),
         case(
             "world unknown field",
@@ -205,7 +244,7 @@ fn cases() -> Vec<Case> {
                 ("s.ron", &s("")),
             ],
             SIM,
-            &["w.ron:1:", "colour"],
+            &["w.ron:1:41: `boxes[0].colour`: Unexpected field named `colour`"],
         ),
         case(
             "world wrong type",
@@ -214,7 +253,7 @@ fn cases() -> Vec<Case> {
                 ("s.ron", &s("")),
             ],
             SIM,
-            &["w.ron:1:", "size"],
+            &["w.ron:1:33: `boxes[0].size`:", "(at `\"big\"`)"],
         ),
         case(
             "world NaN",
@@ -223,7 +262,7 @@ fn cases() -> Vec<Case> {
                 ("s.ron", &s("")),
             ],
             SIM,
-            &["w.ron", "boxes[0].center.0", "finite"],
+            &["w.ron:1: boxes[0].center.0 = NaN: expected a finite number in [-1000, 1000]"],
         ),
         case(
             "world infinite",
@@ -232,16 +271,16 @@ fn cases() -> Vec<Case> {
                 ("s.ron", &s("")),
             ],
             SIM,
-            &["w.ron", "circles[0].radius"],
+            &["w.ron:1: circles[0].radius = inf: expected a size in (0, 1000]"],
         ),
         case(
             "world negative size",
             &[
-                ("w.ron", b"(boxes: [(center: (1, 1), size: (-1, 1))])"),
+                ("w.ron", b"(boxes: [(center: (1, 1),\n  size: (-1, 1))])"),
                 ("s.ron", &s("")),
             ],
             SIM,
-            &["w.ron", "boxes[0].size.0", "-1"],
+            &["w.ron:2: boxes[0].size.0 = -1: expected a size in (0, 1000]"],
         ),
         case(
             "world 10^6 m",
@@ -250,7 +289,7 @@ fn cases() -> Vec<Case> {
                 ("s.ron", &s("")),
             ],
             SIM,
-            &["w.ron", "boxes[0].size.0", "1000"],
+            &["w.ron:1: boxes[0].size.0 = 1000000: expected a size in (0, 1000]"],
         ),
         case(
             "world empty",
@@ -269,6 +308,32 @@ fn cases() -> Vec<Case> {
             ],
             SIM,
             &["w.ron", "polygons[0].points", "intersects itself"],
+        ),
+        // Mapping settings RON (through `thinmap replay --settings`).
+        case(
+            "settings wrong type",
+            &[
+                ("x.log", good_log.as_bytes()),
+                ("m.ron", b"(grid: (cell_m: 0.1,\n  max_range_m: \"far\"))"),
+            ],
+            REPLAY_SETTINGS,
+            &["m.ron:2:16: `grid.max_range_m`: Expected float (at `\"far\"`)"],
+        ),
+        case(
+            "settings syntax",
+            &[
+                ("x.log", good_log.as_bytes()),
+                ("m.ron", b"(grid: (cell_m: 0.1\n  max_range_m: 8))"),
+            ],
+            REPLAY_SETTINGS,
+            &["m.ron:2:3: `grid.cell_m`: Expected comma (at `max_range_m`)"],
+        ),
+        // Sweep RON (through `thinmap sweep`).
+        case(
+            "sweep syntax",
+            &[("sw.ron", b"(worlds: [Scenario(\"a.ron\")]\n  seeds: [1])")],
+            &["sweep", "@/sw.ron", "--out", "@/out"],
+            &["sw.ron:2:3: `worlds`: Expected comma (at `seeds`)"],
         ),
         // PGM (through `thinmap thin`).
         case(

@@ -4,6 +4,7 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
+use crate::out_of_range::OutOfRange;
 pub use crate::truth::GraphKind;
 
 /// What a check measures. Graph metrics take a [`GraphKind`]; run metrics do not.
@@ -176,10 +177,10 @@ pub enum CheckError {
          `scans_to_follow_change`"
     )]
     ObjectOnOtherMetric { index: usize, metric: String },
-    #[error(
-        "check {index} (`{metric}`): bound values must be finite, with Between(lo, hi) lo <= hi"
-    )]
-    BadBound { index: usize, metric: String },
+    /// A bound value that is not finite, or `Between(lo, hi)` with lo > hi; the field is the
+    /// value's path in the scenario file, `checks[2].bound.1`.
+    #[error(transparent)]
+    BadBound(OutOfRange),
     #[error(
         "check {index} (`{metric}`): `reference` applies only to `junction_precision`, \
          `junction_recall` and `hausdorff_m`"
@@ -217,10 +218,17 @@ impl Check {
             (false, None) => None,
             (false, Some(_)) => return Err(CheckError::ReferenceOnOtherMetric { index, metric }),
         };
+        let field = |k: usize| format!("checks[{index}].bound.{k}");
         let values = spec.bound.values();
-        let ordered = !matches!(spec.bound, Bound::Between(lo, hi) if lo > hi);
-        if !values.iter().all(|v| v.is_finite()) || !ordered {
-            return Err(CheckError::BadBound { index, metric });
+        if let Some(k) = values.iter().position(|v| !v.is_finite()) {
+            let error = OutOfRange::new(field(k), values[k], "a finite number");
+            return Err(CheckError::BadBound(error));
+        }
+        if let Bound::Between(lo, hi) = spec.bound {
+            if lo > hi {
+                let error = OutOfRange::new(field(1), hi, format!("a number ≥ lo = {lo}"));
+                return Err(CheckError::BadBound(error));
+            }
         }
         Ok(Check {
             metric: spec.metric,
@@ -234,34 +242,75 @@ impl Check {
     /// A name for tables: the metric, with the object for `loop_around` or the reference graph
     /// of a comparison (`junction_recall(gvg)`).
     pub fn name(&self) -> String {
-        match (&self.object, self.reference) {
-            (Some(object), _) => format!("{}({object})", self.metric.name()),
-            (None, Some(reference)) => format!("{}({})", self.metric.name(), reference.name()),
-            (None, None) => self.metric.name(),
-        }
+        check_name(self.metric, self.object.as_deref(), self.reference)
     }
 
     /// Judges a measurement; a metric the run could not measure fails.
     pub fn judge(&self, measured: Option<f64>) -> CheckOutcome {
         CheckOutcome {
-            name: self.name(),
-            graph: self.graph.map(GraphKind::name),
+            metric: self.metric,
+            graph: self.graph,
+            object: self.object.clone(),
+            reference: self.reference,
             measured,
-            bound: self.bound.to_string(),
+            bound: self.bound,
             passed: measured.is_some_and(|m| self.bound.holds(m)),
         }
     }
 }
 
-/// One line of the report's `checks`.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+fn check_name(metric: Metric, object: Option<&str>, reference: Option<GraphKind>) -> String {
+    match (object, reference) {
+        (Some(object), _) => format!("{}({object})", metric.name()),
+        (None, Some(reference)) => format!("{}({})", metric.name(), reference.name()),
+        (None, None) => metric.name(),
+    }
+}
+
+/// One line of the report's `checks`, typed: what is measured on which graph, so a list of
+/// outcomes can be matched on (the suite's known failures are `(Metric, GraphKind)` pairs).
+/// Serialized as it always was: `name`, `graph`, `measured`, `bound` and `passed`, with the
+/// name and the bound as text.
+#[derive(Clone, Debug, PartialEq)]
 pub struct CheckOutcome {
-    pub name: String,
-    pub graph: Option<&'static str>,
+    pub metric: Metric,
+    pub graph: Option<GraphKind>,
+    pub object: Option<String>,
+    pub reference: Option<GraphKind>,
     /// None when the run could not measure it (which fails the check).
     pub measured: Option<f64>,
-    pub bound: String,
+    pub bound: Bound,
     pub passed: bool,
+}
+
+impl CheckOutcome {
+    /// As [`Check::name`]: `loop_around(O)`, `junction_recall(gvg)`.
+    pub fn name(&self) -> String {
+        check_name(self.metric, self.object.as_deref(), self.reference)
+    }
+}
+
+/// The report's form of a [`CheckOutcome`].
+#[derive(Serialize)]
+struct CheckOutcomeJson {
+    name: String,
+    graph: Option<&'static str>,
+    measured: Option<f64>,
+    bound: String,
+    passed: bool,
+}
+
+impl Serialize for CheckOutcome {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        CheckOutcomeJson {
+            name: self.name(),
+            graph: self.graph.map(GraphKind::name),
+            measured: self.measured,
+            bound: self.bound.to_string(),
+            passed: self.passed,
+        }
+        .serialize(serializer)
+    }
 }
 
 /// The check table `thinmap run` prints.
@@ -270,15 +319,15 @@ pub fn format_table(outcomes: &[CheckOutcome]) -> String {
         .iter()
         .map(|o| {
             [
-                o.name.clone(),
-                o.graph.unwrap_or("-").to_owned(),
+                o.name(),
+                o.graph.map_or("-", GraphKind::name).to_owned(),
                 o.measured.map_or("not measured".into(), |m| {
                     format!("{m:.4}")
                         .trim_end_matches('0')
                         .trim_end_matches('.')
                         .to_owned()
                 }),
-                o.bound.clone(),
+                o.bound.to_string(),
                 if o.passed { "pass" } else { "FAIL" }.to_owned(),
             ]
         })
@@ -308,7 +357,7 @@ mod tests {
     use super::*;
 
     fn spec(text: &str) -> CheckSpec {
-        super::super::ron_options()
+        crate::ron_file::implicit_some()
             .from_str(text)
             .expect("test check parses")
     }
@@ -355,7 +404,15 @@ mod tests {
         );
         assert!(matches!(err, Err(CheckError::ObjectOnOtherMetric { .. })));
         let err = Check::validate(0, &spec("(metric: junctions, bound: Between(2, 1))"));
-        assert!(matches!(err, Err(CheckError::BadBound { .. })));
+        match err {
+            Err(CheckError::BadBound(e)) => {
+                assert_eq!(
+                    e.to_string(),
+                    "checks[0].bound.1 = 1: expected a number ≥ lo = 2"
+                )
+            }
+            other => panic!("{other:?}"),
+        }
     }
 
     #[test]
@@ -403,6 +460,24 @@ mod tests {
             "{table}"
         );
         assert!(table.lines().nth(2).unwrap().ends_with("pass"));
+    }
+
+    #[test]
+    fn an_outcome_is_typed_but_reported_as_text() {
+        let c = Check::validate(
+            0,
+            &spec("(metric: junction_recall, graph: pruned, bound: Between(0.5, 1))"),
+        )
+        .unwrap();
+        let outcome = c.judge(Some(0.75));
+        assert_eq!(
+            (outcome.metric, outcome.graph),
+            (Metric::JunctionRecall, Some(GraphKind::Pruned))
+        );
+        assert_eq!(
+            serde_json::to_string(&outcome).unwrap(),
+            r#"{"name":"junction_recall(gvg)","graph":"pruned","measured":0.75,"bound":"in [0.5, 1]","passed":true}"#
+        );
     }
 
     #[test]

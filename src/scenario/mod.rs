@@ -14,5 +14,5 @@ pub use error::ScenarioError;
 pub use graphs::{Claims, RunGraphs};
 pub use report::{peak_rss_mib, Report, RunFacts, StabilityReport, Timing};
 pub use runner::{mapping_metric, run_scenario, RunOptions, RunOutput};
-pub use setup::{ron_options, Scenario};
+pub use setup::Scenario;
 pub use spec::{PoseSourceSpec, ScenarioSpec, StartSpec};

@@ -1,15 +1,17 @@
 use std::path::{Path, PathBuf};
 
-use super::check::Check;
+use super::check::{Check, CheckError};
 use super::{ScenarioError, ScenarioSpec};
 use crate::features::{FeatureParams, LandmarkParams};
 use crate::geom::{CellState, Pose2};
 use crate::io::map_server::load_map_server;
 use crate::mapping::MappingConfig;
+use crate::out_of_range::OutOfRange;
+use crate::ron_file::RonFile;
 use crate::sim::settings::in_range;
 use crate::sim::{DriveScript, Laser, Odometry, Robot, SettingsError, SimConfig, Simulation};
 use crate::truth::{ClaimSettings, GvgSettings, TruthError};
-use crate::world::{syntax_message, World};
+use crate::world::World;
 
 /// A loaded scenario: its spec (for the sections later stages read), its world and the
 /// validated simulation settings. The CLI may override the seed and duration before starting.
@@ -27,29 +29,14 @@ pub struct Scenario {
     pub checks: Vec<Check>,
 }
 
-/// Scenario files are read with `implicit_some`, so optional fields take plain values
-/// (`graph: gvg`, not `graph: Some(gvg)`).
-pub fn ron_options() -> ron::Options {
-    ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
-}
-
 impl Scenario {
     /// Reads a scenario file and the world it names.
     pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
-            path: path.to_owned(),
-            source,
-        })?;
-        let spec: ScenarioSpec =
-            ron_options()
-                .from_str(&text)
-                .map_err(|e| ScenarioError::Syntax {
-                    path: path.to_owned(),
-                    line: e.span.start.line,
-                    column: e.span.start.col,
-                    message: syntax_message(&text, &e),
-                })?;
-        Scenario::from_spec(spec, path)
+        let file = RonFile::read(path).map_err(ScenarioError::File)?;
+        let spec: ScenarioSpec = file
+            .parse(&crate::ron_file::implicit_some())
+            .map_err(ScenarioError::File)?;
+        Scenario::from_spec(spec, path).map_err(|e| e.located(&file))
     }
 
     /// Validates a spec; `path` names the file in errors and anchors the world's path.
@@ -70,9 +57,9 @@ impl Scenario {
         path: &Path,
         world: World,
     ) -> Result<Scenario, ScenarioError> {
-        let setting = |source: SettingsError| ScenarioError::Setting {
-            path: path.to_owned(),
-            source,
+        let setting = |error: SettingsError| ScenarioError::out_of_range(path, error);
+        let section = |name: &'static str| {
+            move |error: OutOfRange| ScenarioError::out_of_range(path, error.within(name))
         };
         let start = Pose2::new(
             in_range("start.x", spec.start.x, -1e3, 1e3).map_err(setting)?,
@@ -98,38 +85,30 @@ impl Scenario {
             100.0,
         )
         .map_err(setting)?;
-        let mapping = MappingConfig::try_from(spec.mapping.clone()).map_err(|source| {
-            ScenarioError::Mapping {
-                path: path.to_owned(),
-                source,
-            }
-        })?;
-        let features =
-            FeatureParams::try_from(spec.features).map_err(|source| ScenarioError::Features {
-                path: path.to_owned(),
-                source,
-            })?;
+        let mapping = MappingConfig::try_from(spec.mapping.clone()).map_err(section("mapping"))?;
+        let features = FeatureParams::try_from(spec.features).map_err(section("features"))?;
         let checks = spec
             .checks
             .iter()
             .enumerate()
             .map(|(i, c)| Check::validate(i, c))
             .collect::<Result<Vec<_>, _>>()
-            .map_err(|source| ScenarioError::Check {
-                path: path.to_owned(),
-                source,
+            .map_err(|source| match source {
+                CheckError::BadBound(error) => ScenarioError::out_of_range(path, error),
+                source => ScenarioError::Check {
+                    path: path.to_owned(),
+                    source,
+                },
             })?;
-        let landmarks = LandmarkParams::try_from(spec.landmarks).map_err(|source| {
-            ScenarioError::Landmarks {
-                path: path.to_owned(),
-                source,
-            }
-        })?;
-        let truth = |section| {
-            move |source: TruthError| ScenarioError::Truth {
-                path: path.to_owned(),
-                section,
-                source,
+        let landmarks = LandmarkParams::try_from(spec.landmarks).map_err(section("landmarks"))?;
+        let truth = |name| {
+            move |source: TruthError| match source {
+                TruthError::Setting(error) => section(name)(error),
+                source => ScenarioError::Truth {
+                    path: path.to_owned(),
+                    section: name,
+                    source,
+                },
             }
         };
         let claims = ClaimSettings::try_from(spec.claims.clone()).map_err(truth("claims"))?;
@@ -162,10 +141,7 @@ impl Scenario {
     /// Overrides the duration (seconds), with the file's bounds.
     pub fn set_duration(&mut self, duration_s: f64) -> Result<(), ScenarioError> {
         self.config.duration_s =
-            check_duration(duration_s).map_err(|source| ScenarioError::Setting {
-                path: self.path.clone(),
-                source,
-            })?;
+            check_duration(duration_s).map_err(|e| ScenarioError::out_of_range(&self.path, e))?;
         Ok(())
     }
 

@@ -6,22 +6,17 @@ use super::movable::loop_length_m;
 use super::polygon::{first_self_intersection, signed_area2};
 use super::solid::{wall, MAX_WALL_TURN_DEG};
 use super::spec::{MotionSpec, ShapeSpec};
+use crate::out_of_range::{Located, OutOfRange};
+use crate::ron_file::RonFile;
+
 use super::{Motion, Movable, Solid, SolidKind, World, WorldError, WorldSpec, MAX_COORDINATE_M};
 
 impl World {
     /// Reads and validates a RON world file.
     pub fn load(path: &Path) -> Result<World, WorldError> {
-        let text = std::fs::read_to_string(path).map_err(|source| WorldError::Io {
-            path: path.to_owned(),
-            source,
-        })?;
-        let spec: WorldSpec = ron::from_str(&text).map_err(|e| WorldError::Syntax {
-            path: path.to_owned(),
-            line: e.span.start.line,
-            column: e.span.start.col,
-            message: syntax_message(&text, &e),
-        })?;
-        World::from_spec(&spec, path)
+        let file = RonFile::read(path)?;
+        let spec: WorldSpec = file.parse(&ron::Options::default())?;
+        World::from_spec(&spec, path).map_err(|e| e.located(&file))
     }
 
     /// Validates a spec; `path` names the file in errors.
@@ -104,31 +99,6 @@ impl World {
     }
 }
 
-/// A RON error's message with the text it points at, since serde's messages ("Expected
-/// float") do not say which field they were reading.
-pub(crate) fn syntax_message(text: &str, e: &ron::error::SpannedError) -> String {
-    // RON's own word for an empty file is "Expected opening `(`", which hides the cause.
-    let blank = |l: &str| l.trim().is_empty() || l.trim_start().starts_with("//");
-    if text.lines().all(blank) {
-        return "empty file: expected a RON value, `( ... )`".to_owned();
-    }
-    let line = text
-        .lines()
-        .nth(e.span.start.line.saturating_sub(1))
-        .unwrap_or("");
-    let chars: Vec<char> = line.chars().collect();
-    let at = e.span.start.col.saturating_sub(1).min(chars.len());
-    let from = at.saturating_sub(40);
-    let to = (at + 20).min(chars.len());
-    let excerpt: String = chars[from..to].iter().collect();
-    let excerpt = excerpt.trim();
-    if excerpt.is_empty() {
-        e.code.to_string()
-    } else {
-        format!("{} (near `{excerpt}`)", e.code)
-    }
-}
-
 struct Validator<'a> {
     path: &'a Path,
 }
@@ -138,36 +108,30 @@ impl Validator<'_> {
         self.path.to_owned()
     }
 
+    fn out_of_range(&self, field: &str, value: f64, expected: String) -> WorldError {
+        WorldError::OutOfRange {
+            at: Located {
+                path: self.path(),
+                line: None,
+            },
+            error: Box::new(OutOfRange::new(field, value, expected)),
+        }
+    }
+
     fn number(&self, field: &str, value: f64) -> Result<f64, WorldError> {
-        if !value.is_finite() {
-            return Err(WorldError::NotFinite {
-                path: self.path(),
-                field: field.to_owned(),
-                value,
-            });
+        if value.is_finite() && value.abs() <= MAX_COORDINATE_M {
+            return Ok(value);
         }
-        if value.abs() > MAX_COORDINATE_M {
-            return Err(WorldError::TooLarge {
-                path: self.path(),
-                field: field.to_owned(),
-                value,
-                bound: MAX_COORDINATE_M,
-            });
-        }
-        Ok(value)
+        let m = MAX_COORDINATE_M;
+        Err(self.out_of_range(field, value, format!("a finite number in [-{m}, {m}]")))
     }
 
     fn size(&self, field: &str, value: f64) -> Result<f64, WorldError> {
-        let value = self.number(field, value)?;
-        if value <= 0.0 {
-            return Err(WorldError::TooSmall {
-                path: self.path(),
-                field: field.to_owned(),
-                value,
-                bound: 0.0,
-            });
+        if value.is_finite() && value > 0.0 && value <= MAX_COORDINATE_M {
+            return Ok(value);
         }
-        Ok(value)
+        let m = MAX_COORDINATE_M;
+        Err(self.out_of_range(field, value, format!("a size in (0, {m}]")))
     }
 
     fn point(&self, field: &str, p: (f64, f64)) -> Result<[f64; 2], WorldError> {
