@@ -81,68 +81,9 @@ impl FeatureTruth for World {
         time_s: f64,
         params: &FeatureParams,
     ) -> VisibleTruth {
-        let world = self;
-        let origin = world_from_laser.translation();
-        let movable: Vec<Segment> = world
-            .movables
-            .iter()
-            .flat_map(|m| m.solid_at(time_s).boundary)
-            .collect();
-        let statics = world.wall_segments();
-        // Every beam's nearest hit: which wall (static index, or statics.len() + movable index) and
-        // where. Walls beyond the maximum range by their nearest point are skipped.
-        let reach = |s: &Segment| point_segment_distance(origin, s.a, s.b) < scan.max_range_m;
-        let candidates: Vec<(usize, Segment)> = statics
-            .iter()
-            .chain(&movable)
-            .copied()
-            .enumerate()
-            .filter(|(_, s)| reach(s))
-            .collect();
-        let mut hits: Vec<Option<(usize, [f64; 2])>> = Vec::with_capacity(scan.ranges_m.len());
-        for beam in 0..scan.ranges_m.len() {
-            let (sin, cos) = (world_from_laser.theta + scan.beam_angle_rad(beam)).sin_cos();
-            let direction = [cos, sin];
-            let nearest = candidates
-                .iter()
-                .filter_map(|(k, s)| ray_hit(origin, direction, s).map(|t| (t, *k)))
-                .min_by(|a, b| a.0.total_cmp(&b.0));
-            hits.push(
-                nearest
-                    .filter(|(t, _)| *t < scan.max_range_m)
-                    .map(|(t, k)| {
-                        (
-                            k,
-                            [origin[0] + t * direction[0], origin[1] + t * direction[1]],
-                        )
-                    }),
-            );
-        }
-
-        let mut walls = Vec::new();
-        let mut beam = 0;
-        while beam < hits.len() {
-            let Some((k, start_m)) = hits[beam] else {
-                beam += 1;
-                continue;
-            };
-            let mut last = beam;
-            while matches!(hits.get(last + 1), Some(Some((next, _))) if *next == k) {
-                last += 1;
-            }
-            let end_m = hits[last].map_or(start_m, |(_, p)| p);
-            let beams = last - beam + 1;
-            walls.push(VisibleWall {
-                start_m,
-                end_m,
-                beams,
-                is_line: beams >= params.min_line_points
-                    && distance(start_m, end_m) >= params.min_line_length_m,
-                wall: (k < statics.len()).then_some(k),
-            });
-            beam = last + 1;
-        }
-
+        let statics = self.wall_segments();
+        let hits = beam_hits(statics, self, world_from_laser, scan, time_s);
+        let walls = walls_of_runs(&hits, statics.len(), params);
         let reaches = |wall: usize, vertex: [f64; 2]| {
             walls.iter().any(|w| {
                 w.is_line
@@ -161,6 +102,85 @@ impl FeatureTruth for World {
             corners: seen,
         }
     }
+}
+
+/// Every beam's nearest hit within range: which wall (static index, or the number of statics
+/// plus the movable's index) and where. Walls beyond the maximum range by their nearest point
+/// are skipped.
+fn beam_hits(
+    statics: &[Segment],
+    world: &World,
+    world_from_laser: &Pose2,
+    scan: &LaserScan,
+    time_s: f64,
+) -> Vec<Option<(usize, [f64; 2])>> {
+    let origin = world_from_laser.translation();
+    let movable: Vec<Segment> = world
+        .movables
+        .iter()
+        .flat_map(|m| m.solid_at(time_s).boundary)
+        .collect();
+    let reach = |s: &Segment| point_segment_distance(origin, s.a, s.b) < scan.max_range_m;
+    let candidates: Vec<(usize, Segment)> = statics
+        .iter()
+        .chain(&movable)
+        .copied()
+        .enumerate()
+        .filter(|(_, s)| reach(s))
+        .collect();
+    let mut hits = Vec::with_capacity(scan.ranges_m.len());
+    for beam in 0..scan.ranges_m.len() {
+        let (sin, cos) = (world_from_laser.theta + scan.beam_angle_rad(beam)).sin_cos();
+        let direction = [cos, sin];
+        let nearest = candidates
+            .iter()
+            .filter_map(|(k, s)| ray_hit(origin, direction, s).map(|t| (t, *k)))
+            .min_by(|a, b| a.0.total_cmp(&b.0));
+        hits.push(
+            nearest
+                .filter(|(t, _)| *t < scan.max_range_m)
+                .map(|(t, k)| {
+                    (
+                        k,
+                        [origin[0] + t * direction[0], origin[1] + t * direction[1]],
+                    )
+                }),
+        );
+    }
+    hits
+}
+
+/// The walls a scan sees: each run of consecutive beams hitting the same wall, from its first
+/// hit to its last; a line if it has the points and the length the extractor needs of one.
+fn walls_of_runs(
+    hits: &[Option<(usize, [f64; 2])>],
+    statics: usize,
+    params: &FeatureParams,
+) -> Vec<VisibleWall> {
+    let mut walls = Vec::new();
+    let mut beam = 0;
+    while beam < hits.len() {
+        let Some((k, start_m)) = hits[beam] else {
+            beam += 1;
+            continue;
+        };
+        let mut last = beam;
+        while matches!(hits.get(last + 1), Some(Some((next, _))) if *next == k) {
+            last += 1;
+        }
+        let end_m = hits[last].map_or(start_m, |(_, p)| p);
+        let beams = last - beam + 1;
+        walls.push(VisibleWall {
+            start_m,
+            end_m,
+            beams,
+            is_line: beams >= params.min_line_points
+                && distance(start_m, end_m) >= params.min_line_length_m,
+            wall: (k < statics).then_some(k),
+        });
+        beam = last + 1;
+    }
+    walls
 }
 
 /// Distance along the ray `origin + t · direction` (t > 0) to the segment, if it hits it.
