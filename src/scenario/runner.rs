@@ -80,24 +80,8 @@ pub fn mapping_metric(
 pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutput, ScenarioError> {
     let started = Instant::now();
     let world = shifted_world(scenario, options);
-    let mut config = scenario.config.clone();
-    config.start.x += options.shift_m[0];
-    config.start.y += options.shift_m[1];
-    config.drive = config.drive.translated(options.shift_m);
-    let mut sim =
-        crate::sim::Simulation::new(&world, config).map_err(|source| ScenarioError::Start {
-            path: scenario.path.clone(),
-            source,
-        })?;
-    let walls: Vec<[[f64; 2]; 2]> = world.wall_segments().iter().map(|s| [s.a, s.b]).collect();
-    let seam_m = scenario.mapping.grid.geometry.window_m();
-    let mut recording = match &options.record {
-        Some(record) => Some(
-            Recording::new(record.clone(), walls, seam_m)
-                .map_err(|source| record_error(scenario, source))?,
-        ),
-        None => None,
-    };
+    let mut sim = start_simulation(scenario, options, &world)?;
+    let mut recording = start_recording(scenario, options, &world)?;
     let mapped = map_simulation(scenario, &world, &mut sim, &mut recording)?;
     let stats = sim.stats().clone();
     let Mapped {
@@ -153,8 +137,7 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
                 .and_then(|r| r.overlay)
                 .and_then(|kind| drawn.graphs.as_ref()?.get(kind));
             let marks = hybrid_marks(&features, &hybrid);
-            let finished = finish_recording(scenario, recording, &map, overlay, marks);
-            Some(finished.map_err(|source| record_error(scenario, source))?)
+            Some(finish_recording(scenario, recording, &map, overlay, marks)?)
         }
         None => None,
     };
@@ -169,6 +152,38 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         recorded,
         scan_ms: map.scan_ms,
     })
+}
+
+/// The simulation of the scenario's robot, its start and drive shifted with the world.
+fn start_simulation(
+    scenario: &Scenario,
+    options: &RunOptions,
+    world: &World,
+) -> Result<Simulation, ScenarioError> {
+    let mut config = scenario.config.clone();
+    config.start.x += options.shift_m[0];
+    config.start.y += options.shift_m[1];
+    config.drive = config.drive.translated(options.shift_m);
+    Simulation::new(world, config).map_err(|source| ScenarioError::Start {
+        path: scenario.path.clone(),
+        source,
+    })
+}
+
+/// The recording asked for, drawn over the world's walls with the grid's window seams.
+fn start_recording(
+    scenario: &Scenario,
+    options: &RunOptions,
+    world: &World,
+) -> Result<Option<Recording>, ScenarioError> {
+    let Some(record) = &options.record else {
+        return Ok(None);
+    };
+    let walls: Vec<[[f64; 2]; 2]> = world.wall_segments().iter().map(|s| [s.a, s.b]).collect();
+    let seam_m = scenario.mapping.grid.geometry.window_m();
+    Recording::new(record.clone(), walls, seam_m)
+        .map(Some)
+        .map_err(|source| record_error(scenario, source))
 }
 
 /// The run's timing: per-scan figures of the mapping, the simulated and the wall-clock time.
@@ -194,8 +209,8 @@ fn finish_recording(
     map: &MapRun,
     overlay: Option<&Graph>,
     (corners, feature_nodes_m): (Vec<CornerMark>, Vec<[f64; 2]>),
-) -> Result<Recorded, McapOutError> {
-    recording.finish(
+) -> Result<Recorded, ScenarioError> {
+    (recording.finish(
         scenario.path.display().to_string(),
         &map.graph,
         &map.full_grid,
@@ -203,7 +218,8 @@ fn finish_recording(
         overlay,
         corners,
         &feature_nodes_m,
-    )
+    ))
+    .map_err(|source| record_error(scenario, source))
 }
 
 /// What mapping a simulation gave: the map, the features over it, the flicker tracked and the

@@ -57,49 +57,13 @@ impl Scenario {
         path: &Path,
         world: World,
     ) -> Result<Scenario, ScenarioError> {
-        let setting = |error: SettingsError| ScenarioError::out_of_range(path, error);
         let section = |name: &'static str| {
             move |error: OutOfRange| ScenarioError::out_of_range(path, error.within(name))
         };
-        let start = Pose2::new(
-            in_range("start.x", spec.start.x, -1e3, 1e3).map_err(setting)?,
-            in_range("start.y", spec.start.y, -1e3, 1e3).map_err(setting)?,
-            in_range("start.heading_deg", spec.start.heading_deg, -360.0, 360.0)
-                .map_err(setting)?
-                .to_radians(),
-        );
-        let config = SimConfig {
-            robot: Robot::try_from(&spec.robot).map_err(setting)?,
-            laser: Laser::try_from(&spec.laser).map_err(setting)?,
-            odometry: Odometry::try_from(&spec.odometry).map_err(setting)?,
-            drive: DriveScript::try_from(&spec.drive).map_err(setting)?,
-            start,
-            duration_s: check_duration(spec.duration_s).map_err(setting)?,
-            dt_s: in_range("physics_dt_s", spec.physics_dt_s, 1e-4, 0.1).map_err(setting)?,
-            seed: spec.seed,
-        };
-        in_range(
-            "stability_tolerance_m",
-            spec.stability_tolerance_m,
-            1e-3,
-            100.0,
-        )
-        .map_err(setting)?;
+        let config = sim_config(&spec, path)?;
         let mapping = MappingConfig::try_from(spec.mapping.clone()).map_err(section("mapping"))?;
         let features = FeatureParams::try_from(spec.features).map_err(section("features"))?;
-        let checks = spec
-            .checks
-            .iter()
-            .enumerate()
-            .map(|(i, c)| Check::validate(i, c))
-            .collect::<Result<Vec<_>, _>>()
-            .map_err(|source| match source {
-                CheckError::BadBound(error) => ScenarioError::out_of_range(path, error),
-                source => ScenarioError::Check {
-                    path: path.to_owned(),
-                    source,
-                },
-            })?;
+        let checks = checks_of(&spec, path)?;
         let landmarks = LandmarkParams::try_from(spec.landmarks).map_err(section("landmarks"))?;
         let truth = |name| {
             move |source: TruthError| match source {
@@ -113,17 +77,7 @@ impl Scenario {
         };
         let claims = ClaimSettings::try_from(spec.claims.clone()).map_err(truth("claims"))?;
         let gvg = GvgSettings::try_from(spec.gvg.clone()).map_err(truth("gvg"))?;
-        for (index, check) in checks.iter().enumerate() {
-            if let Some(name) = &check.object {
-                if world.object_outline(name).is_none() {
-                    return Err(ScenarioError::NoObject {
-                        path: path.to_owned(),
-                        index,
-                        name: name.clone(),
-                    });
-                }
-            }
-        }
+        objects_exist(&checks, &world, path)?;
         Ok(Scenario {
             path: path.to_owned(),
             spec,
@@ -152,6 +106,68 @@ impl Scenario {
             source,
         })
     }
+}
+
+/// The simulator's settings: the start pose, robot, laser, odometry, drive and the clock.
+fn sim_config(spec: &ScenarioSpec, path: &Path) -> Result<SimConfig, ScenarioError> {
+    let setting = |error: SettingsError| ScenarioError::out_of_range(path, error);
+    let start = Pose2::new(
+        in_range("start.x", spec.start.x, -1e3, 1e3).map_err(setting)?,
+        in_range("start.y", spec.start.y, -1e3, 1e3).map_err(setting)?,
+        in_range("start.heading_deg", spec.start.heading_deg, -360.0, 360.0)
+            .map_err(setting)?
+            .to_radians(),
+    );
+    let config = SimConfig {
+        robot: Robot::try_from(&spec.robot).map_err(setting)?,
+        laser: Laser::try_from(&spec.laser).map_err(setting)?,
+        odometry: Odometry::try_from(&spec.odometry).map_err(setting)?,
+        drive: DriveScript::try_from(&spec.drive).map_err(setting)?,
+        start,
+        duration_s: check_duration(spec.duration_s).map_err(setting)?,
+        dt_s: in_range("physics_dt_s", spec.physics_dt_s, 1e-4, 0.1).map_err(setting)?,
+        seed: spec.seed,
+    };
+    in_range(
+        "stability_tolerance_m",
+        spec.stability_tolerance_m,
+        1e-3,
+        100.0,
+    )
+    .map_err(setting)?;
+    Ok(config)
+}
+
+/// The checks, validated in file order; a bad bound is a setting out of range.
+fn checks_of(spec: &ScenarioSpec, path: &Path) -> Result<Vec<Check>, ScenarioError> {
+    spec.checks
+        .iter()
+        .enumerate()
+        .map(|(i, c)| Check::validate(i, c))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|source| match source {
+            CheckError::BadBound(error) => ScenarioError::out_of_range(path, error),
+            source => ScenarioError::Check {
+                path: path.to_owned(),
+                source,
+            },
+        })
+}
+
+/// Every object a check names is in the world.
+fn objects_exist(checks: &[Check], world: &World, path: &Path) -> Result<(), ScenarioError> {
+    for (index, check) in checks.iter().enumerate() {
+        if let Some(name) = &check.object {
+            if world.object_outline(name).is_none() {
+                return Err(ScenarioError::NoObject {
+                    path: path.to_owned(),
+                    index,
+                    name: name.clone(),
+                });
+            }
+        }
+    }
+    Ok(())
 }
 
 /// A RON world file, or a map_server map (`.yaml`) whose occupied cells become the solids.
