@@ -152,55 +152,13 @@ impl TryFrom<GridSettings> for GridConfig {
             (1..=MAX_WINDOW_CELLS).contains(&s.window_cells),
             || format!("an integer in [1, {MAX_WINDOW_CELLS}]"),
         )?;
-        let p = s.hit_probability;
-        check("hit_probability", p, p > 0.5 && p < 1.0, || {
-            "a probability in (0.5, 1)".into()
-        })?;
-        let p = s.miss_probability;
-        check("miss_probability", p, p > 0.0 && p < 0.5, || {
-            "a probability in (0, 0.5)".into()
-        })?;
-        let p = s.clamp_min_probability;
-        check("clamp_min_probability", p, p > 0.0 && p < 0.5, || {
-            "a probability in (0, 0.5)".into()
-        })?;
-        let p = s.clamp_max_probability;
-        check("clamp_max_probability", p, p > 0.5 && p < 1.0, || {
-            "a probability in (0.5, 1)".into()
-        })?;
-        let p = s.free_below;
-        let lo = s.clamp_min_probability;
-        check("free_below", p, p > lo && p <= 0.5, || {
-            format!("a probability in (clamp_min_probability = {lo}, 0.5]")
-        })?;
-        let p = s.occupied_above;
-        let hi = s.clamp_max_probability;
-        check("occupied_above", p, p >= 0.5 && p < hi, || {
-            format!("a probability in [0.5, clamp_max_probability = {hi})")
-        })?;
-        let max_m = MAX_RANGE_CELLS * s.cell_m;
-        check(
-            "max_range_m",
-            s.max_range_m,
-            s.max_range_m > 0.0 && s.max_range_m <= max_m,
-            || format!("a range in (0, {max_m}] metres ({MAX_RANGE_CELLS} cells)"),
-        )?;
-        check(
-            "no_return_clear_m",
-            s.no_return_clear_m,
-            s.no_return_clear_m >= 0.0 && s.no_return_clear_m <= s.max_range_m,
-            || format!("a length in [0, max_range_m = {}] metres", s.max_range_m),
-        )?;
-        check(
-            "keep_radius_m",
-            s.keep_radius_m,
-            s.keep_radius_m >= s.max_range_m,
-            || format!("a radius ≥ max_range_m = {} metres", s.max_range_m),
-        )?;
+        check_probabilities(&s)?;
+        check_ranges(&s)?;
         // Quantized, a threshold must still lie strictly inside the clamp, or a cell as sure as
         // the grid lets it be would not read free (occupied), and cells kept as states would
         // come back unknown.
         let model = s.log_odds_model();
+        let (lo, hi) = (s.clamp_min_probability, s.clamp_max_probability);
         check(
             "free_below",
             s.free_below,
@@ -225,6 +183,63 @@ impl TryFrom<GridSettings> for GridConfig {
             settings: s,
         })
     }
+}
+
+/// The sensor model's probabilities and the thresholds that read a cell free or occupied, each
+/// on its side of even odds and the thresholds inside the clamp.
+fn check_probabilities(s: &GridSettings) -> Result<(), GridSettingsError> {
+    let p = s.hit_probability;
+    check("hit_probability", p, p > 0.5 && p < 1.0, || {
+        "a probability in (0.5, 1)".into()
+    })?;
+    let p = s.miss_probability;
+    check("miss_probability", p, p > 0.0 && p < 0.5, || {
+        "a probability in (0, 0.5)".into()
+    })?;
+    let p = s.clamp_min_probability;
+    check("clamp_min_probability", p, p > 0.0 && p < 0.5, || {
+        "a probability in (0, 0.5)".into()
+    })?;
+    let p = s.clamp_max_probability;
+    check("clamp_max_probability", p, p > 0.5 && p < 1.0, || {
+        "a probability in (0.5, 1)".into()
+    })?;
+    let p = s.free_below;
+    let lo = s.clamp_min_probability;
+    check("free_below", p, p > lo && p <= 0.5, || {
+        format!("a probability in (clamp_min_probability = {lo}, 0.5]")
+    })?;
+    let p = s.occupied_above;
+    let hi = s.clamp_max_probability;
+    check("occupied_above", p, p >= 0.5 && p < hi, || {
+        format!("a probability in [0.5, clamp_max_probability = {hi})")
+    })?;
+    Ok(())
+}
+
+/// The ranges: the longest beam inserted (within the ray caster's cells), the stretch a no-return
+/// clears (within it) and the radius kept around the robot (beyond it).
+fn check_ranges(s: &GridSettings) -> Result<(), GridSettingsError> {
+    let max_m = MAX_RANGE_CELLS * s.cell_m;
+    check(
+        "max_range_m",
+        s.max_range_m,
+        s.max_range_m > 0.0 && s.max_range_m <= max_m,
+        || format!("a range in (0, {max_m}] metres ({MAX_RANGE_CELLS} cells)"),
+    )?;
+    check(
+        "no_return_clear_m",
+        s.no_return_clear_m,
+        s.no_return_clear_m >= 0.0 && s.no_return_clear_m <= s.max_range_m,
+        || format!("a length in [0, max_range_m = {}] metres", s.max_range_m),
+    )?;
+    check(
+        "keep_radius_m",
+        s.keep_radius_m,
+        s.keep_radius_m >= s.max_range_m,
+        || format!("a radius ≥ max_range_m = {} metres", s.max_range_m),
+    )?;
+    Ok(())
 }
 
 #[cfg(test)]
