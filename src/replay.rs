@@ -10,7 +10,7 @@ use std::time::Instant;
 use serde::Serialize;
 
 use crate::features::{FeatureParams, FeatureReport, FeatureRun, LandmarkParams};
-use crate::hybrid::hybrid_map;
+use crate::hybrid::{hybrid_map, HybridMap};
 use crate::io::carmen_read::{CarmenError, CarmenReader, LogOptions, LogSummary, PoseSource};
 use crate::io::graph_json::GraphJson;
 use crate::mapping::{
@@ -102,6 +102,18 @@ pub struct ReplayFacts {
     pub lenient: bool,
 }
 
+impl ReplayFacts {
+    fn of(options: &LogOptions, settings: &MappingSettings) -> Self {
+        Self {
+            poses: options.poses,
+            // Rounded to 1e-9° so that −90° reads back as written, not as −90.00000000000001.
+            first_beam_angle_deg: (options.first_beam_angle_rad.to_degrees() * 1e9).round() / 1e9,
+            max_range_m: settings.grid.max_range_m,
+            lenient: options.lenient,
+        }
+    }
+}
+
 /// Wall-clock figures of a replay.
 #[derive(Clone, Copy, Debug, Serialize)]
 pub struct ReplayTiming {
@@ -155,6 +167,31 @@ pub enum ReplayError {
     Record { path: PathBuf, source: McapOutError },
 }
 
+/// The final figure and the recording's end: the map with the confirmed corners and the
+/// feature nodes (no overlay: a log has no truth to draw).
+fn finish_recording(
+    path: &Path,
+    recording: Recording,
+    map: &MapRun,
+    features: &FeatureRun,
+    hybrid: &HybridMap,
+) -> Result<Recorded, ReplayError> {
+    let (corners, feature_nodes_m) = hybrid_marks(features, hybrid);
+    let finished = recording.finish(
+        path.display().to_string(),
+        &map.graph,
+        &map.full_grid,
+        map.raster.as_ref(),
+        None,
+        corners,
+        &feature_nodes_m,
+    );
+    finished.map_err(|source| ReplayError::Record {
+        path: path.to_owned(),
+        source,
+    })
+}
+
 /// Replays the log at `path`: every scan is mapped at the pose `options.poses` picks.
 /// With `record`, also draws the final map (no true walls: real data has none) and records the
 /// run for Foxglove.
@@ -201,21 +238,7 @@ pub fn replay_log(
     let hybrid = hybrid_map(&map.graph, &map.node_ids, &features.confirmed_landmarks());
     let graph_json = GraphJson::from_hybrid(&hybrid);
     let recorded = match recording {
-        Some(recording) => {
-            let (corners, feature_nodes_m) = hybrid_marks(&features, &hybrid);
-            let title = path.display().to_string();
-            let (grid, raster) = (&map.full_grid, map.raster.as_ref());
-            let finished = recording.finish(
-                title,
-                &map.graph,
-                grid,
-                raster,
-                None,
-                corners,
-                &feature_nodes_m,
-            );
-            Some(finished.map_err(record_error)?)
-        }
+        Some(recording) => Some(finish_recording(path, recording, &map, &features, &hybrid)?),
         None => None,
     };
     let summary = reader.into_summary();
@@ -225,13 +248,7 @@ pub fn replay_log(
             path: path.display().to_string(),
             read: summary,
         },
-        replay: ReplayFacts {
-            poses,
-            // Rounded to 1e-9° so that −90° reads back as written, not as −90.00000000000001.
-            first_beam_angle_deg: (options.first_beam_angle_rad.to_degrees() * 1e9).round() / 1e9,
-            max_range_m: settings.grid.max_range_m,
-            lenient: options.lenient,
-        },
+        replay: ReplayFacts::of(&options, &settings),
         timing,
         memory: map.memory,
         incremental_vs_batch: map.incremental_vs_batch,
