@@ -71,6 +71,28 @@ impl WindowGeometry {
         (row * self.window_cells + col) as usize
     }
 
+    /// A row of `width` cells from `first` eastward, cut where it crosses into another window:
+    /// each run's column in the row, its length and its first cell. Whoever walks a row of the
+    /// map looks each window up once per run, not once per cell.
+    pub fn row_spans(
+        &self,
+        first: CellIndex,
+        width: usize,
+    ) -> impl Iterator<Item = (usize, usize, CellIndex)> {
+        let window_cells = self.window_cells;
+        let mut col = 0;
+        std::iter::from_fn(move || {
+            (col < width).then(|| {
+                let cell = CellIndex::new(first.x + col as i64, first.y);
+                let span =
+                    ((window_cells - cell.x.rem_euclid(window_cells)) as usize).min(width - col);
+                let run = (col, span, cell);
+                col += span;
+                run
+            })
+        })
+    }
+
     /// A window's lower-left cell.
     pub fn first_cell(&self, key: WindowKey) -> CellIndex {
         CellIndex::new(key.x * self.window_cells, key.y * self.window_cells)

@@ -207,16 +207,10 @@ fn flag_occupied(
     local: CellRect,
 ) {
     let geometry = &config.geometry;
-    let window_cells = geometry.window_cells() as i64;
     let width = local.width() as usize;
     for (row, row_flags) in flags.chunks_exact_mut(width).enumerate() {
-        let y = base.y + local.min.y + row as i64;
-        let x_first = base.x + local.min.x;
-        let mut col = 0;
-        while col < width {
-            let x = x_first + col as i64;
-            let span = ((window_cells - x.rem_euclid(window_cells)) as usize).min(width - col);
-            let first = CellIndex::new(x, y);
+        let row_first = CellIndex::new(base.x + local.min.x, base.y + local.min.y + row as i64);
+        for (col, span, first) in geometry.row_spans(row_first, width) {
             if let Some(cells) = windows
                 .get(&geometry.window_of(first))
                 .and_then(|w| w.cells())
@@ -231,7 +225,6 @@ fn flag_occupied(
                     }
                 }
             }
-            col += span;
         }
     }
 }
@@ -247,19 +240,13 @@ fn apply(
 ) -> (usize, usize) {
     let geometry = &config.geometry;
     let model = &config.model;
-    let window_cells = geometry.window_cells() as i64;
     let width = local.width() as usize;
     let (mut hits, mut misses) = (0, 0);
     for (row, row_flags) in flags.chunks_exact(width).enumerate() {
-        let y = base.y + local.min.y + row as i64;
-        let x_first = base.x + local.min.x;
-        let mut col = 0;
-        while col < width {
-            let x = x_first + col as i64;
-            let span = ((window_cells - x.rem_euclid(window_cells)) as usize).min(width - col);
+        let row_first = CellIndex::new(base.x + local.min.x, base.y + local.min.y + row as i64);
+        for (col, span, first) in geometry.row_spans(row_first, width) {
             let span_flags = &row_flags[col..col + span];
             if span_flags.iter().any(|&f| f != 0) {
-                let first = CellIndex::new(x, y);
                 let key = geometry.window_of(first);
                 let offset = geometry.offset_in_window(first);
                 let cells = windows
@@ -276,7 +263,6 @@ fn apply(
                     }
                 }
             }
-            col += span;
         }
     }
     (hits, misses)
