@@ -61,19 +61,49 @@ pub(super) fn furnish(
     let mut pillars = Vec::new();
     let footprints: Vec<[f64; 4]> = indents.iter().map(indent_footprint).collect();
     for (r, room) in rooms.iter().enumerate() {
+        let Some(mut space) = RoomSpace::of(room, room_paths.get(r), &footprints) else {
+            continue;
+        };
+        let [x0, y0, x1, y1] = room.rect_m;
+        let area = (x1 - x0) * (y1 - y0);
+        let pieces = ((area / AREA_PER_PIECE_M2) as usize).min(MAX_PIECES);
+        for piece in 0..pieces {
+            furniture.extend(space.furniture(r, piece, rng));
+        }
+        if area >= PILLAR_AREA_M2 && rng.random::<f64>() < 0.5 {
+            pillars.extend(space.pillar(r, rng));
+        }
+    }
+    (furniture, pillars)
+}
+
+/// Where a room can still take furniture: inside its walls with a gap, off its tour and clear
+/// of what it holds (indents, placed pieces).
+struct RoomSpace {
+    /// The room's inside less the gap to the walls: `[x0, y0, x1, y1]` (metres).
+    inner_m: [f64; 4],
+    /// Bounding boxes of the tour's segments through the room.
+    path_m: Vec<[f64; 4]>,
+    /// Boxes already taken.
+    taken_m: Vec<[f64; 4]>,
+}
+
+impl RoomSpace {
+    /// The room's space, or `None` when the gaps leave it none.
+    fn of(room: &Room, path: Option<&Vec<[[f64; 2]; 2]>>, footprints: &[[f64; 4]]) -> Option<Self> {
         // Wall faces are at most the outer wall's half thickness inside the centre lines.
         let inset = OUTER_WALL_THICKNESS_M / 2.0 + GAP_M;
         let [x0, y0, x1, y1] = room.rect_m;
         let inner = [x0 + inset, y0 + inset, x1 - inset, y1 - inset];
         if inner[2] <= inner[0] || inner[3] <= inner[1] {
-            continue;
+            return None;
         }
-        let mut taken: Vec<[f64; 4]> = footprints
+        let taken_m: Vec<[f64; 4]> = footprints
             .iter()
             .copied()
             .filter(|f| overlaps(*f, room.rect_m, 0.0))
             .collect();
-        let path: Vec<[f64; 4]> = room_paths.get(r).map_or(Vec::new(), |p| {
+        let path_m: Vec<[f64; 4]> = path.map_or(Vec::new(), |p| {
             p.iter()
                 .map(|[a, b]| {
                     [
@@ -85,65 +115,73 @@ pub(super) fn furnish(
                 })
                 .collect()
         });
-        let free = |rect: [f64; 4], taken: &[[f64; 4]]| {
-            rect[0] >= inner[0]
-                && rect[1] >= inner[1]
-                && rect[2] <= inner[2]
-                && rect[3] <= inner[3]
-                && !path.iter().any(|p| overlaps(rect, *p, TOUR_GAP_M))
-                && !taken.iter().any(|t| overlaps(rect, *t, GAP_M))
-        };
-        let area = (x1 - x0) * (y1 - y0);
-        let pieces = ((area / AREA_PER_PIECE_M2) as usize).min(MAX_PIECES);
-        for piece in 0..pieces {
-            let kind = &KINDS[rng.random_range(0..KINDS.len())];
-            let (name, a, b) = (kind.name, kind.long_m, kind.short_m);
-            let mut size = [
-                cm(rng.random_range(a.0..=a.1)),
-                cm(rng.random_range(b.0..=b.1)),
-            ];
-            if rng.random::<bool>() {
-                size.swap(0, 1);
-            }
-            for _ in 0..TRIES {
-                let cx = cm(rng.random_range(inner[0]..=inner[2]));
-                let cy = cm(rng.random_range(inner[1]..=inner[3]));
-                let rect = [
-                    cx - size[0] / 2.0,
-                    cy - size[1] / 2.0,
-                    cx + size[0] / 2.0,
-                    cy + size[1] / 2.0,
-                ];
-                if free(rect, &taken) {
-                    taken.push(rect);
-                    furniture.push(Furniture {
-                        name: format!("{name}_{r}_{piece}"),
-                        room: r,
-                        center_m: [cx, cy],
-                        size_m: size,
-                    });
-                    break;
-                }
-            }
-        }
-        if area >= PILLAR_AREA_M2 && rng.random::<f64>() < 0.5 {
-            let radius = cm(rng.random_range(0.15..=0.3));
-            for _ in 0..TRIES {
-                let cx = cm(rng.random_range(inner[0]..=inner[2]));
-                let cy = cm(rng.random_range(inner[1]..=inner[3]));
-                let rect = [cx - radius, cy - radius, cx + radius, cy + radius];
-                if free(rect, &taken) {
-                    taken.push(rect);
-                    pillars.push(Pillar {
-                        name: format!("pillar_{r}"),
-                        room: r,
-                        center_m: [cx, cy],
-                        radius_m: radius,
-                    });
-                    break;
-                }
-            }
-        }
+        Some(Self {
+            inner_m: inner,
+            path_m,
+            taken_m,
+        })
     }
-    (furniture, pillars)
+
+    /// Whether `rect` lies inside, clear of the tour and of what is taken.
+    fn free(&self, rect: [f64; 4]) -> bool {
+        let inner = self.inner_m;
+        rect[0] >= inner[0]
+            && rect[1] >= inner[1]
+            && rect[2] <= inner[2]
+            && rect[3] <= inner[3]
+            && !self.path_m.iter().any(|p| overlaps(rect, *p, TOUR_GAP_M))
+            && !self.taken_m.iter().any(|t| overlaps(rect, *t, GAP_M))
+    }
+
+    /// Draws up to `TRIES` centres and takes the first whose box of half sides `half_m` is free.
+    fn place(&mut self, half_m: [f64; 2], rng: &mut ChaCha8Rng) -> Option<[f64; 2]> {
+        let inner = self.inner_m;
+        for _ in 0..TRIES {
+            let cx = cm(rng.random_range(inner[0]..=inner[2]));
+            let cy = cm(rng.random_range(inner[1]..=inner[3]));
+            let rect = [
+                cx - half_m[0],
+                cy - half_m[1],
+                cx + half_m[0],
+                cy + half_m[1],
+            ];
+            if self.free(rect) {
+                self.taken_m.push(rect);
+                return Some([cx, cy]);
+            }
+        }
+        None
+    }
+
+    /// A piece of a random kind and size, placed if a free spot turns up.
+    fn furniture(&mut self, room: usize, piece: usize, rng: &mut ChaCha8Rng) -> Option<Furniture> {
+        let kind = &KINDS[rng.random_range(0..KINDS.len())];
+        let (name, a, b) = (kind.name, kind.long_m, kind.short_m);
+        let mut size = [
+            cm(rng.random_range(a.0..=a.1)),
+            cm(rng.random_range(b.0..=b.1)),
+        ];
+        if rng.random::<bool>() {
+            size.swap(0, 1);
+        }
+        let center_m = self.place([size[0] / 2.0, size[1] / 2.0], rng)?;
+        Some(Furniture {
+            name: format!("{name}_{room}_{piece}"),
+            room,
+            center_m,
+            size_m: size,
+        })
+    }
+
+    /// A pillar of a random radius, placed if a free spot turns up.
+    fn pillar(&mut self, room: usize, rng: &mut ChaCha8Rng) -> Option<Pillar> {
+        let radius = cm(rng.random_range(0.15..=0.3));
+        let center_m = self.place([radius, radius], rng)?;
+        Some(Pillar {
+            name: format!("pillar_{room}"),
+            room,
+            center_m,
+            radius_m: radius,
+        })
+    }
 }
