@@ -49,7 +49,30 @@ pub(super) fn cm(v: f64) -> f64 {
     (v * 100.0).round() / 100.0
 }
 
+/// Lays out a floor: its horizontal corridors, the vertical ones joining them into rings, the
+/// junctions where they meet and the bands of rooms along them.
 pub(super) fn layout(s: &GenSettings, rng: &mut ChaCha8Rng) -> Layout {
+    let m = horizontal_count(s);
+    let depths_m = band_depths_m(s, m, rng);
+    let (ys, mids) = corridor_ys_m(&depths_m, s.corridor_width_m);
+    let xs = vertical_xs_m(s, m, rng);
+    let mut corridors = Vec::new();
+    let horizontal = push_horizontal(&mut corridors, &ys, s);
+    let vertical = push_vertical(&mut corridors, &xs, &ys, s.corridor_width_m);
+    let junctions = corridor_junctions(&xs, &ys, s.corridor_width_m);
+    let (bands, blocks) = bands_and_blocks(s, &horizontal, &xs, &ys, &mids);
+    Layout {
+        corridors,
+        horizontal,
+        vertical,
+        bands,
+        junctions,
+        blocks,
+    }
+}
+
+/// How many horizontal corridors fit the floor's height, each with a band of rooms on both sides.
+fn horizontal_count(s: &GenSettings) -> usize {
     let (w, h, c) = (s.width_m, s.height_m, s.corridor_width_m);
     let unit = 2.0 * TARGET_ROOM_DEPTH_M + c;
     let mut m = ((h / unit).floor() as usize).max(1);
@@ -60,30 +83,47 @@ pub(super) fn layout(s: &GenSettings, rng: &mut ChaCha8Rng) -> Layout {
     while m > 1 && (2 * m) as f64 * MIN_ROOM_DEPTH_M + m as f64 * c > h {
         m -= 1;
     }
-    // Band depths: the minimum plus a random share of what is left.
+    m
+}
+
+/// The depths of the bands, two per horizontal corridor, bottom to top: the minimum plus a
+/// random share of what is left.
+fn band_depths_m(s: &GenSettings, m: usize, rng: &mut ChaCha8Rng) -> Vec<f64> {
+    let (h, c) = (s.height_m, s.corridor_width_m);
     let extra = (h - m as f64 * c - (2 * m) as f64 * MIN_ROOM_DEPTH_M).max(0.0);
     let weights: Vec<f64> = (0..2 * m).map(|_| rng.random_range(0.6..1.4)).collect();
     let total: f64 = weights.iter().sum();
-    let depths: Vec<f64> = weights
+    weights
         .iter()
         .map(|wt| MIN_ROOM_DEPTH_M + extra * wt / total)
-        .collect();
-    // Corridor k spans y ∈ [ys[k], ys[k] + c]; the back wall between corridors k and k + 1
-    // is at mids[k]. The band above the last corridor takes what is left of the height.
+        .collect()
+}
+
+/// Where the horizontal corridors start in y and where the back walls between them run.
+///
+/// Corridor k spans y ∈ [ys[k], ys[k] + c]; the back wall between corridors k and k + 1 is at
+/// mids[k]. The band above the last corridor takes what is left of the height.
+fn corridor_ys_m(depths_m: &[f64], c: f64) -> (Vec<f64>, Vec<f64>) {
+    let m = depths_m.len() / 2;
     let mut ys = Vec::with_capacity(m);
     let mut mids = Vec::with_capacity(m.saturating_sub(1));
     let mut y = 0.0;
     for k in 0..m {
         if k > 0 {
-            y += depths[2 * k - 1];
+            y += depths_m[2 * k - 1];
             mids.push(cm(y));
         }
-        y += depths[2 * k];
+        y += depths_m[2 * k];
         ys.push(cm(y));
         y += c;
     }
+    (ys, mids)
+}
 
-    // Vertical corridors at both ends and every ~45 m, only when there are corridors to join.
+/// Where the vertical corridors start in x: at both ends and every ~45 m, only when there are
+/// horizontal corridors to join.
+fn vertical_xs_m(s: &GenSettings, m: usize, rng: &mut ChaCha8Rng) -> Vec<f64> {
+    let (w, c) = (s.width_m, s.corridor_width_m);
     let mut xs: Vec<f64> = Vec::new();
     if m > 1 {
         let inner = w - 2.0 * c;
@@ -96,11 +136,14 @@ pub(super) fn layout(s: &GenSettings, rng: &mut ChaCha8Rng) -> Layout {
         }
         xs.push(w - c);
     }
+    xs
+}
 
-    let mut corridors = Vec::new();
+/// Adds the horizontal corridors, full width, and returns their indices.
+fn push_horizontal(corridors: &mut Vec<Corridor>, ys: &[f64], s: &GenSettings) -> Vec<usize> {
+    let (w, c) = (s.width_m, s.corridor_width_m);
     let x_ends = [c / 2.0, w - c / 2.0];
-    let horizontal: Vec<usize> = ys
-        .iter()
+    ys.iter()
         .map(|&yk| {
             corridors.push(Corridor {
                 axis: Axis::Horizontal,
@@ -109,10 +152,14 @@ pub(super) fn layout(s: &GenSettings, rng: &mut ChaCha8Rng) -> Layout {
             });
             corridors.len() - 1
         })
-        .collect();
-    let (y_first, y_last) = (ys[0], ys[m - 1]);
-    let vertical: Vec<usize> = xs
-        .iter()
+        .collect()
+}
+
+/// Adds the vertical corridors, from the first horizontal corridor to the last, and returns
+/// their indices.
+fn push_vertical(corridors: &mut Vec<Corridor>, xs: &[f64], ys: &[f64], c: f64) -> Vec<usize> {
+    let (y_first, y_last) = (ys[0], ys[ys.len() - 1]);
+    xs.iter()
         .map(|&xj| {
             corridors.push(Corridor {
                 axis: Axis::Vertical,
@@ -124,8 +171,12 @@ pub(super) fn layout(s: &GenSettings, rng: &mut ChaCha8Rng) -> Layout {
             });
             corridors.len() - 1
         })
-        .collect();
+        .collect()
+}
 
+/// The crossings of vertical and horizontal corridors where three or four corridors meet.
+fn corridor_junctions(xs: &[f64], ys: &[f64], c: f64) -> Vec<Junction> {
+    let m = ys.len();
     let mut junctions = Vec::new();
     for (j, &xj) in xs.iter().enumerate() {
         for (k, &yk) in ys.iter().enumerate() {
@@ -142,7 +193,20 @@ pub(super) fn layout(s: &GenSettings, rng: &mut ChaCha8Rng) -> Layout {
             }
         }
     }
+    junctions
+}
 
+/// The bands of rooms, bottom to top: below the first corridor, back to back in each block
+/// between two corridors, above the last; and the blocks.
+fn bands_and_blocks(
+    s: &GenSettings,
+    horizontal: &[usize],
+    xs: &[f64],
+    ys: &[f64],
+    mids: &[f64],
+) -> (Vec<Band>, Vec<([f64; 4], f64)>) {
+    let (w, h, c) = (s.width_m, s.height_m, s.corridor_width_m);
+    let m = ys.len();
     let full_span = if m > 1 { [c, w - c] } else { [0.0, w] };
     let mut bands = vec![Band {
         corridor: horizontal[0],
@@ -183,12 +247,5 @@ pub(super) fn layout(s: &GenSettings, rng: &mut ChaCha8Rng) -> Layout {
         back_y: h,
         side: 1.0,
     });
-    Layout {
-        corridors,
-        horizontal,
-        vertical,
-        bands,
-        junctions,
-        blocks,
-    }
+    (bands, blocks)
 }
