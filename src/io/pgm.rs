@@ -64,23 +64,63 @@ pub fn read_pgm(path: &Path) -> Result<GrayImage, PgmError> {
 
 /// Parses PGM bytes; `path` only names the source in errors.
 pub fn parse_pgm(bytes: &[u8], path: &Path) -> Result<GrayImage, PgmError> {
+    let plain = read_magic(bytes, path)?;
+    let mut cursor = Tokens { bytes, pos: 2 };
+    let Header {
+        width,
+        height,
+        maxval,
+        cells,
+    } = read_header(&mut cursor, path)?;
+    let pixels = if plain {
+        read_plain_pixels(&mut cursor, cells, path)?
+    } else {
+        read_binary_pixels(bytes, cursor.pos, cells, maxval, path)?
+    };
+    if let Some((index, &value)) = pixels.iter().enumerate().find(|(_, &v)| v > maxval) {
+        return Err(PgmError::PixelAboveMax {
+            path: path.to_owned(),
+            index,
+            value: value as u32,
+            maxval,
+        });
+    }
+    Ok(GrayImage {
+        width,
+        height,
+        maxval,
+        pixels,
+    })
+}
+
+/// Whether the image is plain (`P2`) or binary (`P5`), from its magic number.
+fn read_magic(bytes: &[u8], path: &Path) -> Result<bool, PgmError> {
     if bytes.is_empty() {
         return Err(PgmError::Empty {
             path: path.to_owned(),
         });
     }
     let magic = &bytes[..bytes.len().min(2)];
-    let plain = match magic {
-        b"P5" => false,
-        b"P2" => true,
-        _ => {
-            return Err(PgmError::BadMagic {
-                path: path.to_owned(),
-                found: String::from_utf8_lossy(magic).into_owned(),
-            })
-        }
-    };
-    let mut cursor = Tokens { bytes, pos: 2 };
+    match magic {
+        b"P5" => Ok(false),
+        b"P2" => Ok(true),
+        _ => Err(PgmError::BadMagic {
+            path: path.to_owned(),
+            found: String::from_utf8_lossy(magic).into_owned(),
+        }),
+    }
+}
+
+/// A PGM header's size and depth, checked against the raster cell limit.
+struct Header {
+    width: usize,
+    height: usize,
+    maxval: u16,
+    cells: usize,
+}
+
+/// Reads width, height and maxval after the magic number and checks them.
+fn read_header(cursor: &mut Tokens, path: &Path) -> Result<Header, PgmError> {
     let header = |field: &'static str, problem: String| PgmError::Header {
         path: path.to_owned(),
         field,
@@ -115,51 +155,45 @@ pub fn parse_pgm(bytes: &[u8], path: &Path) -> Result<GrayImage, PgmError> {
             limit: MAX_RASTER_CELLS,
         });
     }
-    let (width, height, maxval, cells) = (
-        width as usize,
-        height as usize,
-        maxval as u16,
-        cells as usize,
-    );
-    let pixels = if plain {
-        read_plain_pixels(&mut cursor, cells, path)?
-    } else {
-        // Exactly one whitespace byte separates the header from binary data.
-        let start = cursor.pos + 1;
-        let bytes_per_pixel = if maxval > 255 { 2 } else { 1 };
-        let data = bytes.get(start..).unwrap_or(&[]);
-        if data.len() < cells * bytes_per_pixel {
-            return Err(PgmError::Truncated {
-                path: path.to_owned(),
-                expected: cells,
-                found: data.len() / bytes_per_pixel,
-            });
-        }
-        if bytes_per_pixel == 1 {
-            data[..cells].iter().map(|&b| b as u16).collect()
-        } else {
-            data[..2 * cells]
-                .chunks_exact(2)
-                .map(|p| u16::from_be_bytes([p[0], p[1]]))
-                .collect()
-        }
-    };
-    if let Some((index, &value)) = pixels.iter().enumerate().find(|(_, &v)| v > maxval) {
-        return Err(PgmError::PixelAboveMax {
-            path: path.to_owned(),
-            index,
-            value: value as u32,
-            maxval,
-        });
-    }
-    Ok(GrayImage {
-        width,
-        height,
-        maxval,
-        pixels,
+    Ok(Header {
+        width: width as usize,
+        height: height as usize,
+        maxval: maxval as u16,
+        cells: cells as usize,
     })
 }
 
+/// A binary image's pixels, one byte each or two (big-endian) above maxval 255, from the
+/// byte after the header's last token at `header_end`.
+fn read_binary_pixels(
+    bytes: &[u8],
+    header_end: usize,
+    cells: usize,
+    maxval: u16,
+    path: &Path,
+) -> Result<Vec<u16>, PgmError> {
+    // Exactly one whitespace byte separates the header from binary data.
+    let start = header_end + 1;
+    let bytes_per_pixel = if maxval > 255 { 2 } else { 1 };
+    let data = bytes.get(start..).unwrap_or(&[]);
+    if data.len() < cells * bytes_per_pixel {
+        return Err(PgmError::Truncated {
+            path: path.to_owned(),
+            expected: cells,
+            found: data.len() / bytes_per_pixel,
+        });
+    }
+    Ok(if bytes_per_pixel == 1 {
+        data[..cells].iter().map(|&b| b as u16).collect()
+    } else {
+        data[..2 * cells]
+            .chunks_exact(2)
+            .map(|p| u16::from_be_bytes([p[0], p[1]]))
+            .collect()
+    })
+}
+
+/// A plain image's pixels, one decimal token each.
 fn read_plain_pixels(cursor: &mut Tokens, cells: usize, path: &Path) -> Result<Vec<u16>, PgmError> {
     let mut pixels = Vec::with_capacity(cells);
     while pixels.len() < cells {
