@@ -195,33 +195,21 @@ fn frame_transform() -> Value {
     )
 }
 
+/// A scene update: entities to add or replace and entities to delete.
 fn scene_update() -> Value {
-    let posed = |title: &str, description: &str, mut extra: Value| {
-        if let Some(map) = extra.as_object_mut() {
-            map.insert("pose".into(), pose("Position and orientation"));
-        }
-        object(title, description, extra)
-    };
-    let colors = || array(color("A color in RGBA format"), "Per-vertex colors");
-    let indices = || {
-        array(
-            json!({ "type": "integer", "minimum": 0 }),
-            "Indices into `points`",
-        )
-    };
-    let sized = |title: &str, description: &str| {
-        posed(
-            title,
-            description,
-            json!({ "size": vector3("Size along each axis"), "color": color("Color") }),
-        )
-    };
-    let line_type = one_of(
-        "foxglove.LineType",
-        "Drawing primitive to use for lines",
-        &[("LINE_STRIP", 0), ("LINE_LOOP", 1), ("LINE_LIST", 2)],
-    );
-    let entity = object(
+    object(
+        SCENE_UPDATE,
+        "An update to the entities displayed in a 3D scene",
+        json!({
+            "deletions": array(scene_entity_deletion(), "Scene entities to delete"),
+            "entities": array(scene_entity(), "Scene entities to add or replace"),
+        }),
+    )
+}
+
+/// An entity of a scene: its frame, id and lifetime, and its primitives by kind.
+fn scene_entity() -> Value {
+    object(
         "foxglove.SceneEntity",
         "A visual element in a 3D scene. An entity may be composed of multiple primitives which all share the same frame of reference.",
         json!({
@@ -232,48 +220,135 @@ fn scene_update() -> Value {
             "frame_locked": boolean("Whether the entity should keep its location in the fixed frame"),
             "metadata": array(object("foxglove.KeyValuePair", "A key with its associated value",
                 json!({ "key": string("Key"), "value": string("Value") })), "Additional user-provided metadata"),
-            "arrows": array(posed("foxglove.ArrowPrimitive", "A primitive representing an arrow",
-                json!({ "shaft_length": number("Length of the arrow shaft"),
-                        "shaft_diameter": number("Diameter of the arrow shaft"),
-                        "head_length": number("Length of the arrow head"),
-                        "head_diameter": number("Diameter of the arrow head"),
-                        "color": color("Color of the arrow") })), "Arrow primitives"),
+            "arrows": array(arrow_primitive(), "Arrow primitives"),
             "cubes": array(sized("foxglove.CubePrimitive", "A primitive representing a cube or rectangular prism"), "Cube primitives"),
             "spheres": array(sized("foxglove.SpherePrimitive", "A primitive representing a sphere or ellipsoid"), "Sphere primitives"),
-            "cylinders": array(posed("foxglove.CylinderPrimitive", "A primitive representing a cylinder, elliptic cylinder, or truncated cone",
-                json!({ "size": vector3("Size of the cylinder's bounding box"),
-                        "bottom_scale": number("0-1, ratio of the diameter of the cylinder's bottom face"),
-                        "top_scale": number("0-1, ratio of the diameter of the cylinder's top face"),
-                        "color": color("Color of the cylinder") })), "Cylinder primitives"),
-            "lines": array(posed("foxglove.LinePrimitive", "A primitive representing a series of points connected by lines",
-                json!({ "type": line_type,
-                        "thickness": number("Line thickness"),
-                        "scale_invariant": boolean("Whether thickness is in pixels instead of scene units"),
-                        "points": array(point3(), "Points along the line"),
-                        "color": color("Solid color to use for the whole line"),
-                        "colors": colors(),
-                        "indices": indices() })), "Line primitives"),
-            "triangles": array(posed("foxglove.TriangleListPrimitive", "A primitive representing a set of triangles or a surface tiled by triangles",
-                json!({ "points": array(point3(), "Vertices to use for triangles, interpreted as a list of triples"),
-                        "color": color("Solid color to use for the whole shape"),
-                        "colors": colors(),
-                        "indices": indices() })), "Triangle list primitives"),
-            "texts": array(posed("foxglove.TextPrimitive", "A primitive representing a text label",
-                json!({ "billboard": boolean("Whether the text should respect `pose.orientation` or face the camera"),
-                        "font_size": number("Font size (height of one line of text)"),
-                        "scale_invariant": boolean("Whether the font size is in pixels instead of scene units"),
-                        "color": color("Color of the text"),
-                        "text": string("Text") })), "Text primitives"),
-            "models": array(posed("foxglove.ModelPrimitive", "A primitive representing a 3D model file loaded from an external URL or embedded data",
-                json!({ "scale": vector3("Scale factor to apply to the model along each axis"),
-                        "color": color("Solid color to use for the whole model if `override_color` is true"),
-                        "override_color": boolean("Whether to use the color specified in `color` instead of any materials embedded in the original model"),
-                        "url": string("URL pointing to model file"),
-                        "media_type": string("Model's media type"),
-                        "data": { "type": "string", "contentEncoding": "base64", "description": "Embedded model" } })), "Model primitives"),
+            "cylinders": array(cylinder_primitive(), "Cylinder primitives"),
+            "lines": array(line_primitive(), "Line primitives"),
+            "triangles": array(triangle_list_primitive(), "Triangle list primitives"),
+            "texts": array(text_primitive(), "Text primitives"),
+            "models": array(model_primitive(), "Model primitives"),
         }),
+    )
+}
+
+/// A primitive's object: its own fields, then the pose every primitive has.
+fn posed(title: &str, description: &str, mut extra: Value) -> Value {
+    if let Some(map) = extra.as_object_mut() {
+        map.insert("pose".into(), pose("Position and orientation"));
+    }
+    object(title, description, extra)
+}
+
+/// A primitive with only a size and a colour (a cube, a sphere).
+fn sized(title: &str, description: &str) -> Value {
+    posed(
+        title,
+        description,
+        json!({ "size": vector3("Size along each axis"), "color": color("Color") }),
+    )
+}
+
+/// A colour a vertex.
+fn colors() -> Value {
+    array(color("A color in RGBA format"), "Per-vertex colors")
+}
+
+/// Indices into a primitive's points.
+fn indices() -> Value {
+    array(
+        json!({ "type": "integer", "minimum": 0 }),
+        "Indices into `points`",
+    )
+}
+
+/// An arrow: its shaft's and head's sizes and a colour.
+fn arrow_primitive() -> Value {
+    posed(
+        "foxglove.ArrowPrimitive",
+        "A primitive representing an arrow",
+        json!({ "shaft_length": number("Length of the arrow shaft"),
+                "shaft_diameter": number("Diameter of the arrow shaft"),
+                "head_length": number("Length of the arrow head"),
+                "head_diameter": number("Diameter of the arrow head"),
+                "color": color("Color of the arrow") }),
+    )
+}
+
+/// A cylinder or cone: its bounding box, the scales of its two faces and a colour.
+fn cylinder_primitive() -> Value {
+    posed(
+        "foxglove.CylinderPrimitive",
+        "A primitive representing a cylinder, elliptic cylinder, or truncated cone",
+        json!({ "size": vector3("Size of the cylinder's bounding box"),
+                "bottom_scale": number("0-1, ratio of the diameter of the cylinder's bottom face"),
+                "top_scale": number("0-1, ratio of the diameter of the cylinder's top face"),
+                "color": color("Color of the cylinder") }),
+    )
+}
+
+/// A line strip, loop or list: its points, thickness and colours.
+fn line_primitive() -> Value {
+    let line_type = one_of(
+        "foxglove.LineType",
+        "Drawing primitive to use for lines",
+        &[("LINE_STRIP", 0), ("LINE_LOOP", 1), ("LINE_LIST", 2)],
     );
-    let deletion = object(
+    posed(
+        "foxglove.LinePrimitive",
+        "A primitive representing a series of points connected by lines",
+        json!({ "type": line_type,
+                "thickness": number("Line thickness"),
+                "scale_invariant": boolean("Whether thickness is in pixels instead of scene units"),
+                "points": array(point3(), "Points along the line"),
+                "color": color("Solid color to use for the whole line"),
+                "colors": colors(),
+                "indices": indices() }),
+    )
+}
+
+/// Triangles: their vertices, by threes, and colours.
+fn triangle_list_primitive() -> Value {
+    posed(
+        "foxglove.TriangleListPrimitive",
+        "A primitive representing a set of triangles or a surface tiled by triangles",
+        json!({ "points": array(point3(), "Vertices to use for triangles, interpreted as a list of triples"),
+                "color": color("Solid color to use for the whole shape"),
+                "colors": colors(),
+                "indices": indices() }),
+    )
+}
+
+/// A text label: its text, font size and colour.
+fn text_primitive() -> Value {
+    posed(
+        "foxglove.TextPrimitive",
+        "A primitive representing a text label",
+        json!({ "billboard": boolean("Whether the text should respect `pose.orientation` or face the camera"),
+                "font_size": number("Font size (height of one line of text)"),
+                "scale_invariant": boolean("Whether the font size is in pixels instead of scene units"),
+                "color": color("Color of the text"),
+                "text": string("Text") }),
+    )
+}
+
+/// A 3D model, from a URL or embedded.
+fn model_primitive() -> Value {
+    posed(
+        "foxglove.ModelPrimitive",
+        "A primitive representing a 3D model file loaded from an external URL or embedded data",
+        json!({ "scale": vector3("Scale factor to apply to the model along each axis"),
+                "color": color("Solid color to use for the whole model if `override_color` is true"),
+                "override_color": boolean("Whether to use the color specified in `color` instead of any materials embedded in the original model"),
+                "url": string("URL pointing to model file"),
+                "media_type": string("Model's media type"),
+                "data": { "type": "string", "contentEncoding": "base64", "description": "Embedded model" } }),
+    )
+}
+
+/// A deletion of one entity (by id) or of all.
+fn scene_entity_deletion() -> Value {
+    object(
         "foxglove.SceneEntityDeletion",
         "Command to remove previously published entities",
         json!({
@@ -281,14 +356,6 @@ fn scene_update() -> Value {
             "type": one_of("foxglove.SceneEntityDeletionType", "Type of deletion action to perform",
                 &[("MATCHING_ID", 0), ("ALL", 1)]),
             "id": string("Identifier which must match if `type` is `MATCHING_ID`"),
-        }),
-    );
-    object(
-        SCENE_UPDATE,
-        "An update to the entities displayed in a 3D scene",
-        json!({
-            "deletions": array(deletion, "Scene entities to delete"),
-            "entities": array(entity, "Scene entities to add or replace"),
         }),
     )
 }
