@@ -5,7 +5,7 @@ use crate::features::CornerKind;
 
 use super::colour::{self, Rgb};
 use super::error::RenderError;
-use super::figure::{GraphLayer, MapFigure, MarkKind};
+use super::figure::{GraphLayer, MapFigure, MapRaster, MarkKind};
 use super::scene::{Anchor, Item, Scene, Stroke};
 use super::Canvas;
 
@@ -112,125 +112,168 @@ impl MapFigure {
     /// The figure drawn in `view` (an animation draws every frame in one view).
     pub fn scene_in(&self, view: &View) -> Scene {
         let (columns, [width, height]) = view.columns_and_size();
-        let mut scene = Scene::new(width, height, colour::BACKGROUND, &self.title);
-        let s = view.px_per_m;
-        let mut legend: Vec<(Swatch, String)> = Vec::new();
-        if let Some(raster) = &self.raster {
-            let f = &raster.frame;
-            let top_left = [
-                f.origin_m[0],
-                f.origin_m[1] + f.height as f64 * f.resolution_m,
-            ];
-            let cells = (0..f.width * f.height)
-                .map(|i| match raster.cells.get(i) {
-                    Some(crate::geom::CellState::Free) => colour::FREE,
-                    Some(crate::geom::CellState::Occupied) => colour::OCCUPIED,
-                    _ => colour::UNKNOWN,
-                })
-                .collect();
-            scene.push(Item::Raster {
-                origin_px: view.to_px(top_left),
-                cell_px: f.resolution_m * s,
-                columns: f.width,
-                cells,
-            });
-            for (c, label) in [
-                (colour::FREE, "free"),
-                (colour::OCCUPIED, "occupied"),
-                (colour::UNKNOWN, "unknown"),
-            ] {
-                legend.push((Swatch::Cell(c), label.into()));
-            }
-        }
-        let mut lattice = |spacing_m: Option<f64>, stroke: Stroke, label: String| {
-            let Some(step) = spacing_m.filter(|d| *d > 0.0 && (s * d) >= 4.0) else {
-                return;
-            };
-            let (lo, hi) = (view.min_m, view.max_m);
-            for axis in 0..2 {
-                let mut k = (lo[axis] / step).ceil();
-                while k * step <= hi[axis] {
-                    let v = k * step;
-                    let (a, b) = if axis == 0 {
-                        ([v, lo[1]], [v, hi[1]])
-                    } else {
-                        ([lo[0], v], [hi[0], v])
-                    };
-                    scene.line(view.to_px(a), view.to_px(b), stroke);
-                    k += 1.0;
-                }
-            }
-            legend.push((Swatch::Line(stroke), label));
+        let mut d = Drawing {
+            scene: Scene::new(width, height, colour::BACKGROUND, &self.title),
+            view,
+            legend: Vec::new(),
         };
-        lattice(
+        if let Some(raster) = &self.raster {
+            d.raster(raster);
+        }
+        d.lattice(
             self.reference_grid_m,
             Stroke::dashed(colour::REFERENCE_GRID, 1.0, 3.0, 3.0),
             format!("{} m grid", number(self.reference_grid_m.unwrap_or(0.0))),
         );
-        lattice(
+        d.lattice(
             self.seam_spacing_m,
             Stroke::dashed(colour::SEAM, 1.5, 8.0, 4.0),
             "window seam".into(),
         );
-        if !self.walls_m.is_empty() {
-            let stroke = Stroke::solid(colour::WALL, 2.0);
-            for [a, b] in &self.walls_m {
-                scene.line(view.to_px(*a), view.to_px(*b), stroke);
-            }
-            legend.push((Swatch::Line(stroke), "true wall".into()));
+        d.lines(self);
+        d.points(self);
+        d.band(columns)
+    }
+}
+
+/// A figure being drawn: its scene, the view it is drawn in and the legend entries so far, in
+/// the order their layers were drawn.
+struct Drawing<'v> {
+    scene: Scene,
+    view: &'v View,
+    legend: Vec<(Swatch, String)>,
+}
+
+impl Drawing<'_> {
+    /// The occupancy raster, one colour a cell state, and its three legend entries.
+    fn raster(&mut self, raster: &MapRaster) {
+        let f = &raster.frame;
+        let top_left = [
+            f.origin_m[0],
+            f.origin_m[1] + f.height as f64 * f.resolution_m,
+        ];
+        let cells = (0..f.width * f.height)
+            .map(|i| match raster.cells.get(i) {
+                Some(crate::geom::CellState::Free) => colour::FREE,
+                Some(crate::geom::CellState::Occupied) => colour::OCCUPIED,
+                _ => colour::UNKNOWN,
+            })
+            .collect();
+        self.scene.push(Item::Raster {
+            origin_px: self.view.to_px(top_left),
+            cell_px: f.resolution_m * self.view.px_per_m,
+            columns: f.width,
+            cells,
+        });
+        for (c, label) in [
+            (colour::FREE, "free"),
+            (colour::OCCUPIED, "occupied"),
+            (colour::UNKNOWN, "unknown"),
+        ] {
+            self.legend.push((Swatch::Cell(c), label.into()));
         }
-        if let Some(overlay) = &self.overlay {
+    }
+
+    /// Lines every `spacing_m` across the view in both axes, when they are at least 4 px apart.
+    fn lattice(&mut self, spacing_m: Option<f64>, stroke: Stroke, label: String) {
+        let view = self.view;
+        let s = view.px_per_m;
+        let Some(step) = spacing_m.filter(|d| *d > 0.0 && (s * d) >= 4.0) else {
+            return;
+        };
+        let (lo, hi) = (view.min_m, view.max_m);
+        for axis in 0..2 {
+            let mut k = (lo[axis] / step).ceil();
+            while k * step <= hi[axis] {
+                let v = k * step;
+                let (a, b) = if axis == 0 {
+                    ([v, lo[1]], [v, hi[1]])
+                } else {
+                    ([lo[0], v], [hi[0], v])
+                };
+                self.scene.line(view.to_px(a), view.to_px(b), stroke);
+                k += 1.0;
+            }
+        }
+        self.legend.push((Swatch::Line(stroke), label));
+    }
+
+    /// The figure's lines: true walls, the baseline overlay, the graph's edges, the trajectory.
+    fn lines(&mut self, fig: &MapFigure) {
+        let view = self.view;
+        if !fig.walls_m.is_empty() {
+            let stroke = Stroke::solid(colour::WALL, 2.0);
+            for [a, b] in &fig.walls_m {
+                self.scene.line(view.to_px(*a), view.to_px(*b), stroke);
+            }
+            self.legend.push((Swatch::Line(stroke), "true wall".into()));
+        }
+        if let Some(overlay) = &fig.overlay {
             let stroke = Stroke::solid(colour::OVERLAY, 1.5);
-            layer_items(&mut scene, view, &overlay.graph, stroke, true);
-            legend.push((Swatch::Line(stroke), overlay.name.clone()));
+            layer_items(&mut self.scene, view, &overlay.graph, stroke, true);
+            self.legend
+                .push((Swatch::Line(stroke), overlay.name.clone()));
         }
         let edge = Stroke::solid(colour::EDGE, 2.0);
-        layer_items(&mut scene, view, &self.graph, edge, false);
-        if !self.graph.edges_m.is_empty() {
-            legend.push((Swatch::Line(edge), "edge".into()));
+        layer_items(&mut self.scene, view, &fig.graph, edge, false);
+        if !fig.graph.edges_m.is_empty() {
+            self.legend.push((Swatch::Line(edge), "edge".into()));
         }
-        if self.trajectory_m.len() > 1 {
+        if fig.trajectory_m.len() > 1 {
             let stroke = Stroke::solid(colour::TRAJECTORY, 1.5);
-            scene.push(Item::Polyline {
-                points_px: self.trajectory_m.iter().map(|&p| view.to_px(p)).collect(),
+            self.scene.push(Item::Polyline {
+                points_px: fig.trajectory_m.iter().map(|&p| view.to_px(p)).collect(),
                 stroke,
             });
-            legend.push((Swatch::Line(stroke), "trajectory".into()));
+            self.legend
+                .push((Swatch::Line(stroke), "trajectory".into()));
         }
+    }
+
+    /// The figure's points over its lines: corners, the graph's marks by kind, the robot.
+    fn points(&mut self, fig: &MapFigure) {
+        let view = self.view;
+        let s = view.px_per_m;
         let tick_px = (0.3 * s).max(8.0);
-        for corner in &self.corners {
+        for corner in &fig.corners {
             let at = view.to_px(corner.position_m);
-            corner_items(&mut scene, at, corner.alpha_rad, corner.kind, tick_px);
+            corner_items(&mut self.scene, at, corner.alpha_rad, corner.kind, tick_px);
         }
         for kind in [CornerKind::Concave, CornerKind::Convex] {
-            if self.corners.iter().any(|c| c.kind == kind) {
+            if fig.corners.iter().any(|c| c.kind == kind) {
                 let label = format!("{} corner", format!("{kind:?}").to_lowercase());
-                legend.push((Swatch::Corner(kind), label));
+                self.legend.push((Swatch::Corner(kind), label));
             }
         }
         for kind in MarkKind::ALL {
-            let marks = self.graph.marks.iter().filter(|m| m.kind == kind);
+            let marks = fig.graph.marks.iter().filter(|m| m.kind == kind);
             for mark in marks.clone() {
-                mark_item(&mut scene, view.to_px(mark.position_m), kind, 4.5);
+                mark_item(&mut self.scene, view.to_px(mark.position_m), kind, 4.5);
             }
             if marks.count() > 0 {
-                legend.push((Swatch::Mark(kind), kind.label().into()));
+                self.legend.push((Swatch::Mark(kind), kind.label().into()));
             }
         }
-        if let Some(pose) = self.world_from_robot {
-            let r = (self.robot_radius_m * s).max(5.0);
-            robot_items(&mut scene, view.to_px([pose.x, pose.y]), pose.theta, r);
-            legend.push((Swatch::Robot, "robot".into()));
+        if let Some(pose) = fig.world_from_robot {
+            let r = (fig.robot_radius_m * s).max(5.0);
+            robot_items(&mut self.scene, view.to_px([pose.x, pose.y]), pose.theta, r);
+            self.legend.push((Swatch::Robot, "robot".into()));
         }
+    }
+
+    /// The band under the map: the scale bar, then the legend in `columns` columns.
+    fn band(mut self, columns: usize) -> Scene {
+        let view = self.view;
         let band_top = MARGIN_PX + view.map_px()[1] + 10.0;
-        scale_bar(&mut scene, view, band_top + 8.0);
-        for (i, (swatch, label)) in legend.iter().enumerate() {
+        scale_bar(&mut self.scene, view, band_top + 8.0);
+        for (i, (swatch, label)) in self.legend.iter().enumerate() {
             let x = MARGIN_PX + (i % columns) as f64 * LEGEND_ENTRY_PX;
             let y = band_top + 32.0 + (i / columns) as f64 * LEGEND_ROW_PX;
-            swatch_items(&mut scene, *swatch, [x + 10.0, y]);
-            scene.text([x + 26.0, y], TEXT_PX, Anchor::Start, label);
+            swatch_items(&mut self.scene, *swatch, [x + 10.0, y]);
+            self.scene
+                .text([x + 26.0, y], TEXT_PX, Anchor::Start, label);
         }
-        scene
+        self.scene
     }
 }
 
