@@ -82,37 +82,48 @@ impl Plot {
         self.scene().to_svg()
     }
 
+    /// The plot laid out: axes with ticks and labels, the series, the legend.
     pub fn scene(&self) -> Scene {
         let (w, h) = (
             self.width_px.max(200) as f64,
             self.height_px.max(160) as f64,
         );
         let mut scene = Scene::new(w as usize, h as usize, colour::BACKGROUND, &self.title);
-        let [x0, y0, x1, y1] = [70.0, 40.0, w - 20.0, h - 50.0];
-        let finite = |p: &&[f64; 2]| p[0].is_finite() && p[1].is_finite();
+        let area = self.area(w, h);
+        self.axes_items(&mut scene, &area, w, h);
+        self.series_items(&mut scene, &area);
+        self.legend_items(&mut scene, &area);
+        scene
+    }
+
+    /// The axes' box in pixels and their ranges, over the finite points of every series.
+    fn area(&self, w: f64, h: f64) -> PlotArea {
         let all: Vec<[f64; 2]> = self
             .series
             .iter()
             .flat_map(|s| s.points.iter().filter(finite).copied())
             .collect();
-        let x_axis = Axis::of(all.iter().map(|p| p[0]), false);
-        let y_axis = Axis::of(all.iter().map(|p| p[1]), self.y_from_zero);
-        let to_px = |p: [f64; 2]| {
-            [
-                x0 + (p[0] - x_axis.lo) / (x_axis.hi - x_axis.lo) * (x1 - x0),
-                y1 - (p[1] - y_axis.lo) / (y_axis.hi - y_axis.lo) * (y1 - y0),
-            ]
-        };
+        PlotArea {
+            box_px: [70.0, 40.0, w - 20.0, h - 50.0],
+            x_axis: Axis::of(all.iter().map(|p| p[0]), false),
+            y_axis: Axis::of(all.iter().map(|p| p[1]), self.y_from_zero),
+        }
+    }
+
+    /// Gridlines and ticks at each axis's round values, the axes, the title and axis labels.
+    fn axes_items(&self, scene: &mut Scene, area: &PlotArea, w: f64, h: f64) {
+        let [x0, y0, x1, y1] = area.box_px;
+        let (x_axis, y_axis) = (&area.x_axis, &area.y_axis);
         let grid = Stroke::solid(colour::PLOT_GRID, 1.0);
         let ink = Stroke::solid(colour::INK, 1.0);
         for v in x_axis.ticks() {
-            let [x, _] = to_px([v, y_axis.lo]);
+            let [x, _] = area.to_px([v, y_axis.lo]);
             scene.line([x, y0], [x, y1], grid);
             scene.line([x, y1], [x, y1 + 4.0], ink);
             scene.text([x, y1 + 12.0], 8.0, Anchor::Middle, &label(v));
         }
         for v in y_axis.ticks() {
-            let [_, y] = to_px([x_axis.lo, v]);
+            let [_, y] = area.to_px([x_axis.lo, v]);
             scene.line([x0, y], [x1, y], grid);
             scene.line([x0 - 4.0, y], [x0, y], ink);
             scene.text([x0 - 7.0, y], 8.0, Anchor::End, &label(v));
@@ -129,12 +140,16 @@ impl Plot {
             &self.x_label,
         );
         scene.text([x0 - 60.0, y0 - 14.0], 8.0, Anchor::Start, &self.y_label);
+    }
+
+    /// Each series' finite points, as a line or as markers.
+    fn series_items(&self, scene: &mut Scene, area: &PlotArea) {
         for series in &self.series {
             let points: Vec<[f64; 2]> = series
                 .points
                 .iter()
                 .filter(finite)
-                .map(|&p| to_px(p))
+                .map(|&p| area.to_px(p))
                 .collect();
             match series.style {
                 SeriesStyle::Line => scene.push(Item::Polyline {
@@ -144,12 +159,17 @@ impl Plot {
                 SeriesStyle::Markers { shape, filled } => {
                     for p in points {
                         let at = [p[0] + series.offset_px, p[1]];
-                        marker(&mut scene, at, shape, filled, series.colour);
+                        marker(scene, at, shape, filled, series.colour);
                     }
                 }
             }
         }
-        // The legend, in the plot's top-right corner.
+    }
+
+    /// The legend, in the plot's top-right corner: a boxed row a series.
+    fn legend_items(&self, scene: &mut Scene, area: &PlotArea) {
+        let [_, y0, x1, _] = area.box_px;
+        let ink = Stroke::solid(colour::INK, 1.0);
         let width = self
             .series
             .iter()
@@ -180,12 +200,35 @@ impl Plot {
                     Stroke::solid(series.colour, 2.0),
                 ),
                 SeriesStyle::Markers { shape, filled } => {
-                    marker(&mut scene, [lx + 15.0, y], shape, filled, series.colour)
+                    marker(scene, [lx + 15.0, y], shape, filled, series.colour)
                 }
             }
             scene.text([lx + 32.0, y], 8.0, Anchor::Start, &series.label);
         }
-        scene
+    }
+}
+
+/// Whether a point can be drawn: NaN and infinite values are left out.
+fn finite(p: &&[f64; 2]) -> bool {
+    p[0].is_finite() && p[1].is_finite()
+}
+
+/// Where a plot's data goes: the axes' box `[x0, y0, x1, y1]` (px, y down) and their ranges.
+struct PlotArea {
+    box_px: [f64; 4],
+    x_axis: Axis,
+    y_axis: Axis,
+}
+
+impl PlotArea {
+    /// Where a data point is drawn (px).
+    fn to_px(&self, p: [f64; 2]) -> [f64; 2] {
+        let [x0, y0, x1, y1] = self.box_px;
+        let (x_axis, y_axis) = (&self.x_axis, &self.y_axis);
+        [
+            x0 + (p[0] - x_axis.lo) / (x_axis.hi - x_axis.lo) * (x1 - x0),
+            y1 - (p[1] - y_axis.lo) / (y_axis.hi - y_axis.lo) * (y1 - y0),
+        ]
     }
 }
 
