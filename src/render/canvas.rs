@@ -1,10 +1,12 @@
 //! Scenes to pixels: a plain RGB raster drawn without anti-aliasing, so every pixel has one of
 //! the palette's colours (tests read them, the GIF indexes them), and encoded as PNG.
 
+use std::convert::Infallible;
+
 use super::colour::Rgb;
 use super::error::RenderError;
 use super::font;
-use super::scene::{Anchor, Item, Scene, Stroke};
+use super::scene::{Anchor, Painter, Scene, Stroke};
 
 /// An RGB image, row 0 at the top.
 #[derive(Clone, Debug, PartialEq)]
@@ -27,7 +29,7 @@ impl Canvas {
     pub fn draw(scene: &Scene) -> Self {
         let mut canvas = Self::new(scene.width_px, scene.height_px, scene.background);
         for item in &scene.items {
-            canvas.item(item);
+            let Ok(()) = item.paint(&mut canvas);
         }
         canvas
     }
@@ -57,58 +59,6 @@ impl Canvas {
         encode_png(self.width_px, self.height_px, png::ColorType::Rgb, &bytes)
     }
 
-    fn item(&mut self, item: &Item) {
-        match item {
-            Item::Raster {
-                origin_px,
-                cell_px,
-                columns,
-                cells,
-            } => self.raster(*origin_px, *cell_px, *columns, cells),
-            Item::Polyline { points_px, stroke } => self.polyline(points_px, stroke),
-            Item::Polygon {
-                points_px,
-                fill,
-                stroke,
-            } => {
-                if let Some(colour) = fill {
-                    self.fill_polygon(points_px, *colour);
-                }
-                if let (Some(stroke), Some(&first)) = (stroke, points_px.first()) {
-                    let mut closed = points_px.clone();
-                    closed.push(first);
-                    self.polyline(&closed, stroke);
-                }
-            }
-            Item::Circle {
-                centre_px,
-                radius_px,
-                fill,
-                stroke,
-            } => {
-                let (r, half) = (
-                    *radius_px,
-                    stroke.map_or(0.0, |s| s.width_px.max(1.0) / 2.0),
-                );
-                self.cover(*centre_px, *centre_px, r + half, |d2| {
-                    let d = d2.sqrt();
-                    match (stroke, fill) {
-                        (Some(s), _) if (d - r).abs() <= half => Some(s.colour),
-                        (_, Some(colour)) if d <= r => Some(*colour),
-                        _ => None,
-                    }
-                });
-            }
-            Item::Text {
-                position_px,
-                size_px,
-                colour,
-                anchor,
-                text,
-            } => self.text(*position_px, *size_px, *colour, *anchor, text),
-        }
-    }
-
     fn set(&mut self, x: i64, y: i64, colour: Rgb) {
         if x >= 0 && y >= 0 && (x as usize) < self.width_px && (y as usize) < self.height_px {
             self.pixels[y as usize * self.width_px + x as usize] = colour;
@@ -120,35 +70,6 @@ impl Canvas {
         let a = (lo - 0.5).ceil().clamp(0.0, limit as f64) as usize;
         let b = (hi - 0.5).ceil().clamp(0.0, limit as f64) as usize;
         a..b.max(a)
-    }
-
-    fn raster(&mut self, origin_px: [f64; 2], cell_px: f64, columns: usize, cells: &[Rgb]) {
-        let rows = cells.len().checked_div(columns).unwrap_or(0);
-        if rows == 0 || cell_px.is_nan() || cell_px <= 0.0 {
-            return;
-        }
-        let xs = Self::span(
-            origin_px[0],
-            origin_px[0] + columns as f64 * cell_px,
-            self.width_px,
-        );
-        let ys = Self::span(
-            origin_px[1],
-            origin_px[1] + rows as f64 * cell_px,
-            self.height_px,
-        );
-        let col_of: Vec<usize> = xs
-            .clone()
-            .map(|x| (((x as f64 + 0.5 - origin_px[0]) / cell_px) as usize).min(columns - 1))
-            .collect();
-        for y in ys {
-            let row = (((y as f64 + 0.5 - origin_px[1]) / cell_px) as usize).min(rows - 1);
-            let src = &cells[row * columns..(row + 1) * columns];
-            let dst = &mut self.pixels[y * self.width_px..][xs.clone()];
-            for (d, &c) in dst.iter_mut().zip(&col_of) {
-                *d = src[c];
-            }
-        }
     }
 
     /// Colours the pixels around the segment `a`–`b` within `reach` px for which `paint`, given
@@ -189,12 +110,80 @@ impl Canvas {
         self.cover(a, b, half, |d2| (d2 <= half * half).then_some(colour));
     }
 
-    fn polyline(&mut self, points: &[[f64; 2]], stroke: &Stroke) {
+    /// Even-odd fill of the pixels whose centres lie inside the polygon.
+    fn fill_polygon(&mut self, points: &[[f64; 2]], colour: Rgb) {
+        if points.len() < 3 {
+            return;
+        }
+        let (lo, hi) = points.iter().fold((f64::MAX, f64::MIN), |(lo, hi), p| {
+            (lo.min(p[1]), hi.max(p[1]))
+        });
+        let mut crossings = Vec::new();
+        for y in Self::span(lo, hi, self.height_px) {
+            let yc = y as f64 + 0.5;
+            crossings.clear();
+            for (i, a) in points.iter().enumerate() {
+                let b = points[(i + 1) % points.len()];
+                if (a[1] <= yc) != (b[1] <= yc) {
+                    crossings.push(a[0] + (yc - a[1]) / (b[1] - a[1]) * (b[0] - a[0]));
+                }
+            }
+            crossings.sort_by(f64::total_cmp);
+            for pair in crossings.chunks_exact(2) {
+                for x in Self::span(pair[0], pair[1], self.width_px) {
+                    self.set(x as i64, y as i64, colour);
+                }
+            }
+        }
+    }
+}
+
+/// A canvas draws each item into its pixels.
+impl Painter for Canvas {
+    type Error = Infallible;
+
+    fn raster(
+        &mut self,
+        origin_px: [f64; 2],
+        cell_px: f64,
+        columns: usize,
+        cells: &[Rgb],
+    ) -> Result<(), Infallible> {
+        let rows = cells.len().checked_div(columns).unwrap_or(0);
+        if rows == 0 || cell_px.is_nan() || cell_px <= 0.0 {
+            return Ok(());
+        }
+        let xs = Self::span(
+            origin_px[0],
+            origin_px[0] + columns as f64 * cell_px,
+            self.width_px,
+        );
+        let ys = Self::span(
+            origin_px[1],
+            origin_px[1] + rows as f64 * cell_px,
+            self.height_px,
+        );
+        let col_of: Vec<usize> = xs
+            .clone()
+            .map(|x| (((x as f64 + 0.5 - origin_px[0]) / cell_px) as usize).min(columns - 1))
+            .collect();
+        for y in ys {
+            let row = (((y as f64 + 0.5 - origin_px[1]) / cell_px) as usize).min(rows - 1);
+            let src = &cells[row * columns..(row + 1) * columns];
+            let dst = &mut self.pixels[y * self.width_px..][xs.clone()];
+            for (d, &c) in dst.iter_mut().zip(&col_of) {
+                *d = src[c];
+            }
+        }
+        Ok(())
+    }
+
+    fn polyline(&mut self, points: &[[f64; 2]], stroke: &Stroke) -> Result<(), Infallible> {
         let Some([dash, gap]) = stroke.dash_px.filter(|d| d[0] > 0.0 && d[1] >= 0.0) else {
             for pair in points.windows(2) {
                 self.segment(pair[0], pair[1], stroke);
             }
-            return;
+            return Ok(());
         };
         // The dash pattern runs on along the whole polyline.
         let period = dash + gap;
@@ -222,36 +211,53 @@ impl Canvas {
                 phase = (phase + step) % period;
             }
         }
+        Ok(())
     }
 
-    /// Even-odd fill of the pixels whose centres lie inside the polygon.
-    fn fill_polygon(&mut self, points: &[[f64; 2]], colour: Rgb) {
-        if points.len() < 3 {
-            return;
+    fn polygon(
+        &mut self,
+        points_px: &[[f64; 2]],
+        fill: Option<Rgb>,
+        stroke: Option<&Stroke>,
+    ) -> Result<(), Infallible> {
+        if let Some(colour) = fill {
+            self.fill_polygon(points_px, colour);
         }
-        let (lo, hi) = points.iter().fold((f64::MAX, f64::MIN), |(lo, hi), p| {
-            (lo.min(p[1]), hi.max(p[1]))
+        if let (Some(stroke), Some(&first)) = (stroke, points_px.first()) {
+            let mut closed = points_px.to_vec();
+            closed.push(first);
+            self.polyline(&closed, stroke)?;
+        }
+        Ok(())
+    }
+
+    fn circle(
+        &mut self,
+        centre_px: [f64; 2],
+        radius_px: f64,
+        fill: Option<Rgb>,
+        stroke: Option<&Stroke>,
+    ) -> Result<(), Infallible> {
+        let (r, half) = (radius_px, stroke.map_or(0.0, |s| s.width_px.max(1.0) / 2.0));
+        self.cover(centre_px, centre_px, r + half, |d2| {
+            let d = d2.sqrt();
+            match (stroke, fill) {
+                (Some(s), _) if (d - r).abs() <= half => Some(s.colour),
+                (_, Some(colour)) if d <= r => Some(colour),
+                _ => None,
+            }
         });
-        let mut crossings = Vec::new();
-        for y in Self::span(lo, hi, self.height_px) {
-            let yc = y as f64 + 0.5;
-            crossings.clear();
-            for (i, a) in points.iter().enumerate() {
-                let b = points[(i + 1) % points.len()];
-                if (a[1] <= yc) != (b[1] <= yc) {
-                    crossings.push(a[0] + (yc - a[1]) / (b[1] - a[1]) * (b[0] - a[0]));
-                }
-            }
-            crossings.sort_by(f64::total_cmp);
-            for pair in crossings.chunks_exact(2) {
-                for x in Self::span(pair[0], pair[1], self.width_px) {
-                    self.set(x as i64, y as i64, colour);
-                }
-            }
-        }
+        Ok(())
     }
 
-    fn text(&mut self, at: [f64; 2], size_px: f64, colour: Rgb, anchor: Anchor, text: &str) {
+    fn text(
+        &mut self,
+        at: [f64; 2],
+        size_px: f64,
+        colour: Rgb,
+        anchor: Anchor,
+        text: &str,
+    ) -> Result<(), Infallible> {
         let dot = font::dot_px(size_px);
         let width = font::text_width_px(text, size_px);
         let left = match anchor {
@@ -270,6 +276,7 @@ impl Canvas {
                 }
             }
         }
+        Ok(())
     }
 }
 

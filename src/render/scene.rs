@@ -119,3 +119,72 @@ impl Scene {
         });
     }
 }
+
+/// What draws items, a method a kind: the PNG canvas and the SVG writer, handed each item's
+/// fields by [`Item::paint`] so that items are taken apart in one place.
+pub(super) trait Painter {
+    /// Why drawing can fail (a canvas cannot).
+    type Error;
+    fn raster(
+        &mut self,
+        origin_px: [f64; 2],
+        cell_px: f64,
+        columns: usize,
+        cells: &[Rgb],
+    ) -> Result<(), Self::Error>;
+    fn polyline(&mut self, points_px: &[[f64; 2]], stroke: &Stroke) -> Result<(), Self::Error>;
+    fn polygon(
+        &mut self,
+        points_px: &[[f64; 2]],
+        fill: Option<Rgb>,
+        stroke: Option<&Stroke>,
+    ) -> Result<(), Self::Error>;
+    fn circle(
+        &mut self,
+        centre_px: [f64; 2],
+        radius_px: f64,
+        fill: Option<Rgb>,
+        stroke: Option<&Stroke>,
+    ) -> Result<(), Self::Error>;
+    fn text(
+        &mut self,
+        position_px: [f64; 2],
+        size_px: f64,
+        colour: Rgb,
+        anchor: Anchor,
+        text: &str,
+    ) -> Result<(), Self::Error>;
+}
+
+impl Item {
+    /// Draws the item with `painter`.
+    pub(super) fn paint<P: Painter>(&self, painter: &mut P) -> Result<(), P::Error> {
+        match self {
+            Item::Raster {
+                origin_px,
+                cell_px,
+                columns,
+                cells,
+            } => painter.raster(*origin_px, *cell_px, *columns, cells),
+            Item::Polyline { points_px, stroke } => painter.polyline(points_px, stroke),
+            Item::Polygon {
+                points_px,
+                fill,
+                stroke,
+            } => painter.polygon(points_px, *fill, stroke.as_ref()),
+            Item::Circle {
+                centre_px,
+                radius_px,
+                fill,
+                stroke,
+            } => painter.circle(*centre_px, *radius_px, *fill, stroke.as_ref()),
+            Item::Text {
+                position_px,
+                size_px,
+                colour,
+                anchor,
+                text,
+            } => painter.text(*position_px, *size_px, *colour, *anchor, text),
+        }
+    }
+}

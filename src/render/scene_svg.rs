@@ -6,8 +6,9 @@ use std::fmt::Write;
 use base64::Engine;
 
 use super::canvas::encode_png;
+use super::colour::Rgb;
 use super::error::RenderError;
-use super::scene::{Anchor, Item, Scene, Stroke};
+use super::scene::{Anchor, Painter, Scene, Stroke};
 
 impl Scene {
     /// The scene as a standalone SVG document.
@@ -23,100 +24,116 @@ impl Scene {
             escape(&self.title),
             self.background.hex()
         );
+        let mut writer = SvgWriter(&mut out);
         for item in &self.items {
-            item_svg(&mut out, item)?;
+            item.paint(&mut writer)?;
         }
         out.push_str("</svg>\n");
         Ok(out)
     }
 }
 
-fn item_svg(out: &mut String, item: &Item) -> Result<(), RenderError> {
-    match item {
-        Item::Raster {
-            origin_px,
-            cell_px,
-            columns,
-            cells,
-        } => {
-            let rows = cells.len().checked_div(*columns).unwrap_or(0);
-            if rows == 0 {
-                return Ok(());
-            }
-            let samples: Vec<u8> = cells.iter().flat_map(|c| [c.0, c.1, c.2]).collect();
-            let png = encode_png(*columns, rows, png::ColorType::Rgb, &samples)?;
-            let _ = writeln!(
-                out,
-                r#"<image x="{:.2}" y="{:.2}" width="{:.2}" height="{:.2}" preserveAspectRatio="none" style="image-rendering:pixelated" xlink:href="data:image/png;base64,{}"/>"#,
-                origin_px[0],
-                origin_px[1],
-                *columns as f64 * cell_px,
-                rows as f64 * cell_px,
-                base64::engine::general_purpose::STANDARD.encode(png)
-            );
+/// Writes each item as an SVG element.
+struct SvgWriter<'a>(&'a mut String);
+
+impl Painter for SvgWriter<'_> {
+    type Error = RenderError;
+
+    fn raster(
+        &mut self,
+        origin_px: [f64; 2],
+        cell_px: f64,
+        columns: usize,
+        cells: &[Rgb],
+    ) -> Result<(), RenderError> {
+        let rows = cells.len().checked_div(columns).unwrap_or(0);
+        if rows == 0 {
+            return Ok(());
         }
-        Item::Polyline { points_px, stroke } => {
-            let _ = writeln!(
-                out,
-                r#"<polyline points="{}" fill="none" {}/>"#,
-                points(points_px),
-                stroke_attributes(stroke)
-            );
-        }
-        Item::Polygon {
-            points_px,
-            fill,
-            stroke,
-        } => {
-            let _ = writeln!(
-                out,
-                r#"<polygon points="{}" fill="{}" {}/>"#,
-                points(points_px),
-                fill.map_or("none".to_string(), |c| c.hex()),
-                stroke.as_ref().map_or(String::new(), stroke_attributes)
-            );
-        }
-        Item::Circle {
-            centre_px,
-            radius_px,
-            fill,
-            stroke,
-        } => {
-            let _ = writeln!(
-                out,
-                r#"<circle cx="{:.2}" cy="{:.2}" r="{:.2}" fill="{}" {}/>"#,
-                centre_px[0],
-                centre_px[1],
-                radius_px,
-                fill.map_or("none".to_string(), |c| c.hex()),
-                stroke.as_ref().map_or(String::new(), stroke_attributes)
-            );
-        }
-        Item::Text {
-            position_px,
-            size_px,
-            colour,
-            anchor,
-            text,
-        } => {
-            let anchor = match anchor {
-                Anchor::Start => "start",
-                Anchor::Middle => "middle",
-                Anchor::End => "end",
-            };
-            // A sans-serif capital is about 0.72 em tall.
-            let _ = writeln!(
-                out,
-                r#"<text x="{:.2}" y="{:.2}" font-family="sans-serif" font-size="{:.1}" fill="{}" text-anchor="{anchor}" dominant-baseline="central">{}</text>"#,
-                position_px[0],
-                position_px[1],
-                size_px / 0.72,
-                colour.hex(),
-                escape(text)
-            );
-        }
+        let samples: Vec<u8> = cells.iter().flat_map(|c| [c.0, c.1, c.2]).collect();
+        let png = encode_png(columns, rows, png::ColorType::Rgb, &samples)?;
+        let _ = writeln!(
+            self.0,
+            r#"<image x="{:.2}" y="{:.2}" width="{:.2}" height="{:.2}" preserveAspectRatio="none" style="image-rendering:pixelated" xlink:href="data:image/png;base64,{}"/>"#,
+            origin_px[0],
+            origin_px[1],
+            columns as f64 * cell_px,
+            rows as f64 * cell_px,
+            base64::engine::general_purpose::STANDARD.encode(png)
+        );
+        Ok(())
     }
-    Ok(())
+
+    fn polyline(&mut self, points_px: &[[f64; 2]], stroke: &Stroke) -> Result<(), RenderError> {
+        let _ = writeln!(
+            self.0,
+            r#"<polyline points="{}" fill="none" {}/>"#,
+            points(points_px),
+            stroke_attributes(stroke)
+        );
+        Ok(())
+    }
+
+    fn polygon(
+        &mut self,
+        points_px: &[[f64; 2]],
+        fill: Option<Rgb>,
+        stroke: Option<&Stroke>,
+    ) -> Result<(), RenderError> {
+        let _ = writeln!(
+            self.0,
+            r#"<polygon points="{}" fill="{}" {}/>"#,
+            points(points_px),
+            fill.map_or("none".to_string(), |c| c.hex()),
+            stroke.map_or(String::new(), stroke_attributes)
+        );
+        Ok(())
+    }
+
+    fn circle(
+        &mut self,
+        centre_px: [f64; 2],
+        radius_px: f64,
+        fill: Option<Rgb>,
+        stroke: Option<&Stroke>,
+    ) -> Result<(), RenderError> {
+        let _ = writeln!(
+            self.0,
+            r#"<circle cx="{:.2}" cy="{:.2}" r="{:.2}" fill="{}" {}/>"#,
+            centre_px[0],
+            centre_px[1],
+            radius_px,
+            fill.map_or("none".to_string(), |c| c.hex()),
+            stroke.map_or(String::new(), stroke_attributes)
+        );
+        Ok(())
+    }
+
+    fn text(
+        &mut self,
+        position_px: [f64; 2],
+        size_px: f64,
+        colour: Rgb,
+        anchor: Anchor,
+        text: &str,
+    ) -> Result<(), RenderError> {
+        let anchor = match anchor {
+            Anchor::Start => "start",
+            Anchor::Middle => "middle",
+            Anchor::End => "end",
+        };
+        // A sans-serif capital is about 0.72 em tall.
+        let _ = writeln!(
+            self.0,
+            r#"<text x="{:.2}" y="{:.2}" font-family="sans-serif" font-size="{:.1}" fill="{}" text-anchor="{anchor}" dominant-baseline="central">{}</text>"#,
+            position_px[0],
+            position_px[1],
+            size_px / 0.72,
+            colour.hex(),
+            escape(text)
+        );
+        Ok(())
+    }
 }
 
 fn points(points_px: &[[f64; 2]]) -> String {
