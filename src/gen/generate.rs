@@ -13,7 +13,7 @@ use crate::sim::stream;
 impl FloorPlan {
     /// Generates the office floor of `seed`: the same settings and seed give the same plan.
     pub fn generate(s: &GenSettings, seed: u64) -> Result<FloorPlan, GenError> {
-        let size_m = [s.width_m, s.height_m];
+        let size_m = [s.width_m(), s.height_m()];
         let layout = layout(s, &mut stream(seed, "gen.layout"));
         let counts = room_counts(&layout, s)?;
         let placed = place_rooms(&layout, &counts, s, &mut stream(seed, "gen.rooms"));

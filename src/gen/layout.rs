@@ -73,7 +73,7 @@ pub(super) fn layout(s: &GenSettings, rng: &mut ChaCha8Rng) -> Layout {
 
 /// How many horizontal corridors fit the floor's height, each with a band of rooms on both sides.
 fn horizontal_count(s: &GenSettings) -> usize {
-    let (w, h, c) = (s.width_m, s.height_m, s.corridor_width_m);
+    let (w, h, c) = (s.width_m(), s.height_m(), s.corridor_width_m);
     let unit = 2.0 * TARGET_ROOM_DEPTH_M + c;
     let mut m = ((h / unit).floor() as usize).max(1);
     // A ring needs vertical corridors at both ends with rooms between them.
@@ -89,7 +89,7 @@ fn horizontal_count(s: &GenSettings) -> usize {
 /// The depths of the bands, two per horizontal corridor, bottom to top: the minimum plus a
 /// random share of what is left.
 fn band_depths_m(s: &GenSettings, m: usize, rng: &mut ChaCha8Rng) -> Vec<f64> {
-    let (h, c) = (s.height_m, s.corridor_width_m);
+    let (h, c) = (s.height_m(), s.corridor_width_m);
     let extra = (h - m as f64 * c - (2 * m) as f64 * MIN_ROOM_DEPTH_M).max(0.0);
     let weights: Vec<f64> = (0..2 * m).map(|_| rng.random_range(0.6..1.4)).collect();
     let total: f64 = weights.iter().sum();
@@ -123,7 +123,7 @@ fn corridor_ys_m(depths_m: &[f64], c: f64) -> (Vec<f64>, Vec<f64>) {
 /// Where the vertical corridors start in x: at both ends and every ~45 m, only when there are
 /// horizontal corridors to join.
 fn vertical_xs_m(s: &GenSettings, m: usize, rng: &mut ChaCha8Rng) -> Vec<f64> {
-    let (w, c) = (s.width_m, s.corridor_width_m);
+    let (w, c) = (s.width_m(), s.corridor_width_m);
     let mut xs: Vec<f64> = Vec::new();
     if m > 1 {
         let inner = w - 2.0 * c;
@@ -141,7 +141,7 @@ fn vertical_xs_m(s: &GenSettings, m: usize, rng: &mut ChaCha8Rng) -> Vec<f64> {
 
 /// Adds the horizontal corridors, full width, and returns their indices.
 fn push_horizontal(corridors: &mut Vec<Corridor>, ys: &[f64], s: &GenSettings) -> Vec<usize> {
-    let (w, c) = (s.width_m, s.corridor_width_m);
+    let (w, c) = (s.width_m(), s.corridor_width_m);
     let x_ends = [c / 2.0, w - c / 2.0];
     ys.iter()
         .map(|&yk| {
@@ -205,7 +205,7 @@ fn bands_and_blocks(
     ys: &[f64],
     mids: &[f64],
 ) -> (Vec<Band>, Vec<([f64; 4], f64)>) {
-    let (w, h, c) = (s.width_m, s.height_m, s.corridor_width_m);
+    let (w, h, c) = (s.width_m(), s.height_m(), s.corridor_width_m);
     let m = ys.len();
     let full_span = if m > 1 { [c, w - c] } else { [0.0, w] };
     let mut bands = vec![Band {

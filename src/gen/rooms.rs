@@ -37,8 +37,8 @@ pub(super) fn room_counts(layout: &Layout, s: &GenSettings) -> Result<Vec<usize>
             rooms: wanted,
             min,
             max,
-            width_m: s.width_m,
-            height_m: s.height_m,
+            width_m: s.width_m(),
+            height_m: s.height_m(),
             min_room_width_m: MIN_ROOM_WIDTH_M,
         });
     }

@@ -53,25 +53,29 @@ impl Default for GenSpec {
     }
 }
 
-/// Validated settings (the room count is checked against the layout when generating).
+/// A [`GenSpec`] whose numbers are in range (the room count is checked against the layout when
+/// generating); its fields read through it.
 #[derive(Clone, Debug, PartialEq)]
-pub struct GenSettings {
+pub struct GenSettings(GenSpec);
+
+impl GenSettings {
     /// Floor width along x, metres.
-    pub width_m: f64,
+    pub fn width_m(&self) -> f64 {
+        self.0.size_m.0
+    }
+
     /// Floor height along y, metres.
-    pub height_m: f64,
-    /// Rooms asked for; `None` lets the layout choose.
-    pub rooms: Option<usize>,
-    /// Corridor width between wall centre lines, metres.
-    pub corridor_width_m: f64,
-    /// Free width of a door, metres.
-    pub door_width_m: f64,
-    /// Depths indents are drawn from, metres (empty: no indents).
-    pub indent_depths_m: Vec<f64>,
-    /// Mean spacing of indents along a room's corridor wall, metres.
-    pub indent_spacing_m: f64,
-    /// Whether rooms get furniture and pillars.
-    pub furniture: bool,
+    pub fn height_m(&self) -> f64 {
+        self.0.size_m.1
+    }
+}
+
+impl std::ops::Deref for GenSettings {
+    type Target = GenSpec;
+
+    fn deref(&self) -> &GenSpec {
+        &self.0
+    }
 }
 
 fn in_range(field: &str, value: f64, min: f64, max: f64) -> Result<f64, GenError> {
@@ -95,15 +99,18 @@ impl TryFrom<&GenSpec> for GenSettings {
                 )
             })
             .collect::<Result<Vec<f64>, GenError>>()?;
-        Ok(GenSettings {
-            width_m: in_range("size_m.0", s.size_m.0, MIN_SIDE_M, MAX_SIDE_M)?,
-            height_m: in_range("size_m.1", s.size_m.1, MIN_SIDE_M, MAX_SIDE_M)?,
+        let size_m = (
+            in_range("size_m.0", s.size_m.0, MIN_SIDE_M, MAX_SIDE_M)?,
+            in_range("size_m.1", s.size_m.1, MIN_SIDE_M, MAX_SIDE_M)?,
+        );
+        Ok(GenSettings(GenSpec {
+            size_m,
             rooms: s.rooms,
             corridor_width_m: in_range("corridor_width_m", s.corridor_width_m, 1.5, 5.0)?,
             door_width_m: in_range("door_width_m", s.door_width_m, 0.8, 2.0)?,
             indent_depths_m,
             indent_spacing_m: in_range("indent_spacing_m", s.indent_spacing_m, 1.0, 1000.0)?,
             furniture: s.furniture,
-        })
+        }))
     }
 }
