@@ -4,7 +4,7 @@ use std::process::ExitCode;
 use anyhow::Context;
 use thinmap::record::{RecordOptions, Recorded};
 use thinmap::render::{timing_plot, FigureLimits};
-use thinmap::scenario::{check, run_scenario, GraphKind, RunOptions, Scenario};
+use thinmap::scenario::{check, run_scenario, GraphKind, Report, RunOptions, RunOutput, Scenario};
 
 use super::out_dir::OutDir;
 
@@ -70,7 +70,24 @@ fn parse_shift(text: &str) -> Result<[f64; 2], String> {
     Ok([number(dx)?, number(dy)?])
 }
 
+/// Runs the scenario, writes its outputs and says what came of it; exit code 1 when a check
+/// failed.
 pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
+    let scenario = scenario_of(&args)?;
+    let out = OutDir::prepare(&out_path(&args))?;
+    let output = run_scenario(&scenario, &run_options(&args))?;
+    write_outputs(&out, &output)?;
+    say_summary(&scenario, &output.report);
+    say!("wrote {}", out.path().display());
+    Ok(if output.report.passed {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+/// The scenario file with `--seed` and `--duration` applied.
+fn scenario_of(args: &RunArgs) -> anyhow::Result<Scenario> {
     let mut scenario = Scenario::load(&args.scenario)?;
     if let Some(seed) = args.seed {
         scenario.config.seed = seed;
@@ -78,15 +95,23 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     if let Some(duration_s) = args.duration {
         scenario.set_duration(duration_s)?;
     }
-    let out_path = args.out.unwrap_or_else(|| {
+    Ok(scenario)
+}
+
+/// `--out`, or out/ and the scenario file's name.
+fn out_path(args: &RunArgs) -> PathBuf {
+    args.out.clone().unwrap_or_else(|| {
         let stem = args
             .scenario
             .file_stem()
             .map_or_else(|| "run".into(), |s| s.to_string_lossy().into_owned());
         PathBuf::from("out").join(stem)
-    });
-    let out = OutDir::prepare(&out_path)?;
-    let options = RunOptions {
+    })
+}
+
+/// The shift and what to record, from the flags.
+fn run_options(args: &RunArgs) -> RunOptions {
+    RunOptions {
         shift_m: args.shift.unwrap_or([0.0, 0.0]),
         record: Some(RecordOptions {
             mcap: !args.no_mcap,
@@ -94,24 +119,29 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
             overlay: args.overlay.map(GraphKind::from),
             ..RecordOptions::default()
         }),
-    };
-    let output = run_scenario(&scenario, &options)?;
+    }
+}
 
+/// graph.json, the recording, the timing plot and report.json.
+fn write_outputs(out: &OutDir, output: &RunOutput) -> anyhow::Result<()> {
     // graph.json carries the mapper's stable node ids, so runs can be compared node by node,
     // and the feature nodes of the confirmed landmarks.
     let graph_json = &output.graph_json;
-    let report = &output.report;
     let mut report_text =
-        serde_json::to_string_pretty(report).context("cannot encode the report")?;
+        serde_json::to_string_pretty(&output.report).context("cannot encode the report")?;
     report_text.push('\n');
     // The report goes last: its presence says the run finished.
     out.write("graph.json", graph_json.to_json_string().as_bytes())?;
     if let Some(recorded) = &output.recorded {
-        write_recorded(&out, recorded)?;
+        write_recorded(out, recorded)?;
     }
-    write_timing_plot(&out, &output.scan_ms)?;
+    write_timing_plot(out, &output.scan_ms)?;
     out.write("report.json", report_text.as_bytes())?;
+    Ok(())
+}
 
+/// The run's timing and graph, the paper's claims, the maps beside and the checks' table.
+fn say_summary(scenario: &Scenario, report: &Report) {
     let t = &report.timing;
     let g = &report.graph;
     say!(
@@ -154,12 +184,6 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     if !report.checks.is_empty() {
         say!("{}", check::format_table(&report.checks).trim_end());
     }
-    say!("wrote {}", out.path().display());
-    Ok(if report.passed {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(1)
-    })
 }
 
 /// map.png, map.svg, build.gif (with `--frames`) and run.mcap, each written atomically.
