@@ -8,6 +8,15 @@ use thinmap::io::write_atomically;
 /// The file that marks a folder as thinmap's output, so a later run may replace what is in it.
 const MARKER: &str = ".thinmap-out";
 
+/// `out/<the input file's name without its extension>` (`out/<fallback>` for a path without a
+/// name): where a command writes when `--out` is not given.
+pub fn default_out(input: &Path, fallback: &str) -> PathBuf {
+    let stem = input
+        .file_stem()
+        .map_or_else(|| fallback.into(), |s| s.to_string_lossy().into_owned());
+    PathBuf::from("out").join(stem)
+}
+
 /// An output folder: new, empty, or one thinmap wrote before. Anything else is refused, so no
 /// file a user had is overwritten; files are written to a temporary name and renamed into place.
 pub struct OutDir {

@@ -6,7 +6,7 @@ use thinmap::record::{RecordOptions, Recorded};
 use thinmap::render::{timing_plot, FigureLimits};
 use thinmap::scenario::{check, run_scenario, GraphKind, Report, RunOptions, RunOutput, Scenario};
 
-use super::out_dir::OutDir;
+use super::out_dir::{default_out, OutDir};
 
 #[derive(Debug, clap::Args)]
 pub struct RunArgs {
@@ -74,7 +74,11 @@ fn parse_shift(text: &str) -> Result<[f64; 2], String> {
 /// failed.
 pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     let scenario = scenario_of(&args)?;
-    let out = OutDir::prepare(&out_path(&args))?;
+    let out_path = args
+        .out
+        .clone()
+        .unwrap_or_else(|| default_out(&args.scenario, "run"));
+    let out = OutDir::prepare(&out_path)?;
     let output = run_scenario(&scenario, &run_options(&args))?;
     write_outputs(&out, &output)?;
     say_summary(&scenario, &output.report);
@@ -96,17 +100,6 @@ fn scenario_of(args: &RunArgs) -> anyhow::Result<Scenario> {
         scenario.set_duration(duration_s)?;
     }
     Ok(scenario)
-}
-
-/// `--out`, or out/ and the scenario file's name.
-fn out_path(args: &RunArgs) -> PathBuf {
-    args.out.clone().unwrap_or_else(|| {
-        let stem = args
-            .scenario
-            .file_stem()
-            .map_or_else(|| "run".into(), |s| s.to_string_lossy().into_owned());
-        PathBuf::from("out").join(stem)
-    })
 }
 
 /// The shift and what to record, from the flags.
