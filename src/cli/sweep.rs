@@ -7,7 +7,7 @@ use std::collections::BTreeSet;
 use std::fs::{File, OpenOptions};
 use std::io::{IsTerminal, Write};
 use std::num::NonZeroUsize;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Mutex;
 use std::time::Instant;
@@ -20,7 +20,7 @@ use thinmap::sweep::{
     Plan, Row, Shard,
 };
 
-use super::out_dir::OutDir;
+use super::out_dir::{default_out, OutDir};
 
 const RESULTS: &str = "results.jsonl";
 
@@ -61,29 +61,18 @@ pub struct SweepReportArgs {
     maximize: bool,
 }
 
+/// Runs the sweep's runs in this shard that results.jsonl does not have yet, appending a row
+/// each as it finishes.
 pub fn run(args: SweepArgs) -> anyhow::Result<ExitCode> {
     let plan = Plan::load(&args.sweep)?;
-    let out_path = args.out.unwrap_or_else(|| {
-        let stem = args
-            .sweep
-            .file_stem()
-            .map_or_else(|| "sweep".into(), |s| s.to_string_lossy().into_owned());
-        PathBuf::from("out").join(stem)
-    });
+    let out_path = args
+        .out
+        .clone()
+        .unwrap_or_else(|| default_out(&args.sweep, "sweep"));
     let out = OutDir::prepare(&out_path)?;
     let results = out.path().join(RESULTS);
     let done = earlier_keys(&results, args.resume)?;
-    let stale = done
-        .iter()
-        .filter(|k| !plan.runs.iter().any(|r| &r.key == *k))
-        .count();
-    if stale > 0 {
-        eprintln!(
-            "warning: {}: {stale} rows are not runs of {} (kept)",
-            results.display(),
-            args.sweep.display()
-        );
-    }
+    warn_of_stale_rows(&plan, &done, &results, &args.sweep);
     let selection: Vec<usize> = plan
         .runs
         .iter()
@@ -108,16 +97,51 @@ pub fn run(args: SweepArgs) -> anyhow::Result<ExitCode> {
         results.display(),
         selection.len()
     );
-
     let file = OpenOptions::new()
         .create(true)
         .append(true)
         .open(&results)
         .with_context(|| format!("{}: cannot open for appending", results.display()))?;
+    let started = Instant::now();
+    let failed = append_rows(&plan, &selection, jobs, file, &results)?;
+    let wall_s = started.elapsed().as_secs_f64();
+    say!(
+        "{} runs in {wall_s:.1} s ({:.1} runs per minute on {jobs} threads), {failed} failed; peak RSS {}; wrote {}",
+        selection.len(),
+        if wall_s > 0.0 { selection.len() as f64 * 60.0 / wall_s } else { 0.0 },
+        peak_rss_mib().map_or_else(|| "unknown".to_owned(), |m| format!("{m:.0} MiB")),
+        results.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Warns of rows in `results` whose key is no run of the plan (they are kept).
+fn warn_of_stale_rows(plan: &Plan, done: &BTreeSet<String>, results: &Path, sweep: &Path) {
+    let stale = done
+        .iter()
+        .filter(|k| !plan.runs.iter().any(|r| &r.key == *k))
+        .count();
+    if stale > 0 {
+        eprintln!(
+            "warning: {}: {stale} rows are not runs of {} (kept)",
+            results.display(),
+            sweep.display()
+        );
+    }
+}
+
+/// Runs `selection` on `jobs` threads, appending each row to `file` (`results`) as it comes and
+/// showing the progress; how many runs failed.
+fn append_rows(
+    plan: &Plan,
+    selection: &[usize],
+    jobs: usize,
+    file: File,
+    results: &Path,
+) -> anyhow::Result<usize> {
     let progress = Progress::new(selection.len() as u64);
     let state = Mutex::new((file, 0usize));
-    let started = Instant::now();
-    run_parallel(&plan, &selection, jobs, |row: Row| -> anyhow::Result<()> {
+    run_parallel(plan, selection, jobs, |row: Row| -> anyhow::Result<()> {
         let mut line = serde_json::to_string(&row).context("cannot encode a results row")?;
         line.push('\n');
         let mut state = state
@@ -139,21 +163,13 @@ pub fn run(args: SweepArgs) -> anyhow::Result<ExitCode> {
     let (_, failed) = state
         .into_inner()
         .map_err(|_| anyhow::anyhow!("a worker thread panicked"))?;
-    let wall_s = started.elapsed().as_secs_f64();
-    say!(
-        "{} runs in {wall_s:.1} s ({:.1} runs per minute on {jobs} threads), {failed} failed; peak RSS {}; wrote {}",
-        selection.len(),
-        if wall_s > 0.0 { selection.len() as f64 * 60.0 / wall_s } else { 0.0 },
-        peak_rss_mib().map_or_else(|| "unknown".to_owned(), |m| format!("{m:.0} MiB")),
-        results.display()
-    );
-    Ok(ExitCode::SUCCESS)
+    Ok(failed)
 }
 
 /// Keys already in `results` (none when it does not exist). Without `--resume` an earlier
 /// results file is refused rather than appended to; with it, a last line cut short by an
 /// interruption is dropped so appending starts on a fresh line.
-fn earlier_keys(results: &std::path::Path, resume: bool) -> anyhow::Result<BTreeSet<String>> {
+fn earlier_keys(results: &Path, resume: bool) -> anyhow::Result<BTreeSet<String>> {
     if !results.exists() {
         return Ok(BTreeSet::new());
     }
