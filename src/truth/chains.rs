@@ -140,6 +140,7 @@ fn walk(
 /// A chain ready to be an edge: (from id, to id, polyline, pieces in order).
 type Oriented = (u32, u32, Vec<[f64; 2]>, Vec<(usize, bool)>);
 
+/// The graph: the nodes in image order, then the chains as edges, sorted.
 fn assemble(
     positions: &[[f64; 2]],
     pieces: &[Piece],
@@ -149,7 +150,6 @@ fn assemble(
     frame: &RasterFrame,
     order: impl Fn(&usize, &usize) -> std::cmp::Ordering,
 ) -> Graph {
-    let cell_of = |p: [f64; 2]| frame.cell_of_world(p).map(|(c, r)| Cell::new(c, r));
     let mut ranked: Vec<usize> = (0..node_vertices.len()).collect();
     ranked.sort_by(|&a, &b| order(&node_vertices[a], &node_vertices[b]));
     let mut id_of_vertex = vec![u32::MAX; positions.len()];
@@ -157,22 +157,50 @@ fn assemble(
     for (id, &k) in ranked.iter().enumerate() {
         let v = node_vertices[k];
         id_of_vertex[v] = id as u32;
-        let position_m = positions[v];
-        let clearance_m = chains
-            .iter()
-            .flat_map(|c| c.pieces.iter())
-            .filter(|&&(p, _)| pieces[p].ends.contains(&v))
-            .map(|&(p, _)| pieces[p].site.distance_m(position_m))
-            .fold(f64::INFINITY, f64::min);
-        nodes.push(Node {
-            id: NodeId(id as u32),
-            kind: kinds[k],
-            position_m,
-            clearance_m,
-            cells: cell_of(position_m).into_iter().collect(),
-        });
+        nodes.push(node_at(id, v, kinds[k], positions, pieces, &chains, frame));
     }
-    let step_m = frame.resolution_m / 2.0;
+    let edges = oriented(chains, &id_of_vertex, pieces)
+        .into_iter()
+        .enumerate()
+        .map(|(id, chain)| edge_of(id, chain, &nodes, pieces, frame))
+        .collect();
+    Graph {
+        frame: *frame,
+        nodes,
+        edges,
+    }
+}
+
+/// Node `id` at vertex `v`: its clearance is its distance to the nearest site of a piece ending
+/// there.
+fn node_at(
+    id: usize,
+    v: usize,
+    kind: NodeKind,
+    positions: &[[f64; 2]],
+    pieces: &[Piece],
+    chains: &[Chain],
+    frame: &RasterFrame,
+) -> Node {
+    let position_m = positions[v];
+    let clearance_m = chains
+        .iter()
+        .flat_map(|c| c.pieces.iter())
+        .filter(|&&(p, _)| pieces[p].ends.contains(&v))
+        .map(|&(p, _)| pieces[p].site.distance_m(position_m))
+        .fold(f64::INFINITY, f64::min);
+    Node {
+        id: NodeId(id as u32),
+        kind,
+        position_m,
+        clearance_m,
+        cells: cell_of(frame, position_m).into_iter().collect(),
+    }
+}
+
+/// The chains from their lower node id (a loop: from its lexicographically smaller direction),
+/// sorted by (from, to, polyline).
+fn oriented(chains: Vec<Chain>, id_of_vertex: &[u32], pieces: &[Piece]) -> Vec<Oriented> {
     let mut oriented: Vec<Oriented> = chains
         .into_iter()
         .map(|chain| {
@@ -193,40 +221,47 @@ fn assemble(
             .then(a.1.cmp(&b.1))
             .then(lexicographic(&a.2, &b.2))
     });
-    let edges = oriented
-        .into_iter()
-        .enumerate()
-        .map(|(id, (from, to, polyline_m, chain))| {
-            let (start, end) = (&nodes[from as usize], &nodes[to as usize]);
-            let mut samples = vec![start.clearance_m, end.clearance_m];
-            let mut cells: Vec<Cell> = Vec::new();
-            for &(p, backwards) in &chain {
-                let piece = &pieces[p];
-                for point in resample(&oriented_points(piece, backwards), step_m) {
-                    samples.push(piece.site.distance_m(point));
-                    if let Some(cell) = cell_of(point) {
-                        if cells.last() != Some(&cell) {
-                            cells.push(cell);
-                        }
-                    }
+    oriented
+}
+
+/// Edge `id` of an oriented chain: its pieces sampled every half cell give its clearance (with
+/// its nodes') and its cells, less its nodes' cells.
+fn edge_of(
+    id: usize,
+    (from, to, polyline_m, chain): Oriented,
+    nodes: &[Node],
+    pieces: &[Piece],
+    frame: &RasterFrame,
+) -> Edge {
+    let step_m = frame.resolution_m / 2.0;
+    let (start, end) = (&nodes[from as usize], &nodes[to as usize]);
+    let mut samples = vec![start.clearance_m, end.clearance_m];
+    let mut cells: Vec<Cell> = Vec::new();
+    for &(p, backwards) in &chain {
+        let piece = &pieces[p];
+        for point in resample(&oriented_points(piece, backwards), step_m) {
+            samples.push(piece.site.distance_m(point));
+            if let Some(cell) = cell_of(frame, point) {
+                if cells.last() != Some(&cell) {
+                    cells.push(cell);
                 }
             }
-            cells.retain(|c| !start.cells.contains(c) && !end.cells.contains(c));
-            Edge::measured(
-                EdgeId(id as u32),
-                (NodeId(from), NodeId(to)),
-                cells,
-                polyline_length_m(&polyline_m),
-                polyline_m,
-                &samples,
-            )
-        })
-        .collect();
-    Graph {
-        frame: *frame,
-        nodes,
-        edges,
+        }
     }
+    cells.retain(|c| !start.cells.contains(c) && !end.cells.contains(c));
+    Edge::measured(
+        EdgeId(id as u32),
+        (NodeId(from), NodeId(to)),
+        cells,
+        polyline_length_m(&polyline_m),
+        polyline_m,
+        &samples,
+    )
+}
+
+/// The cell of `frame` a world point falls in.
+fn cell_of(frame: &RasterFrame, p: [f64; 2]) -> Option<Cell> {
+    frame.cell_of_world(p).map(|(c, r)| Cell::new(c, r))
 }
 
 fn oriented_points(piece: &Piece, backwards: bool) -> Vec<[f64; 2]> {
