@@ -211,15 +211,42 @@ pub(super) fn wall(
     closed: bool,
 ) -> Result<Solid, usize> {
     let n = points.len();
+    let (left, right) = mitred_offsets(points, thickness / 2.0, closed)?;
+    let (parts, mut boundary) = segment_quads(points, &left, &right, closed)?;
+    if !closed {
+        boundary.push(Segment {
+            a: right[n - 1],
+            b: left[n - 1],
+        });
+        boundary.push(Segment {
+            a: left[0],
+            b: right[0],
+        });
+    }
+    Ok(Solid::from_parts(name, SolidKind::Wall, parts, boundary))
+}
+
+/// Segment `i`'s direction, from point `i` to the next (the first after the last), unit length.
+fn unit_dir(points: &[[f64; 2]], i: usize) -> [f64; 2] {
+    let d = sub(points[(i + 1) % points.len()], points[i]);
+    let len = d[0].hypot(d[1]);
+    [d[0] / len, d[1] / len]
+}
+
+/// A wall's side: a vertex beside each of its points.
+type OffsetChain = Vec<[f64; 2]>;
+
+/// The offset vertices (left, right) `half` beside each point: at a joint, the mitre of the
+/// segments meeting there. Err: the segment after a joint that turns too sharply.
+fn mitred_offsets(
+    points: &[[f64; 2]],
+    half: f64,
+    closed: bool,
+) -> Result<(OffsetChain, OffsetChain), usize> {
+    let n = points.len();
     let seg_count = if closed { n } else { n - 1 };
-    let dir = |i: usize| {
-        let d = sub(points[(i + 1) % n], points[i]);
-        let len = d[0].hypot(d[1]);
-        [d[0] / len, d[1] / len]
-    };
-    let half = thickness / 2.0;
+    let dir = |i: usize| unit_dir(points, i);
     let max_turn = MAX_WALL_TURN_DEG.to_radians();
-    // Offset vertex (left, right) at point i: the mitre of the segments meeting there.
     let mut left = Vec::with_capacity(n);
     let mut right = Vec::with_capacity(n);
     for (i, &p) in points.iter().enumerate() {
@@ -252,6 +279,20 @@ pub(super) fn wall(
         left.push([p[0] + normal[0] * off, p[1] + normal[1] * off]);
         right.push([p[0] - normal[0] * off, p[1] - normal[1] * off]);
     }
+    Ok((left, right))
+}
+
+/// Each segment's quad between the offset chains, and the chains' sides of it as boundary.
+/// Err: the first segment whose quad is not convex or whose sides run backwards.
+fn segment_quads(
+    points: &[[f64; 2]],
+    left: &[[f64; 2]],
+    right: &[[f64; 2]],
+    closed: bool,
+) -> Result<(Vec<Part>, Vec<Segment>), usize> {
+    let n = points.len();
+    let seg_count = if closed { n } else { n - 1 };
+    let dir = |i: usize| unit_dir(points, i);
     let mut parts = Vec::with_capacity(seg_count);
     let mut boundary = Vec::new();
     for i in 0..seg_count {
@@ -276,17 +317,7 @@ pub(super) fn wall(
             b: left[i],
         });
     }
-    if !closed {
-        boundary.push(Segment {
-            a: right[n - 1],
-            b: left[n - 1],
-        });
-        boundary.push(Segment {
-            a: left[0],
-            b: right[0],
-        });
-    }
-    Ok(Solid::from_parts(name, SolidKind::Wall, parts, boundary))
+    Ok((parts, boundary))
 }
 
 #[cfg(test)]
