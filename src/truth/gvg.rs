@@ -19,7 +19,7 @@
 
 use std::collections::BTreeMap;
 
-use boostvoronoi::prelude::{Builder, Diagram, SourceCategory};
+use boostvoronoi::prelude::{Builder, CellIndex, Diagram, Edge, SourceCategory};
 use boostvoronoi::BvError;
 
 use super::chains::{graph_of_pieces, Piece};
@@ -219,25 +219,14 @@ fn merge_collinear(lines: Vec<[i32; 4]>) -> Vec<[i32; 4]> {
     out
 }
 
+/// The diagram's vertices (world metres; those closer than [`SAME_VERTEX_M`] are one) and the
+/// pieces of the edges kept (see the module doc).
 fn pieces_of(
     diagram: &Diagram,
     lines: &[[i32; 4]],
     is_free: impl Fn([f64; 2]) -> bool,
     settings: &GvgSettings,
 ) -> Result<(Vec<[f64; 2]>, Vec<Piece>), BvError> {
-    let metres = |v: i32| f64::from(v) / GVG_UNITS_PER_M;
-    let site_of = |cell_id| -> Result<Option<Site>, BvError> {
-        let cell = diagram.cell(cell_id)?;
-        let Some(l) = lines.get(cell.source_index().usize()) else {
-            return Ok(None);
-        };
-        let (a, b) = ([metres(l[0]), metres(l[1])], [metres(l[2]), metres(l[3])]);
-        Ok(Some(match cell.source_category() {
-            SourceCategory::SegmentStart | SourceCategory::SinglePoint => Site::Point(a),
-            SourceCategory::SegmentEnd => Site::Point(b),
-            SourceCategory::Segment => Site::Segment(a, b),
-        }))
-    };
     let vertices = diagram.vertices();
     let mut positions: Vec<[f64; 2]> = vertices
         .iter()
@@ -271,29 +260,8 @@ fn pieces_of(
         if !edge.is_primary() || exterior[v0] || exterior[v1] {
             continue;
         }
-        let (Some(own), Some(other)) = (
-            site_of(edge.cell()?)?,
-            site_of(diagram.edge_get_cell(twin)?)?,
-        ) else {
-            continue;
-        };
-        let points = match (own, other) {
-            (Site::Point(focus), Site::Segment(a, b))
-            | (Site::Segment(a, b), Site::Point(focus))
-                if edge.is_curved() =>
-            {
-                parabola_arc(focus, a, b, p0, p1, settings.arc_tolerance_m())
-            }
-            _ => vec![p0, p1],
-        };
-        if !is_free(middle(&points)) {
-            continue;
-        }
-        pieces.push(Piece {
-            ends: [v0, v1],
-            points,
-            site: own,
-        });
+        let between = ([v0, v1], [p0, p1]);
+        pieces.extend(piece_of(diagram, lines, edge, between, &is_free, settings)?);
     }
     for piece in &mut pieces {
         piece.ends = piece.ends.map(|v| same.root(v));
@@ -302,6 +270,61 @@ fn pieces_of(
         positions[v] = positions[same.root(v)];
     }
     Ok((positions, pieces))
+}
+
+/// The piece a primary, finite edge makes between its vertices `ends` (indices, positions): a
+/// parabolic arc within the arc tolerance where a point site faces a segment, else a straight
+/// line. `None` when a side is no input line's or the middle is not free.
+fn piece_of(
+    diagram: &Diagram,
+    lines: &[[i32; 4]],
+    edge: &Edge,
+    (ends, [p0, p1]): ([usize; 2], [[f64; 2]; 2]),
+    is_free: &impl Fn([f64; 2]) -> bool,
+    settings: &GvgSettings,
+) -> Result<Option<Piece>, BvError> {
+    let (Some(own), Some(other)) = (
+        site_of(diagram, lines, edge.cell()?)?,
+        site_of(diagram, lines, diagram.edge_get_cell(edge.twin()?)?)?,
+    ) else {
+        return Ok(None);
+    };
+    let points = match (own, other) {
+        (Site::Point(focus), Site::Segment(a, b)) | (Site::Segment(a, b), Site::Point(focus))
+            if edge.is_curved() =>
+        {
+            parabola_arc(focus, a, b, p0, p1, settings.arc_tolerance_m())
+        }
+        _ => vec![p0, p1],
+    };
+    if !is_free(middle(&points)) {
+        return Ok(None);
+    }
+    Ok(Some(Piece {
+        ends,
+        points,
+        site: own,
+    }))
+}
+
+/// The site of a cell (world metres): an input line, or one of its end points; `None` for a
+/// cell of no input line.
+fn site_of(
+    diagram: &Diagram,
+    lines: &[[i32; 4]],
+    cell_id: CellIndex,
+) -> Result<Option<Site>, BvError> {
+    let metres = |v: i32| f64::from(v) / GVG_UNITS_PER_M;
+    let cell = diagram.cell(cell_id)?;
+    let Some(l) = lines.get(cell.source_index().usize()) else {
+        return Ok(None);
+    };
+    let (a, b) = ([metres(l[0]), metres(l[1])], [metres(l[2]), metres(l[3])]);
+    Ok(Some(match cell.source_category() {
+        SourceCategory::SegmentStart | SourceCategory::SinglePoint => Site::Point(a),
+        SourceCategory::SegmentEnd => Site::Point(b),
+        SourceCategory::Segment => Site::Segment(a, b),
+    }))
 }
 
 /// The middle of a polyline by vertex count (inside the face the curve lies in: a Voronoi edge
