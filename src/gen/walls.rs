@@ -5,7 +5,7 @@
 //! thickness so their union has clean right-angle corners. At doors it stops at the jamb, so the
 //! gap is the door's width exactly.
 
-use super::layout::Layout;
+use super::layout::{Band, Layout};
 use super::plan::{Door, Indent, Room, Wall};
 use super::{OUTER_WALL_THICKNESS_M, WALL_THICKNESS_M};
 
@@ -18,7 +18,6 @@ pub(super) fn build_walls(
     doors: &[Door],
     indents: &[Indent],
 ) -> Vec<Wall> {
-    let t = WALL_THICKNESS_M;
     let [w, h] = size_m;
     let mut walls = vec![Wall {
         name: "outer".into(),
@@ -26,53 +25,10 @@ pub(super) fn build_walls(
         thickness_m: OUTER_WALL_THICKNESS_M,
         closed: true,
     }];
-    let plain = |points_m: Vec<[f64; 2]>| Wall {
-        name: String::new(),
-        points_m,
-        thickness_m: t,
-        closed: false,
-    };
     for band in &layout.bands {
-        let (y, side) = (band.wall_y, band.side);
-        let within = |x: f64| x > band.extent[0] && x < band.extent[1];
-        let on_wall = |v: f64| (v - y).abs() < 1e-9;
-        // Doors and indents along this wall, in x order: (x, Some(door) | None for an indent).
-        let mut features: Vec<(f64, Option<&Door>, Option<&Indent>)> = doors
-            .iter()
-            .filter(|d| on_wall(d.center_m[1]) && d.into_room[1] == side && within(d.center_m[0]))
-            .map(|d| (d.center_m[0], Some(d), None))
-            .chain(
-                indents
-                    .iter()
-                    .filter(|i| {
-                        i.into_wall[1] == side
-                            && on_wall(i.mouth_center_m[1] + side * t / 2.0)
-                            && within(i.mouth_center_m[0])
-                    })
-                    .map(|i| (i.mouth_center_m[0], None, Some(i))),
-            )
-            .collect();
-        features.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let mut points = vec![[band.extent[0] - t / 2.0, y]];
-        for (x, door, indent) in features {
-            if let Some(d) = door {
-                points.push([x - d.width_m / 2.0, y]);
-                walls.push(plain(std::mem::take(&mut points)));
-                points.push([x + d.width_m / 2.0, y]);
-            } else if let Some(i) = indent {
-                let half = i.width_m / 2.0 + t / 2.0;
-                let far = y + side * i.depth_m;
-                points.extend([
-                    [x - half, y],
-                    [x - half, far],
-                    [x + half, far],
-                    [x + half, y],
-                ]);
-            }
-        }
-        points.push([band.extent[1] + t / 2.0, y]);
-        walls.push(plain(points));
+        corridor_side(&mut walls, band, doors, indents);
     }
+    let t = WALL_THICKNESS_M;
     for (rect, back_y) in &layout.blocks {
         let [x0, y0, x1, y1] = *rect;
         walls.push(plain(vec![[x0, y0 - t / 2.0], [x0, y1 + t / 2.0]]));
@@ -91,4 +47,58 @@ pub(super) fn build_walls(
         }
     }
     walls
+}
+
+/// An interior wall, unnamed, along `points_m`.
+fn plain(points_m: Vec<[f64; 2]>) -> Wall {
+    Wall {
+        name: String::new(),
+        points_m,
+        thickness_m: WALL_THICKNESS_M,
+        closed: false,
+    }
+}
+
+/// The corridor-side wall of a band: a wall from door to door, bent around the indents between.
+fn corridor_side(walls: &mut Vec<Wall>, band: &Band, doors: &[Door], indents: &[Indent]) {
+    let t = WALL_THICKNESS_M;
+    let (y, side) = (band.wall_y, band.side);
+    let within = |x: f64| x > band.extent[0] && x < band.extent[1];
+    let on_wall = |v: f64| (v - y).abs() < 1e-9;
+    // Doors and indents along this wall, in x order: (x, Some(door) | None for an indent).
+    let mut features: Vec<(f64, Option<&Door>, Option<&Indent>)> = doors
+        .iter()
+        .filter(|d| on_wall(d.center_m[1]) && d.into_room[1] == side && within(d.center_m[0]))
+        .map(|d| (d.center_m[0], Some(d), None))
+        .chain(
+            indents
+                .iter()
+                .filter(|i| {
+                    i.into_wall[1] == side
+                        && on_wall(i.mouth_center_m[1] + side * t / 2.0)
+                        && within(i.mouth_center_m[0])
+                })
+                .map(|i| (i.mouth_center_m[0], None, Some(i))),
+        )
+        .collect();
+    features.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut points = vec![[band.extent[0] - t / 2.0, y]];
+    for (x, door, indent) in features {
+        if let Some(d) = door {
+            points.push([x - d.width_m / 2.0, y]);
+            walls.push(plain(std::mem::take(&mut points)));
+            points.push([x + d.width_m / 2.0, y]);
+        } else if let Some(i) = indent {
+            let half = i.width_m / 2.0 + t / 2.0;
+            let far = y + side * i.depth_m;
+            points.extend([
+                [x - half, y],
+                [x - half, far],
+                [x + half, far],
+                [x + half, y],
+            ]);
+        }
+    }
+    points.push([band.extent[1] + t / 2.0, y]);
+    walls.push(plain(points));
 }
