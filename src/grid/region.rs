@@ -112,35 +112,12 @@ impl OccupancyGrid {
         let mut unknown = BitGrid::new(width, height);
         let geometry = &self.config.geometry;
         let model = &self.config.model;
-        let window_cells = geometry.window_cells() as i64;
         // Windows whose cells are kept packed (log-odds or states), unpacked once for this region.
         let mut unpacked: Vec<(WindowKey, Box<[i16]>)> = Vec::new();
         for row in 0..height {
-            let y = cells.y_of(row);
-            let mut col = 0;
-            while col < width {
-                let first = CellIndex::new(min.x + col as i64, y);
-                let span =
-                    ((window_cells - first.x.rem_euclid(window_cells)) as usize).min(width - col);
-                let offset = geometry.offset_in_window(first);
-                let key = geometry.window_of(first);
-                let window = self.windows.get(&key);
-                if window.is_some_and(|w| w.cells().is_none())
-                    && !unpacked.iter().any(|(k, _)| *k == key)
-                {
-                    if let Some(cells) = window.and_then(Window::unpacked) {
-                        unpacked.push((key, cells));
-                    }
-                }
-                let values = window
-                    .and_then(|w| w.cells())
-                    .or_else(|| {
-                        unpacked
-                            .iter()
-                            .find(|(k, _)| *k == key)
-                            .map(|(_, c)| &c[..])
-                    })
-                    .and_then(|c| c.get(offset..offset + span));
+            let row_first = CellIndex::new(min.x, cells.y_of(row));
+            for (col, span, first) in geometry.row_spans(row_first, width) {
+                let values = self.span_values(first, span, &mut unpacked);
                 let rows = [
                     free.row_words_mut(row),
                     occupied.row_words_mut(row),
@@ -154,7 +131,6 @@ impl OccupancyGrid {
                         }
                     }
                 }
-                col += span;
             }
         }
         Ok(LocalRaster {
@@ -172,6 +148,34 @@ impl OccupancyGrid {
             occupied,
             unknown,
         })
+    }
+
+    /// The values of `span` cells of one window from `first`; `None` where no window holds them.
+    /// A packed window is unpacked into `unpacked` the first time a span of it is read.
+    fn span_values<'a>(
+        &'a self,
+        first: CellIndex,
+        span: usize,
+        unpacked: &'a mut Vec<(WindowKey, Box<[i16]>)>,
+    ) -> Option<&'a [i16]> {
+        let geometry = &self.config.geometry;
+        let offset = geometry.offset_in_window(first);
+        let key = geometry.window_of(first);
+        let window = self.windows.get(&key);
+        if window.is_some_and(|w| w.cells().is_none()) && !unpacked.iter().any(|(k, _)| *k == key) {
+            if let Some(cells) = window.and_then(Window::unpacked) {
+                unpacked.push((key, cells));
+            }
+        }
+        window
+            .and_then(|w| w.cells())
+            .or_else(|| {
+                unpacked
+                    .iter()
+                    .find(|(k, _)| *k == key)
+                    .map(|(_, c)| &c[..])
+            })
+            .and_then(|c| c.get(offset..offset + span))
     }
 
     /// The square of cells within `radius_m` of a world point (on each axis), for the local
