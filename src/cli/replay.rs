@@ -6,7 +6,7 @@ use thinmap::io::carmen_read::{LogOptions, LogSettings, PoseSource};
 use thinmap::mapping::MappingConfig;
 use thinmap::record::RecordOptions;
 use thinmap::replay::{
-    default_mapping_settings, load_mapping_settings, replay_log, with_overrides, ReplayOutput,
+    default_mapping_settings, load_mapping_settings, replay_log, with_overrides,
 };
 
 use super::out_dir::OutDir;
@@ -89,7 +89,13 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<ExitCode> {
         ..RecordOptions::default()
     };
     let output = replay_log(&args.log, options, mapping, Some(record))?;
-    write_outputs(&out, &output)?;
+    super::run::write_outputs(
+        &out,
+        &output.graph_json,
+        output.recorded.as_ref(),
+        &output.map.scan_ms,
+        &output.report,
+    )?;
 
     let r = &output.report;
     let (t, g) = (&r.timing, &r.graph);
@@ -135,20 +141,4 @@ fn default_out(log: &Path) -> PathBuf {
         stem = stem.strip_suffix(ext).unwrap_or(stem);
     }
     PathBuf::from("out").join(if stem.is_empty() { "replay" } else { stem })
-}
-
-/// Every output file of a replay, in one place so that figures can join them.
-fn write_outputs(out: &OutDir, output: &ReplayOutput) -> anyhow::Result<()> {
-    let graph_json = &output.graph_json;
-    let mut report_text =
-        serde_json::to_string_pretty(&output.report).context("cannot encode the report")?;
-    report_text.push('\n');
-    // The report goes last: its presence says the replay finished.
-    out.write("graph.json", graph_json.to_json_string().as_bytes())?;
-    if let Some(recorded) = &output.recorded {
-        super::run::write_recorded(out, recorded)?;
-    }
-    super::run::write_timing_plot(out, &output.map.scan_ms)?;
-    out.write("report.json", report_text.as_bytes())?;
-    Ok(())
 }

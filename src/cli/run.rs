@@ -2,9 +2,11 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Context;
+use serde::Serialize;
+use thinmap::io::graph_json::GraphJson;
 use thinmap::record::{RecordOptions, Recorded};
 use thinmap::render::{timing_plot, FigureLimits};
-use thinmap::scenario::{check, run_scenario, GraphKind, Report, RunOptions, RunOutput, Scenario};
+use thinmap::scenario::{check, run_scenario, GraphKind, Report, RunOptions, Scenario};
 
 use super::out_dir::{default_out, OutDir};
 
@@ -80,7 +82,15 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         .unwrap_or_else(|| default_out(&args.scenario, "run"));
     let out = OutDir::prepare(&out_path)?;
     let output = run_scenario(&scenario, &run_options(&args))?;
-    write_outputs(&out, &output)?;
+    // graph.json carries the mapper's stable node ids, so runs can be compared node by node,
+    // and the feature nodes of the confirmed landmarks.
+    write_outputs(
+        &out,
+        &output.graph_json,
+        output.recorded.as_ref(),
+        &output.scan_ms,
+        &output.report,
+    )?;
     say_summary(&scenario, &output.report);
     say!("wrote {}", out.path().display());
     Ok(if output.report.passed {
@@ -115,20 +125,24 @@ fn run_options(args: &RunArgs) -> RunOptions {
     }
 }
 
-/// graph.json, the recording, the timing plot and report.json.
-fn write_outputs(out: &OutDir, output: &RunOutput) -> anyhow::Result<()> {
-    // graph.json carries the mapper's stable node ids, so runs can be compared node by node,
-    // and the feature nodes of the confirmed landmarks.
-    let graph_json = &output.graph_json;
+/// graph.json, the recording, the timing plot and report.json of a run or a replay, each
+/// written atomically.
+pub fn write_outputs(
+    out: &OutDir,
+    graph_json: &GraphJson,
+    recorded: Option<&Recorded>,
+    scan_ms: &[f64],
+    report: &impl Serialize,
+) -> anyhow::Result<()> {
     let mut report_text =
-        serde_json::to_string_pretty(&output.report).context("cannot encode the report")?;
+        serde_json::to_string_pretty(report).context("cannot encode the report")?;
     report_text.push('\n');
-    // The report goes last: its presence says the run finished.
+    // The report goes last: its presence says the run or replay finished.
     out.write("graph.json", graph_json.to_json_string().as_bytes())?;
-    if let Some(recorded) = &output.recorded {
+    if let Some(recorded) = recorded {
         write_recorded(out, recorded)?;
     }
-    write_timing_plot(out, &output.scan_ms)?;
+    write_timing_plot(out, scan_ms)?;
     out.write("report.json", report_text.as_bytes())?;
     Ok(())
 }
