@@ -15,7 +15,7 @@ use crate::io::carmen_read::{CarmenError, CarmenReader, LogOptions, LogSummary, 
 use crate::io::graph_json::GraphJson;
 use crate::mapping::{
     map_frames, GraphSummary, IncrementalVsBatch, MapRun, MappingConfig, MappingSettings,
-    MemoryReport,
+    MemoryReport, TopologyReport,
 };
 use crate::record::mcap_out::McapOutError;
 use crate::record::{hybrid_marks, RecordOptions, Recorded, Recording};
@@ -74,6 +74,8 @@ pub struct ReplayReport {
     pub memory: MemoryReport,
     pub incremental_vs_batch: IncrementalVsBatch,
     pub graph: GraphSummary,
+    /// The holes of the free space thinned (raw and after the stages that clean it).
+    pub topology: TopologyReport,
     /// `corners`, `lines` and `features` as in a run's report; with no truth, only the
     /// landmarks' count and the extractors' speed (wall-clock, like `timing`).
     #[serde(flatten)]
@@ -253,6 +255,7 @@ pub fn replay_log(
         memory: map.memory,
         incremental_vs_batch: map.incremental_vs_batch,
         graph: map.summary,
+        topology: map.topology,
         features: features.report(),
         settings,
     };

@@ -6,6 +6,7 @@
 //! thinning.
 
 mod error;
+mod holes;
 pub mod index;
 mod insert;
 mod level_code;
@@ -17,6 +18,7 @@ mod settings;
 mod window;
 
 pub use error::{GridError, GridSettingsError};
+pub use holes::{holes, Holes};
 pub use index::{CellIndex, CellRect, WindowGeometry, WindowKey};
 pub use insert::InsertStats;
 pub use log_odds::{LogOddsModel, UNOBSERVED};

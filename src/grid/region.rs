@@ -21,6 +21,11 @@ pub struct LocalRaster {
 }
 
 impl LocalRaster {
+    /// The holes of the raster's free space (see [`holes`](super::holes)).
+    pub fn holes(&self) -> super::Holes {
+        super::holes(&self.free, &self.occupied)
+    }
+
     /// The grid cell at (`col`, `row`) of the raster.
     pub fn cell_at(&self, col: usize, row: usize) -> CellIndex {
         self.cells.cell_at(col, row)

@@ -64,6 +64,7 @@ pub use global_graph::GlobalNode;
 pub use mapper::{LocalPatch, Mapper, ScanStats};
 pub use report::{
     hausdorff_m, GraphSummary, IncrementalVsBatch, MemoryReport, ScanTiming, TopologyParts,
+    TopologyReport,
 };
 pub use run::{map_frames, MapRun};
 pub use settings::{MappingConfig, MappingSettings, MappingSettingsError};

@@ -5,7 +5,7 @@ use std::time::Duration;
 
 use serde::Serialize;
 
-use crate::grid::{CellIndex, CellRect};
+use crate::grid::{CellIndex, CellRect, Holes, LocalRaster};
 use crate::thinning::BitGrid;
 use crate::topology::{ClearanceMap, Graph, NodeKind};
 
@@ -49,6 +49,27 @@ pub struct TopologyParts {
     /// Not in `topology_bytes`: the most bytes the skeleton's recently used windows took
     /// decoded at once, scratch rebuilt from the packed ones.
     pub decoded_windows_bytes_peak: usize,
+}
+
+/// The free space that was thinned, read for what makes the graph's cycles.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct TopologyReport {
+    /// The holes of the grid the batch graph is thinned from.
+    pub holes: Holes,
+    /// The same of the raw grid, before any stage that cleans it: a stage's effect is the
+    /// difference. No such stage runs yet, so the two count the same grid.
+    pub holes_raw: Holes,
+}
+
+impl TopologyReport {
+    /// The holes of the full grid's raster; none while nothing was mapped.
+    pub fn of(raster: Option<&LocalRaster>) -> Self {
+        let holes = raster.map(LocalRaster::holes).unwrap_or_default();
+        Self {
+            holes,
+            holes_raw: holes,
+        }
+    }
 }
 
 /// The shape of a graph.

@@ -3,7 +3,10 @@
 //! measure what the reports give.
 
 use super::batch::{batch_graph, batch_graph_of, full_raster};
-use super::{GraphSummary, IncrementalVsBatch, Mapper, MappingConfig, MemoryReport, ScanTiming};
+use super::{
+    GraphSummary, IncrementalVsBatch, Mapper, MappingConfig, MemoryReport, ScanTiming,
+    TopologyReport,
+};
 use crate::frame::SensorFrame;
 use crate::geom::Pose2;
 use crate::grid::{LocalRaster, OccupancyGrid};
@@ -26,6 +29,7 @@ pub struct MapRun {
     /// Every scan inserted, nothing evicted, and its raster (`None` when nothing was mapped).
     pub full_grid: OccupancyGrid,
     pub raster: Option<LocalRaster>,
+    pub topology: TopologyReport,
 }
 
 /// Maps every frame at its `world_from_robot` pose, in order, and calls `after_scan` after each
@@ -60,6 +64,7 @@ pub fn map_frames<E>(
         memory: mapper.memory(),
         incremental_vs_batch: IncrementalVsBatch::compare(&graph, &batch),
         summary: GraphSummary::of(&graph),
+        topology: TopologyReport::of(raster.as_ref()),
         graph,
         node_ids,
         batch,

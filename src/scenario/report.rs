@@ -7,7 +7,7 @@ use super::check::CheckOutcome;
 use super::graphs::{Claims, GraphMeasures};
 use crate::features::FeatureReport;
 use crate::grid::EvictedCells;
-use crate::mapping::{GraphSummary, IncrementalVsBatch, MemoryReport};
+use crate::mapping::{GraphSummary, IncrementalVsBatch, MemoryReport, TopologyReport};
 use crate::truth::ClaimCounts;
 
 /// The whole report, in the order it is written.
@@ -23,6 +23,8 @@ pub struct Report {
     pub memory: MemoryReport,
     pub incremental_vs_batch: IncrementalVsBatch,
     pub graph: GraphSummary,
+    /// The holes of the free space thinned (raw and after the stages that clean it).
+    pub topology: TopologyReport,
     /// The same frames mapped with each of the scenario's `evicted_cells_beside`, against the
     /// same batch thinning (empty when it lists none).
     pub evicted_cells_beside: Vec<BesideRun>,
