@@ -730,3 +730,28 @@ fn the_hybrid_maps_checks_fail_on_maps_that_break_them() {
         );
     }
 }
+
+/// Each hole of the free space that was thinned is one cycle of the batch graph thinned from it
+/// (Zhang-Suen and the link rule keep the topology), and the loop around the occluding box is a
+/// hole the laser saw, not an artefact of the sensor model.
+#[test]
+fn the_holes_of_the_thinned_grid_are_the_batch_graphs_cycles() {
+    for (scenario, seen) in [
+        ("tests/fixtures/scenarios/occlusion_clean.ron", 1),
+        ("scenarios/rect_room.ron", 0),
+    ] {
+        let run = run_scenario(
+            &Scenario::load(&repo(scenario)).unwrap(),
+            &RunOptions::default(),
+        )
+        .unwrap();
+        let holes = run.report.topology.holes;
+        assert_eq!(holes.total, run.batch.cycle_rank(), "{scenario}");
+        assert_eq!(holes.with_occupied, seen, "{scenario}");
+        assert_eq!(holes.unknown_only, 0, "{scenario}");
+        assert_eq!(
+            run.report.topology.holes_raw, holes,
+            "{scenario}: no stage runs yet"
+        );
+    }
+}
