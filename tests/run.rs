@@ -553,6 +553,7 @@ fn every_metric() -> Vec<thinmap::scenario::check::Metric> {
         PerScanMsP99,
         TopologyToGridRatio,
         KeptToGridRatio,
+        ArtefactHoles,
         Flicker,
         ScansToFollowChange,
     ];
@@ -583,6 +584,7 @@ fn every_metric() -> Vec<thinmap::scenario::check::Metric> {
         | PerScanMsP99
         | TopologyToGridRatio
         | KeptToGridRatio
+        | ArtefactHoles
         | Flicker
         | ScansToFollowChange => {}
     };

@@ -51,6 +51,9 @@ pub enum Metric {
     /// What the map keeps beside the grids near the robot (the topology at the end and the most
     /// copies of evicted cells held at once, `memory.kept_bytes`) over a full grid's bytes.
     KeptToGridRatio,
+    /// Holes of the thinned grid that hold no occupied cell (`topology.holes.unknown_only`):
+    /// loops the sensor model made, not the building.
+    ArtefactHoles,
     /// Node appearances and disappearances in areas already seen, between snapshots of the
     /// graph (thinning or pruned; the baselines are drawn once, at the end, and are not
     /// measured).

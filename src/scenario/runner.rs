@@ -13,7 +13,9 @@ use crate::features::{FeatureMetrics, FeatureReport, FeatureRun};
 use crate::grid::{known_on, unknown_on, LocalRaster, OccupancyGrid};
 use crate::hybrid::hybrid_map;
 use crate::io::graph_json::GraphJson;
-use crate::mapping::{map_frames, GraphSummary, IncrementalVsBatch, MapRun, Mapper, MemoryReport};
+use crate::mapping::{
+    map_frames, GraphSummary, IncrementalVsBatch, MapRun, Mapper, MemoryReport, TopologyReport,
+};
 use crate::record::mcap_out::McapOutError;
 use crate::record::{hybrid_marks, RecordOptions, Recorded, Recording};
 use crate::render::CornerMark;
@@ -102,6 +104,7 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         snapshots: &flicker.snapshots,
         versus: &map.incremental_vs_batch,
         memory: &map.memory,
+        topology: &map.topology,
         timing: &timing,
         features: features.metrics(Some(hybrid.feature_node_count())),
         feature_report: features.report(),
@@ -461,6 +464,7 @@ struct Measured<'a> {
     snapshots: &'a [Snapshot],
     versus: &'a IncrementalVsBatch,
     memory: &'a MemoryReport,
+    topology: &'a TopologyReport,
     timing: &'a Timing,
     features: FeatureMetrics,
     feature_report: FeatureReport,
@@ -529,6 +533,7 @@ impl Measured<'_> {
             Metric::LandmarkPositionErrorM => landmarks.mean_position_error_m,
             Metric::LandmarkOrientationErrorDeg => landmarks.mean_orientation_error_deg,
             Metric::FeatureScansPerS => self.feature_report.features.scans_per_s,
+            Metric::ArtefactHoles => Some(self.topology.holes.unknown_only as f64),
             Metric::ScansToFollowChange => {
                 let object = (self.world.movables.iter())
                     .find(|m| Some(&m.name) == check.object.as_ref())?;
