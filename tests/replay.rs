@@ -132,9 +132,11 @@ fn the_first_200_intel_scans_map_deterministically() {
         }
     }
 
-    // Two replays: byte-identical graphs, reports equal but for the wall clock.
+    // Two replays: byte-identical graphs and maps, reports equal but for the wall clock.
     let read = |dir: &Path, name: &str| std::fs::read(dir.join(name)).unwrap();
-    assert_eq!(read(&a, "graph.json"), read(&b, "graph.json"));
+    for name in ["graph.json", "map.yaml", "map.pgm"] {
+        assert_eq!(read(&a, name), read(&b, name), "{name}");
+    }
     let without_timing = |dir: &Path| {
         let mut report = read_json(&dir.join("report.json"));
         report.as_object_mut().unwrap().remove("timing");

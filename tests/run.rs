@@ -757,3 +757,64 @@ fn the_holes_of_the_thinned_grid_are_the_batch_graphs_cycles() {
         );
     }
 }
+
+/// A run writes the grid its batch graph is thinned from for map_server (trinary, the origin at
+/// the lower-left cell's corner), and thinning that file again gives the batch's skeleton and
+/// graph: other tools see the map the graph was made from.
+#[test]
+fn a_run_writes_its_grid_for_map_server_and_thinning_it_gives_the_batch_graph() {
+    use thinmap::io::{graph_json::GraphJson, map_server::load_map_server, pgm};
+    let dir = tempfile::tempdir().unwrap();
+    let path = |name: &str| dir.path().join(name);
+    let out = path("o");
+    let scenario = clean_scenario();
+    let run = thinmap(&[
+        "run",
+        scenario.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--no-mcap",
+    ]);
+    assert_eq!(run.status.code(), Some(0), "{run:?}");
+    let yaml = std::fs::read_to_string(out.join("map.yaml")).unwrap();
+    for line in [
+        "image: map.pgm",
+        "mode: trinary",
+        "negate: 0",
+        "occupied_thresh: 0.65",
+        "free_thresh: 0.196",
+    ] {
+        assert!(yaml.lines().any(|l| l == line), "{line:?} in {yaml}");
+    }
+
+    let library =
+        run_scenario(&Scenario::load(&scenario).unwrap(), &RunOptions::default()).unwrap();
+    let raster = library.raster.as_ref().unwrap();
+    let map = load_map_server(&out.join("map.yaml")).unwrap();
+    assert_eq!(map.frame, raster.frame);
+    assert_eq!(map.cells, raster.states());
+
+    let map_yaml = out.join("map.yaml");
+    let (json, skeleton) = (path("g.json"), path("s.pgm"));
+    let graph = thinmap(&[
+        "graph",
+        map_yaml.to_str().unwrap(),
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert!(graph.status.success(), "{graph:?}");
+    assert_eq!(
+        std::fs::read_to_string(&json).unwrap(),
+        GraphJson::from_graph(&library.batch).to_json_string()
+    );
+    let thin = thinmap(&[
+        "thin",
+        map_yaml.to_str().unwrap(),
+        skeleton.to_str().unwrap(),
+    ]);
+    assert!(thin.status.success(), "{thin:?}");
+    assert_eq!(
+        std::fs::read(&skeleton).unwrap(),
+        pgm::encode_bitgrid(&thinmap::thinning::thin(&raster.free))
+    );
+}

@@ -4,7 +4,7 @@ use std::process::ExitCode;
 use anyhow::Context;
 use thinmap::geom::{CellState, RasterFrame};
 use thinmap::io::graph_json::GraphJson;
-use thinmap::io::map_server::load_map_server;
+use thinmap::io::map_server::{is_map_server_yaml, load_map_server};
 use thinmap::io::{pgm, write_atomically};
 use thinmap::render::{graph_figure, graph_svg, FigureLimits};
 use thinmap::thinning::BitGrid;
@@ -67,11 +67,7 @@ pub fn run(args: GraphArgs) -> anyhow::Result<ExitCode> {
 
 /// The map's frame and cell states, from a map_server YAML or a PGM.
 fn read_map(args: &GraphArgs) -> anyhow::Result<(RasterFrame, Vec<CellState>)> {
-    let is_yaml = args
-        .map
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("yaml") || e.eq_ignore_ascii_case("yml"));
-    if is_yaml {
+    if is_map_server_yaml(&args.map) {
         if args.resolution.is_some() {
             anyhow::bail!(
                 "{}: --resolution is for PGM maps; a map_server YAML sets its own",

@@ -93,6 +93,7 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<ExitCode> {
         &out,
         &output.graph_json,
         output.recorded.as_ref(),
+        output.map.raster.as_ref(),
         &output.map.scan_ms,
         &output.report,
     )?;

@@ -3,7 +3,9 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use serde::Serialize;
+use thinmap::grid::LocalRaster;
 use thinmap::io::graph_json::GraphJson;
+use thinmap::io::map_server::{map_server_files, MapServerMap};
 use thinmap::record::{RecordOptions, Recorded};
 use thinmap::render::{timing_plot, FigureLimits};
 use thinmap::scenario::{check, run_scenario, GraphKind, Report, RunOptions, Scenario};
@@ -88,6 +90,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         &out,
         &output.graph_json,
         output.recorded.as_ref(),
+        output.raster.as_ref(),
         &output.scan_ms,
         &output.report,
     )?;
@@ -125,12 +128,14 @@ fn run_options(args: &RunArgs) -> RunOptions {
     }
 }
 
-/// graph.json, the recording, the timing plot and report.json of a run or a replay, each
-/// written atomically.
+/// graph.json, the recording, the timing plot, the map for map_server (`map.yaml`, `map.pgm`:
+/// the grid the batch graph is thinned from, when anything was mapped) and report.json of a run
+/// or a replay, each written atomically.
 pub fn write_outputs(
     out: &OutDir,
     graph_json: &GraphJson,
     recorded: Option<&Recorded>,
+    raster: Option<&LocalRaster>,
     scan_ms: &[f64],
     report: &impl Serialize,
 ) -> anyhow::Result<()> {
@@ -143,6 +148,16 @@ pub fn write_outputs(
         write_recorded(out, recorded)?;
     }
     write_timing_plot(out, scan_ms)?;
+    if let Some(raster) = raster {
+        let map = MapServerMap {
+            frame: raster.frame,
+            cells: raster.states(),
+            origin_yaw_rad: 0.0,
+        };
+        let (yaml, pgm) = map_server_files(&map, "map.pgm")?;
+        out.write("map.pgm", &pgm)?;
+        out.write("map.yaml", yaml.as_bytes())?;
+    }
     out.write("report.json", report_text.as_bytes())?;
     Ok(())
 }

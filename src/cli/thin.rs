@@ -1,10 +1,13 @@
-//! `thinmap thin IN.pgm OUT.pgm [--bench N]`: the free space of an image thinned to its skeleton.
+//! `thinmap thin IN OUT.pgm [--bench N]`: the free space of an image or a map_server map thinned
+//! to its skeleton.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
 use anyhow::Context;
+use thinmap::geom::CellState;
+use thinmap::io::map_server::{is_map_server_yaml, load_map_server};
 use thinmap::io::{pgm, write_atomically};
 use thinmap::thinning::Thinner;
 
@@ -13,7 +16,8 @@ const FREE_THRESHOLD: u8 = 128;
 
 #[derive(Debug, clap::Args)]
 pub struct ThinArgs {
-    /// Input image, PGM (P5 or P2); cells ≥ 128 are free.
+    /// Input: a PGM image (P5 or P2; cells ≥ 128 are free) or a map_server YAML (its free
+    /// cells, by its thresholds, e.g. the `map.yaml` a run or replay writes).
     input: PathBuf,
     /// Output image, P5: 255 for skeleton cells, 0 else.
     output: PathBuf,
@@ -24,7 +28,11 @@ pub struct ThinArgs {
 }
 
 pub fn run(args: ThinArgs) -> anyhow::Result<ExitCode> {
-    let free = pgm::read_pgm(&args.input)?.threshold(FREE_THRESHOLD);
+    let free = if is_map_server_yaml(&args.input) {
+        load_map_server(&args.input)?.grid_of(CellState::Free)
+    } else {
+        pgm::read_pgm(&args.input)?.threshold(FREE_THRESHOLD)
+    };
     let mut thinner = Thinner::new();
     let mut skeleton = free.clone();
     thinner.thin_in_place(&mut skeleton);

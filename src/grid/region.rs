@@ -44,6 +44,17 @@ impl LocalRaster {
         }
     }
 
+    /// Every cell's state, row-major in image order (row 0 the top), unknown where unset.
+    pub fn states(&self) -> Vec<CellState> {
+        let (width, height) = (self.frame.width, self.frame.height);
+        (0..width * height)
+            .map(|i| {
+                self.state(i % width, i / width)
+                    .unwrap_or(CellState::Unknown)
+            })
+            .collect()
+    }
+
     /// The raster as ASCII art: `#` occupied, `.` free, `?` unknown, one line a row.
     pub fn to_ascii(&self) -> String {
         let mut out = String::with_capacity((self.frame.width + 1) * self.frame.height);

@@ -115,6 +115,12 @@ pub enum MapServerError {
     },
 }
 
+/// Whether `path` names a map_server YAML (`.yaml` or `.yml`) rather than an image.
+pub fn is_map_server_yaml(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("yaml") || e.eq_ignore_ascii_case("yml"))
+}
+
 /// Reads a map_server YAML and its image (a path relative to the YAML's folder, as map_server
 /// resolves it). Keys other than map_server's are ignored. `occupied_thresh` (default 0.65),
 /// `free_thresh` (default 0.196), `negate` (default 0) and `mode` (default trinary) are optional.
@@ -180,25 +186,60 @@ pub fn load_map_server(yaml_path: &Path) -> Result<MapServerMap, MapServerError>
     })
 }
 
-/// Writes `map` as map_server does in trinary mode: `<yaml stem>.pgm` beside the YAML, with 254
-/// free, 205 unknown and 0 occupied, thresholds 0.65 and 0.196. Both files are written atomically.
+/// Writes `map` as map_server does in trinary mode: `<yaml stem>.pgm` beside the YAML (see
+/// [`map_server_files`]). Both files are written atomically.
 pub fn save_map_server(yaml_path: &Path, map: &MapServerMap) -> Result<(), MapServerError> {
-    let (width, height) = (map.frame.width, map.frame.height);
-    if map.cells.len() != width * height {
-        return Err(MapServerError::CellCount {
-            path: yaml_path.to_owned(),
-            width,
-            height,
-            expected: width * height,
-            found: map.cells.len(),
-        });
-    }
     let stem = yaml_path
         .file_stem()
         .ok_or_else(|| MapServerError::NoFileName {
             path: yaml_path.to_owned(),
         })?;
     let image_name = format!("{}.pgm", stem.to_string_lossy());
+    let (yaml, pgm) = map_server_files(map, &image_name).map_err(|e| e.at(yaml_path))?;
+    let write = |path: PathBuf, bytes: &[u8]| {
+        write_atomically(&path, bytes).map_err(|source| MapServerError::Write { path, source })
+    };
+    let folder = yaml_path.parent().unwrap_or(Path::new(""));
+    write(folder.join(&image_name), &pgm)?;
+    write(yaml_path.to_owned(), yaml.as_bytes())
+}
+
+/// A map of `width` × `height` cells given a different number of cell states.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("a map of {width} × {height} cells given {found} cell states")]
+pub struct CellCountMismatch {
+    pub width: usize,
+    pub height: usize,
+    pub found: usize,
+}
+
+impl CellCountMismatch {
+    fn at(self, path: &Path) -> MapServerError {
+        MapServerError::CellCount {
+            path: path.to_owned(),
+            width: self.width,
+            height: self.height,
+            expected: self.width * self.height,
+            found: self.found,
+        }
+    }
+}
+
+/// `map` in map_server's trinary form: the YAML text naming `image_name`, and that image as
+/// PGM bytes (254 free, 205 unknown, 0 occupied; thresholds 0.65 and 0.196, which read those
+/// shades back as they were written).
+pub fn map_server_files(
+    map: &MapServerMap,
+    image_name: &str,
+) -> Result<(String, Vec<u8>), CellCountMismatch> {
+    let (width, height) = (map.frame.width, map.frame.height);
+    if map.cells.len() != width * height {
+        return Err(CellCountMismatch {
+            width,
+            height,
+            found: map.cells.len(),
+        });
+    }
     let pixels: Vec<u8> = map
         .cells
         .iter()
@@ -213,15 +254,7 @@ pub fn save_map_server(yaml_path: &Path, map: &MapServerMap) -> Result<(), MapSe
         "image: {image_name}\nmode: trinary\nresolution: {}\norigin: [{x}, {y}, {}]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n",
         map.frame.resolution_m, map.origin_yaw_rad
     );
-    let write = |path: PathBuf, bytes: &[u8]| {
-        write_atomically(&path, bytes).map_err(|source| MapServerError::Write { path, source })
-    };
-    let folder = yaml_path.parent().unwrap_or(Path::new(""));
-    write(
-        folder.join(&image_name),
-        &encode_pgm(width, height, &pixels),
-    )?;
-    write(yaml_path.to_owned(), yaml.as_bytes())
+    Ok((yaml, encode_pgm(width, height, &pixels)))
 }
 
 impl MapServerMap {
