@@ -107,10 +107,10 @@ scenarios! {
     ];
     /// Maximal noise and odometry poses: branches into noise-made corners.
     noisy: 7, BOTH_CLAIMS_FAIL;
-    occlusion: 10, &[];
+    occlusion: 11, &[];
     /// The paper claims no boundary edges and no weak meet points: office has 4 and 3
     /// (occlusion branches and noise, see the scenario's comments), the clean office 3 and 3.
-    office: 21, BOTH_CLAIMS_FAIL;
+    office: 22, BOTH_CLAIMS_FAIL;
     office_clean: 13, BOTH_CLAIMS_FAIL;
     rect_room: 8, &[];
     t_junction: 12, &[];
