@@ -361,3 +361,69 @@ fn mcap_rejects_negative_times() {
         .unwrap_err();
     assert!(err.to_string().contains("/tf"), "{err}");
 }
+
+/// A map of `cells` × 10 cells of 10 cm, free, with one junction mark in its middle.
+fn strip_figure(cells: usize) -> MapFigure {
+    MapFigure {
+        raster: Some(MapRaster {
+            frame: RasterFrame {
+                width: cells,
+                height: 10,
+                resolution_m: 0.1,
+                origin_m: [0.0, 0.0],
+            },
+            cells: vec![CellState::Free; cells * 10],
+        }),
+        graph: GraphLayer {
+            edges_m: Vec::new(),
+            marks: vec![Mark {
+                position_m: [cells as f64 * 0.05, 0.5],
+                kind: MarkKind::Junction,
+            }],
+        },
+        ..MapFigure::default()
+    }
+}
+
+/// The junction disc's radius in the figure's scene (px).
+fn junction_radius_px(figure: &MapFigure, limits: &FigureLimits) -> f64 {
+    let junction = colour::JUNCTION;
+    (figure.scene(limits).items.iter())
+        .find_map(|item| match item {
+            thinmap::render::Item::Circle {
+                radius_px, fill, ..
+            } if *fill == Some(junction) => Some(*radius_px),
+            _ => None,
+        })
+        .expect("the junction is drawn")
+}
+
+#[test]
+fn a_cell_stays_visible_on_maps_up_to_400_m_and_marks_shrink_with_the_scale() {
+    let limits = FigureLimits::default();
+    let px_per_cell =
+        |figure: &MapFigure, limits: &FigureLimits| figure.view(limits).px_per_m * 0.1;
+    // 400 m: a pixel a cell, past the 1600 px the fit alone would give.
+    let building = strip_figure(4000);
+    assert!(px_per_cell(&building, &limits) >= 1.0 - 1e-9);
+    // 800 m: the longer side held to 4000 px.
+    let campus = strip_figure(8000);
+    assert!((campus.view(&limits).map_px()[0] - 4000.0).abs() <= 1.0);
+    // A 60 m building at a pixel or two a cell: its junctions one cell in radius, not 4.5 px.
+    let floor = strip_figure(600);
+    let scale = px_per_cell(&floor, &limits);
+    assert!((junction_radius_px(&floor, &limits) - scale.max(1.5)).abs() < 1e-9);
+    // A small room: the mark at its largest.
+    assert_eq!(junction_radius_px(&strip_figure(50), &limits), 4.5);
+    // --px-per-cell sets the scale, within 16,384 px a side.
+    let asked = FigureLimits {
+        px_per_cell: Some(3.0),
+        ..limits
+    };
+    assert!((px_per_cell(&building, &asked) - 3.0).abs() < 1e-9);
+    let too_many = FigureLimits {
+        px_per_cell: Some(100.0),
+        ..limits
+    };
+    assert!(building.view(&too_many).map_px()[0] <= 16_384.0);
+}

@@ -321,7 +321,7 @@ fn shifted_worlds_give_the_same_graph_moved() {
 #[test]
 fn a_run_draws_its_map_animates_its_build_and_records_for_foxglove() {
     use crate::render::{count_gif_frames, decode_png, pixel_at};
-    use thinmap::render::{colour, FigureLimits, View};
+    use thinmap::render::{colour, FigureLimits};
 
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("o");
@@ -355,7 +355,7 @@ fn a_run_draws_its_map_animates_its_build_and_records_for_foxglove() {
     );
     let image = decode_png(&png);
     assert!(image.0 >= 200 && image.1 >= 200, "{}×{}", image.0, image.1);
-    let view = View::fit(figure.bounds_m().unwrap(), &FigureLimits::default());
+    let view = figure.view(&FigureLimits::default());
     // The room's south wall (occlusion.ron) and the middle of the longest edge.
     let wall = figure
         .walls_m

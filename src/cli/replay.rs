@@ -52,6 +52,10 @@ pub struct ReplayArgs {
     /// Skips run.mcap.
     #[arg(long)]
     pub no_mcap: bool,
+    /// Draws map.png and map.svg at PX pixels a grid cell (default: at least one pixel a cell
+    /// on maps up to 4000 cells across, at most 1600 px a side otherwise; at most 16,384 px).
+    #[arg(long, value_name = "PX", value_parser = super::run::parse_px_per_cell)]
+    pub px_per_cell: Option<f64>,
 }
 
 /// `--poses`, as the command line spells it.
@@ -89,10 +93,11 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<ExitCode> {
         ..RecordOptions::default()
     };
     let output = replay_log(&args.log, options, mapping, Some(record))?;
+    let limits = super::run::figure_limits(args.px_per_cell);
     super::run::write_outputs(
         &out,
         &output.graph_json,
-        output.recorded.as_ref(),
+        output.recorded.as_ref().map(|r| (r, &limits)),
         output.map.raster.as_ref(),
         &output.map.scan_ms,
         &output.report,

@@ -38,6 +38,10 @@ pub struct RunArgs {
     /// Skips run.mcap (a long run's recording is large: every scan and a map every 25 scans).
     #[arg(long)]
     pub no_mcap: bool,
+    /// Draws map.png and map.svg at PX pixels a grid cell (default: at least one pixel a cell
+    /// on maps up to 4000 cells across, at most 1600 px a side otherwise; at most 16,384 px).
+    #[arg(long, value_name = "PX", value_parser = parse_px_per_cell)]
+    pub px_per_cell: Option<f64>,
 }
 
 /// The graphs `--overlay` can draw.
@@ -55,6 +59,23 @@ impl From<OverlayArg> for GraphKind {
             OverlayArg::GridGvd => GraphKind::GridGvd,
             OverlayArg::Pruned => GraphKind::Pruned,
         }
+    }
+}
+
+/// `--px-per-cell`: a positive scale, up to 100 pixels a cell.
+pub fn parse_px_per_cell(text: &str) -> Result<f64, String> {
+    text.trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|v| *v > 0.0 && *v <= 100.0)
+        .ok_or_else(|| format!("{text:?}: expected a number of pixels in (0, 100]"))
+}
+
+/// The figure's limits with the scale `--px-per-cell` asks for.
+pub fn figure_limits(px_per_cell: Option<f64>) -> FigureLimits {
+    FigureLimits {
+        px_per_cell,
+        ..FigureLimits::default()
     }
 }
 
@@ -86,10 +107,11 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     let output = run_scenario(&scenario, &run_options(&args))?;
     // graph.json carries the mapper's stable node ids, so runs can be compared node by node,
     // and the feature nodes of the confirmed landmarks.
+    let limits = figure_limits(args.px_per_cell);
     write_outputs(
         &out,
         &output.graph_json,
-        output.recorded.as_ref(),
+        output.recorded.as_ref().map(|r| (r, &limits)),
         output.raster.as_ref(),
         &output.scan_ms,
         &output.report,
@@ -134,7 +156,7 @@ fn run_options(args: &RunArgs) -> RunOptions {
 pub fn write_outputs(
     out: &OutDir,
     graph_json: &GraphJson,
-    recorded: Option<&Recorded>,
+    recorded: Option<(&Recorded, &FigureLimits)>,
     raster: Option<&LocalRaster>,
     scan_ms: &[f64],
     report: &impl Serialize,
@@ -144,8 +166,8 @@ pub fn write_outputs(
     report_text.push('\n');
     // The report goes last: its presence says the run or replay finished.
     out.write("graph.json", graph_json.to_json_string().as_bytes())?;
-    if let Some(recorded) = recorded {
-        write_recorded(out, recorded)?;
+    if let Some((recorded, limits)) = recorded {
+        write_recorded(out, recorded, limits)?;
     }
     write_timing_plot(out, scan_ms)?;
     if let Some(raster) = raster {
@@ -208,17 +230,21 @@ fn say_summary(scenario: &Scenario, report: &Report) {
     }
 }
 
-/// map.png, map.svg, build.gif (with `--frames`) and run.mcap, each written atomically.
-pub fn write_recorded(out: &OutDir, recorded: &Recorded) -> anyhow::Result<()> {
-    let limits = FigureLimits::default();
+/// map.png, map.svg (within `limits`), build.gif (with `--frames`) and run.mcap, each written
+/// atomically.
+pub fn write_recorded(
+    out: &OutDir,
+    recorded: &Recorded,
+    limits: &FigureLimits,
+) -> anyhow::Result<()> {
     let png = recorded
         .figure
-        .to_png(&limits)
+        .to_png(limits)
         .context("cannot draw map.png")?;
     out.write("map.png", &png)?;
     let svg = recorded
         .figure
-        .to_svg(&limits)
+        .to_svg(limits)
         .context("cannot draw map.svg")?;
     out.write("map.svg", svg.as_bytes())?;
     if let Some(animation) = &recorded.animation {

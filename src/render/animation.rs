@@ -29,6 +29,7 @@ impl BuildAnimation {
             limits: FigureLimits {
                 max_side_px: 640,
                 min_side_px: 200,
+                ..FigureLimits::default()
             },
             frame_delay_cs: 12,
             snapshots: Vec::new(),

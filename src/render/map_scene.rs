@@ -21,17 +21,36 @@ const MIN_IMAGE_PX: usize = 200;
 /// Size limits of the map area.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FigureLimits {
-    /// The map's longer side at most (px; default 1600).
+    /// The map's longer side at most (px; default 1600), unless a grid cell would be drawn
+    /// narrower than a pixel within `cells_visible_up_to_px`.
     pub max_side_px: usize,
     /// The map's shorter side at least, unless that breaks `max_side_px` (px; default 400).
     pub min_side_px: usize,
+    /// A map with a grid is drawn at least a pixel a cell while its longer side stays within
+    /// this (px; default 4000: 400 m of 10 cm cells), so that what made a node can be seen.
+    pub cells_visible_up_to_px: usize,
+    /// The scale, when set (`--px-per-cell`): pixels a grid cell whatever the map's size, the
+    /// longer side kept within [`MAX_SIDE_PX`].
+    pub px_per_cell: Option<f64>,
 }
+
+/// The longest map side drawn (px), whatever `--px-per-cell` asks: 16,384² RGB pixels are
+/// 800 MB, as much as a figure may take.
+pub const MAX_SIDE_PX: f64 = 16_384.0;
+
+/// A node's mark is drawn this many cells in radius, within [`MARK_PX`], so that marks shrink
+/// with the map rather than cover its corridors.
+const MARK_RADIUS_CELLS: f64 = 1.0;
+/// The smallest and largest mark radius (px).
+const MARK_PX: (f64, f64) = (1.5, 4.5);
 
 impl Default for FigureLimits {
     fn default() -> Self {
         Self {
             max_side_px: 1600,
             min_side_px: 400,
+            cells_visible_up_to_px: 4000,
+            px_per_cell: None,
         }
     }
 }
@@ -57,6 +76,22 @@ impl View {
             max_m: [min_m[0] + w, min_m[1] + h],
             px_per_m: floor.min(cap),
         }
+    }
+
+    /// As [`View::fit`], for a map of `cell_m` cells: at least a pixel a cell while the longer
+    /// side stays within `limits.cells_visible_up_to_px`, or `limits.px_per_cell` exactly (within
+    /// [`MAX_SIDE_PX`]).
+    pub fn fit_cells(bounds_m: [[f64; 2]; 2], limits: &FigureLimits, cell_m: f64) -> Self {
+        let fitted = View::fit(bounds_m, limits);
+        let longest_m = (fitted.max_m[0] - fitted.min_m[0]).max(fitted.max_m[1] - fitted.min_m[1]);
+        let px_per_m = match limits.px_per_cell {
+            Some(px) => (px / cell_m).min(MAX_SIDE_PX / longest_m),
+            None => {
+                let visible = limits.cells_visible_up_to_px as f64 / longest_m;
+                fitted.px_per_m.max(visible.min(1.0 / cell_m))
+            }
+        };
+        Self { px_per_m, ..fitted }
     }
 
     /// Size of the map area (px).
@@ -94,7 +129,11 @@ impl View {
 impl MapFigure {
     /// The view this figure is drawn in on its own.
     pub fn view(&self, limits: &FigureLimits) -> View {
-        View::fit(self.bounds_m().unwrap_or([[0.0; 2], [1.0; 2]]), limits)
+        let bounds_m = self.bounds_m().unwrap_or([[0.0; 2], [1.0; 2]]);
+        match &self.raster {
+            Some(raster) => View::fit_cells(bounds_m, limits, raster.frame.resolution_m),
+            None => View::fit(bounds_m, limits),
+        }
     }
 
     pub fn scene(&self, limits: &FigureLimits) -> Scene {
@@ -245,10 +284,13 @@ impl Drawing<'_> {
                 self.legend.push((Swatch::Corner(kind), label));
             }
         }
+        let mark_px = fig.raster.as_ref().map_or(MARK_PX.1, |r| {
+            (MARK_RADIUS_CELLS * r.frame.resolution_m * s).clamp(MARK_PX.0, MARK_PX.1)
+        });
         for kind in MarkKind::ALL {
             let marks = fig.graph.marks.iter().filter(|m| m.kind == kind);
             for mark in marks.clone() {
-                mark_item(&mut self.scene, view.to_px(mark.position_m), kind, 4.5);
+                mark_item(&mut self.scene, view.to_px(mark.position_m), kind, mark_px);
             }
             if marks.count() > 0 {
                 self.legend.push((Swatch::Mark(kind), kind.label().into()));
@@ -295,7 +337,7 @@ fn swatch_items(scene: &mut Scene, swatch: Swatch, c: [f64; 2]) {
             stroke: Some(Stroke::solid(colour::INK, 1.0)),
         }),
         Swatch::Line(stroke) => scene.line([c[0] - 9.0, c[1]], [c[0] + 9.0, c[1]], stroke),
-        Swatch::Mark(kind) => mark_item(scene, c, kind, 4.5),
+        Swatch::Mark(kind) => mark_item(scene, c, kind, MARK_PX.1),
         Swatch::Corner(kind) => corner_items(scene, [c[0] - 4.0, c[1] + 3.0], 0.8, kind, 10.0),
         Swatch::Robot => robot_items(scene, c, 0.0, 6.0),
     }
