@@ -424,3 +424,59 @@ fn the_intel_graph_loops_around_the_buildings_inner_blocks() {
     // And not around a point outside the building.
     assert!(thinmap::truth::loop_around(&output.map.graph, [30.0, 30.0]).is_none());
 }
+
+/// Whether incremental = batch is expected to hold on a log yet.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Law {
+    Holds,
+    /// Known to fail with default settings (issue 19); the test fails the day it holds, so the
+    /// list is kept true.
+    FailsYet,
+}
+
+/// Incremental = batch on a whole shared log with default settings: equal cycle rank and a
+/// junction Hausdorff distance of at most 0.2 m.
+fn incremental_equals_batch_on(log: &str, expected: Law) {
+    use thinmap::io::carmen_read::LogOptions;
+    use thinmap::mapping::MappingConfig;
+    use thinmap::replay::{default_mapping_settings, replay_log};
+
+    let path = crate::shared_path(log);
+    let mapping = MappingConfig::try_from(default_mapping_settings()).unwrap();
+    let output = replay_log(&path, LogOptions::default(), mapping, None).unwrap();
+    let versus = output.report.incremental_vs_batch;
+    let holds = versus.cycle_rank_equal && versus.hausdorff_m <= 0.2;
+    match expected {
+        Law::Holds => assert!(holds, "{log}: {versus:?}"),
+        Law::FailsYet => assert!(
+            !holds,
+            "{log}: incremental = batch holds now ({versus:?}); mark it Law::Holds"
+        ),
+    }
+}
+
+/// One test per shared log, so CI names each log where the law breaks.
+macro_rules! law_on_shared_logs {
+    ($($name:ident: $log:literal, $expected:ident;)*) => {
+        $(
+            #[test]
+            fn $name() {
+                incremental_equals_batch_on($log, Law::$expected);
+            }
+        )*
+    };
+}
+
+mod incremental_equals_batch {
+    use super::*;
+
+    law_on_shared_logs! {
+        intel_corrected: "data/intel/intel-corrected.log.gz", Holds;
+        fr079_corrected: "data/fr079/freiburg-079-corrected.log.gz", Holds;
+        intel_raw: "data/intel/intel.clf.gz", FailsYet;
+        fr079_raw: "data/fr079/fr079.clf.gz", FailsYet;
+        belgioioso_corrected: "data/belgioioso/belgioioso-corrected.log.gz", FailsYet;
+        edmonton_corrected: "data/edmonton/edmonton-corrected.log.gz", FailsYet;
+        fhw_corrected: "data/fhw-museum/fhw-corrected.log.gz", FailsYet;
+    }
+}
