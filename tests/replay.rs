@@ -480,3 +480,27 @@ mod incremental_equals_batch {
         fhw_corrected: "data/fhw-museum/fhw-corrected.log.gz", FailsYet;
     }
 }
+
+/// `--bench` maps the log once per eviction mode and once keeping every window, prints each
+/// one's per-scan figures and law, and writes nothing.
+#[test]
+fn replay_bench_times_every_eviction_mode_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    let run = replay(&intel_200(), &out, &["--bench"]);
+    assert_eq!(run.status.code(), Some(0), "{}", text(&run));
+    assert!(!out.exists(), "--bench writes no outputs");
+    let printed = String::from_utf8_lossy(&run.stdout).into_owned();
+    for mode in ["forget", "run_length", "states", "keep_all"] {
+        let line = (printed.lines())
+            .find(|l| l.starts_with(&format!("replay_bench evicted_cells={mode} ")))
+            .unwrap_or_else(|| panic!("no line for {mode} in {printed}"));
+        assert!(line.contains("scans=200 "), "{line}");
+        assert!(line.contains("per_scan_ms_p50="), "{line}");
+        assert!(line.contains("cycle_rank_equal="), "{line}");
+    }
+    assert!(
+        printed.contains("replay_bench p50_over_states evicted_cells=states ratio=1.00"),
+        "{printed}"
+    );
+}

@@ -2,8 +2,9 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::Context;
+use thinmap::grid::EvictedCells;
 use thinmap::io::carmen_read::{LogOptions, LogSettings, PoseSource};
-use thinmap::mapping::MappingConfig;
+use thinmap::mapping::{MappingConfig, MappingSettings};
 use thinmap::record::RecordOptions;
 use thinmap::replay::{
     default_mapping_settings, load_mapping_settings, replay_log, with_overrides,
@@ -52,6 +53,12 @@ pub struct ReplayArgs {
     /// Skips run.mcap.
     #[arg(long)]
     pub no_mcap: bool,
+    /// Writes nothing: maps the log once per way of evicting far windows (`forget`, the
+    /// default, `run_length`, `states`) and once keeping every window, and prints each one's
+    /// per-scan p50 and p99 (insert + thin + graph + merge) and incremental = batch, then each
+    /// mode's p50 over `states`' from the same sitting.
+    #[arg(long)]
+    pub bench: bool,
     /// Draws map.png and map.svg at PX pixels a grid cell (default: at least one pixel a cell
     /// on maps up to 4000 cells across, at most 1600 px a side otherwise; at most 16,384 px).
     #[arg(long, value_name = "PX", value_parser = super::run::parse_px_per_cell)]
@@ -82,6 +89,9 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<ExitCode> {
         Some(path) => with_overrides(load_mapping_settings(path)?, args.max_range, args.cell_size),
         None => with_overrides(default_mapping_settings(), args.max_range, args.cell_size),
     };
+    if args.bench {
+        return bench(&args.log, options, mapping);
+    }
     let mapping = MappingConfig::try_from(mapping)
         .context("mapping settings (--settings, --max-range, --cell-size)")?;
     let out_path = args.out.unwrap_or_else(|| default_out(&args.log));
@@ -134,6 +144,45 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<ExitCode> {
         );
     }
     say!("wrote {}", out.path().display());
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `--bench`: the log mapped with each eviction mode and without eviction, one line each.
+fn bench(log: &Path, options: LogOptions, mapping: MappingSettings) -> anyhow::Result<ExitCode> {
+    let modes = [
+        ("forget", Some(EvictedCells::Forget)),
+        ("run_length", Some(EvictedCells::RunLength)),
+        ("states", Some(EvictedCells::States)),
+        ("keep_all", None),
+    ];
+    let mut p50_ms = Vec::new();
+    for (name, evicted) in modes {
+        let mut settings = mapping.clone();
+        match evicted {
+            Some(evicted) => settings.grid.evicted_cells = evicted,
+            None => settings.grid.evict_far_windows = false,
+        }
+        let config = MappingConfig::try_from(settings)
+            .context("mapping settings (--settings, --max-range, --cell-size)")?;
+        let report = replay_log(log, options, config, None)?.report;
+        let (t, v) = (&report.timing, &report.incremental_vs_batch);
+        say!(
+            "replay_bench evicted_cells={name} scans={} per_scan_ms_p50={:.3} per_scan_ms_p99={:.3} cycle_rank_equal={} hausdorff_to_batch_m={:.2}",
+            t.scans,
+            t.per_scan_ms_p50,
+            t.per_scan_ms_p99,
+            v.cycle_rank_equal,
+            v.hausdorff_m
+        );
+        p50_ms.push((name, t.per_scan_ms_p50));
+    }
+    let states_ms = p50_ms[2].1;
+    for (name, ms) in &p50_ms {
+        say!(
+            "replay_bench p50_over_states evicted_cells={name} ratio={:.2}",
+            ms / states_ms
+        );
+    }
     Ok(ExitCode::SUCCESS)
 }
 
