@@ -18,7 +18,7 @@ pub use animation::BuildAnimation;
 pub use canvas::Canvas;
 pub use error::RenderError;
 pub use figure::{CornerMark, GraphLayer, MapFigure, MapRaster, Mark, MarkKind, Overlay};
-pub use map_scene::{FigureLimits, View};
+pub use map_scene::{FigureLimits, View, MAX_SIDE_PX};
 pub use plot::{
     indent_study_plot, timing_plot, IndentSample, MarkerShape, Plot, Series, SeriesStyle,
 };
