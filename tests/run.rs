@@ -818,3 +818,52 @@ fn a_run_writes_its_grid_for_map_server_and_thinning_it_gives_the_batch_graph() 
         pgm::encode_bitgrid(&thinmap::thinning::thin(&raster.free))
     );
 }
+
+/// The whole-cell law on the office (issue 19): shifted by a whole number of cells, so the
+/// grid's cells keep their place and only the window seams move, the graph is the same one
+/// moved: the same counts, at least 99 % of junctions within a cell of one moved, all within
+/// 0.3 m, both ways.
+#[test]
+fn a_whole_cell_shift_of_the_office_moves_its_graph_and_nothing_else() {
+    let scenario = Scenario::load(&repo("scenarios/office.ron")).unwrap();
+    let shift = [3.4, -7.9];
+    let base = run_scenario(&scenario, &RunOptions::default()).unwrap();
+    let moved = run_scenario(
+        &scenario,
+        &RunOptions {
+            shift_m: shift,
+            ..RunOptions::default()
+        },
+    )
+    .unwrap();
+    let (a, b) = (&base.report.graph, &moved.report.graph);
+    assert_eq!((a.nodes, a.edges, a.cycles), (b.nodes, b.edges, b.cycles));
+    let junctions = |g: &thinmap::topology::Graph, by: [f64; 2]| -> Vec<[f64; 2]> {
+        (g.nodes.iter())
+            .filter(|n| n.kind == NodeKind::Junction)
+            .map(|n| [n.position_m[0] - by[0], n.position_m[1] - by[1]])
+            .collect()
+    };
+    let (from, to) = (
+        junctions(&base.graph, [0.0, 0.0]),
+        junctions(&moved.graph, shift),
+    );
+    assert!(!from.is_empty());
+    let cell_m = scenario.mapping.grid.geometry.cell_m();
+    for (these, those) in [(&from, &to), (&to, &from)] {
+        let nearest: Vec<f64> = (these.iter())
+            .map(|p| {
+                (those.iter())
+                    .map(|q| (q[0] - p[0]).hypot(q[1] - p[1]))
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .collect();
+        let within_a_cell = nearest.iter().filter(|&&d| d <= cell_m + 1e-9).count();
+        assert!(
+            within_a_cell as f64 >= 0.99 * these.len() as f64,
+            "{within_a_cell} of {} junctions within a cell",
+            these.len()
+        );
+        assert!(nearest.iter().all(|&d| d <= 0.3), "{nearest:?}");
+    }
+}
