@@ -2,12 +2,17 @@
 //! blocks and 2 m corridors, 361 beams of 8 m, 0.1 m cells, after a tour has built the map.
 //! Also prints the per-scan p50 / p99 of one whole tour, the figure the report gives; then the
 //! stages of one scan apart: `mapping/local_thin_and_graph` and `mapping/merge` (scan insertion
-//! alone is `grid/insert_scan`).
+//! alone is `grid/insert_scan`). Then a real log at the default 20 m range:
+//! `mapping/intel_scan_step/{forget,states}`, the per-scan step on the first 200 scans of the
+//! Intel log (the repository's fixture) under each way of evicting far windows.
 
 use criterion::{BatchSize, Criterion};
 use thinmap::frame::{LaserScan, SensorFrame};
 use thinmap::geom::Pose2;
+use thinmap::grid::EvictedCells;
+use thinmap::io::carmen_read::{CarmenReader, LogOptions};
 use thinmap::mapping::{Mapper, MappingConfig, MappingSettings, ScanTiming};
+use thinmap::replay::default_mapping_settings;
 
 fn walls() -> Vec<[[f64; 2]; 2]> {
     let mut walls = Vec::new();
@@ -198,5 +203,50 @@ pub fn benches(c: &mut Criterion) {
             BatchSize::LargeInput,
         );
     });
+    intel_scan_steps(&mut group);
     group.finish();
+}
+
+/// The first 200 scans of the Intel log at their logged poses.
+fn intel_frames() -> Vec<(SensorFrame, Pose2)> {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fixtures/carmen/intel_first_200.log.gz"
+    );
+    let options = LogOptions::default();
+    let reader =
+        CarmenReader::open(std::path::Path::new(path), options).expect("the fixture opens");
+    reader
+        .map(|frame| {
+            let frame = frame.expect("the fixture reads");
+            let pose = options.poses.world_from_robot(&frame);
+            (frame, pose)
+        })
+        .collect()
+}
+
+/// The per-scan step at the replay's default 20 m range, on a map of the log's first 100 scans,
+/// cycling over the next 100, with far windows forgotten (the default) or kept as states.
+fn intel_scan_steps(group: &mut criterion::BenchmarkGroup<criterion::measurement::WallTime>) {
+    let frames = intel_frames();
+    let (built, timed) = frames.split_at(frames.len() / 2);
+    for (name, evicted) in [
+        ("forget", EvictedCells::Forget),
+        ("states", EvictedCells::States),
+    ] {
+        let mut settings = default_mapping_settings();
+        settings.grid.evicted_cells = evicted;
+        let mut mapper = Mapper::new(MappingConfig::try_from(settings).expect("valid settings"));
+        for (frame, pose) in built {
+            mapper.process(frame, *pose);
+        }
+        let mut next = 0;
+        group.bench_function(format!("intel_scan_step/{name}"), |b| {
+            b.iter(|| {
+                let (frame, pose) = &timed[next % timed.len()];
+                next += 1;
+                mapper.process(frame, *pose)
+            });
+        });
+    }
 }
