@@ -15,7 +15,7 @@ use crate::io::carmen_read::{CarmenError, CarmenReader, LogOptions, LogSummary, 
 use crate::io::graph_json::GraphJson;
 use crate::mapping::{
     map_frames, GraphSummary, IncrementalVsBatch, MapRun, MappingConfig, MappingSettings,
-    MemoryReport, TopologyReport,
+    MemoryReport, StageTimes, TopologyReport,
 };
 use crate::record::mcap_out::McapOutError;
 use crate::record::{hybrid_marks, RecordOptions, Recorded, Recording};
@@ -125,6 +125,8 @@ pub struct ReplayTiming {
     pub per_scan_ms_p50: f64,
     /// 99th percentile of the same, milliseconds.
     pub per_scan_ms_p99: f64,
+    /// Each stage's mean per scan: where the time goes.
+    pub stages: StageTimes,
     /// From the first scan's timestamp to the last's, seconds; null when that is not positive
     /// (corrected logs may carry only zeros).
     pub log_duration_s: Option<f64>,
@@ -141,6 +143,7 @@ impl ReplayTiming {
             scans: map.scan_timing.scans,
             per_scan_ms_p50: map.scan_timing.per_scan_ms_p50,
             per_scan_ms_p99: map.scan_timing.per_scan_ms_p99,
+            stages: map.stage_ms,
             log_duration_s,
             wall_time_s,
             real_time_factor: log_duration_s

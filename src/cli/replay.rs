@@ -166,11 +166,16 @@ fn bench(log: &Path, options: LogOptions, mapping: MappingSettings) -> anyhow::R
             .context("mapping settings (--settings, --max-range, --cell-size)")?;
         let report = replay_log(log, options, config, None)?.report;
         let (t, v) = (&report.timing, &report.incremental_vs_batch);
+        let stage = &t.stages;
         say!(
-            "replay_bench evicted_cells={name} scans={} per_scan_ms_p50={:.3} per_scan_ms_p99={:.3} cycle_rank_equal={} hausdorff_to_batch_m={:.2}",
+            "replay_bench evicted_cells={name} scans={} per_scan_ms_p50={:.3} per_scan_ms_p99={:.3} insert_ms={:.3} thin_ms={:.3} graph_ms={:.3} merge_ms={:.3} cycle_rank_equal={} hausdorff_to_batch_m={:.2}",
             t.scans,
             t.per_scan_ms_p50,
             t.per_scan_ms_p99,
+            stage.insert_ms,
+            stage.thin_ms,
+            stage.graph_ms,
+            stage.merge_ms,
             v.cycle_rank_equal,
             v.hausdorff_m
         );

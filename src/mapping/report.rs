@@ -171,6 +171,35 @@ pub fn hausdorff_m(a: &Graph, b: &Graph) -> f64 {
     directed(&cells_a, &cells_b).max(directed(&cells_b, &cells_a))
 }
 
+/// Where the per-scan time goes: each stage's mean over the scans, ms (wall-clock).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct StageTimes {
+    pub insert_ms: f64,
+    pub thin_ms: f64,
+    pub graph_ms: f64,
+    pub merge_ms: f64,
+}
+
+impl StageTimes {
+    /// The means over the scans of each one's insert, thin, graph and merge times.
+    pub fn mean_of(scans: impl IntoIterator<Item = [Duration; 4]>) -> Self {
+        let (mut sums, mut n) = ([0.0; 4], 0usize);
+        for times in scans {
+            for (sum, t) in sums.iter_mut().zip(times) {
+                *sum += t.as_secs_f64() * 1e3;
+            }
+            n += 1;
+        }
+        let [insert_ms, thin_ms, graph_ms, merge_ms] = sums.map(|t| t / n.max(1) as f64);
+        Self {
+            insert_ms,
+            thin_ms,
+            graph_ms,
+            merge_ms,
+        }
+    }
+}
+
 /// Per-scan times as the report gives them.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct ScanTiming {

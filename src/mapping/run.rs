@@ -4,7 +4,7 @@
 
 use super::batch::{batch_graph, batch_graph_of, full_raster};
 use super::{
-    GraphSummary, IncrementalVsBatch, Mapper, MappingConfig, MemoryReport, ScanTiming,
+    GraphSummary, IncrementalVsBatch, Mapper, MappingConfig, MemoryReport, ScanTiming, StageTimes,
     TopologyReport,
 };
 use crate::frame::SensorFrame;
@@ -21,6 +21,8 @@ pub struct MapRun {
     /// Thinning of the final full grid, once.
     pub batch: Graph,
     pub scan_timing: ScanTiming,
+    /// Where the per-scan time went, stage by stage.
+    pub stage_ms: StageTimes,
     /// Each scan's insert + thin + graph + merge time, in order, ms (wall-clock).
     pub scan_ms: Vec<f64>,
     pub memory: MemoryReport,
@@ -45,9 +47,11 @@ pub fn map_frames<E>(
     full_config.evict_far_windows = false;
     let mut full_grid = OccupancyGrid::new(full_config);
     let mut mapper = Mapper::new(config);
+    let mut stage_times = Vec::new();
     for item in frames {
         let (frame, world_from_robot) = item?;
-        mapper.process(&frame, world_from_robot);
+        let s = mapper.process(&frame, world_from_robot);
+        stage_times.push([s.insert_time, s.thin_time, s.graph_time, s.merge_time]);
         full_grid.insert_scan(&world_from_robot, &frame.scan);
         after_scan(&frame, &world_from_robot, &mapper, &full_grid)?;
     }
@@ -58,6 +62,7 @@ pub fn map_frames<E>(
         .map_or_else(|| batch_graph(&full_grid), batch_graph_of);
     Ok(MapRun {
         scan_timing: ScanTiming::of(mapper.scan_times()),
+        stage_ms: StageTimes::mean_of(stage_times),
         scan_ms: (mapper.scan_times().iter())
             .map(|t| t.as_secs_f64() * 1e3)
             .collect(),
