@@ -13,7 +13,7 @@ trap 'rm -rf "$work"' EXIT
 strip() {
   python3 - "$1" <<'PY'
 import json, re, sys
-timed = re.compile(r"(_ms|per_s|wall_time|rss|real_time)")
+timed = re.compile(r"(_ms|per_s|wall_time|rss|real_time|stages)")
 def clean(v):
     if isinstance(v, dict):
         return {k: clean(x) for k, x in v.items()
