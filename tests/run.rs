@@ -274,22 +274,8 @@ fn bad_shift_and_bad_checks_exit_two() {
 fn shifted_worlds_give_the_same_graph_moved() {
     let scenario = Scenario::load(&clean_scenario()).unwrap();
     let base = run_scenario(&scenario, &RunOptions::default()).unwrap();
-    let junctions = |g: &thinmap::topology::Graph| -> Vec<[f64; 2]> {
-        g.nodes
-            .iter()
-            .filter(|n| n.kind == NodeKind::Junction)
-            .map(|n| n.position_m)
-            .collect()
-    };
     for shift in [[3.37, -7.91], [0.05, 0.05], [-12.34, 5.67], [10.0, 10.0]] {
-        let moved = run_scenario(
-            &scenario,
-            &RunOptions {
-                shift_m: shift,
-                ..RunOptions::default()
-            },
-        )
-        .unwrap();
+        let moved = shifted_run(&scenario, shift);
         assert_eq!(
             base.graph.edges.len(),
             moved.graph.edges.len(),
@@ -300,19 +286,44 @@ fn shifted_worlds_give_the_same_graph_moved() {
             moved.graph.cycle_rank(),
             "cycles at shift {shift:?}"
         );
-        let (a, b) = (junctions(&base.graph), junctions(&moved.graph));
+        let a = junctions_moved_back(&base.graph, [0.0, 0.0]);
+        let b = junctions_moved_back(&moved.graph, shift);
         assert_eq!(a.len(), b.len(), "junctions at shift {shift:?}");
-        for p in &a {
-            let nearest = b
-                .iter()
-                .map(|q| (q[0] - shift[0] - p[0]).hypot(q[1] - shift[1] - p[1]))
-                .fold(f64::INFINITY, f64::min);
+        for (p, nearest) in a.iter().zip(nearest_m(&a, &b)) {
             assert!(
                 nearest <= 0.3,
                 "junction {p:?} moved by {nearest} m at shift {shift:?}"
             );
         }
     }
+}
+
+/// The scenario run with its world and start moved by `shift_m`.
+fn shifted_run(scenario: &Scenario, shift_m: [f64; 2]) -> thinmap::scenario::RunOutput {
+    let options = RunOptions {
+        shift_m,
+        ..RunOptions::default()
+    };
+    run_scenario(scenario, &options).unwrap()
+}
+
+/// The graph's junctions, moved back by `shift_m`.
+fn junctions_moved_back(graph: &thinmap::topology::Graph, shift_m: [f64; 2]) -> Vec<[f64; 2]> {
+    (graph.nodes.iter())
+        .filter(|n| n.kind == NodeKind::Junction)
+        .map(|n| [n.position_m[0] - shift_m[0], n.position_m[1] - shift_m[1]])
+        .collect()
+}
+
+/// For each of `these` points, its distance to the nearest of `those`.
+fn nearest_m(these: &[[f64; 2]], those: &[[f64; 2]]) -> Vec<f64> {
+    (these.iter())
+        .map(|p| {
+            (those.iter())
+                .map(|q| (q[0] - p[0]).hypot(q[1] - p[1]))
+                .fold(f64::INFINITY, f64::min)
+        })
+        .collect()
 }
 
 /// `--frames 10` on the occlusion scenario: map.png shows the walls and the skeleton in their
@@ -828,36 +839,17 @@ fn a_whole_cell_shift_of_the_office_moves_its_graph_and_nothing_else() {
     let scenario = Scenario::load(&repo("scenarios/office.ron")).unwrap();
     let shift = [3.4, -7.9];
     let base = run_scenario(&scenario, &RunOptions::default()).unwrap();
-    let moved = run_scenario(
-        &scenario,
-        &RunOptions {
-            shift_m: shift,
-            ..RunOptions::default()
-        },
-    )
-    .unwrap();
+    let moved = shifted_run(&scenario, shift);
     let (a, b) = (&base.report.graph, &moved.report.graph);
     assert_eq!((a.nodes, a.edges, a.cycles), (b.nodes, b.edges, b.cycles));
-    let junctions = |g: &thinmap::topology::Graph, by: [f64; 2]| -> Vec<[f64; 2]> {
-        (g.nodes.iter())
-            .filter(|n| n.kind == NodeKind::Junction)
-            .map(|n| [n.position_m[0] - by[0], n.position_m[1] - by[1]])
-            .collect()
-    };
     let (from, to) = (
-        junctions(&base.graph, [0.0, 0.0]),
-        junctions(&moved.graph, shift),
+        junctions_moved_back(&base.graph, [0.0, 0.0]),
+        junctions_moved_back(&moved.graph, shift),
     );
     assert!(!from.is_empty());
     let cell_m = scenario.mapping.grid.geometry.cell_m();
     for (these, those) in [(&from, &to), (&to, &from)] {
-        let nearest: Vec<f64> = (these.iter())
-            .map(|p| {
-                (those.iter())
-                    .map(|q| (q[0] - p[0]).hypot(q[1] - p[1]))
-                    .fold(f64::INFINITY, f64::min)
-            })
-            .collect();
+        let nearest = nearest_m(these, those);
         let within_a_cell = nearest.iter().filter(|&&d| d <= cell_m + 1e-9).count();
         assert!(
             within_a_cell as f64 >= 0.99 * these.len() as f64,

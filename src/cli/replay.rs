@@ -181,7 +181,9 @@ fn bench(log: &Path, options: LogOptions, mapping: MappingSettings) -> anyhow::R
         );
         p50_ms.push((name, t.per_scan_ms_p50));
     }
-    let states_ms = p50_ms[2].1;
+    let states_ms = (p50_ms.iter())
+        .find(|(name, _)| *name == "states")
+        .map_or(f64::NAN, |(_, ms)| *ms);
     for (name, ms) in &p50_ms {
         say!(
             "replay_bench p50_over_states evicted_cells={name} ratio={:.2}",
