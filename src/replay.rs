@@ -38,7 +38,8 @@ pub fn default_mapping_settings() -> MappingSettings {
 
 /// `settings` with the command line's maximum range and cell size where given. The grid's
 /// `keep_radius_m` is then raised, where smaller, to the reach the mapper needs for that range
-/// (√2 · (max_range_m + influence_m + margin_m)), so a longer range is never refused for it.
+/// (√2 · (max_range_m + influence_m + the thinned margin)), so a longer range is never refused
+/// for it.
 pub fn with_overrides(
     mut settings: MappingSettings,
     max_range_m: Option<f64>,
@@ -51,7 +52,7 @@ pub fn with_overrides(
         settings.grid.cell_m = m;
     }
     let reach_m = std::f64::consts::SQRT_2
-        * (settings.grid.max_range_m + settings.influence_m + settings.margin_m);
+        * (settings.grid.max_range_m + settings.influence_m + settings.thinned_margin_m());
     if reach_m.is_finite() && settings.grid.keep_radius_m < reach_m {
         settings.grid.keep_radius_m = reach_m;
     }
@@ -258,7 +259,7 @@ pub fn replay_log(
         memory: map.memory,
         incremental_vs_batch: map.incremental_vs_batch,
         graph: map.summary,
-        topology: map.topology,
+        topology: map.topology.clone(),
         features: features.report(),
         settings,
     };

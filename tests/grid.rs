@@ -727,3 +727,63 @@ fn windows_about_to_drop_are_named_and_forgotten_ones_revive_empty() {
         "a window with cells is left alone"
     );
 }
+
+/// A fan of 1° beams onto a wall 7 m away lands 12 cm apart, more than two 5 cm cells: rays alone
+/// leave unknown cells between them in the free space they crossed, the free wedge fills them
+/// up to a cell short of the wall, and nothing beyond the wall is freed either way.
+#[test]
+fn the_free_wedge_fills_between_rays_short_of_the_wall() {
+    let walls = Walls(vec![[[7.0, -10.0], [7.0, 10.0]]]);
+    let pose = Pose2::new(0.05, 0.05, 0.0);
+    let step = PI / 180.0;
+    let ranges = (0..41)
+        .map(|i| walls.cast([pose.x, pose.y], (i as f64 - 20.0) * step))
+        .collect();
+    let fan = scan(-20.0 * step, step, ranges);
+    let unknown_inside_and_free_beyond = |free_wedge: bool| {
+        let mut grid = grid_with(0.05, 100, |s| s.free_wedge = free_wedge);
+        grid.insert_scan(&pose, &fan);
+        let (mut unknown, mut beyond) = (0, 0);
+        for y in -60..=60 {
+            for x in 0..=160 {
+                let centre = [
+                    x as f64 * 0.05 + 0.025 - pose.x,
+                    y as f64 * 0.05 + 0.025 - pose.y,
+                ];
+                let state = grid.state(CellIndex::new(x, y));
+                let inside = centre[1].atan2(centre[0]).abs() < 19.5 * step;
+                if inside && centre[0] < 6.6 && state == CellState::Unknown {
+                    unknown += 1;
+                }
+                if centre[0] > 7.1 && state == CellState::Free {
+                    beyond += 1;
+                }
+            }
+        }
+        (unknown, beyond)
+    };
+    let (unknown_rays, beyond_rays) = unknown_inside_and_free_beyond(false);
+    assert!(
+        unknown_rays > 100,
+        "rays alone leave {unknown_rays} unknown cells"
+    );
+    assert_eq!(unknown_inside_and_free_beyond(true), (0, 0));
+    assert_eq!(beyond_rays, 0);
+}
+
+/// A wedge frees what two rays passing either side of a post bound, but not the post: a cell
+/// the map holds occupied keeps its evidence until a ray crosses it.
+#[test]
+fn the_free_wedge_keeps_an_occupied_cell_between_its_rays() {
+    let mut grid = grid_with(0.1, 100, |_| {});
+    let pose = Pose2::new(0.05, 0.05, 0.0);
+    grid.insert_scan(&pose, &scan(0.0, 0.1, vec![4.0]));
+    let post = CellIndex::new(40, 0);
+    assert_eq!(grid.state(post), CellState::Occupied);
+    let step = 4.0_f64.to_radians();
+    grid.insert_scan(&pose, &scan(-step / 2.0, step, vec![7.0, 7.0]));
+    assert_eq!(grid.state(post), CellState::Occupied);
+    // Between the rays (2° either side of the post, rows 1 and −1 there) and short of it.
+    assert_eq!(grid.state(CellIndex::new(30, 0)), CellState::Free);
+    assert_eq!(grid.state(CellIndex::new(50, 0)), CellState::Free);
+}

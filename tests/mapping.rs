@@ -39,7 +39,7 @@ fn a_loop_round_a_block_is_one_cycle_like_batch() {
     });
     assert_merge_laws(&mapper);
     let graph = mapper.graph();
-    let batch = mapper.batch_graph().unwrap();
+    let batch = mapper.batch_graph();
     let comparison = IncrementalVsBatch::compare(&graph, &batch);
     eprintln!(
         "{:?} {:?} {comparison:?}",
@@ -150,7 +150,7 @@ fn incremental_like_batch(world: &World, tour: &[[f64; 2]]) -> GraphSummary {
     });
     assert_merge_laws(&mapper);
     let graph = mapper.graph();
-    let batch = mapper.batch_graph().unwrap();
+    let batch = mapper.batch_graph();
     let comparison = IncrementalVsBatch::compare(&graph, &batch);
     eprintln!(
         "{:?} {:?} {comparison:?}",
@@ -670,7 +670,7 @@ fn the_simulated_office_tour_maps_like_batch_from_truth_and_keeps_the_laws_from_
     assert_merge_laws(&from_truth);
     assert_merge_laws(&from_odometry);
     let graph = from_truth.graph();
-    let comparison = IncrementalVsBatch::compare(&graph, &from_truth.batch_graph().unwrap());
+    let comparison = IncrementalVsBatch::compare(&graph, &from_truth.batch_graph());
     eprintln!(
         "{} scans {:?} {comparison:?}",
         frames.len(),

@@ -435,8 +435,9 @@ enum Law {
 }
 
 /// Incremental = batch on a whole shared log with default settings: equal cycle rank and a
-/// junction Hausdorff distance of at most 0.2 m.
-fn incremental_equals_batch_on(log: &str, expected: Law) {
+/// junction Hausdorff distance of at most 0.2 m; and no artefact hole left in the free space
+/// thinned (issue 19: the default stages close them), `artefacts` where known to fail.
+fn incremental_equals_batch_on(log: &str, expected: Law, artefacts: Law) {
     use thinmap::io::carmen_read::LogOptions;
     use thinmap::mapping::MappingConfig;
     use thinmap::replay::{default_mapping_settings, replay_log};
@@ -453,15 +454,31 @@ fn incremental_equals_batch_on(log: &str, expected: Law) {
             "{log}: incremental = batch holds now ({versus:?}); mark it Law::Holds"
         ),
     }
+    let topology = &output.report.topology;
+    let none_left = topology.holes.unknown_only == 0;
+    match artefacts {
+        Law::Holds => assert!(none_left, "{log}: artefact holes left: {topology:?}"),
+        Law::FailsYet => assert!(
+            !none_left,
+            "{log}: no artefact hole is left now ({topology:?}); mark it Law::Holds"
+        ),
+    }
+    // Each stage's effect adds up to what all of them did.
+    let removed: i64 = topology.stages.iter().map(|s| s.loops_removed).sum();
+    assert_eq!(
+        removed,
+        topology.holes_raw.total as i64 - topology.holes.total as i64,
+        "{log}"
+    );
 }
 
 /// One test per shared log, so CI names each log where the law breaks.
 macro_rules! law_on_shared_logs {
-    ($($name:ident: $log:literal, $expected:ident;)*) => {
+    ($($name:ident: $log:literal, $expected:ident, $artefacts:ident;)*) => {
         $(
             #[test]
             fn $name() {
-                incremental_equals_batch_on($log, Law::$expected);
+                incremental_equals_batch_on($log, Law::$expected, Law::$artefacts);
             }
         )*
     };
@@ -471,13 +488,13 @@ mod incremental_equals_batch {
     use super::*;
 
     law_on_shared_logs! {
-        intel_corrected: "data/intel/intel-corrected.log.gz", Holds;
-        fr079_corrected: "data/fr079/freiburg-079-corrected.log.gz", Holds;
-        intel_raw: "data/intel/intel.clf.gz", FailsYet;
-        fr079_raw: "data/fr079/fr079.clf.gz", FailsYet;
-        belgioioso_corrected: "data/belgioioso/belgioioso-corrected.log.gz", FailsYet;
-        edmonton_corrected: "data/edmonton/edmonton-corrected.log.gz", FailsYet;
-        fhw_corrected: "data/fhw-museum/fhw-corrected.log.gz", FailsYet;
+        intel_corrected: "data/intel/intel-corrected.log.gz", Holds, Holds;
+        fr079_corrected: "data/fr079/freiburg-079-corrected.log.gz", Holds, Holds;
+        intel_raw: "data/intel/intel.clf.gz", FailsYet, FailsYet;
+        fr079_raw: "data/fr079/fr079.clf.gz", Holds, Holds;
+        belgioioso_corrected: "data/belgioioso/belgioioso-corrected.log.gz", FailsYet, Holds;
+        edmonton_corrected: "data/edmonton/edmonton-corrected.log.gz", FailsYet, Holds;
+        fhw_corrected: "data/fhw-museum/fhw-corrected.log.gz", FailsYet, Holds;
     }
 }
 

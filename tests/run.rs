@@ -464,7 +464,7 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 /// scenario and seed: HashMap order, an unseeded random stream, a float formatted by locale.
 #[test]
 fn a_fixed_scenario_and_seed_hash_to_recorded_values() {
-    const GRAPH_JSON: u64 = 0x53cb_d426_466d_36ae;
+    const GRAPH_JSON: u64 = 0xc347_82b5_673b_36f9;
     const SIM_LOG: u64 = 0xc9ef_cef9_431b_8814;
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("o");
@@ -498,7 +498,7 @@ fn a_fixed_scenario_and_seed_hash_to_recorded_values() {
 
 #[test]
 fn a_mode_mapped_beside_the_run_reports_what_a_run_of_its_own_gives() {
-    // The large floor's first 700 s with windows dropped beyond 16.5 m (the least the
+    // The large floor's first 700 s with windows dropped beyond 17.2 m (about the least the
     // thinned region allows), so that the tour comes
     // back to some: forgetting, mapped beside a run that keeps states, reports the graph, the
     // batch comparison and the memory that a run forgetting on its own does.
@@ -508,7 +508,7 @@ fn a_mode_mapped_beside_the_run_reports_what_a_run_of_its_own_gives() {
     let run = |own, beside| {
         let mut spec = base.spec.clone();
         spec.duration_s = 700.0;
-        spec.mapping.grid.keep_radius_m = 16.5;
+        spec.mapping.grid.keep_radius_m = 17.2;
         spec.mapping.grid.evicted_cells = own;
         spec.evicted_cells_beside = beside;
         spec.checks.clear();
@@ -745,8 +745,8 @@ fn the_hybrid_maps_checks_fail_on_maps_that_break_them() {
 }
 
 /// Each hole of the free space that was thinned is one cycle of the batch graph thinned from it
-/// (Zhang-Suen and the link rule keep the topology), and the loop around the occluding box is a
-/// hole the laser saw, not an artefact of the sensor model.
+/// (Zhang-Suen and the link rule keep the topology), the stages' effects add up, and the loop
+/// around the occluding box is a hole the laser saw, not an artefact of the sensor model.
 #[test]
 fn the_holes_of_the_thinned_grid_are_the_batch_graphs_cycles() {
     for (scenario, seen) in [
@@ -758,15 +758,57 @@ fn the_holes_of_the_thinned_grid_are_the_batch_graphs_cycles() {
             &RunOptions::default(),
         )
         .unwrap();
-        let holes = run.report.topology.holes;
+        let topology = &run.report.topology;
+        let holes = topology.holes;
         assert_eq!(holes.total, run.batch.cycle_rank(), "{scenario}");
         assert_eq!(holes.with_occupied, seen, "{scenario}");
         assert_eq!(holes.unknown_only, 0, "{scenario}");
+        let names: Vec<_> = topology.stages.iter().map(|s| s.stage).collect();
         assert_eq!(
-            run.report.topology.holes_raw, holes,
-            "{scenario}: no stage runs yet"
+            names,
+            ["free_wedge", "close_unknown_holes", "small_obstacles"]
+        );
+        assert_eq!(topology.stages.last().unwrap().holes_after, holes);
+        let removed: i64 = topology.stages.iter().map(|s| s.loops_removed).sum();
+        assert_eq!(
+            removed,
+            topology.holes_raw.total as i64 - holes.total as i64
         );
     }
+}
+
+/// The office without the stages (rays alone, no hole closed) is the paper's pipeline: the
+/// hole where the person stood at 0 s is a loop there, one cycle and one junction more than the
+/// default graph (scenarios/office.ron), and the report says which stage took it.
+#[test]
+fn the_office_without_stages_keeps_the_loop_where_the_person_stood() {
+    let path = repo("scenarios/office.ron");
+    let base = Scenario::load(&path).unwrap();
+    let mut spec = base.spec.clone();
+    spec.mapping.grid.free_wedge = false;
+    spec.mapping.holes = thinmap::mapping::HoleSettings::none();
+    let raw = run_scenario(
+        &Scenario::from_spec(spec, &path).unwrap(),
+        &RunOptions::default(),
+    )
+    .unwrap()
+    .report;
+    let staged = run_scenario(&base, &RunOptions::default()).unwrap().report;
+    let measured = |report: &thinmap::scenario::Report, name: &str| {
+        let check = report.checks.iter().find(|c| c.name() == name).unwrap();
+        check.measured
+    };
+    assert_eq!(measured(&raw, "loop_around(person_d)"), Some(1.0));
+    assert_eq!(measured(&staged, "loop_around(person_d)"), Some(0.0));
+    assert_eq!(raw.graph.cycles, staged.graph.cycles + 1);
+    assert_eq!(raw.graph.junctions, staged.graph.junctions + 1);
+    assert!(raw
+        .topology
+        .stages
+        .iter()
+        .all(|s| !s.on && s.loops_removed == 0));
+    let small = &staged.topology.stages[2];
+    assert_eq!((small.stage, small.loops_removed), ("small_obstacles", 1));
 }
 
 /// A run writes the grid its batch graph is thinned from for map_server (trinary, the origin at

@@ -3,9 +3,11 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use thinmap::geom::{CellState, RasterFrame};
+use thinmap::grid::close_holes;
 use thinmap::io::graph_json::GraphJson;
 use thinmap::io::map_server::{is_map_server_yaml, load_map_server};
 use thinmap::io::{pgm, write_atomically};
+use thinmap::mapping::HoleSettings;
 use thinmap::render::{graph_figure, graph_svg, FigureLimits};
 use thinmap::thinning::BitGrid;
 use thinmap::topology::{graph_of_free_space, NodeKind};
@@ -28,6 +30,11 @@ pub struct GraphArgs {
     /// Cell size of a PGM map in metres (default: 1). A YAML map has its own.
     #[arg(long, value_name = "M")]
     resolution: Option<f64>,
+    /// Thin a map_server map's free space as it is: no hole closed. By default its holes are
+    /// closed as a run's are (`mapping.holes` defaults), so a run's map.yaml gives the run's
+    /// batch graph. A PGM image is always thinned as it is.
+    #[arg(long)]
+    raw: bool,
 }
 
 pub fn run(args: GraphArgs) -> anyhow::Result<ExitCode> {
@@ -37,7 +44,12 @@ pub fn run(args: GraphArgs) -> anyhow::Result<ExitCode> {
             cells[r * frame.width + c] == state
         })
     };
-    let result = graph_of_free_space(&grid(CellState::Free), &grid(CellState::Occupied), &frame);
+    let (mut free, occupied) = (grid(CellState::Free), grid(CellState::Occupied));
+    if is_map_server_yaml(&args.map) && !args.raw {
+        let limits = HoleSettings::default().limits(frame.resolution_m);
+        close_holes(&mut free, &occupied, limits);
+    }
+    let result = graph_of_free_space(&free, &occupied, &frame);
     let graph = &result.graph;
     let json = GraphJson::from_graph(graph).to_json_string();
     write_atomically(&args.json, json.as_bytes())

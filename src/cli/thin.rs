@@ -7,8 +7,10 @@ use std::time::Instant;
 
 use anyhow::Context;
 use thinmap::geom::CellState;
+use thinmap::grid::close_holes;
 use thinmap::io::map_server::{is_map_server_yaml, load_map_server};
 use thinmap::io::{pgm, write_atomically};
+use thinmap::mapping::HoleSettings;
 use thinmap::thinning::Thinner;
 
 /// Cells at or above this grey level (0-255 scale) are free, the foreground that is thinned.
@@ -21,6 +23,11 @@ pub struct ThinArgs {
     input: PathBuf,
     /// Output image, P5: 255 for skeleton cells, 0 else.
     output: PathBuf,
+    /// Thin a map_server map's free space as it is: no hole closed. By default its holes are
+    /// closed as a run's are (`mapping.holes` defaults), so a run's map.yaml gives the run's
+    /// batch skeleton. A PGM image is always thinned as it is.
+    #[arg(long)]
+    raw: bool,
     /// Also thin N times in-process and print `thinning_median_ms=X`, the median time of the
     /// thinning alone (no file I/O).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
@@ -29,7 +36,13 @@ pub struct ThinArgs {
 
 pub fn run(args: ThinArgs) -> anyhow::Result<ExitCode> {
     let free = if is_map_server_yaml(&args.input) {
-        load_map_server(&args.input)?.grid_of(CellState::Free)
+        let map = load_map_server(&args.input)?;
+        let mut free = map.grid_of(CellState::Free);
+        if !args.raw {
+            let limits = HoleSettings::default().limits(map.frame.resolution_m);
+            close_holes(&mut free, &map.grid_of(CellState::Occupied), limits);
+        }
+        free
     } else {
         pgm::read_pgm(&args.input)?.threshold(FREE_THRESHOLD)
     };

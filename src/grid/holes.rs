@@ -22,48 +22,228 @@ pub struct Holes {
     pub unknown_only: usize,
 }
 
-/// The holes of `free` (a cell is non-free where its bit is clear), with `occupied` telling
-/// which non-free cells were seen. Both rasters have the same size.
-pub fn holes(free: &BitGrid, occupied: &BitGrid) -> Holes {
-    let (width, height) = (free.width(), free.height());
-    let mut visited = free.clone();
-    let mut stack = Vec::new();
-    let mut found = Holes::default();
-    for start_row in 0..height {
-        for start_col in 0..width {
-            if visited.get(start_col, start_row) {
-                continue;
-            }
-            visited.set(start_col, start_row, true);
-            stack.push((start_col, start_row));
-            let (mut bounded, mut seen) = (true, false);
-            while let Some((col, row)) = stack.pop() {
-                seen |= occupied.get(col, row);
-                bounded &= col > 0 && row > 0 && col + 1 < width && row + 1 < height;
-                let neighbours = [
-                    (col.wrapping_sub(1), row),
-                    (col + 1, row),
-                    (col, row.wrapping_sub(1)),
-                    (col, row + 1),
-                ];
-                for (c, r) in neighbours {
-                    if c < width && r < height && !visited.get(c, r) {
-                        visited.set(c, r, true);
-                        stack.push((c, r));
-                    }
+/// The largest hole side, cells, each closing stage closes; `None` leaves that kind open.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct HoleLimits {
+    /// Artefact holes (unknown cells only) whose bounding box is at most this many cells a side.
+    pub unknown_only: Option<usize>,
+    /// Holes holding an occupied cell (a chair leg, a stray hit, and the unknown cells behind
+    /// it) whose bounding box is at most this many cells a side.
+    pub with_occupied: Option<usize>,
+}
+
+/// A maximal run of non-free cells in one row: columns `start..end`.
+#[derive(Clone, Copy, Debug)]
+struct Run {
+    row: usize,
+    start: usize,
+    end: usize,
+}
+
+/// One 4-connected component of non-free cells.
+#[derive(Clone, Copy, Debug)]
+struct Component {
+    cols: (usize, usize),
+    rows: (usize, usize),
+    bounded: bool,
+    seen: bool,
+}
+
+impl Component {
+    fn side(&self) -> usize {
+        (self.cols.1 - self.cols.0).max(self.rows.1 - self.rows.0) + 1
+    }
+}
+
+/// The non-free cells of a raster as row runs, each with the component it belongs to.
+/// Runs are linked through a union–find where they share a column with a run of the row
+/// above, so the cost follows the number of runs, not of cells.
+struct Labels {
+    runs: Vec<Run>,
+    parent: Vec<usize>,
+}
+
+impl Labels {
+    fn of(free: &BitGrid) -> Self {
+        let mut labels = Self {
+            runs: Vec::new(),
+            parent: Vec::new(),
+        };
+        let mut above = 0..0;
+        for row in 0..free.height() {
+            let first = labels.runs.len();
+            push_non_free_runs(free, row, &mut labels.runs);
+            labels.parent.extend(first..labels.runs.len());
+            let here = first..labels.runs.len();
+            let (mut i, mut j) = (above.start, here.start);
+            while i < above.end && j < here.end {
+                let (a, b) = (labels.runs[i], labels.runs[j]);
+                if a.start < b.end && b.start < a.end {
+                    labels.union(i, j);
                 }
-            }
-            if bounded {
-                found.total += 1;
-                if seen {
-                    found.with_occupied += 1;
+                if a.end <= b.end {
+                    i += 1;
                 } else {
-                    found.unknown_only += 1;
+                    j += 1;
                 }
+            }
+            above = here;
+        }
+        labels
+    }
+
+    fn root(&mut self, mut i: usize) -> usize {
+        while self.parent[i] != i {
+            self.parent[i] = self.parent[self.parent[i]];
+            i = self.parent[i];
+        }
+        i
+    }
+
+    fn union(&mut self, a: usize, b: usize) {
+        let (a, b) = (self.root(a), self.root(b));
+        // The lower index as root: components come out in the order of their first run.
+        self.parent[a.max(b)] = a.min(b);
+    }
+
+    /// Each run's component index, and the components.
+    fn components(&mut self, occupied: &BitGrid) -> (Vec<usize>, Vec<Component>) {
+        let (width, height) = (occupied.width(), occupied.height());
+        let mut index_of_root = vec![usize::MAX; self.runs.len()];
+        let mut of_run = Vec::with_capacity(self.runs.len());
+        let mut components: Vec<Component> = Vec::new();
+        for i in 0..self.runs.len() {
+            let run = self.runs[i];
+            let root = self.root(i);
+            if index_of_root[root] == usize::MAX {
+                index_of_root[root] = components.len();
+                components.push(Component {
+                    cols: (run.start, run.end - 1),
+                    rows: (run.row, run.row),
+                    bounded: true,
+                    seen: false,
+                });
+            }
+            let c = &mut components[index_of_root[root]];
+            c.cols = (c.cols.0.min(run.start), c.cols.1.max(run.end - 1));
+            c.rows.1 = run.row;
+            c.bounded &= run.start > 0 && run.end < width && run.row > 0 && run.row + 1 < height;
+            c.seen |= any_set(occupied, run);
+            of_run.push(index_of_root[root]);
+        }
+        (of_run, components)
+    }
+}
+
+/// Appends the runs of clear cells of `free`'s `row`, left to right.
+fn push_non_free_runs(free: &BitGrid, row: usize, runs: &mut Vec<Run>) {
+    let width = free.width();
+    let mut open: Option<usize> = None;
+    for (w, &word) in free.row_words(row).iter().enumerate() {
+        let base = 64 * w;
+        let valid = (width - base).min(64);
+        let mut non_free = !word
+            & if valid == 64 {
+                u64::MAX
+            } else {
+                (1 << valid) - 1
+            };
+        let mut at = 0;
+        while at < valid {
+            if open.is_none() {
+                if non_free == 0 {
+                    break;
+                }
+                let skip = non_free.trailing_zeros() as usize;
+                at += skip;
+                non_free >>= skip;
+                open = Some(base + at);
+            }
+            let len = (!non_free).trailing_zeros() as usize;
+            let len = len.min(valid - at);
+            at += len;
+            non_free = non_free.checked_shr(len as u32).unwrap_or(0);
+            if at < valid {
+                runs.push(Run {
+                    row,
+                    start: open.take().unwrap_or(base),
+                    end: base + at,
+                });
             }
         }
     }
+    if let Some(start) = open {
+        runs.push(Run {
+            row,
+            start,
+            end: width,
+        });
+    }
+}
+
+/// Each word of `run`'s row that it covers, with the mask of its columns there.
+fn run_words(run: Run) -> impl Iterator<Item = (usize, u64)> {
+    (run.start / 64..=(run.end - 1) / 64).map(move |w| {
+        let lo = run.start.max(64 * w) - 64 * w;
+        let hi = (run.end - 1).min(64 * w + 63) - 64 * w;
+        (w, (u64::MAX >> (63 - hi)) & (u64::MAX << lo))
+    })
+}
+
+/// Whether `grid` has a set cell in `run`.
+fn any_set(grid: &BitGrid, run: Run) -> bool {
+    let words = grid.row_words(run.row);
+    run_words(run).any(|(w, mask)| words[w] & mask != 0)
+}
+
+/// The holes of `free` (a cell is non-free where its bit is clear), with `occupied` telling
+/// which non-free cells were seen. Both rasters have the same size.
+pub fn holes(free: &BitGrid, occupied: &BitGrid) -> Holes {
+    let (_, components) = Labels::of(free).components(occupied);
+    let mut found = Holes::default();
+    for c in components.iter().filter(|c| c.bounded) {
+        found.total += 1;
+        if c.seen {
+            found.with_occupied += 1;
+        } else {
+            found.unknown_only += 1;
+        }
+    }
     found
+}
+
+/// Makes free every hole of `free` within `limits`, and returns how many of each kind it
+/// closed. A hole is decided by its own cells alone, so a raster that holds a hole whole and
+/// away from its border decides it as any larger raster would.
+pub fn close_holes(free: &mut BitGrid, occupied: &BitGrid, limits: HoleLimits) -> Holes {
+    let mut labels = Labels::of(free);
+    let (of_run, components) = labels.components(occupied);
+    let closes = |c: &Component| {
+        let limit = if c.seen {
+            limits.with_occupied
+        } else {
+            limits.unknown_only
+        };
+        c.bounded && limit.is_some_and(|side| c.side() <= side)
+    };
+    for (run, &component) in labels.runs.iter().zip(&of_run) {
+        if closes(&components[component]) {
+            let words = free.row_words_mut(run.row);
+            for (w, mask) in run_words(*run) {
+                words[w] |= mask;
+            }
+        }
+    }
+    let mut closed = Holes::default();
+    for c in components.iter().filter(|c| closes(c)) {
+        closed.total += 1;
+        if c.seen {
+            closed.with_occupied += 1;
+        } else {
+            closed.unknown_only += 1;
+        }
+    }
+    closed
 }
 
 #[cfg(test)]
@@ -181,6 +361,28 @@ mod tests {
         (q1 - q3 - 2 * qd) / 4
     }
 
+    #[test]
+    fn a_stray_hit_closes_and_a_pillar_stays() {
+        let art = "\
+            ?????????????\n\
+            ?...........?\n\
+            ?.#....###..?\n\
+            ?......###..?\n\
+            ?..?...###..?\n\
+            ?...........?\n\
+            ?????????????\n";
+        let mut free = BitGrid::from_ascii(art, ".");
+        let occupied = BitGrid::from_ascii(art, "#");
+        let limits = HoleLimits {
+            unknown_only: Some(1),
+            with_occupied: Some(2),
+        };
+        let closed = close_holes(&mut free, &occupied, limits);
+        assert_eq!((closed.with_occupied, closed.unknown_only), (1, 1));
+        assert!(free.get(2, 2) && free.get(3, 4) && !free.get(7, 3));
+        assert_eq!(holes(&free, &occupied).total, 1);
+    }
+
     proptest! {
         /// Holes = 8-components of free space − its Euler number, which two independent counts
         /// give; artefact holes and seen holes part them.
@@ -196,6 +398,56 @@ mod tests {
             prop_assert_eq!(found.total, found.with_occupied + found.unknown_only);
             let expected = components_8(&free) as i64 - euler_8(&free);
             prop_assert_eq!(found.total as i64, expected);
+        }
+
+        /// Closing removes exactly the holes it counts, of each kind, and only frees cells.
+        #[test]
+        fn closing_removes_the_holes_it_counts(
+            w in 1usize..14,
+            h in 1usize..14,
+            cells in proptest::collection::vec(0u8..3, 14 * 14),
+            unknown_only in proptest::option::of(1usize..6),
+            with_occupied in proptest::option::of(1usize..6),
+        ) {
+            let free = BitGrid::from_fn(w, h, |c, r| cells[r * 14 + c] == 0);
+            let occupied = BitGrid::from_fn(w, h, |c, r| cells[r * 14 + c] == 1);
+            let limits = HoleLimits { unknown_only, with_occupied };
+            let mut closed_free = free.clone();
+            let closed = close_holes(&mut closed_free, &occupied, limits);
+            let (before, after) = (holes(&free, &occupied), holes(&closed_free, &occupied));
+            prop_assert_eq!(after.with_occupied, before.with_occupied - closed.with_occupied);
+            prop_assert_eq!(after.unknown_only, before.unknown_only - closed.unknown_only);
+            for (c, r) in free.iter_ones() {
+                prop_assert!(closed_free.get(c, r));
+            }
+            if unknown_only.is_none() && with_occupied.is_none() {
+                prop_assert_eq!(&closed_free, &free);
+            }
+        }
+
+        /// A crop decides the holes it holds as the whole raster does: beyond the largest
+        /// closed side from the crop's border, both close the same cells (what lets the mapper
+        /// close holes in the region it thins).
+        #[test]
+        fn a_crop_closes_what_the_whole_closes_away_from_its_border(
+            cells in proptest::collection::vec(0u8..3, 20 * 20),
+            side in 1usize..4,
+            crop in (0usize..5, 0usize..5, 10usize..15, 10usize..15),
+        ) {
+            let whole_free = BitGrid::from_fn(20, 20, |c, r| cells[r * 20 + c] == 0);
+            let whole_occupied = BitGrid::from_fn(20, 20, |c, r| cells[r * 20 + c] == 1);
+            let (x0, y0, cw, ch) = crop;
+            let mut crop_free = BitGrid::from_fn(cw, ch, |c, r| whole_free.get(x0 + c, y0 + r));
+            let crop_occupied = BitGrid::from_fn(cw, ch, |c, r| whole_occupied.get(x0 + c, y0 + r));
+            let limits = HoleLimits { unknown_only: Some(side), with_occupied: Some(side) };
+            let mut whole_closed = whole_free.clone();
+            close_holes(&mut whole_closed, &whole_occupied, limits);
+            close_holes(&mut crop_free, &crop_occupied, limits);
+            for r in side..ch.saturating_sub(side) {
+                for c in side..cw.saturating_sub(side) {
+                    prop_assert_eq!(crop_free.get(c, r), whole_closed.get(x0 + c, y0 + r), "({}, {})", c, r);
+                }
+            }
         }
     }
 }

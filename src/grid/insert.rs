@@ -1,11 +1,12 @@
 //! Scan insertion: mark every beam's cells in a scratch raster, then apply each cell once.
 
 use std::collections::HashMap;
+use std::f64::consts::FRAC_PI_2;
 
 use crate::frame::LaserScan;
 use crate::geom::Pose2;
 
-use super::occupancy_grid::ScanScratch;
+use super::occupancy_grid::{BeamEnd, ScanScratch};
 use super::window::Window;
 use super::{CellIndex, CellRay, CellRect, GridConfig, OccupancyGrid, WindowKey};
 
@@ -82,9 +83,16 @@ impl OccupancyGrid {
                 min: CellIndex::new(base.x + local.min.x, base.y + local.min.y),
                 max: CellIndex::new(base.x + local.max.x, base.y + local.max.y),
             });
-            mark(&mut self.scratch, start, local, |flags| {
-                if self.config.no_return_stops_at_occupied {
-                    flag_occupied(&self.config, &self.windows, flags, base, local);
+            let config = &self.config;
+            // A wedge is the triangle between two rays, which wider steps do not bound.
+            let wedges = config.free_wedge && scan.angle_step_rad.abs() < FRAC_PI_2;
+            let marking = Marking {
+                stops_at_occupied: config.no_return_stops_at_occupied,
+                wedges,
+            };
+            mark(&mut self.scratch, marking, start, local, |flags| {
+                if marking.stops_at_occupied || marking.wedges {
+                    flag_occupied(config, &self.windows, flags, base, local);
                 }
             });
             let (hits, misses) = apply(
@@ -148,19 +156,35 @@ fn collect_ends(
         bounds
             .get_or_insert_with(|| CellRect::of_cell(CellIndex::new(0, 0)))
             .include(end_cell);
-        scratch.ends.push((end, hit));
+        scratch.ends.push(BeamEnd {
+            end,
+            hit,
+            beam: i,
+            length_cells,
+        });
     }
     bounds
 }
 
-/// Walks every beam, flagging traversed cells as missed and the end cells of returns as hit.
+/// What [`mark`] flags beyond the beams' own cells.
+#[derive(Clone, Copy, Debug)]
+struct Marking {
+    /// `no_return_stops_at_occupied`.
+    stops_at_occupied: bool,
+    /// `free_wedge`, for a scan whose beams are less than a right angle apart.
+    wedges: bool,
+}
+
+/// Walks every beam, flagging traversed cells as missed and the end cells of returns as hit,
+/// then, with `free_wedge`, the wedges between consecutive returns as missed.
 ///
-/// Returns are walked first, then no-returns, which stop at the first cell flagged `BLOCKS`
-/// (by `flag_blocking`, from the map before this scan) or hit by this scan: a beam that met
-/// nothing cannot have passed a wall it would have returned from, so a dropout in front of a
-/// known wall does not clear the unknown space behind it.
+/// Returns are walked first, then no-returns, which stop at the first cell hit by this scan
+/// or, with `no_return_stops_at_occupied`, flagged `BLOCKS` (by `flag_blocking`, from the map
+/// before this scan): a beam that met nothing cannot have passed a wall it would have returned
+/// from, so a dropout in front of a known wall does not clear the unknown space behind it.
 fn mark(
     scratch: &mut ScanScratch,
+    marking: Marking,
     start: [f64; 2],
     local: CellRect,
     flag_blocking: impl FnOnce(&mut [u8]),
@@ -174,9 +198,9 @@ fn mark(
     let first = (-local.min.y) as usize * width + (-local.min.x) as usize;
     let strides = [1, width as isize];
     let flags = &mut scratch.flags;
-    for &(end, _) in scratch.ends.iter().filter(|(_, hit)| *hit) {
+    for beam in scratch.ends.iter().filter(|b| b.hit) {
         // In bounds: a beam's cells lie between its first and last cell, both in `local`.
-        let last = CellRay::new(start, end).walk_offsets(first, strides, |offset| {
+        let last = CellRay::new(start, beam.end).walk_offsets(first, strides, |offset| {
             if let Some(flag) = flags.get_mut(offset) {
                 *flag |= MISS;
             }
@@ -185,16 +209,92 @@ fn mark(
             *flag |= HIT;
         }
     }
-    for &(end, _) in scratch.ends.iter().filter(|(_, hit)| !*hit) {
+    let stops_at = if marking.stops_at_occupied {
+        BLOCKS | HIT
+    } else {
+        HIT
+    };
+    for beam in scratch.ends.iter().filter(|b| !b.hit) {
         let mut blocked = false;
-        CellRay::new(start, end).walk_offsets(first, strides, |offset| {
+        CellRay::new(start, beam.end).walk_offsets(first, strides, |offset| {
             if let Some(flag) = flags.get_mut(offset) {
-                blocked |= *flag & (BLOCKS | HIT) != 0;
+                blocked |= *flag & stops_at != 0;
                 if !blocked {
                     *flag |= MISS;
                 }
             }
         });
+    }
+    if marking.wedges {
+        for pair in scratch.ends.windows(2) {
+            if let Some(triangle) = wedge(start, &pair[0], &pair[1]) {
+                fill_triangle(flags, local, triangle, |flag| {
+                    if *flag & (HIT | BLOCKS) == 0 {
+                        *flag |= MISS;
+                    }
+                });
+            }
+        }
+    }
+}
+
+/// The free wedge between two consecutive returns `a` and `b`: the triangle from the laser to
+/// the points a cell short of the nearer return on both rays (the cells about a return are the
+/// wall's, which a ray's own walk decides); `None` when the beams are not neighbours in the
+/// scan or the triangle is empty.
+fn wedge(start: [f64; 2], a: &BeamEnd, b: &BeamEnd) -> Option<[[f64; 2]; 3]> {
+    if !(a.hit && b.hit && b.beam == a.beam + 1) {
+        return None;
+    }
+    let reach = a.length_cells.min(b.length_cells) - 1.0;
+    if reach.is_nan() || reach <= 0.0 {
+        return None;
+    }
+    let along = |beam: &BeamEnd| {
+        let t = reach / beam.length_cells;
+        [
+            start[0] + (beam.end[0] - start[0]) * t,
+            start[1] + (beam.end[1] - start[1]) * t,
+        ]
+    };
+    Some([start, along(a), along(b)])
+}
+
+/// Calls `mark` on the flag of every cell of `local` whose centre lies in `triangle` (corners in
+/// `local`'s frame, the laser's cell at the origin), row by row.
+fn fill_triangle(
+    flags: &mut [u8],
+    local: CellRect,
+    triangle: [[f64; 2]; 3],
+    mut mark: impl FnMut(&mut u8),
+) {
+    let width = local.width();
+    let ys = triangle.map(|p| p[1]);
+    let (y_lo, y_hi) = (
+        ys.iter().copied().fold(f64::INFINITY, f64::min),
+        ys.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+    );
+    let rows = (y_lo - 0.5).ceil() as i64..=(y_hi - 0.5).floor() as i64;
+    for y in rows {
+        let centre_y = y as f64 + 0.5;
+        let (mut x_lo, mut x_hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for (p, q) in [(0, 1), (1, 2), (2, 0)].map(|(i, j)| (triangle[i], triangle[j])) {
+            let crosses = (p[1] - centre_y) * (q[1] - centre_y) <= 0.0 && p[1] != q[1];
+            if crosses {
+                let x = p[0] + (centre_y - p[1]) * (q[0] - p[0]) / (q[1] - p[1]);
+                x_lo = x_lo.min(x);
+                x_hi = x_hi.max(x);
+            }
+        }
+        if x_lo > x_hi || !(local.min.y..=local.max.y).contains(&y) {
+            continue;
+        }
+        let row = (y - local.min.y) as usize * width as usize;
+        let cols = ((x_lo - 0.5).ceil() as i64).max(local.min.x)
+            ..=((x_hi - 0.5).floor() as i64).min(local.max.x);
+        for x in cols {
+            mark(&mut flags[row + (x - local.min.x) as usize]);
+        }
     }
 }
 

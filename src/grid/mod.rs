@@ -18,7 +18,7 @@ mod settings;
 mod window;
 
 pub use error::{GridError, GridSettingsError};
-pub use holes::{holes, Holes};
+pub use holes::{close_holes, holes, HoleLimits, Holes};
 pub use index::{CellIndex, CellRect, WindowGeometry, WindowKey};
 pub use insert::InsertStats;
 pub use log_odds::{LogOddsModel, UNOBSERVED};

@@ -218,11 +218,24 @@ impl std::fmt::Debug for OccupancyGrid {
     }
 }
 
+/// One beam of a scan as insertion walks it.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct BeamEnd {
+    /// Where the walk ends, relative to the laser's cell, in cells.
+    pub(super) end: [f64; 2],
+    /// Whether it ends in a return (else it is a no-return's clearing).
+    pub(super) hit: bool,
+    /// The beam's index in its scan.
+    pub(super) beam: usize,
+    /// Its length, cells.
+    pub(super) length_cells: f64,
+}
+
 /// Per-scan working memory, kept between scans.
 #[derive(Clone, Debug, Default)]
 pub(super) struct ScanScratch {
-    /// Beam ends relative to the laser's cell, in cells, and whether they are hits.
-    pub(super) ends: Vec<([f64; 2], bool)>,
+    /// The beams walked, in scan order.
+    pub(super) ends: Vec<BeamEnd>,
     /// One flag byte per cell of the scan's bounding rectangle, row-major from its lower left.
     pub(super) flags: Vec<u8>,
 }

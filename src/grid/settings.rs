@@ -35,6 +35,15 @@ pub struct GridSettings {
     /// have returned from. Off, an LMS200 dropout in front of a wall clears a line of unknown
     /// space behind it, which thinning turns into spurious branches and cycles (default: true).
     pub no_return_stops_at_occupied: bool,
+    /// Whether the wedge between two consecutive returns is free too, out to a cell short of
+    /// the nearer return, as scan-polygon insertion does (default: true, a stage, not the
+    /// paper's). Beams 1° apart land 14 cm apart at 8 m; the cells between two rays are never
+    /// crossed, stay unknown inside seen free space, and each such island is a loop of the
+    /// skeleton. Cells the map holds occupied keep their evidence: only rays clear them. The
+    /// wedge is trusted as far as the returns are (`max_range_m`): an obstacle narrower than
+    /// the gap between two beams could stand in it unseen, and is what the mapping's
+    /// `holes.small_obstacle_max_m` stage ignores anyway.
+    pub free_wedge: bool,
     /// Returns at or beyond this range are treated as no-returns, metres; the scan's own maximum
     /// applies too, whichever is shorter (default: 8.0, just under the LMS200's 8.192 m).
     pub max_range_m: f64,
@@ -77,6 +86,7 @@ impl Default for GridSettings {
             occupied_above: 0.55,
             no_return_clear_m: 4.0,
             no_return_stops_at_occupied: true,
+            free_wedge: true,
             max_range_m: 8.0,
             evict_far_windows: true,
             keep_radius_m: 20.0,
@@ -109,6 +119,7 @@ pub struct GridConfig {
     pub max_range_m: f64,
     pub evict_far_windows: bool,
     pub no_return_stops_at_occupied: bool,
+    pub free_wedge: bool,
     pub keep_radius_m: f64,
     pub evicted_cells: EvictedCells,
     /// The settings these were checked from, for reports.
@@ -178,6 +189,7 @@ impl TryFrom<GridSettings> for GridConfig {
             max_range_m: s.max_range_m,
             evict_far_windows: s.evict_far_windows,
             no_return_stops_at_occupied: s.no_return_stops_at_occupied,
+            free_wedge: s.free_wedge,
             keep_radius_m: s.keep_radius_m,
             evicted_cells: s.evicted_cells,
             settings: s,

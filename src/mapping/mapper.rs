@@ -5,10 +5,11 @@ use std::time::{Duration, Instant};
 use crate::frame::SensorFrame;
 use crate::geom::Pose2;
 use crate::grid::{
-    CellIndex, CellRect, EvictedCells, GridError, InsertStats, OccupancyGrid, WindowKey,
+    close_holes, CellIndex, CellRect, EvictedCells, GridError, InsertStats, OccupancyGrid,
+    WindowKey,
 };
 use crate::thinning::{BitGrid, Thinner};
-use crate::topology::{extract_graph, ClearanceMap, Graph};
+use crate::topology::{ClearanceMap, Graph};
 
 use super::export::export;
 use super::fast_hash::{FastMap, FastSet};
@@ -260,7 +261,7 @@ impl Mapper {
     fn zone_and_region(&self, touched: CellRect) -> (CellRect, CellRect) {
         let cell_m = self.config.grid.geometry.cell_m();
         let influence_cells = (self.config.influence_m / cell_m).ceil() as i64;
-        let margin_cells = (self.config.margin_m / cell_m).ceil() as i64;
+        let margin_cells = (self.config.thinned_margin_m / cell_m).ceil() as i64;
         let zone = grow(touched, influence_cells);
         (zone, grow(zone, margin_cells.max(DIRTY_RING_CELLS)))
     }
@@ -334,6 +335,9 @@ impl Mapper {
         let started = Instant::now();
         let raster = self.grid.region(region.min, region.max)?;
         let mut skeleton = raster.free.clone();
+        // The region reaches a cell past the largest hole closed beyond the zone, so it holds
+        // whole every hole that reaches into the zone and that the batch closes.
+        close_holes(&mut skeleton, &raster.occupied, self.config.hole_limits);
         self.thinner.thin_in_place(&mut skeleton);
         stats.thin_time = started.elapsed();
 
@@ -411,29 +415,11 @@ impl Mapper {
         Some((raster, bounds))
     }
 
-    /// The graph of thinning the current grid once, over every window that holds its cells (for
-    /// the comparison with the incremental map, run with eviction off).
-    pub fn batch_graph(&self) -> Result<Graph, GridError> {
-        let geometry = self.grid.geometry();
-        let mut bounds: Option<CellRect> = None;
-        for info in self.grid.windows().into_iter().filter(|w| w.has_grid) {
-            let window = geometry.cells_of(info.key);
-            let rect = bounds.get_or_insert(window);
-            rect.include(window.min);
-            rect.include(window.max);
-        }
-        let Some(bounds) = bounds else {
-            return Ok(export(
-                &GlobalGraph::new(*geometry),
-                &SkeletonStore::new(*geometry, false),
-            )
-            .0);
-        };
-        let raster = self.grid.region(bounds.min, bounds.max)?;
-        let mut skeleton = raster.free.clone();
-        Thinner::new().thin_in_place(&mut skeleton);
-        let clearance = ClearanceMap::from_obstacles(&raster.occupied, geometry.cell_m());
-        Ok(extract_graph(&skeleton, &raster.frame, &clearance))
+    /// The graph of thinning the current grid once, over every window that holds its cells, its
+    /// holes closed as the mapper closes them (for the comparison with the incremental map, run
+    /// with eviction off).
+    pub fn batch_graph(&self) -> Graph {
+        super::batch::batch_graph(&self.grid, self.config.hole_limits)
     }
 
     /// Every scan's insert + thin + graph + merge time, in order.

@@ -67,6 +67,6 @@ pub use report::{
     TopologyParts, TopologyReport,
 };
 pub use run::{map_frames, MapRun};
-pub use settings::{MappingConfig, MappingSettings, MappingSettingsError};
+pub use settings::{HoleSettings, MappingConfig, MappingSettings, MappingSettingsError};
 pub use skeleton_store::MAX_STORE_WINDOW_CELLS;
 pub use tracer::MergeStats;

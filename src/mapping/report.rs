@@ -5,7 +5,7 @@ use std::time::Duration;
 
 use serde::Serialize;
 
-use crate::grid::{CellIndex, CellRect, Holes, LocalRaster};
+use crate::grid::{close_holes, CellIndex, CellRect, HoleLimits, Holes, LocalRaster};
 use crate::thinning::BitGrid;
 use crate::topology::{ClearanceMap, Graph, NodeKind};
 
@@ -52,22 +52,78 @@ pub struct TopologyParts {
 }
 
 /// The free space that was thinned, read for what makes the graph's cycles.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize)]
 pub struct TopologyReport {
-    /// The holes of the grid the batch graph is thinned from.
+    /// The holes of the free space the batch graph is thinned from, after every stage.
     pub holes: Holes,
-    /// The same of the raw grid, before any stage that cleans it: a stage's effect is the
-    /// difference. No such stage runs yet, so the two count the same grid.
+    /// The same of the raw grid: the paper's sensor model (rays alone), no stage.
     pub holes_raw: Holes,
+    /// Each stage in pipeline order, on or off, and what it did to the holes; each hole is one
+    /// loop of the batch graph, so `loops_removed` is the stage's effect on its cycle rank.
+    pub stages: Vec<StageEffect>,
+}
+
+/// What one stage did to the holes of the full grid.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct StageEffect {
+    /// `free_wedge` (grid), `close_unknown_holes`, `small_obstacles` (mapping.holes).
+    pub stage: &'static str,
+    pub on: bool,
+    /// The holes after this stage and every one before it.
+    pub holes_after: Holes,
+    /// Holes before the stage less holes after (negative if it made some).
+    pub loops_removed: i64,
 }
 
 impl TopologyReport {
-    /// The holes of the full grid's raster; none while nothing was mapped.
-    pub fn of(raster: Option<&LocalRaster>) -> Self {
-        let holes = raster.map(LocalRaster::holes).unwrap_or_default();
+    /// The holes of the raw grid's raster (`raw`: rays alone) and of the mapped grid's
+    /// (`mapped`: with the free wedge where on), then with the hole-closing stages of `limits`
+    /// one after the other; none while nothing was mapped.
+    pub fn of(
+        raw: Option<&LocalRaster>,
+        mapped: Option<&LocalRaster>,
+        free_wedge: bool,
+        limits: HoleLimits,
+    ) -> Self {
+        let holes_raw = raw.map(LocalRaster::holes).unwrap_or_default();
+        let mut stages = Vec::new();
+        let mut before = holes_raw;
+        let mut push = |stage, on, after: Holes| {
+            stages.push(StageEffect {
+                stage,
+                on,
+                holes_after: after,
+                loops_removed: before.total as i64 - after.total as i64,
+            });
+            before = after;
+        };
+        push(
+            "free_wedge",
+            free_wedge,
+            mapped.map(LocalRaster::holes).unwrap_or_default(),
+        );
+        let closed_with = |limits: HoleLimits| {
+            mapped.map_or_else(Holes::default, |raster| {
+                let mut free = raster.free.clone();
+                close_holes(&mut free, &raster.occupied, limits);
+                crate::grid::holes(&free, &raster.occupied)
+            })
+        };
+        let unknown_only = HoleLimits {
+            with_occupied: None,
+            ..limits
+        };
+        push(
+            "close_unknown_holes",
+            limits.unknown_only.is_some(),
+            closed_with(unknown_only),
+        );
+        let holes = closed_with(limits);
+        push("small_obstacles", limits.with_occupied.is_some(), holes);
         Self {
             holes,
-            holes_raw: holes,
+            holes_raw,
+            stages,
         }
     }
 }

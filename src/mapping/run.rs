@@ -45,7 +45,14 @@ pub fn map_frames<E>(
     // The batch comparison needs every cell of the final map, which the mapper may have dropped.
     let mut full_config = config.grid.clone();
     full_config.evict_far_windows = false;
+    // The raw grid, rays alone, shows what the free wedge did; without it the full grid is raw.
+    let mut raw_grid = full_config.free_wedge.then(|| {
+        let mut raw_config = full_config.clone();
+        raw_config.free_wedge = false;
+        OccupancyGrid::new(raw_config)
+    });
     let mut full_grid = OccupancyGrid::new(full_config);
+    let (free_wedge, limits) = (config.grid.free_wedge, config.hole_limits);
     let mut mapper = Mapper::new(config);
     let mut stage_times = Vec::new();
     for item in frames {
@@ -53,13 +60,18 @@ pub fn map_frames<E>(
         let s = mapper.process(&frame, world_from_robot);
         stage_times.push([s.insert_time, s.thin_time, s.graph_time, s.merge_time]);
         full_grid.insert_scan(&world_from_robot, &frame.scan);
+        if let Some(raw) = raw_grid.as_mut() {
+            raw.insert_scan(&world_from_robot, &frame.scan);
+        }
         after_scan(&frame, &world_from_robot, &mapper, &full_grid)?;
     }
     let (graph, node_ids) = mapper.graph_with_ids();
     let raster = full_raster(&full_grid);
-    let batch = raster
-        .as_ref()
-        .map_or_else(|| batch_graph(&full_grid), batch_graph_of);
+    let batch = raster.as_ref().map_or_else(
+        || batch_graph(&full_grid, limits),
+        |r| batch_graph_of(r, limits),
+    );
+    let raw_raster = raw_grid.as_ref().and_then(full_raster);
     Ok(MapRun {
         scan_timing: ScanTiming::of(mapper.scan_times()),
         stage_ms: StageTimes::mean_of(stage_times),
@@ -69,7 +81,12 @@ pub fn map_frames<E>(
         memory: mapper.memory(),
         incremental_vs_batch: IncrementalVsBatch::compare(&graph, &batch),
         summary: GraphSummary::of(&graph),
-        topology: TopologyReport::of(raster.as_ref()),
+        topology: TopologyReport::of(
+            raw_raster.as_ref().or(raster.as_ref()),
+            raster.as_ref(),
+            free_wedge,
+            limits,
+        ),
         graph,
         node_ids,
         batch,

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::grid::{GridConfig, GridSettings};
+use crate::grid::{GridConfig, GridSettings, HoleLimits};
 
 use super::MAX_STORE_WINDOW_CELLS;
 
@@ -24,6 +24,56 @@ pub struct MappingSettings {
     /// A node re-derived within this distance of a node of the same kind that the scan replaced
     /// takes over that node's id, metres (default: 0.15, one and a half cells).
     pub id_match_radius_m: f64,
+    /// Holes of the free space closed before thinning: stages, not the paper's, each one loop
+    /// fewer (see `topology.stages` in the reports).
+    pub holes: HoleSettings,
+}
+
+/// The hole-closing stages: a hole (a bounded 4-connected patch of cells that are not free) is
+/// closed, made free for thinning, when its bounding box is at most the size given a side;
+/// `None` turns a stage off. The grid keeps its cells, and clearance still sees the occupied
+/// ones: an edge through a closed obstacle has clearance 0 there.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct HoleSettings {
+    /// `close_unknown_holes`: artefact holes, unknown cells only, that the laser never saw into
+    /// although it saw free space all round (cells between two rays, a shadow the robot never
+    /// looked behind, cells whose evidence is split), metres (default: 3.0, a small room's
+    /// side; larger islands stay loops and are counted as artefact holes).
+    pub unknown_only_max_m: Option<f64>,
+    /// `small_obstacles`: holes holding an occupied cell, a chair or table leg, a stray return,
+    /// with the unknown cells behind it, metres (default: 0.3: a pillar, a person, a table is
+    /// larger and keeps its loop).
+    pub small_obstacle_max_m: Option<f64>,
+}
+
+impl Default for HoleSettings {
+    fn default() -> Self {
+        Self {
+            unknown_only_max_m: Some(3.0),
+            small_obstacle_max_m: Some(0.3),
+        }
+    }
+}
+
+impl HoleSettings {
+    /// No hole closed: the raw thinning.
+    pub fn none() -> Self {
+        Self {
+            unknown_only_max_m: None,
+            small_obstacle_max_m: None,
+        }
+    }
+
+    /// The sides in cells of `cell_m` (a side that is a whole number of cells, up to rounding,
+    /// is that number).
+    pub fn limits(&self, cell_m: f64) -> HoleLimits {
+        let cells = |m: Option<f64>| m.map(|m| (m / cell_m + 1e-9).floor().max(0.0) as usize);
+        HoleLimits {
+            unknown_only: cells(self.unknown_only_max_m),
+            with_occupied: cells(self.small_obstacle_max_m),
+        }
+    }
 }
 
 impl Default for MappingSettings {
@@ -33,7 +83,26 @@ impl Default for MappingSettings {
             influence_m: 1.0,
             margin_m: 2.5,
             id_match_radius_m: 0.15,
+            holes: HoleSettings::default(),
         }
+    }
+}
+
+impl MappingSettings {
+    /// How far beyond the replaced zone free space is thinned, metres: `margin_m`, or a cell
+    /// more than the largest hole closed, whichever is wider, so that every hole that reaches
+    /// into the zone and is small enough to close lies whole in the region thinned, and the
+    /// region closes it as the whole map would.
+    pub fn thinned_margin_m(&self) -> f64 {
+        let cell_m = self.grid.cell_m;
+        let widest = [
+            self.holes.unknown_only_max_m,
+            self.holes.small_obstacle_max_m,
+        ]
+        .into_iter()
+        .flatten()
+        .fold(0.0, f64::max);
+        self.margin_m.max(widest + cell_m)
     }
 }
 
@@ -50,14 +119,19 @@ pub struct MappingConfig {
     pub grid: GridConfig,
     pub influence_m: f64,
     pub margin_m: f64,
+    /// [`MappingSettings::thinned_margin_m`].
+    pub thinned_margin_m: f64,
     pub id_match_radius_m: f64,
+    pub holes: HoleSettings,
+    /// The holes closed, in cells.
+    pub hole_limits: HoleLimits,
 }
 
 impl MappingConfig {
     /// Half the side of the square region thinned around the laser, metres: the laser's reach,
     /// the replaced zone beyond it and the margin.
     pub fn region_half_side_m(&self) -> f64 {
-        self.grid.max_range_m + self.influence_m + self.margin_m
+        self.grid.max_range_m + self.influence_m + self.thinned_margin_m
     }
 
     /// The settings these were checked from, for reports.
@@ -67,6 +141,7 @@ impl MappingConfig {
             influence_m: self.influence_m,
             margin_m: self.margin_m,
             id_match_radius_m: self.id_match_radius_m,
+            holes: self.holes.clone(),
         }
     }
 }
@@ -125,9 +200,21 @@ impl TryFrom<MappingSettings> for MappingConfig {
             s.id_match_radius_m >= 0.0,
             || "a length ≥ 0 metres".into(),
         )?;
+        for (field, side) in [
+            ("holes.unknown_only_max_m", s.holes.unknown_only_max_m),
+            ("holes.small_obstacle_max_m", s.holes.small_obstacle_max_m),
+        ] {
+            if let Some(side) = side {
+                check(field, side, (0.0..=most_m).contains(&side), || {
+                    format!("a side in [0, {most_m}] metres ({MAX_GROWTH_CELLS} cells), or None")
+                })?;
+            }
+        }
+        let thinned_margin_m = s.thinned_margin_m();
         // The thinned square must lie in windows that still hold their cells: its corners are
         // √2 half-sides from the laser.
-        let reach_m = std::f64::consts::SQRT_2 * (grid.max_range_m + s.influence_m + s.margin_m);
+        let reach_m =
+            std::f64::consts::SQRT_2 * (grid.max_range_m + s.influence_m + thinned_margin_m);
         if grid.evict_far_windows {
             check(
                 "grid.keep_radius_m",
@@ -135,17 +222,20 @@ impl TryFrom<MappingSettings> for MappingConfig {
                 grid.keep_radius_m >= reach_m,
                 || {
                     format!(
-                        "a radius ≥ √2 · (max_range_m + influence_m + margin_m) = {reach_m:.3} \
-                         metres, so the thinned region keeps its grid"
+                        "a radius ≥ √2 · (max_range_m + influence_m + thinned margin {thinned_margin_m}) \
+                         = {reach_m:.3} metres, so the thinned region keeps its grid"
                     )
                 },
             )?;
         }
         Ok(Self {
+            hole_limits: s.holes.limits(cell_m),
             grid,
             influence_m: s.influence_m,
             margin_m: s.margin_m,
+            thinned_margin_m,
             id_match_radius_m: s.id_match_radius_m,
+            holes: s.holes,
         })
     }
 }

@@ -123,7 +123,7 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         memory: map.memory,
         incremental_vs_batch: map.incremental_vs_batch,
         graph: map.summary,
-        topology: map.topology,
+        topology: map.topology.clone(),
         evicted_cells_beside: beside,
         paper_claims: drawn.claims.as_ref().map(PaperClaims::of),
         claims: drawn.claims,
