@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::features::{FeatureParams, FeatureReport, FeatureRun, LandmarkParams};
 use crate::hybrid::{hybrid_map, HybridMap};
@@ -60,9 +60,28 @@ pub fn with_overrides(
 }
 
 /// Reads a RON file holding [`MappingSettings`] (every field optional), with the scenario files'
-/// RON options and error messages.
+/// RON options and error messages. A file that leaves `grid.max_range_m` out maps to
+/// [`DEFAULT_MAX_RANGE_M`], as a replay without a file does: the scenarios' 8 m is the simulated
+/// laser's range, and a file that only turns a stage off must not shorten a log's.
 pub fn load_mapping_settings(path: &Path) -> Result<MappingSettings, RonFileError> {
-    crate::ron_file::load(path, &crate::ron_file::implicit_some())
+    /// The one field whose default differs for a log, read apart from the rest.
+    #[derive(Default, Deserialize)]
+    struct Probe {
+        #[serde(default)]
+        grid: GridProbe,
+    }
+    #[derive(Default, Deserialize)]
+    struct GridProbe {
+        max_range_m: Option<f64>,
+    }
+    let file = crate::ron_file::RonFile::read(path)?;
+    let options = crate::ron_file::implicit_some();
+    let mut settings: MappingSettings = file.parse(&options)?;
+    let probe: Probe = file.parse(&options)?;
+    if probe.grid.max_range_m.is_none() {
+        settings.grid.max_range_m = DEFAULT_MAX_RANGE_M;
+    }
+    Ok(settings)
 }
 
 /// `report.json` of a replay: deterministic for a log and its settings except `timing`.

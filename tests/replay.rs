@@ -521,3 +521,39 @@ fn replay_bench_times_every_eviction_mode_and_writes_nothing() {
         "{printed}"
     );
 }
+
+/// A settings file that turns every stage off maps at the replay's own range (it leaves
+/// `max_range_m` out) and thins the raw grid: its holes are the `holes_raw` that the default
+/// replay reports, and its stages are listed off.
+#[test]
+fn a_settings_file_without_stages_thins_what_the_default_reports_as_raw() {
+    use thinmap::io::carmen_read::LogOptions;
+    use thinmap::mapping::MappingConfig;
+    use thinmap::replay::{
+        default_mapping_settings, load_mapping_settings, replay_log, with_overrides,
+        DEFAULT_MAX_RANGE_M,
+    };
+
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("raw.ron");
+    std::fs::write(
+        &file,
+        "(grid: (free_wedge: false), holes: (unknown_only_max_m: None, small_obstacle_max_m: None))",
+    )
+    .unwrap();
+    let raw_settings = with_overrides(load_mapping_settings(&file).unwrap(), None, None);
+    assert_eq!(raw_settings.grid.max_range_m, DEFAULT_MAX_RANGE_M);
+    let log = crate::shared_path("data/belgioioso/belgioioso-corrected.log.gz");
+    let replay = |settings| {
+        let mapping = MappingConfig::try_from(settings).unwrap();
+        replay_log(&log, LogOptions::default(), mapping, None)
+            .unwrap()
+            .report
+            .topology
+    };
+    let (raw, staged) = (replay(raw_settings), replay(default_mapping_settings()));
+    assert_eq!(raw.holes, staged.holes_raw);
+    assert_eq!(raw.holes, raw.holes_raw);
+    assert!(raw.stages.iter().all(|s| !s.on));
+    assert!(staged.holes.total < staged.holes_raw.total);
+}

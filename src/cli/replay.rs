@@ -39,8 +39,8 @@ pub struct ReplayArgs {
     #[arg(long, value_name = "M")]
     pub cell_size: Option<f64>,
     /// A RON file of mapping settings: a scenario's `mapping` section (`MappingSettings`), whose
-    /// missing fields take the scenario defaults, 8 m maximum range included (default: the
-    /// scenario defaults with a 20 m maximum range).
+    /// missing fields take the scenario defaults, but for the maximum range: 20 m unless the
+    /// file sets `grid.max_range_m` (default: the scenario defaults with a 20 m maximum range).
     #[arg(long, value_name = "FILE.ron")]
     pub settings: Option<PathBuf>,
     /// Skip malformed lines and count them in report.json (`log.skipped_malformed`) instead of
