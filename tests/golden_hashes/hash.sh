@@ -13,11 +13,13 @@ trap 'rm -rf "$work"' EXIT
 strip() {
   python3 - "$1" <<'PY'
 import json, re, sys
-timed = re.compile(r"(_ms|per_s|wall_time|rss|real_time|stages)")
-def clean(v):
+timed = re.compile(r"(_ms|per_s|wall_time|rss|real_time)")
+# A replay's timing.stages is wall-clock; topology.stages is not.
+def clean(v, parent=""):
     if isinstance(v, dict):
-        return {k: clean(x) for k, x in v.items()
-                if not timed.search(k) and k != "passed"}
+        return {k: clean(x, k) for k, x in v.items()
+                if not timed.search(k) and k != "passed"
+                and not (parent == "timing" and k == "stages")}
     if isinstance(v, list):
         return [clean(x) for x in v
                 if not (isinstance(x, dict) and timed.search(str(x.get("name", ""))))]
