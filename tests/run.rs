@@ -565,6 +565,8 @@ fn every_metric() -> Vec<thinmap::scenario::check::Metric> {
         TopologyToGridRatio,
         KeptToGridRatio,
         ArtefactHoles,
+        ShiftJunctionsMatched,
+        ShiftCountChange,
         Flicker,
         ScansToFollowChange,
     ];
@@ -596,6 +598,8 @@ fn every_metric() -> Vec<thinmap::scenario::check::Metric> {
         | TopologyToGridRatio
         | KeptToGridRatio
         | ArtefactHoles
+        | ShiftJunctionsMatched
+        | ShiftCountChange
         | Flicker
         | ScansToFollowChange => {}
     };
@@ -611,6 +615,8 @@ fn every_metric_a_check_can_name_is_measured_on_a_run_and_judged_by_its_bound() 
     let path = clean_scenario();
     let base = Scenario::load(&path).unwrap();
     let mut spec = base.spec.clone();
+    // The shift metrics read a second run in a moved world.
+    spec.shift_beside = Some([0.5, 0.5]);
     spec.checks = every_metric()
         .into_iter()
         .map(|metric| CheckSpec {
@@ -900,4 +906,38 @@ fn a_whole_cell_shift_of_the_office_moves_its_graph_and_nothing_else() {
         );
         assert!(nearest.iter().all(|&d| d <= 0.3), "{nearest:?}");
     }
+}
+
+/// `shift_beside` maps the scenario again in a moved world and reports in `stability.shift` how
+/// the graph moved with it: a whole-cell shift of the T junction moves every junction exactly,
+/// and the two shift metrics read the report.
+#[test]
+fn a_shift_beside_reports_how_the_graph_moved_with_the_world() {
+    use thinmap::scenario::check::{Bound, CheckSpec, Metric};
+    let path = repo("scenarios/t_junction.ron");
+    let mut spec = Scenario::load(&path).unwrap().spec;
+    spec.shift_beside = Some([1.3, -0.7]);
+    spec.checks = [Metric::ShiftJunctionsMatched, Metric::ShiftCountChange]
+        .map(|metric| CheckSpec {
+            metric,
+            graph: None,
+            object: None,
+            reference: None,
+            bound: Bound::AtLeast(0.0),
+        })
+        .to_vec();
+    let report = run_scenario(
+        &Scenario::from_spec(spec, &path).unwrap(),
+        &RunOptions::default(),
+    )
+    .unwrap()
+    .report;
+    let shift = report.stability.shift.expect("stability.shift");
+    assert_eq!(shift.shift_m, [1.3, -0.7]);
+    assert_eq!(shift.junctions, [1, 1]);
+    assert_eq!(shift.nodes[0], shift.nodes[1]);
+    assert_eq!(shift.junctions_matched, [1.0, 1.0]);
+    assert!(shift.farthest_junction_m < 1e-9, "{shift:?}");
+    let measured: Vec<_> = report.checks.iter().map(|c| c.measured).collect();
+    assert_eq!(measured, [Some(1.0), Some(0.0)]);
 }

@@ -54,6 +54,11 @@ pub enum Metric {
     /// Holes of the thinned grid that hold no occupied cell (`topology.holes.unknown_only`):
     /// loops the sensor model made, not the building.
     ArtefactHoles,
+    /// With `shift_beside`: the share of junctions matched one to one within 0.3 m to the
+    /// shifted run's moved back, the smaller of the two ways (`stability.shift`).
+    ShiftJunctionsMatched,
+    /// With `shift_beside`: the larger relative change of the node and the edge counts.
+    ShiftCountChange,
     /// Node appearances and disappearances in areas already seen, between snapshots of the
     /// graph (thinning or pruned; the baselines are drawn once, at the end, and are not
     /// measured).

@@ -7,12 +7,13 @@ mod graphs;
 mod report;
 mod runner;
 mod setup;
+mod shift;
 mod spec;
 
 pub use check::{Check, CheckOutcome, GraphKind};
 pub use error::ScenarioError;
 pub use graphs::{Claims, RunGraphs};
-pub use report::{peak_rss_mib, Report, RunFacts, StabilityReport, Timing};
+pub use report::{peak_rss_mib, Report, RunFacts, ShiftStability, StabilityReport, Timing};
 pub use runner::{mapping_metric, run_scenario, RunOptions, RunOutput};
 pub use setup::Scenario;
 pub use spec::{PoseSourceSpec, ScenarioSpec, StartSpec};

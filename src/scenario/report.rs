@@ -114,7 +114,8 @@ pub struct BesideRun {
 }
 
 /// Topological stability: node appearances and disappearances in space already known, between
-/// snapshots of the global graph taken every `snapshot_every_scans` scans.
+/// snapshots of the global graph taken every `snapshot_every_scans` scans; and, with the
+/// scenario's `shift_beside`, how the graph moved with a shifted world.
 #[derive(Clone, Copy, Debug, Serialize)]
 pub struct StabilityReport {
     pub snapshot_every_scans: usize,
@@ -125,6 +126,36 @@ pub struct StabilityReport {
     /// Of each snapshot after the pruning stage.
     pub pruned_appearances: usize,
     pub pruned_disappearances: usize,
+    pub shift: Option<ShiftStability>,
+}
+
+/// The run's graph against the same scenario's with the world moved by `shift_m`, moved back:
+/// each pair is (this run, the shifted one).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct ShiftStability {
+    pub shift_m: [f64; 2],
+    pub nodes: [usize; 2],
+    pub edges: [usize; 2],
+    pub junctions: [usize; 2],
+    pub cycles: [usize; 2],
+    /// Junctions matched one to one within `tolerance_m`, over each run's junctions.
+    pub junctions_matched: [f64; 2],
+    pub tolerance_m: f64,
+    /// The largest distance from a junction of either run to the nearest of the other's, m.
+    pub farthest_junction_m: f64,
+}
+
+impl ShiftStability {
+    /// The larger relative change of the node and the edge counts (0 when both are equal).
+    pub fn count_change(&self) -> f64 {
+        let change = |[a, b]: [usize; 2]| a.abs_diff(b) as f64 / a.max(1) as f64;
+        change(self.nodes).max(change(self.edges))
+    }
+
+    /// The smaller of the two matched shares.
+    pub fn junctions_matched_both_ways(&self) -> f64 {
+        self.junctions_matched[0].min(self.junctions_matched[1])
+    }
 }
 
 #[derive(Clone, Copy, Debug, Serialize)]

@@ -8,6 +8,7 @@ use super::graphs::{Claims, GraphMeasures, RunGraphs};
 use super::report::{
     peak_rss_mib, tenths_p50, BesideRun, PaperClaims, Report, RunFacts, StabilityReport, Timing,
 };
+use super::shift::shift_beside;
 use super::{PoseSourceSpec, Scenario, ScenarioError};
 use crate::features::{FeatureMetrics, FeatureReport, FeatureRun};
 use crate::grid::{known_on, unknown_on, LocalRaster, OccupancyGrid};
@@ -93,6 +94,14 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         beside,
     } = mapped;
     let drawn = Drawn::new(scenario, &world, &map)?;
+    let mut stability = flicker.report();
+    stability.shift = shift_beside(scenario, options.shift_m, &map.graph, |moved, shift_m| {
+        let options = RunOptions {
+            shift_m,
+            ..RunOptions::default()
+        };
+        Ok(run_scenario(moved, &options)?.graph)
+    })?;
     let timing = timing_of(&map, stats.sim_time_s, started);
     let hybrid = hybrid_map(&map.graph, &map.node_ids, &features.confirmed_landmarks());
     let measured = Measured {
@@ -100,7 +109,7 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         world: &world,
         claims: drawn.claims.as_ref(),
         graphs: drawn.graphs.as_ref(),
-        stability: flicker.report(),
+        stability,
         snapshots: &flicker.snapshots,
         versus: &map.incremental_vs_batch,
         memory: &map.memory,
@@ -450,6 +459,7 @@ impl<'a> FlickerTracker<'a> {
             disappearances: self.counts[0][1],
             pruned_appearances: self.counts[1][0],
             pruned_disappearances: self.counts[1][1],
+            shift: None,
         }
     }
 }
@@ -534,6 +544,10 @@ impl Measured<'_> {
             Metric::LandmarkOrientationErrorDeg => landmarks.mean_orientation_error_deg,
             Metric::FeatureScansPerS => self.feature_report.features.scans_per_s,
             Metric::ArtefactHoles => Some(self.topology.holes.unknown_only as f64),
+            Metric::ShiftJunctionsMatched => {
+                (self.stability.shift).map(|s| s.junctions_matched_both_ways())
+            }
+            Metric::ShiftCountChange => self.stability.shift.map(|s| s.count_change()),
             Metric::ScansToFollowChange => {
                 let object = (self.world.movables.iter())
                     .find(|m| Some(&m.name) == check.object.as_ref())?;

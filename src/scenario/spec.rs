@@ -53,6 +53,11 @@ pub struct ScenarioSpec {
     /// from the same frames and compared with the same batch thinning, in report.json's
     /// `evicted_cells_beside`: a stage's effect beside the paper's way (default: none).
     pub evicted_cells_beside: Vec<EvictedCells>,
+    /// The scenario mapped a second time with its world, start and drive moved by this many
+    /// metres (as `--shift` does), and the two graphs compared in report.json's
+    /// `stability.shift`: a shift by a fraction of a cell rasterizes the same walls another way,
+    /// and a stable graph moves with them (default: none).
+    pub shift_beside: Option<[f64; 2]>,
 }
 
 /// The pose a run maps with.
@@ -98,6 +103,7 @@ impl Default for ScenarioSpec {
             stability_tolerance_m: 0.3,
             checks: Vec::new(),
             evicted_cells_beside: Vec::new(),
+            shift_beside: None,
         }
     }
 }

@@ -1,0 +1,80 @@
+//! The stability law under a shift: the scenario mapped again in a moved world, and its graph
+//! moved back and compared with the run's.
+
+use std::path::Path;
+
+use super::report::ShiftStability;
+use super::{Scenario, ScenarioError};
+use crate::topology::{Graph, NodeKind};
+use crate::truth::match_junctions;
+
+/// Junctions of the two graphs within this distance are the same junction, m (the issue's
+/// 0.3 m: three cells).
+const TOLERANCE_M: f64 = 0.3;
+
+/// With the scenario's `shift_beside`, maps it again (`run`: a scenario and the world's shift to
+/// its graph) with the world moved by that much more than `shifted_m`, the run's own shift, and
+/// compares that graph, moved back, with `graph`; `None` without.
+pub fn shift_beside(
+    scenario: &Scenario,
+    shifted_m: [f64; 2],
+    graph: &Graph,
+    run: impl FnOnce(&Scenario, [f64; 2]) -> Result<Graph, ScenarioError>,
+) -> Result<Option<ShiftStability>, ScenarioError> {
+    let Some(shift_m) = scenario.spec.shift_beside else {
+        return Ok(None);
+    };
+    let mut spec = scenario.spec.clone();
+    // Only the graph is compared: no checks, modes beside, snapshots or recording.
+    spec.shift_beside = None;
+    spec.checks.clear();
+    spec.evicted_cells_beside.clear();
+    spec.snapshot_every_scans = 0;
+    let shifted = Scenario::with_world(spec, Path::new(&scenario.path), scenario.world.clone())?;
+    let moved = run(
+        &shifted,
+        [shifted_m[0] + shift_m[0], shifted_m[1] + shift_m[1]],
+    )?;
+    Ok(Some(compare(graph, &moved_back(&moved, shift_m), shift_m)))
+}
+
+/// `graph` with its nodes moved by −`shift_m` (what the comparison reads of it).
+fn moved_back(graph: &Graph, shift_m: [f64; 2]) -> Graph {
+    let mut back = graph.clone();
+    for node in &mut back.nodes {
+        node.position_m[0] -= shift_m[0];
+        node.position_m[1] -= shift_m[1];
+    }
+    back
+}
+
+fn compare(base: &Graph, moved: &Graph, shift_m: [f64; 2]) -> ShiftStability {
+    let matched =
+        match_junctions(base, moved, TOLERANCE_M).expect("a positive, finite tolerance matches");
+    let junctions = |g: &Graph| -> Vec<[f64; 2]> {
+        (g.nodes.iter())
+            .filter(|n| n.kind == NodeKind::Junction)
+            .map(|n| n.position_m)
+            .collect()
+    };
+    let (a, b) = (junctions(base), junctions(moved));
+    let farthest = |these: &[[f64; 2]], those: &[[f64; 2]]| {
+        (these.iter())
+            .map(|p| {
+                (those.iter())
+                    .map(|q| (q[0] - p[0]).hypot(q[1] - p[1]))
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .fold(0.0, f64::max)
+    };
+    ShiftStability {
+        shift_m,
+        nodes: [base.nodes.len(), moved.nodes.len()],
+        edges: [base.edges.len(), moved.edges.len()],
+        junctions: [a.len(), b.len()],
+        cycles: [base.cycle_rank(), moved.cycle_rank()],
+        junctions_matched: [matched.precision, matched.recall],
+        tolerance_m: TOLERANCE_M,
+        farthest_junction_m: farthest(&a, &b).max(farthest(&b, &a)),
+    }
+}
