@@ -203,9 +203,10 @@ fn a_simulated_log_replays_to_the_graph_run_maps() {
     );
     // 30 s of the tour fails the office checks (they are about the whole tour): exit 1, not 2.
     assert!(matches!(run.status.code(), Some(0 | 1)), "{}", text(&run));
-    // The scenario's mapping settings are the defaults: an empty settings file.
+    // The scenario's mapping settings are the defaults, with the simulated laser's 8 m range
+    // (a settings file that leaves it out maps at the replay's 20 m).
     let settings = dir.path().join("mapping.ron");
-    std::fs::write(&settings, "()\n").unwrap();
+    std::fs::write(&settings, "(grid: (max_range_m: 8.0))\n").unwrap();
     let replay_dir = dir.path().join("replay");
     let out = replay(
         &log,
