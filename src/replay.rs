@@ -14,8 +14,8 @@ use crate::hybrid::{hybrid_map, HybridMap};
 use crate::io::carmen_read::{CarmenError, CarmenReader, LogOptions, LogSummary, PoseSource};
 use crate::io::graph_json::GraphJson;
 use crate::mapping::{
-    map_frames, GraphSummary, IncrementalVsBatch, MapRun, MappingConfig, MappingSettings,
-    MemoryReport, StageTimes, TopologyReport,
+    map_frames, GraphSummary, GrowthCounts, IncrementalVsBatch, MapRun, MappingConfig,
+    MappingSettings, MemoryReport, StageTimes, TopologyReport,
 };
 use crate::record::mcap_out::McapOutError;
 use crate::record::{hybrid_marks, RecordOptions, Recorded, Recording};
@@ -38,8 +38,8 @@ pub fn default_mapping_settings() -> MappingSettings {
 
 /// `settings` with the command line's maximum range and cell size where given. The grid's
 /// `keep_radius_m` is then raised, where smaller, to the reach the mapper needs for that range
-/// (√2 · (max_range_m + influence_m + the thinned margin)), so a longer range is never refused
-/// for it.
+/// (√2 · (max_range_m + influence_max_m + margin_max_m): the zone and margin grown to their
+/// caps), so a longer range is never refused for it and a grown region keeps its grid.
 pub fn with_overrides(
     mut settings: MappingSettings,
     max_range_m: Option<f64>,
@@ -51,8 +51,7 @@ pub fn with_overrides(
     if let Some(m) = cell_m {
         settings.grid.cell_m = m;
     }
-    let reach_m = std::f64::consts::SQRT_2
-        * (settings.grid.max_range_m + settings.influence_m + settings.thinned_margin_m());
+    let reach_m = std::f64::consts::SQRT_2 * settings.largest_region_half_side_m();
     if reach_m.is_finite() && settings.grid.keep_radius_m < reach_m {
         settings.grid.keep_radius_m = reach_m;
     }
@@ -74,6 +73,8 @@ pub struct ReplayReport {
     pub timing: ReplayTiming,
     pub memory: MemoryReport,
     pub incremental_vs_batch: IncrementalVsBatch,
+    /// How often the adaptive zone and margin grew (see `MappingSettings::influence_max_m`).
+    pub growth: GrowthCounts,
     pub graph: GraphSummary,
     /// The holes of the free space thinned (raw and after the stages that clean it).
     pub topology: TopologyReport,
@@ -258,6 +259,7 @@ pub fn replay_log(
         timing,
         memory: map.memory,
         incremental_vs_batch: map.incremental_vs_batch,
+        growth: map.growth,
         graph: map.summary,
         topology: map.topology.clone(),
         features: features.report(),

@@ -168,7 +168,7 @@ fn bench(log: &Path, options: LogOptions, mapping: MappingSettings) -> anyhow::R
         let (t, v) = (&report.timing, &report.incremental_vs_batch);
         let stage = &t.stages;
         say!(
-            "replay_bench evicted_cells={name} scans={} per_scan_ms_p50={:.3} per_scan_ms_p99={:.3} insert_ms={:.3} thin_ms={:.3} graph_ms={:.3} merge_ms={:.3} cycle_rank_equal={} hausdorff_to_batch_m={:.2}",
+            "replay_bench evicted_cells={name} scans={} per_scan_ms_p50={:.3} per_scan_ms_p99={:.3} insert_ms={:.3} thin_ms={:.3} graph_ms={:.3} merge_ms={:.3} cycle_rank_equal={} hausdorff_to_batch_m={:.2} zone_grown={} margin_grown={} extra_thinnings={}",
             t.scans,
             t.per_scan_ms_p50,
             t.per_scan_ms_p99,
@@ -177,7 +177,10 @@ fn bench(log: &Path, options: LogOptions, mapping: MappingSettings) -> anyhow::R
             stage.graph_ms,
             stage.merge_ms,
             v.cycle_rank_equal,
-            v.hausdorff_m
+            v.hausdorff_m,
+            report.growth.scans_zone_grown,
+            report.growth.scans_margin_grown,
+            report.growth.extra_thinnings
         );
         p50_ms.push((name, t.per_scan_ms_p50));
     }

@@ -37,6 +37,12 @@ const DIRTY_RING_CELLS: i64 = 3;
 /// seed it when it comes back lie, cells.
 const SEED_REACH_CELLS: i64 = 40;
 
+/// The ring just outside the zone where the new skeleton is compared with the stored one, and
+/// the cells a zone skeleton cell must keep between its clearance and the region's border (the
+/// thinning's 3 × 3 rule reads a cell past the disc), cells.
+const CHECK_RING_CELLS: i64 = 3;
+const BORDER_SLACK_CELLS: i64 = 3;
+
 /// What one scan did, and how long each stage took (the only non-deterministic part).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ScanStats {
@@ -47,6 +53,11 @@ pub struct ScanStats {
     pub dirty: Option<CellRect>,
     /// The cells thinned.
     pub region: Option<CellRect>,
+    /// How many times the zone grew past `influence_m` (the new skeleton differed from the
+    /// stored one just outside it) and the margin past the thinned margin (a skeleton cell of
+    /// the zone lay nearer the region's border than to any cell not free), each a thinning more.
+    pub zone_growths: u32,
+    pub margin_growths: u32,
     pub merge: MergeStats,
     pub insert_time: Duration,
     pub thin_time: Duration,
@@ -92,6 +103,8 @@ pub struct Mapper {
     /// Revisited windows whose new grid was seeded from the stored skeleton, with the drop count
     /// they had then (a window dropped again is seeded again when it comes back).
     seeded: FastMap<WindowKey, u32>,
+    /// Where the last scan was taken: a grown region stays within the keep radius of it.
+    robot: [f64; 2],
 }
 
 impl Mapper {
@@ -118,6 +131,7 @@ impl Mapper {
             evicted_bytes_peak: 0,
             dropped: FastSet::default(),
             seeded: FastMap::default(),
+            robot: [0.0; 2],
             config,
         }
     }
@@ -259,11 +273,18 @@ impl Mapper {
     /// The zone whose skeleton a scan that `touched` these cells replaces, and the region
     /// thinned around it.
     fn zone_and_region(&self, touched: CellRect) -> (CellRect, CellRect) {
-        let cell_m = self.config.grid.geometry.cell_m();
-        let influence_cells = (self.config.influence_m / cell_m).ceil() as i64;
-        let margin_cells = (self.config.thinned_margin_m / cell_m).ceil() as i64;
-        let zone = grow(touched, influence_cells);
-        (zone, grow(zone, margin_cells.max(DIRTY_RING_CELLS)))
+        let [influence, margin] = self.default_growth();
+        let zone = grow(touched, influence);
+        (zone, grow(zone, margin))
+    }
+
+    /// The zone's and the margin's growth from the settings, cells, before any check grows them.
+    fn default_growth(&self) -> [i64; 2] {
+        let cells = |m: f64| (m / self.config.grid.geometry.cell_m()).ceil() as i64;
+        [
+            cells(self.config.influence_m),
+            cells(self.config.thinned_margin_m).max(DIRTY_RING_CELLS),
+        ]
     }
 
     fn update_topology(
@@ -281,6 +302,7 @@ impl Mapper {
     /// this, then [`local_patch`](Self::local_patch), then [`merge_patch`](Self::merge_patch).
     pub fn insert_stage(&mut self, frame: &SensorFrame, world_from_robot: Pose2) -> ScanStats {
         let started = Instant::now();
+        self.robot = world_from_robot.translation();
         // Windows that keep their cells come back as they were: not revisits from empty.
         let forgets = self.config.grid.evicted_cells == EvictedCells::Forget;
         if forgets {
@@ -321,43 +343,110 @@ impl Mapper {
     }
 
     /// Stages 2 and 3 (thin, graph): thins the region around the cells a scan `touched` and
-    /// patches the global skeleton over it, without changing the map (the thinner's scratch
-    /// aside). Fails only for a region beyond MAX_RASTER_CELLS, which the settings exclude.
+    /// patches the global skeleton over it. The zone and the margin start at their settings and
+    /// grow, up to their caps, while the checks of [`grown`](Self::grown) fail: wide halls need
+    /// more than the fixed ones. Changes no map but for reviving, where windows forget their
+    /// cells, those a grown region reaches (as [`insert_stage`](Self::insert_stage) does for
+    /// the default one). Fails only for a region beyond MAX_RASTER_CELLS, which the settings
+    /// exclude.
     pub fn local_patch(
         &mut self,
         touched: CellRect,
         stats: &mut ScanStats,
     ) -> Result<LocalPatch, GridError> {
         let cell_m = self.config.grid.geometry.cell_m();
-        let (zone, region) = self.zone_and_region(touched);
-        let dirty = grow(zone, DIRTY_RING_CELLS);
+        let cells = |m: f64| (m / cell_m).ceil() as i64;
+        let [mut influence, mut margin] = self.default_growth();
+        let caps = Growth {
+            influence: cells(self.config.influence_max_m).max(influence),
+            margin: cells(self.config.margin_max_m).max(margin),
+            total: self.growth_limit_cells(touched),
+        };
+        loop {
+            let zone = grow(touched, influence);
+            let region = grow(zone, margin);
+            if stats.zone_growths + stats.margin_growths > 0 {
+                self.revive_for(region);
+            }
+            let started = Instant::now();
+            let raster = self.grid.region(region.min, region.max)?;
+            let mut skeleton = raster.free.clone();
+            // The region reaches a cell past the largest hole closed beyond the zone, so it
+            // holds whole every hole that reaches into the zone and that the batch closes.
+            close_holes(&mut skeleton, &raster.occupied, self.config.hole_limits);
+            let thinned_from = skeleton.clone();
+            self.thinner.thin_in_place(&mut skeleton);
+            stats.thin_time += started.elapsed();
 
-        let started = Instant::now();
-        let raster = self.grid.region(region.min, region.max)?;
-        let mut skeleton = raster.free.clone();
-        // The region reaches a cell past the largest hole closed beyond the zone, so it holds
-        // whole every hole that reaches into the zone and that the batch closes.
-        close_holes(&mut skeleton, &raster.occupied, self.config.hole_limits);
-        self.thinner.thin_in_place(&mut skeleton);
-        stats.thin_time = started.elapsed();
+            let started = Instant::now();
+            let (width, height) = (skeleton.width(), skeleton.height());
+            let mut dense = BitGrid::new(width, height);
+            self.store.fill(region, &mut dense);
+            let rects = [zone, region];
+            let grown = grown(
+                &thinned_from,
+                &skeleton,
+                &dense,
+                rects,
+                [influence, margin],
+                &caps,
+            );
+            stats.graph_time += started.elapsed();
+            if let Some((next_influence, next_margin)) = grown {
+                stats.zone_growths += u32::from(next_influence > influence);
+                stats.margin_growths += u32::from(next_margin > margin);
+                (influence, margin) = (next_influence, next_margin);
+                continue;
+            }
+            let started = Instant::now();
+            let clearance = ClearanceMap::from_obstacles(&raster.occupied, cell_m);
+            let mut in_zone = BitGrid::new(width, height);
+            fill_rect(&mut in_zone, region, zone);
+            overwrite(&mut dense, &skeleton, &in_zone);
+            stats.graph_time += started.elapsed();
+            return Ok(LocalPatch {
+                zone,
+                region,
+                dirty: grow(zone, DIRTY_RING_CELLS),
+                skeleton,
+                dense,
+                clearance,
+            });
+        }
+    }
 
-        let started = Instant::now();
-        let clearance = ClearanceMap::from_obstacles(&raster.occupied, cell_m);
-        let (width, height) = (skeleton.width(), skeleton.height());
-        let mut dense = BitGrid::new(width, height);
-        self.store.fill(region, &mut dense);
-        let mut in_zone = BitGrid::new(width, height);
-        fill_rect(&mut in_zone, region, zone);
-        overwrite(&mut dense, &skeleton, &in_zone);
-        stats.graph_time = started.elapsed();
-        Ok(LocalPatch {
-            zone,
-            region,
-            dirty,
-            skeleton,
-            dense,
-            clearance,
-        })
+    /// - margin: thinning moves the skeleton up to about the clearance (to the nearest cell not
+    ///   free) away, and the region's border is a wall to it; a skeleton cell of the zone (and
+    ///   of the ring checked outside it) must be nearer a cell not free than the border, by
+    ///   [`BORDER_SLACK_CELLS`];
+    /// - zone: the new skeleton must equal the stored one in the ring of [`CHECK_RING_CELLS`]
+    ///   just outside the zone, else the change reached past it (doubled each time).
+    /// How far the touched rectangle may grow, zone and margin together, cells: unbounded
+    /// unless windows forget their cells, and then so far that the region's corners stay
+    /// within the keep radius of the robot (its windows keep their grid).
+    fn growth_limit_cells(&self, touched: CellRect) -> i64 {
+        let grid = &self.config.grid;
+        if !(grid.evict_far_windows && grid.evicted_cells == EvictedCells::Forget) {
+            return i64::MAX;
+        }
+        let cell_m = grid.geometry.cell_m();
+        let [x, y] = self.robot;
+        let a = (x - touched.min.x as f64 * cell_m).max((touched.max.x + 1) as f64 * cell_m - x);
+        let b = (y - touched.min.y as f64 * cell_m).max((touched.max.y + 1) as f64 * cell_m - y);
+        // The growth g with (a + g)² + (b + g)² = R², a cell short for rounding.
+        let r = grid.keep_radius_m;
+        let g = (-(a + b) + (2.0 * r * r - (a - b) * (a - b)).max(0.0).sqrt()) / 2.0;
+        (g / cell_m).floor() as i64 - 1
+    }
+
+    /// Gives every window of `region` that forgot its cells a grid back, seeded (see
+    /// [`insert_stage`](Self::insert_stage)).
+    fn revive_for(&mut self, region: CellRect) {
+        if self.config.grid.evicted_cells == EvictedCells::Forget
+            && self.grid.revive_over(region) > 0
+        {
+            self.seed_revisited();
+        }
     }
 
     /// Stage 4 (merge): writes a [`LocalPatch`] into the skeleton store and re-traces the global
@@ -449,6 +538,70 @@ impl Mapper {
             kept_bytes: topology_bytes + self.evicted_bytes_peak,
         }
     }
+}
+
+/// The checks of an adaptive zone and margin, on the free space `thinned_from` of `region`, its
+/// thinned `skeleton` and the stored skeleton `stored` over it: the zone's and the margin's next
+/// growth (cells), or `None` when both checks pass or neither may grow further.
+/// - margin: thinning moves the skeleton up to about the clearance (to the nearest cell not
+///   free) away, and the region's border is a wall to it; a skeleton cell of the zone (and of
+///   the ring checked outside it) must be nearer a cell not free than the border, by
+///   [`BORDER_SLACK_CELLS`];
+/// - zone: the new skeleton must equal the stored one in the ring of [`CHECK_RING_CELLS`] just
+///   outside the zone, else the change reached past it (doubled each time).
+fn grown(
+    thinned_from: &BitGrid,
+    skeleton: &BitGrid,
+    stored: &BitGrid,
+    [zone, region]: [CellRect; 2],
+    [influence, margin]: [i64; 2],
+    caps: &Growth,
+) -> Option<(i64, i64)> {
+    let mut not_free = thinned_from.clone();
+    not_free.invert();
+    let distance = ClearanceMap::from_obstacles(&not_free, 1.0);
+    let ring = grow(zone, CHECK_RING_CELLS);
+    let (width, height) = (skeleton.width() as i64, skeleton.height() as i64);
+    // The deficit of the margin: how much farther the border must be, cells.
+    let mut deficit = 0i64;
+    let mut changed = false;
+    for (col, row) in skeleton.iter_ones() {
+        let (c, r) = (col as i64, row as i64);
+        let cell = CellIndex::new(region.min.x + c, region.max.y - r);
+        if !ring.contains(cell) {
+            continue;
+        }
+        let border = (c + 1).min(r + 1).min(width - c).min(height - r);
+        let reach = distance.distance_sq_cells(col, row).map_or(i64::MAX, |d| {
+            (d as f64).sqrt().ceil() as i64 + BORDER_SLACK_CELLS
+        });
+        if reach >= border {
+            deficit = deficit.max(reach.saturating_sub(border).max(1));
+        }
+        changed |= !zone.contains(cell) && !stored.get(col, row);
+    }
+    // Cells of the old skeleton the new one lost in the ring.
+    for (col, row) in stored.iter_ones() {
+        let cell = CellIndex::new(region.min.x + col as i64, region.max.y - row as i64);
+        changed |= ring.contains(cell) && !zone.contains(cell) && !skeleton.get(col, row);
+    }
+    let influence_next = if changed {
+        (2 * influence).max(1).min(caps.influence)
+    } else {
+        influence
+    };
+    let margin_next = margin.saturating_add(deficit).min(caps.margin);
+    // Where windows forget their cells, the region stays within the keep radius.
+    let margin_next = margin_next.min(caps.total - influence_next).max(margin);
+    let influence_next = influence_next.min(caps.total - margin_next).max(influence);
+    (influence_next > influence || margin_next > margin).then_some((influence_next, margin_next))
+}
+
+/// The caps of the zone's and the margin's growth and of both together, cells.
+struct Growth {
+    influence: i64,
+    margin: i64,
+    total: i64,
 }
 
 /// Copies into `target` the cells of `source` set in `replace`; all three cover one raster.

@@ -63,8 +63,8 @@ pub use batch::{batch_graph, batch_graph_of, full_raster};
 pub use global_graph::GlobalNode;
 pub use mapper::{LocalPatch, Mapper, ScanStats};
 pub use report::{
-    hausdorff_m, GraphSummary, IncrementalVsBatch, MemoryReport, ScanTiming, StageTimes,
-    TopologyParts, TopologyReport,
+    hausdorff_m, GraphSummary, GrowthCounts, IncrementalVsBatch, MemoryReport, ScanTiming,
+    StageTimes, TopologyParts, TopologyReport,
 };
 pub use run::{map_frames, MapRun};
 pub use settings::{HoleSettings, MappingConfig, MappingSettings, MappingSettingsError};

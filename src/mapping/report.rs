@@ -227,6 +227,26 @@ pub fn hausdorff_m(a: &Graph, b: &Graph) -> f64 {
     directed(&cells_a, &cells_b).max(directed(&cells_b, &cells_a))
 }
 
+/// How often the adaptive zone and margin grew over a run, each growth a thinning more: what
+/// the law "incremental = batch" costs in wide halls.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct GrowthCounts {
+    /// Scans whose zone grew past `influence_m`, whose margin grew past the thinned margin.
+    pub scans_zone_grown: usize,
+    pub scans_margin_grown: usize,
+    /// Thinnings beyond the first, over all scans.
+    pub extra_thinnings: usize,
+}
+
+impl GrowthCounts {
+    pub fn add(&mut self, scan: &super::ScanStats) {
+        self.scans_zone_grown += usize::from(scan.zone_growths > 0);
+        self.scans_margin_grown += usize::from(scan.margin_growths > 0);
+        // One thinning per growth step, of either or both.
+        self.extra_thinnings += scan.zone_growths.max(scan.margin_growths) as usize;
+    }
+}
+
 /// Where the per-scan time goes: each stage's mean over the scans, ms (wall-clock).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct StageTimes {

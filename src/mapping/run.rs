@@ -4,8 +4,8 @@
 
 use super::batch::{batch_graph, batch_graph_of, full_raster};
 use super::{
-    GraphSummary, IncrementalVsBatch, Mapper, MappingConfig, MemoryReport, ScanTiming, StageTimes,
-    TopologyReport,
+    GraphSummary, GrowthCounts, IncrementalVsBatch, Mapper, MappingConfig, MemoryReport,
+    ScanTiming, StageTimes, TopologyReport,
 };
 use crate::frame::SensorFrame;
 use crate::geom::Pose2;
@@ -27,6 +27,8 @@ pub struct MapRun {
     pub scan_ms: Vec<f64>,
     pub memory: MemoryReport,
     pub incremental_vs_batch: IncrementalVsBatch,
+    /// How often the zone and the margin grew.
+    pub growth: GrowthCounts,
     pub summary: GraphSummary,
     /// Every scan inserted, nothing evicted, and its raster (`None` when nothing was mapped).
     pub full_grid: OccupancyGrid,
@@ -55,10 +57,12 @@ pub fn map_frames<E>(
     let (free_wedge, limits) = (config.grid.free_wedge, config.hole_limits);
     let mut mapper = Mapper::new(config);
     let mut stage_times = Vec::new();
+    let mut growth = GrowthCounts::default();
     for item in frames {
         let (frame, world_from_robot) = item?;
         let s = mapper.process(&frame, world_from_robot);
         stage_times.push([s.insert_time, s.thin_time, s.graph_time, s.merge_time]);
+        growth.add(&s);
         full_grid.insert_scan(&world_from_robot, &frame.scan);
         if let Some(raw) = raw_grid.as_mut() {
             raw.insert_scan(&world_from_robot, &frame.scan);
@@ -80,6 +84,7 @@ pub fn map_frames<E>(
             .collect(),
         memory: mapper.memory(),
         incremental_vs_batch: IncrementalVsBatch::compare(&graph, &batch),
+        growth,
         summary: GraphSummary::of(&graph),
         topology: TopologyReport::of(
             raw_raster.as_ref().or(raster.as_ref()),

@@ -21,6 +21,15 @@ pub struct MappingSettings {
     /// region's border neither creates nor cuts branches inside the zone; it should exceed the
     /// clearance of the widest corridor the map has (default: 2.5).
     pub margin_m: f64,
+    /// The widest the zone grows beyond the cells a scan touched, metres: where the new skeleton
+    /// differs from the stored one just outside the zone, the change reached beyond it, and the
+    /// zone grows up to this (default: 4.0; at least `influence_m`).
+    pub influence_max_m: f64,
+    /// The widest the margin grows, metres: where a skeleton cell of the zone is nearer the
+    /// region's border than to any cell that is not free, the border may have shaped it, and
+    /// the margin grows up to this (default: 8.0, the clearance of a 16 m hall; at least the
+    /// thinned margin).
+    pub margin_max_m: f64,
     /// A node re-derived within this distance of a node of the same kind that the scan replaced
     /// takes over that node's id, metres (default: 0.15, one and a half cells).
     pub id_match_radius_m: f64,
@@ -82,6 +91,8 @@ impl Default for MappingSettings {
             grid: GridSettings::default(),
             influence_m: 1.0,
             margin_m: 2.5,
+            influence_max_m: 4.0,
+            margin_max_m: 8.0,
             id_match_radius_m: 0.15,
             holes: HoleSettings::default(),
         }
@@ -104,6 +115,14 @@ impl MappingSettings {
         .fold(0.0, f64::max);
         self.margin_m.max(widest + cell_m)
     }
+
+    /// Half the side of the largest square region thinned around the laser, metres: the laser's
+    /// reach, the zone and the margin both grown to their caps.
+    pub fn largest_region_half_side_m(&self) -> f64 {
+        self.grid.max_range_m
+            + self.influence_max_m.max(self.influence_m)
+            + self.margin_max_m.max(self.thinned_margin_m())
+    }
 }
 
 /// A mapping setting outside its valid range (the crate's one range error); `field` is its
@@ -121,6 +140,8 @@ pub struct MappingConfig {
     pub margin_m: f64,
     /// [`MappingSettings::thinned_margin_m`].
     pub thinned_margin_m: f64,
+    pub influence_max_m: f64,
+    pub margin_max_m: f64,
     pub id_match_radius_m: f64,
     pub holes: HoleSettings,
     /// The holes closed, in cells.
@@ -140,6 +161,8 @@ impl MappingConfig {
             grid: self.grid.settings.clone(),
             influence_m: self.influence_m,
             margin_m: self.margin_m,
+            influence_max_m: self.influence_max_m,
+            margin_max_m: self.margin_max_m,
             id_match_radius_m: self.id_match_radius_m,
             holes: self.holes.clone(),
         }
@@ -157,6 +180,33 @@ fn check(
     } else {
         Err(MappingSettingsError::new(field, value, bound()))
     }
+}
+
+/// The caps of the adaptive zone and margin: no narrower than what they grow from, and at most
+/// `most_m` (the raster bound). The default region must fit the keep radius (checked below); a
+/// grown one is clipped to it as the robot moves (see `Mapper::local_patch`).
+fn check_caps(
+    s: &MappingSettings,
+    thinned_margin_m: f64,
+    most_m: f64,
+) -> Result<(), MappingSettingsError> {
+    check(
+        "influence_max_m",
+        s.influence_max_m,
+        (s.influence_m..=most_m).contains(&s.influence_max_m),
+        || {
+            format!(
+                "a length in [influence_m = {}, {most_m}] metres",
+                s.influence_m
+            )
+        },
+    )?;
+    check(
+        "margin_max_m",
+        s.margin_max_m,
+        (thinned_margin_m..=most_m).contains(&s.margin_max_m),
+        || format!("a length in [thinned margin {thinned_margin_m}, {most_m}] metres"),
+    )
 }
 
 impl TryFrom<MappingSettings> for MappingConfig {
@@ -194,6 +244,8 @@ impl TryFrom<MappingSettings> for MappingConfig {
                 )
             },
         )?;
+        let thinned_margin_m = s.thinned_margin_m();
+        check_caps(&s, thinned_margin_m, most_m)?;
         check(
             "id_match_radius_m",
             s.id_match_radius_m,
@@ -210,7 +262,6 @@ impl TryFrom<MappingSettings> for MappingConfig {
                 })?;
             }
         }
-        let thinned_margin_m = s.thinned_margin_m();
         // The thinned square must lie in windows that still hold their cells: its corners are
         // √2 half-sides from the laser.
         let reach_m =
@@ -234,6 +285,8 @@ impl TryFrom<MappingSettings> for MappingConfig {
             influence_m: s.influence_m,
             margin_m: s.margin_m,
             thinned_margin_m,
+            influence_max_m: s.influence_max_m,
+            margin_max_m: s.margin_max_m,
             id_match_radius_m: s.id_match_radius_m,
             holes: s.holes,
         })
@@ -257,6 +310,22 @@ mod tests {
         near.grid.keep_radius_m = 10.0;
         let err = MappingConfig::try_from(near).unwrap_err();
         assert!(err.to_string().contains("grid.keep_radius_m"), "{err}");
+        let narrow = MappingSettings {
+            margin_max_m: 3.0,
+            ..MappingSettings::default()
+        };
+        assert_eq!(
+            MappingConfig::try_from(narrow).unwrap_err().field,
+            "margin_max_m"
+        );
+        let narrow = MappingSettings {
+            influence_max_m: 0.5,
+            ..MappingSettings::default()
+        };
+        assert_eq!(
+            MappingConfig::try_from(narrow).unwrap_err().field,
+            "influence_max_m"
+        );
     }
 
     #[test]

@@ -7,7 +7,9 @@ use super::check::CheckOutcome;
 use super::graphs::{Claims, GraphMeasures};
 use crate::features::FeatureReport;
 use crate::grid::EvictedCells;
-use crate::mapping::{GraphSummary, IncrementalVsBatch, MemoryReport, TopologyReport};
+use crate::mapping::{
+    GraphSummary, GrowthCounts, IncrementalVsBatch, MemoryReport, TopologyReport,
+};
 use crate::truth::ClaimCounts;
 
 /// The whole report, in the order it is written.
@@ -22,6 +24,8 @@ pub struct Report {
     pub timing: Timing,
     pub memory: MemoryReport,
     pub incremental_vs_batch: IncrementalVsBatch,
+    /// How often the adaptive zone and margin grew.
+    pub growth: GrowthCounts,
     pub graph: GraphSummary,
     /// The holes of the free space thinned (raw and after the stages that clean it).
     pub topology: TopologyReport,

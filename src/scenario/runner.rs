@@ -122,6 +122,7 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         timing,
         memory: map.memory,
         incremental_vs_batch: map.incremental_vs_batch,
+        growth: map.growth,
         graph: map.summary,
         topology: map.topology.clone(),
         evicted_cells_beside: beside,
