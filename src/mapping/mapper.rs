@@ -356,7 +356,9 @@ impl Mapper {
     ) -> Result<LocalPatch, GridError> {
         let cell_m = self.config.grid.geometry.cell_m();
         let cells = |m: f64| (m / cell_m).ceil() as i64;
-        let [mut influence, mut margin] = self.default_growth();
+        let [mut influence, margin] = self.default_growth();
+        // Each side's margin grows on its own: a wide hall is mostly on one side of a scan.
+        let mut margins = [margin; 4];
         let caps = Growth {
             influence: cells(self.config.influence_max_m).max(influence),
             margin: cells(self.config.margin_max_m).max(margin),
@@ -364,7 +366,7 @@ impl Mapper {
         };
         loop {
             let zone = grow(touched, influence);
-            let region = grow(zone, margin);
+            let region = grow_sides(zone, margins);
             if stats.zone_growths + stats.margin_growths > 0 {
                 self.revive_for(region);
             }
@@ -388,14 +390,14 @@ impl Mapper {
                 &skeleton,
                 &dense,
                 rects,
-                [influence, margin],
+                (influence, margins),
                 &caps,
             );
             stats.graph_time += started.elapsed();
-            if let Some((next_influence, next_margin)) = grown {
+            if let Some((next_influence, next_margins)) = grown {
                 stats.zone_growths += u32::from(next_influence > influence);
-                stats.margin_growths += u32::from(next_margin > margin);
-                (influence, margin) = (next_influence, next_margin);
+                stats.margin_growths += u32::from(next_margins != margins);
+                (influence, margins) = (next_influence, next_margins);
                 continue;
             }
             let started = Instant::now();
@@ -554,16 +556,17 @@ fn grown(
     skeleton: &BitGrid,
     stored: &BitGrid,
     [zone, region]: [CellRect; 2],
-    [influence, margin]: [i64; 2],
+    (influence, margins): (i64, [i64; 4]),
     caps: &Growth,
-) -> Option<(i64, i64)> {
+) -> Option<(i64, [i64; 4])> {
     let mut not_free = thinned_from.clone();
     not_free.invert();
-    let distance = ClearanceMap::from_obstacles(&not_free, 1.0);
+    // Exact distances only where a cell fails, for how far the border must move (rare).
+    let mut distance: Option<ClearanceMap> = None;
     let ring = grow(zone, CHECK_RING_CELLS);
     let (width, height) = (skeleton.width() as i64, skeleton.height() as i64);
-    // The deficit of the margin: how much farther the border must be, cells.
-    let mut deficit = 0i64;
+    // The deficit of each side's margin: how much farther its border must be, cells.
+    let mut deficits = [0i64; 4];
     let mut changed = false;
     for (col, row) in skeleton.iter_ones() {
         let (c, r) = (col as i64, row as i64);
@@ -571,12 +574,20 @@ fn grown(
         if !ring.contains(cell) {
             continue;
         }
-        let border = (c + 1).min(r + 1).min(width - c).min(height - r);
-        let reach = distance.distance_sq_cells(col, row).map_or(i64::MAX, |d| {
-            (d as f64).sqrt().ceil() as i64 + BORDER_SLACK_CELLS
-        });
-        if reach >= border {
-            deficit = deficit.max(reach.saturating_sub(border).max(1));
+        // To the left, right, bottom and top borders (row 0 is the top).
+        let borders = [c + 1, width - c, height - r, r + 1];
+        let border = borders.into_iter().fold(i64::MAX, i64::min);
+        if !not_free_within(&not_free, [c, r], border - BORDER_SLACK_CELLS - 1) {
+            let distance =
+                distance.get_or_insert_with(|| ClearanceMap::from_obstacles(&not_free, 1.0));
+            let reach = distance.distance_sq_cells(col, row).map_or(i64::MAX, |d| {
+                (d as f64).sqrt().ceil() as i64 + BORDER_SLACK_CELLS
+            });
+            for (deficit, side) in deficits.iter_mut().zip(borders) {
+                if reach >= side {
+                    *deficit = (*deficit).max(reach.saturating_sub(side).max(1));
+                }
+            }
         }
         changed |= !zone.contains(cell) && !stored.get(col, row);
     }
@@ -585,16 +596,62 @@ fn grown(
         let cell = CellIndex::new(region.min.x + col as i64, region.max.y - row as i64);
         changed |= ring.contains(cell) && !zone.contains(cell) && !skeleton.get(col, row);
     }
-    let influence_next = if changed {
-        (2 * influence).max(1).min(caps.influence)
+    // Where windows forget their cells, the region stays within the keep radius.
+    let margin_cap = caps.margin.min(caps.total - influence);
+    let mut margins_next = margins;
+    for (next, deficit) in margins_next.iter_mut().zip(deficits) {
+        *next = next.saturating_add(deficit).min(margin_cap).max(*next);
+    }
+    // Where the margin grows, the ring's skeleton may be the border's: it decides once the
+    // margin holds.
+    let widest = margins.into_iter().fold(0, i64::max);
+    let influence_next = if changed && margins_next == margins {
+        (2 * influence)
+            .max(1)
+            .min(caps.influence)
+            .min(caps.total - widest)
     } else {
         influence
-    };
-    let margin_next = margin.saturating_add(deficit).min(caps.margin);
-    // Where windows forget their cells, the region stays within the keep radius.
-    let margin_next = margin_next.min(caps.total - influence_next).max(margin);
-    let influence_next = influence_next.min(caps.total - margin_next).max(influence);
-    (influence_next > influence || margin_next > margin).then_some((influence_next, margin_next))
+    }
+    .max(influence);
+    (influence_next > influence || margins_next != margins)
+        .then_some((influence_next, margins_next))
+}
+
+/// Whether a set cell of `grid` lies within `radius` cells of `[col, row]` (the disc lies in the
+/// raster), searched in discs that double from 4 cells: most cells are near a wall, and the cost
+/// follows their distance to it, not the radius.
+fn not_free_within(grid: &BitGrid, [col, row]: [i64; 2], radius: i64) -> bool {
+    let mut r = 4.min(radius);
+    while r >= 0 {
+        let hit = (-r..=r).any(|dy| {
+            let half = ((r * r - dy * dy) as f64).sqrt() as i64;
+            any_in_span(
+                grid,
+                (row + dy) as usize,
+                (col - half) as usize,
+                (col + half) as usize,
+            )
+        });
+        if hit {
+            return true;
+        }
+        if r == radius {
+            return false;
+        }
+        r = (2 * r).min(radius);
+    }
+    false
+}
+
+/// Whether `grid` has a set cell in `row` from column `c0` to `c1` (inclusive).
+fn any_in_span(grid: &BitGrid, row: usize, c0: usize, c1: usize) -> bool {
+    let words = grid.row_words(row);
+    (c0 / 64..=c1 / 64).any(|w| {
+        let lo = (c0.max(64 * w) - 64 * w) as u32;
+        let hi = (c1.min(64 * w + 63) - 64 * w) as u32;
+        words[w] & (u64::MAX >> (63 - hi)) & (u64::MAX << lo) != 0
+    })
 }
 
 /// The caps of the zone's and the margin's growth and of both together, cells.
@@ -602,6 +659,14 @@ struct Growth {
     influence: i64,
     margin: i64,
     total: i64,
+}
+
+/// Grows a rectangle by the given cells on its left, right, bottom and top.
+fn grow_sides(rect: CellRect, [left, right, bottom, top]: [i64; 4]) -> CellRect {
+    CellRect {
+        min: CellIndex::new(rect.min.x - left, rect.min.y - bottom),
+        max: CellIndex::new(rect.max.x + right, rect.max.y + top),
+    }
 }
 
 /// Copies into `target` the cells of `source` set in `replace`; all three cover one raster.
