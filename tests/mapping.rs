@@ -678,3 +678,51 @@ fn the_simulated_office_tour_maps_like_batch_from_truth_and_keeps_the_laws_from_
     );
     assert!(comparison.cycle_rank_equal, "{comparison:?}");
 }
+
+/// The incremental graph against batch thinning on `world` along `tour`, eviction off, with
+/// the zone and margin adaptive or fixed at their settings.
+fn versus_batch(world: &World, tour: &[[f64; 2]], adaptive: bool) -> IncrementalVsBatch {
+    let mut settings = thinmap::mapping::MappingSettings::default();
+    settings.grid.evict_far_windows = false;
+    if !adaptive {
+        settings.influence_max_m = settings.influence_m;
+        settings.margin_max_m = settings.thinned_margin_m();
+    }
+    let config = thinmap::mapping::MappingConfig::try_from(settings).unwrap();
+    let mut grew = 0;
+    let mapper = map_drive(world, &drive(tour, 0.1), config, |_, s| {
+        grew += s.zone_growths + s.margin_growths;
+    });
+    assert_merge_laws(&mapper);
+    // Fixed, nothing grows.
+    assert_eq!(grew > 0, adaptive);
+    let versus = IncrementalVsBatch::compare(&mapper.graph(), &mapper.batch_graph());
+    eprintln!("adaptive {adaptive}: {versus:?}, {grew} growths");
+    versus
+}
+
+/// A 16 m × 12 m hall round a 2 m pillar: 5 m clearance, beyond the fixed 1 m zone and 3.1 m
+/// margin. Fixed, the region's border draws branches and cuts the loop; adaptive, the margin
+/// and the zone grow until the hall's skeleton is the batch one.
+#[test]
+fn a_wide_hall_needs_the_adaptive_zone_and_margin() {
+    let hall = World::default()
+        .rect([0.0, 0.0], [16.0, 12.0])
+        .rect([7.0, 5.0], [9.0, 7.0]);
+    let tour = [
+        [2.0, 2.0],
+        [14.0, 2.0],
+        [14.0, 10.0],
+        [2.0, 10.0],
+        [2.0, 2.0],
+    ];
+    let fixed = versus_batch(&hall, &tour, false);
+    assert!(
+        !fixed.cycle_rank_equal || fixed.hausdorff_m > 0.2,
+        "the fixed margin holds here now: {fixed:?}"
+    );
+    let adaptive = versus_batch(&hall, &tour, true);
+    assert!(adaptive.cycle_rank_equal, "{adaptive:?}");
+    assert!(adaptive.hausdorff_m <= 0.2, "{adaptive:?}");
+    assert_eq!(adaptive.junctions_incremental, adaptive.junctions_batch);
+}

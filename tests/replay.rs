@@ -490,10 +490,12 @@ mod incremental_equals_batch {
     law_on_shared_logs! {
         intel_corrected: "data/intel/intel-corrected.log.gz", Holds, Holds;
         fr079_corrected: "data/fr079/freiburg-079-corrected.log.gz", Holds, Holds;
-        intel_raw: "data/intel/intel.clf.gz", FailsYet, FailsYet;
+        intel_raw: "data/intel/intel.clf.gz", Holds, FailsYet;
         fr079_raw: "data/fr079/fr079.clf.gz", Holds, Holds;
+        // Both hold with run_length or keep_all since the adaptive zone and margin; the
+        // default, forget, revisits forgotten windows from seeds (2.2 and 2.4 m).
         belgioioso_corrected: "data/belgioioso/belgioioso-corrected.log.gz", FailsYet, Holds;
-        edmonton_corrected: "data/edmonton/edmonton-corrected.log.gz", FailsYet, Holds;
+        edmonton_corrected: "data/edmonton/edmonton-corrected.log.gz", Holds, Holds;
         fhw_corrected: "data/fhw-museum/fhw-corrected.log.gz", FailsYet, Holds;
     }
 }

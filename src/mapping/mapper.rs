@@ -58,6 +58,8 @@ pub struct ScanStats {
     /// the zone lay nearer the region's border than to any cell not free), each a thinning more.
     pub zone_growths: u32,
     pub margin_growths: u32,
+    /// Thinnings past the first (one per step that grew either or both).
+    pub rethinnings: u32,
     pub merge: MergeStats,
     pub insert_time: Duration,
     pub thin_time: Duration,
@@ -344,7 +346,7 @@ impl Mapper {
 
     /// Stages 2 and 3 (thin, graph): thins the region around the cells a scan `touched` and
     /// patches the global skeleton over it. The zone and the margin start at their settings and
-    /// grow, up to their caps, while the checks of [`grown`](Self::grown) fail: wide halls need
+    /// grow, up to their caps, while the checks of `grown` fail: wide halls need
     /// more than the fixed ones. Changes no map but for reviving, where windows forget their
     /// cells, those a grown region reaches (as [`insert_stage`](Self::insert_stage) does for
     /// the default one). Fails only for a region beyond MAX_RASTER_CELLS, which the settings
@@ -367,7 +369,7 @@ impl Mapper {
         loop {
             let zone = grow(touched, influence);
             let region = grow_sides(zone, margins);
-            if stats.zone_growths + stats.margin_growths > 0 {
+            if stats.rethinnings > 0 {
                 self.revive_for(region);
             }
             let started = Instant::now();
@@ -397,6 +399,7 @@ impl Mapper {
             if let Some((next_influence, next_margins)) = grown {
                 stats.zone_growths += u32::from(next_influence > influence);
                 stats.margin_growths += u32::from(next_margins != margins);
+                stats.rethinnings += 1;
                 (influence, margins) = (next_influence, next_margins);
                 continue;
             }
@@ -417,12 +420,6 @@ impl Mapper {
         }
     }
 
-    /// - margin: thinning moves the skeleton up to about the clearance (to the nearest cell not
-    ///   free) away, and the region's border is a wall to it; a skeleton cell of the zone (and
-    ///   of the ring checked outside it) must be nearer a cell not free than the border, by
-    ///   [`BORDER_SLACK_CELLS`];
-    /// - zone: the new skeleton must equal the stored one in the ring of [`CHECK_RING_CELLS`]
-    ///   just outside the zone, else the change reached past it (doubled each time).
     /// How far the touched rectangle may grow, zone and margin together, cells: unbounded
     /// unless windows forget their cells, and then so far that the region's corners stay
     /// within the keep radius of the robot (its windows keep their grid).
@@ -544,7 +541,8 @@ impl Mapper {
 
 /// The checks of an adaptive zone and margin, on the free space `thinned_from` of `region`, its
 /// thinned `skeleton` and the stored skeleton `stored` over it: the zone's and the margin's next
-/// growth (cells), or `None` when both checks pass or neither may grow further.
+/// growth (cells, the margin per side), or `None` when both checks pass or neither may grow
+/// further.
 /// - margin: thinning moves the skeleton up to about the clearance (to the nearest cell not
 ///   free) away, and the region's border is a wall to it; a skeleton cell of the zone (and of
 ///   the ring checked outside it) must be nearer a cell not free than the border, by

@@ -14,7 +14,10 @@
 //!    moves the skeleton up to about the local clearance away); the **region** is the zone grown
 //!    by `margin_m`, and its free space is thinned with the reusable
 //!    [`Thinner`](crate::thinning::Thinner). Only the zone is kept: the margin absorbs the
-//!    branches the region's border would create or cut;
+//!    branches the region's border would create or cut. Both adapt to wide halls: a side's
+//!    margin grows while a skeleton cell of the zone is nearer that border than to any cell not
+//!    free, the zone while the new skeleton differs from the stored one just outside it, up to
+//!    `margin_max_m` and `influence_max_m`, and thinning is redone;
 //! 3. *graph*: clearance over the region, and a dense raster of the patched global skeleton
 //!    over the region (the old skeleton outside the zone, the new one inside);
 //! 4. *merge*: the zone's cells in the per-window skeleton store are replaced; every node with

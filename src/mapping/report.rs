@@ -239,11 +239,12 @@ pub struct GrowthCounts {
 }
 
 impl GrowthCounts {
-    pub fn add(&mut self, scan: &super::ScanStats) {
-        self.scans_zone_grown += usize::from(scan.zone_growths > 0);
-        self.scans_margin_grown += usize::from(scan.margin_growths > 0);
-        // One thinning per growth step, of either or both.
-        self.extra_thinnings += scan.zone_growths.max(scan.margin_growths) as usize;
+    /// Counts a scan whose zone grew `zone` times, margin `margin` times, thinned `rethinnings`
+    /// times more (`ScanStats`' counts).
+    pub fn add(&mut self, [zone, margin, rethinnings]: [u32; 3]) {
+        self.scans_zone_grown += usize::from(zone > 0);
+        self.scans_margin_grown += usize::from(margin > 0);
+        self.extra_thinnings += rethinnings as usize;
     }
 }
 

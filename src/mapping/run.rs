@@ -62,7 +62,7 @@ pub fn map_frames<E>(
         let (frame, world_from_robot) = item?;
         let s = mapper.process(&frame, world_from_robot);
         stage_times.push([s.insert_time, s.thin_time, s.graph_time, s.merge_time]);
-        growth.add(&s);
+        growth.add([s.zone_growths, s.margin_growths, s.rethinnings]);
         full_grid.insert_scan(&world_from_robot, &frame.scan);
         if let Some(raw) = raw_grid.as_mut() {
             raw.insert_scan(&world_from_robot, &frame.scan);
