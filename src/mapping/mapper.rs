@@ -559,8 +559,6 @@ fn grown(
 ) -> Option<(i64, [i64; 4])> {
     let mut not_free = thinned_from.clone();
     not_free.invert();
-    // Exact distances only where a cell fails, for how far the border must move (rare).
-    let mut distance: Option<ClearanceMap> = None;
     let ring = grow(zone, CHECK_RING_CELLS);
     let (width, height) = (skeleton.width() as i64, skeleton.height() as i64);
     // The deficit of each side's margin: how much farther its border must be, cells.
@@ -575,12 +573,10 @@ fn grown(
         // To the left, right, bottom and top borders (row 0 is the top).
         let borders = [c + 1, width - c, height - r, r + 1];
         let border = borders.into_iter().fold(i64::MAX, i64::min);
-        if !not_free_within(&not_free, [c, r], border - BORDER_SLACK_CELLS - 1) {
-            let distance =
-                distance.get_or_insert_with(|| ClearanceMap::from_obstacles(&not_free, 1.0));
-            let reach = distance.distance_sq_cells(col, row).map_or(i64::MAX, |d| {
-                (d as f64).sqrt().ceil() as i64 + BORDER_SLACK_CELLS
-            });
+        let within = border - BORDER_SLACK_CELLS - 1;
+        if !not_free_within(&not_free, [c, r], within) {
+            let reach = nearest_set_cell(&not_free, [c, r], within)
+                .map_or(i64::MAX, |d| d + BORDER_SLACK_CELLS);
             for (deficit, side) in deficits.iter_mut().zip(borders) {
                 if reach >= side {
                     *deficit = (*deficit).max(reach.saturating_sub(side).max(1));
@@ -616,22 +612,13 @@ fn grown(
         .then_some((influence_next, margins_next))
 }
 
-/// Whether a set cell of `grid` lies within `radius` cells of `[col, row]` (the disc lies in the
-/// raster), searched in discs that double from 4 cells: most cells are near a wall, and the cost
-/// follows their distance to it, not the radius.
-fn not_free_within(grid: &BitGrid, [col, row]: [i64; 2], radius: i64) -> bool {
+/// Whether a set cell of `grid` lies within `radius` cells of `[col, row]`, searched in discs
+/// that double from 4 cells: most cells are near a wall, and the cost follows their distance to
+/// it, not the radius.
+fn not_free_within(grid: &BitGrid, cell: [i64; 2], radius: i64) -> bool {
     let mut r = 4.min(radius);
     while r >= 0 {
-        let hit = (-r..=r).any(|dy| {
-            let half = ((r * r - dy * dy) as f64).sqrt() as i64;
-            any_in_span(
-                grid,
-                (row + dy) as usize,
-                (col - half) as usize,
-                (col + half) as usize,
-            )
-        });
-        if hit {
+        if disc_hits(grid, cell, r) {
             return true;
         }
         if r == radius {
@@ -640,6 +627,40 @@ fn not_free_within(grid: &BitGrid, [col, row]: [i64; 2], radius: i64) -> bool {
         r = (2 * r).min(radius);
     }
     false
+}
+
+/// The distance from `cell` to the nearest set cell of `grid`, rounded up, cells, knowing that
+/// none lies within `none_within`: doubling discs, then halving between the last two; `None`
+/// when the raster has none.
+fn nearest_set_cell(grid: &BitGrid, cell: [i64; 2], none_within: i64) -> Option<i64> {
+    let extent = (grid.width() + grid.height()) as i64;
+    let (mut miss, mut hit) = (none_within.max(0), none_within.max(0) + 1);
+    while !disc_hits(grid, cell, hit) {
+        if hit > extent {
+            return None;
+        }
+        (miss, hit) = (hit, 2 * hit);
+    }
+    while hit - miss > 1 {
+        let mid = (miss + hit) / 2;
+        if disc_hits(grid, cell, mid) {
+            hit = mid;
+        } else {
+            miss = mid;
+        }
+    }
+    Some(hit)
+}
+
+/// Whether `grid` has a set cell at most `r` cells from `[col, row]` (the disc clipped to it).
+fn disc_hits(grid: &BitGrid, [col, row]: [i64; 2], r: i64) -> bool {
+    let (width, height) = (grid.width() as i64, grid.height() as i64);
+    ((row - r).max(0)..=(row + r).min(height - 1)).any(|y| {
+        let dy = y - row;
+        let half = ((r * r - dy * dy) as f64).sqrt() as i64;
+        let (c0, c1) = ((col - half).max(0), (col + half).min(width - 1));
+        c0 <= c1 && any_in_span(grid, y as usize, c0 as usize, c1 as usize)
+    })
 }
 
 /// Whether `grid` has a set cell in `row` from column `c0` to `c1` (inclusive).
