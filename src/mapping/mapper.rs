@@ -594,7 +594,10 @@ fn grown(
     let margin_cap = caps.margin.min(caps.total - influence);
     let mut margins_next = margins;
     for (next, deficit) in margins_next.iter_mut().zip(deficits) {
-        *next = next.saturating_add(deficit).min(margin_cap).max(*next);
+        // Half as much again: the distance was measured in the old region, often short of the
+        // true one, and each step is a thinning more.
+        let step = deficit.saturating_add(deficit / 2);
+        *next = next.saturating_add(step).min(margin_cap).max(*next);
     }
     // Where the margin grows, the ring's skeleton may be the border's: it decides once the
     // margin holds.
