@@ -37,10 +37,11 @@ const DIRTY_RING_CELLS: i64 = 3;
 /// seed it when it comes back lie, cells.
 const SEED_REACH_CELLS: i64 = 40;
 
-/// The ring just outside the zone where the new skeleton is compared with the stored one, and
-/// the cells a zone skeleton cell must keep between its clearance and the region's border (the
-/// thinning's 3 × 3 rule reads a cell past the disc), cells.
+/// The ring just outside the zone where the new skeleton is compared with the stored one, cells.
 const CHECK_RING_CELLS: i64 = 3;
+
+/// The cells a zone skeleton cell must keep between its clearance disc and the region's border:
+/// the thinning's 3 × 3 rule reads past the disc.
 const BORDER_SLACK_CELLS: i64 = 3;
 
 /// What one scan did, and how long each stage took (the only non-deterministic part).
@@ -53,10 +54,11 @@ pub struct ScanStats {
     pub dirty: Option<CellRect>,
     /// The cells thinned.
     pub region: Option<CellRect>,
-    /// How many times the zone grew past `influence_m` (the new skeleton differed from the
-    /// stored one just outside it) and the margin past the thinned margin (a skeleton cell of
-    /// the zone lay nearer the region's border than to any cell not free), each a thinning more.
+    /// How many times the zone grew past `influence_m`: the new skeleton differed from the
+    /// stored one just outside it.
     pub zone_growths: u32,
+    /// How many times a side's margin grew past the thinned margin: a skeleton cell of the zone
+    /// lay nearer the region's border than to any cell not free.
     pub margin_growths: u32,
     /// Thinnings past the first (one per step that grew either or both).
     pub rethinnings: u32,
