@@ -37,6 +37,13 @@ const DIRTY_RING_CELLS: i64 = 3;
 /// seed it when it comes back lie, cells.
 const SEED_REACH_CELLS: i64 = 40;
 
+/// The ring just outside the zone where the new skeleton is compared with the stored one, cells.
+const CHECK_RING_CELLS: i64 = 3;
+
+/// The cells a zone skeleton cell must keep between its clearance disc and the region's border:
+/// the thinning's 3 × 3 rule reads past the disc.
+const BORDER_SLACK_CELLS: i64 = 3;
+
 /// What one scan did, and how long each stage took (the only non-deterministic part).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ScanStats {
@@ -47,6 +54,14 @@ pub struct ScanStats {
     pub dirty: Option<CellRect>,
     /// The cells thinned.
     pub region: Option<CellRect>,
+    /// How many times the zone grew past `influence_m`: the new skeleton differed from the
+    /// stored one just outside it.
+    pub zone_growths: u32,
+    /// How many times a side's margin grew past the thinned margin: a skeleton cell of the zone
+    /// lay nearer the region's border than to any cell not free.
+    pub margin_growths: u32,
+    /// Thinnings past the first (one per step that grew either or both).
+    pub rethinnings: u32,
     pub merge: MergeStats,
     pub insert_time: Duration,
     pub thin_time: Duration,
@@ -92,6 +107,8 @@ pub struct Mapper {
     /// Revisited windows whose new grid was seeded from the stored skeleton, with the drop count
     /// they had then (a window dropped again is seeded again when it comes back).
     seeded: FastMap<WindowKey, u32>,
+    /// Where the last scan was taken: a grown region stays within the keep radius of it.
+    robot: [f64; 2],
 }
 
 impl Mapper {
@@ -118,6 +135,7 @@ impl Mapper {
             evicted_bytes_peak: 0,
             dropped: FastSet::default(),
             seeded: FastMap::default(),
+            robot: [0.0; 2],
             config,
         }
     }
@@ -259,11 +277,18 @@ impl Mapper {
     /// The zone whose skeleton a scan that `touched` these cells replaces, and the region
     /// thinned around it.
     fn zone_and_region(&self, touched: CellRect) -> (CellRect, CellRect) {
-        let cell_m = self.config.grid.geometry.cell_m();
-        let influence_cells = (self.config.influence_m / cell_m).ceil() as i64;
-        let margin_cells = (self.config.thinned_margin_m / cell_m).ceil() as i64;
-        let zone = grow(touched, influence_cells);
-        (zone, grow(zone, margin_cells.max(DIRTY_RING_CELLS)))
+        let [influence, margin] = self.default_growth();
+        let zone = grow(touched, influence);
+        (zone, grow(zone, margin))
+    }
+
+    /// The zone's and the margin's growth from the settings, cells, before any check grows them.
+    fn default_growth(&self) -> [i64; 2] {
+        let cells = |m: f64| (m / self.config.grid.geometry.cell_m()).ceil() as i64;
+        [
+            cells(self.config.influence_m),
+            cells(self.config.thinned_margin_m).max(DIRTY_RING_CELLS),
+        ]
     }
 
     fn update_topology(
@@ -281,6 +306,7 @@ impl Mapper {
     /// this, then [`local_patch`](Self::local_patch), then [`merge_patch`](Self::merge_patch).
     pub fn insert_stage(&mut self, frame: &SensorFrame, world_from_robot: Pose2) -> ScanStats {
         let started = Instant::now();
+        self.robot = world_from_robot.translation();
         // Windows that keep their cells come back as they were: not revisits from empty.
         let forgets = self.config.grid.evicted_cells == EvictedCells::Forget;
         if forgets {
@@ -321,43 +347,107 @@ impl Mapper {
     }
 
     /// Stages 2 and 3 (thin, graph): thins the region around the cells a scan `touched` and
-    /// patches the global skeleton over it, without changing the map (the thinner's scratch
-    /// aside). Fails only for a region beyond MAX_RASTER_CELLS, which the settings exclude.
+    /// patches the global skeleton over it. The zone and the margin start at their settings and
+    /// grow, up to their caps, while the checks of `grown` fail: wide halls need
+    /// more than the fixed ones. Changes no map but for reviving, where windows forget their
+    /// cells, those a grown region reaches (as [`insert_stage`](Self::insert_stage) does for
+    /// the default one). Fails only for a region beyond MAX_RASTER_CELLS, which the settings
+    /// exclude.
     pub fn local_patch(
         &mut self,
         touched: CellRect,
         stats: &mut ScanStats,
     ) -> Result<LocalPatch, GridError> {
         let cell_m = self.config.grid.geometry.cell_m();
-        let (zone, region) = self.zone_and_region(touched);
-        let dirty = grow(zone, DIRTY_RING_CELLS);
+        let cells = |m: f64| (m / cell_m).ceil() as i64;
+        let [mut influence, margin] = self.default_growth();
+        // Each side's margin grows on its own: a wide hall is mostly on one side of a scan.
+        let mut margins = [margin; 4];
+        let caps = Growth {
+            influence: cells(self.config.influence_max_m).max(influence),
+            margin: cells(self.config.margin_max_m).max(margin),
+            total: self.growth_limit_cells(touched),
+        };
+        loop {
+            let zone = grow(touched, influence);
+            let region = grow_sides(zone, margins);
+            if stats.rethinnings > 0 {
+                self.revive_for(region);
+            }
+            let started = Instant::now();
+            let raster = self.grid.region(region.min, region.max)?;
+            let mut skeleton = raster.free.clone();
+            // The region reaches a cell past the largest hole closed beyond the zone, so it
+            // holds whole every hole that reaches into the zone and that the batch closes.
+            close_holes(&mut skeleton, &raster.occupied, self.config.hole_limits);
+            let thinned_from = skeleton.clone();
+            self.thinner.thin_in_place(&mut skeleton);
+            stats.thin_time += started.elapsed();
 
-        let started = Instant::now();
-        let raster = self.grid.region(region.min, region.max)?;
-        let mut skeleton = raster.free.clone();
-        // The region reaches a cell past the largest hole closed beyond the zone, so it holds
-        // whole every hole that reaches into the zone and that the batch closes.
-        close_holes(&mut skeleton, &raster.occupied, self.config.hole_limits);
-        self.thinner.thin_in_place(&mut skeleton);
-        stats.thin_time = started.elapsed();
+            let started = Instant::now();
+            let (width, height) = (skeleton.width(), skeleton.height());
+            let mut dense = BitGrid::new(width, height);
+            self.store.fill(region, &mut dense);
+            let rects = [zone, region];
+            let grown = grown(
+                &thinned_from,
+                &skeleton,
+                &dense,
+                rects,
+                (influence, margins),
+                &caps,
+            );
+            stats.graph_time += started.elapsed();
+            if let Some((next_influence, next_margins)) = grown {
+                stats.zone_growths += u32::from(next_influence > influence);
+                stats.margin_growths += u32::from(next_margins != margins);
+                stats.rethinnings += 1;
+                (influence, margins) = (next_influence, next_margins);
+                continue;
+            }
+            let started = Instant::now();
+            let clearance = ClearanceMap::from_obstacles(&raster.occupied, cell_m);
+            let mut in_zone = BitGrid::new(width, height);
+            fill_rect(&mut in_zone, region, zone);
+            overwrite(&mut dense, &skeleton, &in_zone);
+            stats.graph_time += started.elapsed();
+            return Ok(LocalPatch {
+                zone,
+                region,
+                dirty: grow(zone, DIRTY_RING_CELLS),
+                skeleton,
+                dense,
+                clearance,
+            });
+        }
+    }
 
-        let started = Instant::now();
-        let clearance = ClearanceMap::from_obstacles(&raster.occupied, cell_m);
-        let (width, height) = (skeleton.width(), skeleton.height());
-        let mut dense = BitGrid::new(width, height);
-        self.store.fill(region, &mut dense);
-        let mut in_zone = BitGrid::new(width, height);
-        fill_rect(&mut in_zone, region, zone);
-        overwrite(&mut dense, &skeleton, &in_zone);
-        stats.graph_time = started.elapsed();
-        Ok(LocalPatch {
-            zone,
-            region,
-            dirty,
-            skeleton,
-            dense,
-            clearance,
-        })
+    /// How far the touched rectangle may grow, zone and margin together, cells: unbounded
+    /// unless windows forget their cells, and then so far that the region's corners stay
+    /// within the keep radius of the robot (its windows keep their grid).
+    fn growth_limit_cells(&self, touched: CellRect) -> i64 {
+        let grid = &self.config.grid;
+        if !(grid.evict_far_windows && grid.evicted_cells == EvictedCells::Forget) {
+            return i64::MAX;
+        }
+        let cell_m = grid.geometry.cell_m();
+        let [x, y] = self.robot;
+        let a = (x - touched.min.x as f64 * cell_m).max((touched.max.x + 1) as f64 * cell_m - x);
+        let b = (y - touched.min.y as f64 * cell_m).max((touched.max.y + 1) as f64 * cell_m - y);
+        // The growth g with (a + g)² + (b + g)² = R², a cell short for rounding.
+        let r = grid.keep_radius_m;
+        let g = (-(a + b) + (2.0 * r * r - (a - b) * (a - b)).max(0.0).sqrt()) / 2.0;
+        (g / cell_m).floor() as i64 - 1
+    }
+
+    /// Gives every window of `region` that forgot its cells a grid back, seeded (see
+    /// [`insert_stage`](Self::insert_stage)).
+    fn revive_for(&mut self, region: CellRect) {
+        if self.config.grid.evicted_cells == EvictedCells::Forget
+            && self.grid.revive_over(region) > 0
+        {
+            self.seed_revisited();
+        }
     }
 
     /// Stage 4 (merge): writes a [`LocalPatch`] into the skeleton store and re-traces the global
@@ -448,6 +538,158 @@ impl Mapper {
             evicted_bytes_peak: self.evicted_bytes_peak,
             kept_bytes: topology_bytes + self.evicted_bytes_peak,
         }
+    }
+}
+
+/// The checks of an adaptive zone and margin, on the free space `thinned_from` of `region`, its
+/// thinned `skeleton` and the stored skeleton `stored` over it: the zone's and the margin's next
+/// growth (cells, the margin per side), or `None` when both checks pass or neither may grow
+/// further.
+/// - margin: thinning moves the skeleton up to about the clearance (to the nearest cell not
+///   free) away, and the region's border is a wall to it; a skeleton cell of the zone (and of
+///   the ring checked outside it) must be nearer a cell not free than the border, by
+///   [`BORDER_SLACK_CELLS`];
+/// - zone: the new skeleton must equal the stored one in the ring of [`CHECK_RING_CELLS`] just
+///   outside the zone, else the change reached past it (doubled each time).
+fn grown(
+    thinned_from: &BitGrid,
+    skeleton: &BitGrid,
+    stored: &BitGrid,
+    [zone, region]: [CellRect; 2],
+    (influence, margins): (i64, [i64; 4]),
+    caps: &Growth,
+) -> Option<(i64, [i64; 4])> {
+    let mut not_free = thinned_from.clone();
+    not_free.invert();
+    let ring = grow(zone, CHECK_RING_CELLS);
+    let (width, height) = (skeleton.width() as i64, skeleton.height() as i64);
+    // The deficit of each side's margin: how much farther its border must be, cells.
+    let mut deficits = [0i64; 4];
+    let mut changed = false;
+    for (col, row) in skeleton.iter_ones() {
+        let (c, r) = (col as i64, row as i64);
+        let cell = CellIndex::new(region.min.x + c, region.max.y - r);
+        if !ring.contains(cell) {
+            continue;
+        }
+        // To the left, right, bottom and top borders (row 0 is the top).
+        let borders = [c + 1, width - c, height - r, r + 1];
+        let border = borders.into_iter().fold(i64::MAX, i64::min);
+        let within = border - BORDER_SLACK_CELLS - 1;
+        if !not_free_within(&not_free, [c, r], within) {
+            let reach = nearest_set_cell(&not_free, [c, r], within)
+                .map_or(i64::MAX, |d| d + BORDER_SLACK_CELLS);
+            for (deficit, side) in deficits.iter_mut().zip(borders) {
+                if reach >= side {
+                    *deficit = (*deficit).max(reach.saturating_sub(side).max(1));
+                }
+            }
+        }
+        changed |= !zone.contains(cell) && !stored.get(col, row);
+    }
+    // Cells of the old skeleton the new one lost in the ring.
+    for (col, row) in stored.iter_ones() {
+        let cell = CellIndex::new(region.min.x + col as i64, region.max.y - row as i64);
+        changed |= ring.contains(cell) && !zone.contains(cell) && !skeleton.get(col, row);
+    }
+    // Where windows forget their cells, the region stays within the keep radius.
+    let margin_cap = caps.margin.min(caps.total - influence);
+    let mut margins_next = margins;
+    for (next, deficit) in margins_next.iter_mut().zip(deficits) {
+        // Half as much again: the distance was measured in the old region, often short of the
+        // true one, and each step is a thinning more.
+        let step = deficit.saturating_add(deficit / 2);
+        *next = next.saturating_add(step).min(margin_cap).max(*next);
+    }
+    // Where the margin grows, the ring's skeleton may be the border's: it decides once the
+    // margin holds.
+    let widest = margins.into_iter().fold(0, i64::max);
+    let influence_next = if changed && margins_next == margins {
+        (2 * influence)
+            .max(1)
+            .min(caps.influence)
+            .min(caps.total - widest)
+    } else {
+        influence
+    }
+    .max(influence);
+    (influence_next > influence || margins_next != margins)
+        .then_some((influence_next, margins_next))
+}
+
+/// Whether a set cell of `grid` lies within `radius` cells of `[col, row]`, searched in discs
+/// that double from 4 cells: most cells are near a wall, and the cost follows their distance to
+/// it, not the radius.
+fn not_free_within(grid: &BitGrid, cell: [i64; 2], radius: i64) -> bool {
+    let mut r = 4.min(radius);
+    while r >= 0 {
+        if disc_hits(grid, cell, r) {
+            return true;
+        }
+        if r == radius {
+            return false;
+        }
+        r = (2 * r).min(radius);
+    }
+    false
+}
+
+/// The distance from `cell` to the nearest set cell of `grid`, rounded up, cells, knowing that
+/// none lies within `none_within`: doubling discs, then halving between the last two; `None`
+/// when the raster has none.
+fn nearest_set_cell(grid: &BitGrid, cell: [i64; 2], none_within: i64) -> Option<i64> {
+    let extent = (grid.width() + grid.height()) as i64;
+    let (mut miss, mut hit) = (none_within.max(0), none_within.max(0) + 1);
+    while !disc_hits(grid, cell, hit) {
+        if hit > extent {
+            return None;
+        }
+        (miss, hit) = (hit, 2 * hit);
+    }
+    while hit - miss > 1 {
+        let mid = (miss + hit) / 2;
+        if disc_hits(grid, cell, mid) {
+            hit = mid;
+        } else {
+            miss = mid;
+        }
+    }
+    Some(hit)
+}
+
+/// Whether `grid` has a set cell at most `r` cells from `[col, row]` (the disc clipped to it).
+fn disc_hits(grid: &BitGrid, [col, row]: [i64; 2], r: i64) -> bool {
+    let (width, height) = (grid.width() as i64, grid.height() as i64);
+    ((row - r).max(0)..=(row + r).min(height - 1)).any(|y| {
+        let dy = y - row;
+        let half = ((r * r - dy * dy) as f64).sqrt() as i64;
+        let (c0, c1) = ((col - half).max(0), (col + half).min(width - 1));
+        c0 <= c1 && any_in_span(grid, y as usize, c0 as usize, c1 as usize)
+    })
+}
+
+/// Whether `grid` has a set cell in `row` from column `c0` to `c1` (inclusive).
+fn any_in_span(grid: &BitGrid, row: usize, c0: usize, c1: usize) -> bool {
+    let words = grid.row_words(row);
+    (c0 / 64..=c1 / 64).any(|w| {
+        let lo = (c0.max(64 * w) - 64 * w) as u32;
+        let hi = (c1.min(64 * w + 63) - 64 * w) as u32;
+        words[w] & (u64::MAX >> (63 - hi)) & (u64::MAX << lo) != 0
+    })
+}
+
+/// The caps of the zone's and the margin's growth and of both together, cells.
+struct Growth {
+    influence: i64,
+    margin: i64,
+    total: i64,
+}
+
+/// Grows a rectangle by the given cells on its left, right, bottom and top.
+fn grow_sides(rect: CellRect, [left, right, bottom, top]: [i64; 4]) -> CellRect {
+    CellRect {
+        min: CellIndex::new(rect.min.x - left, rect.min.y - bottom),
+        max: CellIndex::new(rect.max.x + right, rect.max.y + top),
     }
 }
 

@@ -227,6 +227,27 @@ pub fn hausdorff_m(a: &Graph, b: &Graph) -> f64 {
     directed(&cells_a, &cells_b).max(directed(&cells_b, &cells_a))
 }
 
+/// How often the adaptive zone and margin grew over a run, each growth a thinning more: what
+/// the law "incremental = batch" costs in wide halls.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct GrowthCounts {
+    /// Scans whose zone grew past `influence_m`, whose margin grew past the thinned margin.
+    pub scans_zone_grown: usize,
+    pub scans_margin_grown: usize,
+    /// Thinnings beyond the first, over all scans.
+    pub extra_thinnings: usize,
+}
+
+impl GrowthCounts {
+    /// Counts a scan whose zone grew `zone` times, margin `margin` times, thinned `rethinnings`
+    /// times more (`ScanStats`' counts).
+    pub fn add(&mut self, [zone, margin, rethinnings]: [u32; 3]) {
+        self.scans_zone_grown += usize::from(zone > 0);
+        self.scans_margin_grown += usize::from(margin > 0);
+        self.extra_thinnings += rethinnings as usize;
+    }
+}
+
 /// Where the per-scan time goes: each stage's mean over the scans, ms (wall-clock).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct StageTimes {
