@@ -22,6 +22,21 @@ pub struct Holes {
     pub unknown_only: usize,
 }
 
+impl Holes {
+    /// The holes among `components`, by kind.
+    fn count<'a>(components: impl Iterator<Item = &'a Component>) -> Self {
+        components.fold(Self::default(), |mut found, c| {
+            found.total += 1;
+            if c.seen {
+                found.with_occupied += 1;
+            } else {
+                found.unknown_only += 1;
+            }
+            found
+        })
+    }
+}
+
 /// The largest hole side, cells, each closing stage closes; `None` leaves that kind open.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct HoleLimits {
@@ -200,16 +215,7 @@ fn any_set(grid: &BitGrid, run: Run) -> bool {
 /// which non-free cells were seen. Both rasters have the same size.
 pub fn holes(free: &BitGrid, occupied: &BitGrid) -> Holes {
     let (_, components) = Labels::of(free).components(occupied);
-    let mut found = Holes::default();
-    for c in components.iter().filter(|c| c.bounded) {
-        found.total += 1;
-        if c.seen {
-            found.with_occupied += 1;
-        } else {
-            found.unknown_only += 1;
-        }
-    }
-    found
+    Holes::count(components.iter().filter(|c| c.bounded))
 }
 
 /// Makes free every hole of `free` within `limits`, and returns how many of each kind it
@@ -234,16 +240,7 @@ pub fn close_holes(free: &mut BitGrid, occupied: &BitGrid, limits: HoleLimits) -
             }
         }
     }
-    let mut closed = Holes::default();
-    for c in components.iter().filter(|c| closes(c)) {
-        closed.total += 1;
-        if c.seen {
-            closed.with_occupied += 1;
-        } else {
-            closed.unknown_only += 1;
-        }
-    }
-    closed
+    Holes::count(components.iter().filter(|c| closes(c)))
 }
 
 #[cfg(test)]

@@ -97,28 +97,28 @@ impl TopologyReport {
             });
             before = after;
         };
-        push(
-            "free_wedge",
-            free_wedge,
-            mapped.map(LocalRaster::holes).unwrap_or_default(),
-        );
-        let closed_with = |limits: HoleLimits| {
-            mapped.map_or_else(Holes::default, |raster| {
-                let mut free = raster.free.clone();
-                close_holes(&mut free, &raster.occupied, limits);
-                crate::grid::holes(&free, &raster.occupied)
-            })
-        };
-        let unknown_only = HoleLimits {
-            with_occupied: None,
-            ..limits
+        let mapped_holes = mapped.map(LocalRaster::holes).unwrap_or_default();
+        push("free_wedge", free_wedge, mapped_holes);
+        // The two kinds are closed apart (filling one hole leaves the others as they were), so
+        // one closing gives both stages: each removes the holes of its kind it closed.
+        let closed = mapped.map_or_else(Holes::default, |raster| {
+            close_holes(&mut raster.free.clone(), &raster.occupied, limits)
+        });
+        let unknown_closed = Holes {
+            total: mapped_holes.total - closed.unknown_only,
+            unknown_only: mapped_holes.unknown_only - closed.unknown_only,
+            ..mapped_holes
         };
         push(
             "close_unknown_holes",
             limits.unknown_only.is_some(),
-            closed_with(unknown_only),
+            unknown_closed,
         );
-        let holes = closed_with(limits);
+        let holes = Holes {
+            total: unknown_closed.total - closed.with_occupied,
+            with_occupied: unknown_closed.with_occupied - closed.with_occupied,
+            ..unknown_closed
+        };
         push("small_obstacles", limits.with_occupied.is_some(), holes);
         Self {
             holes,
