@@ -13,6 +13,9 @@ use crate::features::{FeatureParams, FeatureReport, FeatureRun, LandmarkParams};
 use crate::hybrid::{hybrid_map, HybridMap};
 use crate::io::carmen_read::{CarmenError, CarmenReader, LogOptions, LogSummary, PoseSource};
 use crate::io::graph_json::GraphJson;
+use crate::localization::{
+    LocalizationParams, LocalizationReport, LocalizationTally, PoseEstimator,
+};
 use crate::mapping::{
     map_frames, GraphSummary, GrowthCounts, IncrementalVsBatch, MapRun, MappingConfig,
     MappingSettings, MemoryReport, StageTimes, TopologyReport,
@@ -101,8 +104,18 @@ pub struct ReplayReport {
     /// landmarks' count and the extractors' speed (wall-clock, like `timing`).
     #[serde(flatten)]
     pub features: FeatureReport,
+    /// The poses the scans were inserted at: the estimator's record with `--poses slam`, and
+    /// with `--relations` their errors against them.
+    pub localization: ReplayLocalization,
     /// The mapping settings used, after the command line's overrides.
     pub settings: MappingSettings,
+}
+
+/// `localization` of a replay: a run's, with the relations' score where asked for.
+#[derive(Clone, Debug, Serialize)]
+pub struct ReplayLocalization {
+    #[serde(flatten)]
+    pub estimate: LocalizationReport,
 }
 
 /// What the reader saw in the log.
@@ -178,6 +191,8 @@ impl ReplayTiming {
 pub struct ReplayOutput {
     pub report: ReplayReport,
     pub map: MapRun,
+    /// Each scan's timestamp and the pose it was inserted at, in order: poses.txt.
+    pub localization: LocalizationTally,
     /// `map.graph` as graph.json has it: stable ids and feature nodes.
     pub graph_json: GraphJson,
     /// The figure and the MCAP recording, when asked for.
@@ -225,6 +240,7 @@ pub fn replay_log(
     path: &Path,
     options: LogOptions,
     mapping: MappingConfig,
+    localization: &LocalizationParams,
     record: Option<RecordOptions>,
 ) -> Result<ReplayOutput, ReplayError> {
     let started = Instant::now();
@@ -242,23 +258,30 @@ pub fn replay_log(
     let mut features = FeatureRun::new(&FeatureParams::default(), &LandmarkParams::default());
     let mut reader = CarmenReader::open(path, options)?;
     let poses = options.poses;
+    let mut estimator = (poses == PoseSource::Slam)
+        .then(|| PoseEstimator::new(localization.clone(), FeatureParams::default()));
+    let mut tally = LocalizationTally::default();
+    // The features are observed as each pose is known: the corner corrector reads the
+    // landmarks of the scans before.
     let frames = reader.by_ref().map(|frame| {
         frame.map_err(ReplayError::from).map(|frame| {
-            let world_from_robot = poses.world_from_robot(&frame);
+            let estimate =
+                (estimator.as_mut()).map(|e| e.estimate(&frame, features.landmark_store()));
+            let world_from_robot =
+                estimate.map_or_else(|| poses.world_from_robot(&frame), |e| e.pose);
+            tally.add(frame.time_s, &world_from_robot, estimate, frame.truth);
+            features.observe(&frame, &world_from_robot, None);
             (frame, world_from_robot)
         })
     });
     let map = map_frames(
         frames,
         mapping,
-        |frame, world_from_robot, mapper, full_grid| {
-            features.observe(frame, world_from_robot, None);
-            match &mut recording {
-                Some(recording) => recording
-                    .on_scan(frame, world_from_robot, full_grid, || mapper.graph())
-                    .map_err(record_error),
-                None => Ok(()),
-            }
+        |frame, world_from_robot, mapper, full_grid| match &mut recording {
+            Some(recording) => recording
+                .on_scan(frame, world_from_robot, full_grid, || mapper.graph())
+                .map_err(record_error),
+            None => Ok(()),
         },
     )?;
     let hybrid = hybrid_map(&map.graph, &map.node_ids, &features.confirmed_landmarks());
@@ -282,11 +305,21 @@ pub fn replay_log(
         graph: map.summary,
         topology: map.topology.clone(),
         features: features.report(),
+        localization: ReplayLocalization {
+            estimate: tally.report(
+                poses.name(),
+                match poses {
+                    PoseSource::Slam => localization.correctors(),
+                    _ => Vec::new(),
+                },
+            ),
+        },
         settings,
     };
     Ok(ReplayOutput {
         report,
         map,
+        localization: tally,
         graph_json,
         recorded,
     })

@@ -1,7 +1,7 @@
 //! Integration tests: mapping (local thinning merged into the global graph) on synthetic scans.
 
 mod laws;
-mod world;
+pub mod world;
 
 use laws::{assert_ids_stable, assert_merge_laws, snapshot};
 use thinmap::grid::EvictedCells;

@@ -409,12 +409,20 @@ fn flags_and_settings_files_reach_the_report() {
 #[test]
 fn the_intel_graph_loops_around_the_buildings_inner_blocks() {
     use thinmap::io::carmen_read::LogOptions;
+    use thinmap::localization::LocalizationParams;
     use thinmap::mapping::MappingConfig;
     use thinmap::replay::{default_mapping_settings, replay_log};
 
     let log = crate::shared_path("data/intel/intel-corrected.log.gz");
     let mapping = MappingConfig::try_from(default_mapping_settings()).unwrap();
-    let output = replay_log(&log, LogOptions::default(), mapping, None).unwrap();
+    let output = replay_log(
+        &log,
+        LogOptions::default(),
+        mapping,
+        &LocalizationParams::default(),
+        None,
+    )
+    .unwrap();
     assert_eq!(output.report.timing.scans, 910, "every scan is used");
     for block in [[5.3, -10.0], [-3.8, -8.9]] {
         assert!(
@@ -445,7 +453,14 @@ fn incremental_equals_batch_on(log: &str, expected: Law, artefacts: Law) {
 
     let path = crate::shared_path(log);
     let mapping = MappingConfig::try_from(default_mapping_settings()).unwrap();
-    let output = replay_log(&path, LogOptions::default(), mapping, None).unwrap();
+    let output = replay_log(
+        &path,
+        LogOptions::default(),
+        mapping,
+        &LocalizationParams::default(),
+        None,
+    )
+    .unwrap();
     let versus = output.report.incremental_vs_batch;
     let holds = versus.cycle_rank_equal && versus.hausdorff_m <= 0.2;
     match expected {
@@ -549,10 +564,16 @@ fn a_settings_file_without_stages_thins_what_the_default_reports_as_raw() {
     let log = crate::shared_path("data/belgioioso/belgioioso-corrected.log.gz");
     let replay = |settings| {
         let mapping = MappingConfig::try_from(settings).unwrap();
-        replay_log(&log, LogOptions::default(), mapping, None)
-            .unwrap()
-            .report
-            .topology
+        replay_log(
+            &log,
+            LogOptions::default(),
+            mapping,
+            &LocalizationParams::default(),
+            None,
+        )
+        .unwrap()
+        .report
+        .topology
     };
     let (raw, staged) = (replay(raw_settings), replay(default_mapping_settings()));
     assert_eq!(raw.holes, staged.holes_raw);

@@ -6,6 +6,7 @@ mod carmen;
 mod features;
 mod gen;
 mod grid;
+mod localization;
 mod mapping;
 mod render;
 mod replay;

@@ -4,6 +4,7 @@ use std::process::ExitCode;
 use anyhow::Context;
 use thinmap::grid::EvictedCells;
 use thinmap::io::carmen_read::{LogOptions, LogSettings, PoseSource};
+use thinmap::localization::{Corrector, LocalizationParams, LocalizationSettings};
 use thinmap::mapping::{MappingConfig, MappingSettings};
 use thinmap::record::RecordOptions;
 use thinmap::replay::{
@@ -20,10 +21,20 @@ pub struct ReplayArgs {
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Which pose places each scan: `logged` (the scan line's pose, SLAM-corrected in a
-    /// corrected log; a simulated log's TRUEPOS) or `odometry` (the ODOM stream at the scan's
-    /// time, else the scan line's odometry fields).
+    /// corrected log; a simulated log's TRUEPOS), `odometry` (the ODOM stream at the scan's
+    /// time, else the scan line's odometry fields) or `slam` (estimated online from the
+    /// odometry and the scans by the `--correctors`).
     #[arg(long, value_enum, default_value = "logged")]
     pub poses: Poses,
+    /// With `--poses slam`: the correctors applied to the odometry prior, comma-separated:
+    /// `scan_matching`, `corners`, or `none` for odometry alone through the estimator.
+    #[arg(
+        long,
+        value_name = "LIST",
+        value_delimiter = ',',
+        default_value = "scan_matching,corners"
+    )]
+    pub correctors: Vec<CorrectorArg>,
     /// Degrees: the first beam's angle for FLASER lines of 180 or 360 readings over 180°, which
     /// leave it open (181 and 361 readings always span -90..+90) (default: -90, CARMEN's own
     /// reader's choice, which fits the Intel corrected poses best).
@@ -70,6 +81,31 @@ pub struct ReplayArgs {
 pub enum Poses {
     Logged,
     Odometry,
+    Slam,
+}
+
+/// `--correctors`, as the command line spells them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+#[value(rename_all = "snake_case")]
+pub enum CorrectorArg {
+    ScanMatching,
+    Corners,
+    None,
+}
+
+/// The estimator's settings with the command line's correctors.
+fn localization_params(correctors: &[CorrectorArg]) -> LocalizationParams {
+    let settings = LocalizationSettings {
+        correctors: (correctors.iter())
+            .filter_map(|c| match c {
+                CorrectorArg::ScanMatching => Some(Corrector::ScanMatching),
+                CorrectorArg::Corners => Some(Corrector::Corners),
+                CorrectorArg::None => None,
+            })
+            .collect(),
+        ..LocalizationSettings::default()
+    };
+    LocalizationParams::try_from(&settings).expect("the default settings are in range")
 }
 
 pub fn run(args: ReplayArgs) -> anyhow::Result<ExitCode> {
@@ -77,6 +113,7 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<ExitCode> {
         poses: match args.poses {
             Poses::Logged => PoseSource::Logged,
             Poses::Odometry => PoseSource::Odometry,
+            Poses::Slam => PoseSource::Slam,
         },
         first_beam_angle_deg: args
             .first_beam_angle
@@ -89,8 +126,9 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<ExitCode> {
         Some(path) => with_overrides(load_mapping_settings(path)?, args.max_range, args.cell_size),
         None => with_overrides(default_mapping_settings(), args.max_range, args.cell_size),
     };
+    let localization = localization_params(&args.correctors);
     if args.bench {
-        return bench(&args.log, options, mapping);
+        return bench(&args.log, options, mapping, &localization);
     }
     let mapping = MappingConfig::try_from(mapping)
         .context("mapping settings (--settings, --max-range, --cell-size)")?;
@@ -102,7 +140,7 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<ExitCode> {
         frames_every_scans: args.frames.map(|k| k as usize),
         ..RecordOptions::default()
     };
-    let output = replay_log(&args.log, options, mapping, Some(record))?;
+    let output = replay_log(&args.log, options, mapping, &localization, Some(record))?;
     let limits = super::run::figure_limits(args.px_per_cell);
     super::run::write_outputs(
         &out,
@@ -110,6 +148,7 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<ExitCode> {
         output.recorded.as_ref().map(|r| (r, &limits)),
         output.map.raster.as_ref(),
         &output.map.scan_ms,
+        &output.localization.poses_txt(),
         &output.report,
     )?;
 
@@ -148,7 +187,12 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<ExitCode> {
 }
 
 /// `--bench`: the log mapped with each eviction mode and without eviction, one line each.
-fn bench(log: &Path, options: LogOptions, mapping: MappingSettings) -> anyhow::Result<ExitCode> {
+fn bench(
+    log: &Path,
+    options: LogOptions,
+    mapping: MappingSettings,
+    localization: &LocalizationParams,
+) -> anyhow::Result<ExitCode> {
     let modes = [
         ("forget", Some(EvictedCells::Forget)),
         ("run_length", Some(EvictedCells::RunLength)),
@@ -164,7 +208,7 @@ fn bench(log: &Path, options: LogOptions, mapping: MappingSettings) -> anyhow::R
         }
         let config = MappingConfig::try_from(settings)
             .context("mapping settings (--settings, --max-range, --cell-size)")?;
-        let report = replay_log(log, options, config, None)?.report;
+        let report = replay_log(log, options, config, localization, None)?.report;
         let (t, v) = (&report.timing, &report.incremental_vs_batch);
         let stage = &t.stages;
         say!(

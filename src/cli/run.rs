@@ -114,6 +114,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         output.recorded.as_ref().map(|r| (r, &limits)),
         output.raster.as_ref(),
         &output.scan_ms,
+        &output.localization.poses_txt(),
         &output.report,
     )?;
     say_summary(&scenario, &output.report);
@@ -159,6 +160,7 @@ pub fn write_outputs(
     recorded: Option<(&Recorded, &FigureLimits)>,
     raster: Option<&LocalRaster>,
     scan_ms: &[f64],
+    poses_txt: &str,
     report: &impl Serialize,
 ) -> anyhow::Result<()> {
     let mut report_text =
@@ -170,6 +172,7 @@ pub fn write_outputs(
         write_recorded(out, recorded, limits)?;
     }
     write_timing_plot(out, scan_ms)?;
+    out.write("poses.txt", poses_txt.as_bytes())?;
     if let Some(raster) = raster {
         let map = MapServerMap {
             frame: raster.frame,

@@ -108,6 +108,11 @@ impl FeatureRun {
         }
     }
 
+    /// The landmarks so far, as the corner corrector reads them.
+    pub fn landmark_store(&self) -> &LandmarkStore {
+        &self.store
+    }
+
     /// Every landmark, confirmed or not, in id order.
     pub fn landmarks(&self) -> &[Landmark] {
         self.store.all()

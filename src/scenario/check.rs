@@ -67,6 +67,11 @@ pub enum Metric {
     /// snapshot from which the cycle rank differs, through the end of the run, from the last
     /// snapshot before the motion began. Not measured when it never does.
     ScansToFollowChange,
+    /// Root mean square distance of the poses the scans were inserted at from the true poses,
+    /// m (`localization.ate_m`).
+    AteM,
+    /// …of their headings, degrees (`localization.ate_deg`).
+    AteDeg,
 }
 
 impl Metric {

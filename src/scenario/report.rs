@@ -7,6 +7,7 @@ use super::check::CheckOutcome;
 use super::graphs::{Claims, GraphMeasures};
 use crate::features::FeatureReport;
 use crate::grid::EvictedCells;
+use crate::localization::LocalizationReport;
 use crate::mapping::{
     GraphSummary, GrowthCounts, IncrementalVsBatch, MemoryReport, TopologyReport,
 };
@@ -48,6 +49,9 @@ pub struct Report {
     /// sees, and the landmarks. `features` (scans per second) is wall-clock, like `timing`.
     #[serde(flatten)]
     pub features: FeatureReport,
+    /// The poses the scans were inserted at: the estimator's record and the error against the
+    /// truth (`ate_m`, `ate_deg`).
+    pub localization: LocalizationReport,
     pub run: RunFacts,
 }
 

@@ -14,6 +14,7 @@ use crate::features::{FeatureMetrics, FeatureReport, FeatureRun};
 use crate::grid::{known_on, unknown_on, LocalRaster, OccupancyGrid};
 use crate::hybrid::hybrid_map;
 use crate::io::graph_json::GraphJson;
+use crate::localization::{LocalizationReport, LocalizationTally, PoseEstimator};
 use crate::mapping::{
     map_frames, GraphSummary, IncrementalVsBatch, MapRun, Mapper, MemoryReport, TopologyReport,
 };
@@ -56,6 +57,8 @@ pub struct RunOutput {
     pub recorded: Option<Recorded>,
     /// Each scan's mapping time, ms (wall-clock), for the timing plot.
     pub scan_ms: Vec<f64>,
+    /// The poses the scans were inserted at: poses.txt.
+    pub localization: LocalizationTally,
 }
 
 /// The metrics of a mapping against its batch thinning and of its memory, for the run's own
@@ -90,9 +93,17 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
     let Mapped {
         map,
         features,
+        localization: tally,
         flicker,
         beside,
     } = mapped;
+    let localization = tally.report(
+        scenario.spec.pose_source.name(),
+        match scenario.spec.pose_source {
+            PoseSourceSpec::Slam => scenario.localization.correctors(),
+            _ => Vec::new(),
+        },
+    );
     let drawn = Drawn::new(scenario, &world, &map)?;
     let mut stability = flicker.report();
     stability.shift = shift_beside(scenario, options.shift_m, &map.graph, |moved, shift_m| {
@@ -117,6 +128,7 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         timing: &timing,
         features: features.metrics(Some(hybrid.feature_node_count())),
         feature_report: features.report(),
+        localization: &localization,
     };
     let checks: Vec<_> = (scenario.checks.iter())
         .map(|check| check.judge(measured.measure(check)))
@@ -128,6 +140,7 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         checks,
         stability: measured.stability,
         features: measured.feature_report.clone(),
+        localization: localization.clone(),
         timing,
         memory: map.memory,
         incremental_vs_batch: map.incremental_vs_batch,
@@ -165,6 +178,7 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
         raster: map.raster,
         recorded,
         scan_ms: map.scan_ms,
+        localization: tally,
     })
 }
 
@@ -241,6 +255,7 @@ fn finish_recording(
 struct Mapped<'a> {
     map: MapRun,
     features: FeatureRun,
+    localization: LocalizationTally,
     flicker: FlickerTracker<'a>,
     beside: Vec<BesideRun>,
 }
@@ -257,12 +272,22 @@ fn map_simulation<'a>(
     let mut beside = mappers_beside(scenario);
     let mut flicker = FlickerTracker::new(scenario);
     let pose_source = scenario.spec.pose_source;
+    let mut estimator = (pose_source == PoseSourceSpec::Slam)
+        .then(|| PoseEstimator::new(scenario.localization.clone(), scenario.features));
+    let mut localization = LocalizationTally::default();
+    // The features are observed as each pose is known: the corner corrector reads the
+    // landmarks of the scans before.
     let frames = sim.by_ref().filter_map(|event| match event {
         SimEvent::Scan { frame, .. } => {
-            let world_from_robot = match pose_source {
-                PoseSourceSpec::Truth => frame.truth.unwrap_or(frame.odom),
-                PoseSourceSpec::Odometry => frame.odom,
+            let estimate =
+                (estimator.as_mut()).map(|e| e.estimate(&frame, features.landmark_store()));
+            let world_from_robot = match (pose_source, estimate) {
+                (_, Some(estimate)) => estimate.pose,
+                (PoseSourceSpec::Odometry | PoseSourceSpec::Slam, None) => frame.odom,
+                (PoseSourceSpec::Truth, None) => frame.truth.unwrap_or(frame.odom),
             };
+            localization.add(frame.time_s, &world_from_robot, estimate, frame.truth);
+            features.observe(&frame, &world_from_robot, Some(world));
             Some(Ok((frame, world_from_robot)))
         }
         _ => None,
@@ -274,7 +299,6 @@ fn map_simulation<'a>(
             for other in &mut beside {
                 other.process(frame, *world_from_robot);
             }
-            features.observe(frame, world_from_robot, Some(world));
             if let Some(recording) = recording {
                 recording
                     .on_scan(frame, world_from_robot, full_grid, || mapper.graph())
@@ -287,6 +311,7 @@ fn map_simulation<'a>(
     Ok(Mapped {
         map,
         features,
+        localization,
         flicker,
         beside,
     })
@@ -479,6 +504,7 @@ struct Measured<'a> {
     timing: &'a Timing,
     features: FeatureMetrics,
     feature_report: FeatureReport,
+    localization: &'a LocalizationReport,
 }
 
 impl Measured<'_> {
@@ -549,6 +575,8 @@ impl Measured<'_> {
                 (self.stability.shift).map(|s| s.junctions_matched_both_ways())
             }
             Metric::ShiftCountChange => self.stability.shift.map(|s| s.count_change()),
+            Metric::AteM => self.localization.ate_m,
+            Metric::AteDeg => self.localization.ate_deg,
             Metric::ScansToFollowChange => {
                 let object = (self.world.movables.iter())
                     .find(|m| Some(&m.name) == check.object.as_ref())?;

@@ -5,6 +5,7 @@ use super::{ScenarioError, ScenarioSpec};
 use crate::features::{FeatureParams, LandmarkParams};
 use crate::geom::{CellState, Pose2};
 use crate::io::map_server::load_map_server;
+use crate::localization::LocalizationParams;
 use crate::mapping::MappingConfig;
 use crate::out_of_range::OutOfRange;
 use crate::ron_file::RonFile;
@@ -24,6 +25,7 @@ pub struct Scenario {
     pub mapping: MappingConfig,
     pub features: FeatureParams,
     pub landmarks: LandmarkParams,
+    pub localization: LocalizationParams,
     pub claims: ClaimSettings,
     pub gvg: GvgSettings,
     pub checks: Vec<Check>,
@@ -65,6 +67,8 @@ impl Scenario {
         let features = FeatureParams::try_from(spec.features).map_err(section("features"))?;
         let checks = checks_of(&spec, path)?;
         let landmarks = LandmarkParams::try_from(spec.landmarks).map_err(section("landmarks"))?;
+        let localization =
+            LocalizationParams::try_from(&spec.localization).map_err(section("localization"))?;
         let truth = |name| {
             move |source: TruthError| match source {
                 TruthError::Setting(error) => section(name)(error),
@@ -86,6 +90,7 @@ impl Scenario {
             mapping,
             features,
             landmarks,
+            localization,
             claims,
             gvg,
             checks,

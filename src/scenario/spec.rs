@@ -3,6 +3,7 @@ use serde::{Deserialize, Serialize};
 use super::check::CheckSpec;
 use crate::features::{FeatureSettings, LandmarkSettings};
 use crate::grid::EvictedCells;
+use crate::localization::LocalizationSettings;
 use crate::mapping::MappingSettings;
 use crate::sim::{DriveSpec, LaserSpec, OdometrySpec, RobotSpec};
 use crate::truth::{ClaimSpec, GvgSpec};
@@ -31,6 +32,9 @@ pub struct ScenarioSpec {
     pub physics_dt_s: f64,
     /// Which pose the mapper places scans by (default: truth).
     pub pose_source: PoseSourceSpec,
+    /// How `pose_source: slam` estimates the poses: its correctors and their settings
+    /// (default: scan matching and corners; see `LocalizationSettings`).
+    pub localization: LocalizationSettings,
     /// The mapping pipeline: grid, local thinning and merge (default: the paper's 10 cm cells in
     /// 10 m windows; see `MappingSettings`).
     pub mapping: MappingSettings,
@@ -69,6 +73,8 @@ pub enum PoseSourceSpec {
     Truth,
     /// Odometry, which drifts: what a robot without localization would do.
     Odometry,
+    /// Estimated online from odometry and the scans (`thinmap::localization`).
+    Slam,
 }
 
 impl PoseSourceSpec {
@@ -77,6 +83,7 @@ impl PoseSourceSpec {
         match self {
             Self::Truth => "truth",
             Self::Odometry => "odometry",
+            Self::Slam => "slam",
         }
     }
 }
@@ -94,6 +101,7 @@ impl Default for ScenarioSpec {
             seed: 1,
             physics_dt_s: 0.01,
             pose_source: PoseSourceSpec::default(),
+            localization: LocalizationSettings::default(),
             mapping: MappingSettings::default(),
             features: FeatureSettings::default(),
             landmarks: LandmarkSettings::default(),

@@ -15,14 +15,27 @@ pub enum PoseSource {
     /// The ODOM stream at the scan's time, or the scan line's odometry fields where the log has
     /// no ODOM lines before the scan.
     Odometry,
+    /// Estimated by the replay (`thinmap::localization`), from the odometry as above: the
+    /// reader gives the odometry, which is the estimator's prior.
+    Slam,
 }
 
 impl PoseSource {
-    /// The robot's pose in the world by this source: `world_from_robot`.
+    /// The name settings files and report.json give it.
+    pub fn name(self) -> &'static str {
+        match self {
+            PoseSource::Logged => "logged",
+            PoseSource::Odometry => "odometry",
+            PoseSource::Slam => "slam",
+        }
+    }
+
+    /// The robot's pose in the world by this source: `world_from_robot` (for `Slam`, the
+    /// odometry the estimator starts from).
     pub fn world_from_robot(self, frame: &SensorFrame) -> Pose2 {
         match self {
             PoseSource::Logged => frame.truth.or(frame.corrected).unwrap_or(frame.odom),
-            PoseSource::Odometry => frame.odom,
+            PoseSource::Odometry | PoseSource::Slam => frame.odom,
         }
     }
 }

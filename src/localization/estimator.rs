@@ -1,0 +1,127 @@
+//! The online pose source: each frame's pose from the odometry since the last frame, corrected
+//! by the scan matcher and the corner landmarks, before the scan is inserted.
+
+use std::time::{Duration, Instant};
+
+use nalgebra::{Matrix3, Vector3};
+
+use super::corners::{correct_with_corners, CornerUpdate};
+use super::matcher::{match_scan, thinned_points, LocalMap};
+use super::settings::LocalizationParams;
+use crate::features::{Extractor, FeatureParams, LandmarkStore, ScanPoints};
+use crate::frame::SensorFrame;
+use crate::geom::Pose2;
+
+/// What the estimator did for one scan.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ScanEstimate {
+    /// `world_from_robot`: the pose the scan is inserted at.
+    pub pose: Pose2,
+    /// The scan matcher's verdict: `None` when it did not run (off, or nothing mapped yet).
+    pub matched: Option<bool>,
+    pub corners: CornerUpdate,
+    /// Wall-clock time of the whole estimate.
+    pub time: Duration,
+}
+
+/// Estimates each frame's pose online. The map frame is the first frame's odometry frame, so
+/// with no corrector on every pose is the odometry's.
+#[derive(Clone, Debug)]
+pub struct PoseEstimator {
+    params: LocalizationParams,
+    features: FeatureParams,
+    last_odom: Option<Pose2>,
+    pose: Pose2,
+    /// Of the pose (x, y, θ), in the world frame.
+    covariance: Matrix3<f64>,
+    local_map: Option<LocalMap>,
+}
+
+impl PoseEstimator {
+    pub fn new(params: LocalizationParams, features: FeatureParams) -> Self {
+        let local_map = params.scan_matching.as_ref().map(LocalMap::new);
+        Self {
+            params,
+            features,
+            last_odom: None,
+            pose: Pose2::IDENTITY,
+            covariance: Matrix3::zeros(),
+            local_map,
+        }
+    }
+
+    pub fn params(&self) -> &LocalizationParams {
+        &self.params
+    }
+
+    /// The pose of `frame`: odometry since the last frame, then the correctors on.
+    /// `landmarks` are the hybrid map's so far (this frame's corners not yet fused).
+    pub fn estimate(&mut self, frame: &SensorFrame, landmarks: &LandmarkStore) -> ScanEstimate {
+        let started = Instant::now();
+        self.predict(&frame.odom);
+        let laser = frame.scan.robot_from_laser;
+        let mut matched = None;
+        if let (Some(matcher), Some(map)) = (&self.params.scan_matching, &mut self.local_map) {
+            let returns = ScanPoints::from_scan(&frame.scan).transformed(&laser);
+            let points = thinned_points(&returns.points_m, matcher.point_spacing_m);
+            if !map.is_empty() {
+                let found = match_scan(map, &points, &self.pose, matcher);
+                if found.accepted {
+                    self.pose = found.pose;
+                    let (xy, theta) = (matcher.sigma_xy_m.powi(2), matcher.sigma_rad.powi(2));
+                    self.covariance = Matrix3::from_diagonal(&Vector3::new(xy, xy, theta));
+                }
+                matched = Some(found.accepted);
+            }
+            map.add_if_keyframe(&self.pose, &points, matcher);
+        }
+        let mut corners = CornerUpdate::default();
+        if let Some(params) = &self.params.corners {
+            let found = Extractor::Paper.extract(&frame.scan, &self.features);
+            let in_robot: Vec<_> = (found.corners.iter())
+                .map(|c| c.transformed(&laser))
+                .collect();
+            corners = correct_with_corners(
+                &mut self.pose,
+                &mut self.covariance,
+                &in_robot,
+                landmarks,
+                params,
+            );
+        }
+        ScanEstimate {
+            pose: self.pose,
+            matched,
+            corners,
+            time: started.elapsed(),
+        }
+    }
+
+    /// Moves the pose by the odometry's increment since the last frame and grows its
+    /// uncertainty with the distance driven and the angle turned.
+    fn predict(&mut self, odom: &Pose2) {
+        let Some(last) = self.last_odom.replace(*odom) else {
+            self.pose = *odom;
+            return;
+        };
+        let step = last.inverse().compose(odom);
+        let (s, c) = self.pose.theta.sin_cos();
+        #[rustfmt::skip]
+        let jacobian = Matrix3::new(
+            1.0, 0.0, -s * step.x - c * step.y,
+            0.0, 1.0, c * step.x - s * step.y,
+            0.0, 0.0, 1.0,
+        );
+        self.pose = self.pose.compose(&step);
+        let m = &self.params.motion;
+        let distance = step.x.hypot(step.y);
+        let sigma_xy = m.translation_per_m * distance;
+        let sigma_theta = m.rotation_per_rad * step.theta.abs() + m.rotation_rad_per_m * distance;
+        let noise = Matrix3::from_diagonal(&Vector3::new(
+            sigma_xy * sigma_xy,
+            sigma_xy * sigma_xy,
+            sigma_theta * sigma_theta,
+        ));
+        self.covariance = jacobian * self.covariance * jacobian.transpose() + noise;
+    }
+}

@@ -1,0 +1,215 @@
+//! Scan-to-map matching against a local map of recent scans: a correlative search around the
+//! prior (Olson 2009) on a coarse likelihood field, then Gauss-Newton on a fine one (the
+//! refinement of Kohlbrecher et al. 2011, on a likelihood field instead of occupancy).
+//!
+//! No kept crate does this for a 2D scan against a grid: the ICP crates seen (`kiss-icp` ports,
+//! `icp`, `rusty-icp`) match point clouds to point clouds, and nalgebra gives the 3 × 3 solve.
+
+use std::collections::VecDeque;
+
+use nalgebra::{Matrix3, Vector3};
+
+use super::field::LikelihoodField;
+use super::settings::MatcherParams;
+use crate::geom::{wrap_angle, Pose2};
+
+/// The recent keyframes, in the world, and their two likelihood fields.
+#[derive(Clone, Debug)]
+pub struct LocalMap {
+    keyframes: VecDeque<Vec<[f64; 2]>>,
+    last_keyframe: Option<Pose2>,
+    coarse: LikelihoodField,
+    fine: LikelihoodField,
+}
+
+impl LocalMap {
+    pub fn new(params: &MatcherParams) -> Self {
+        Self {
+            keyframes: VecDeque::new(),
+            last_keyframe: None,
+            coarse: LikelihoodField::of_points(&[], params.coarse_cell_m, params.coarse_sigma_m),
+            fine: LikelihoodField::of_points(&[], params.fine_cell_m, params.fine_sigma_m),
+        }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.keyframes.is_empty()
+    }
+
+    /// Adds the scan at `world_from_robot` as a keyframe when it has moved or turned far enough
+    /// from the last one (the first always is), dropping the oldest beyond the limit and
+    /// rebuilding the fields. Returns whether it was added.
+    pub fn add_if_keyframe(
+        &mut self,
+        world_from_robot: &Pose2,
+        points_robot: &[[f64; 2]],
+        params: &MatcherParams,
+    ) -> bool {
+        if let Some(last) = &self.last_keyframe {
+            let moved = last.inverse().compose(world_from_robot);
+            if moved.x.hypot(moved.y) < params.keyframe_distance_m
+                && moved.theta.abs() < params.keyframe_angle_rad
+            {
+                return false;
+            }
+        }
+        if points_robot.is_empty() {
+            return false;
+        }
+        let world: Vec<_> = (points_robot.iter())
+            .map(|&p| world_from_robot.transform_point(p))
+            .collect();
+        self.keyframes.push_back(world);
+        while self.keyframes.len() > params.keyframes {
+            self.keyframes.pop_front();
+        }
+        self.last_keyframe = Some(*world_from_robot);
+        let all: Vec<_> = self.keyframes.iter().flatten().copied().collect();
+        self.coarse = LikelihoodField::of_points(&all, params.coarse_cell_m, params.coarse_sigma_m);
+        self.fine = LikelihoodField::of_points(&all, params.fine_cell_m, params.fine_sigma_m);
+        true
+    }
+}
+
+/// The outcome of matching one scan.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ScanMatch {
+    /// The matched pose, `world_from_robot`.
+    pub pose: Pose2,
+    /// The mean fine field at the scan's points there, in [0, 1].
+    pub score: f64,
+    /// Whether the score reached `min_score`: only then does the match replace the prior.
+    pub accepted: bool,
+}
+
+/// Points at least `spacing_m` apart, the first of each square of that side kept: near walls,
+/// where beams crowd, would otherwise outweigh far ones.
+pub fn thinned_points(points: &[[f64; 2]], spacing_m: f64) -> Vec<[f64; 2]> {
+    let mut seen = std::collections::HashSet::new();
+    (points.iter())
+        .filter(|p| {
+            let key = (
+                (p[0] / spacing_m).floor() as i64,
+                (p[1] / spacing_m).floor() as i64,
+            );
+            seen.insert(key)
+        })
+        .copied()
+        .collect()
+}
+
+/// Matches `points_robot` (the scan's returns in the robot's frame, thinned) against `map`
+/// from the prior `world_from_robot`.
+pub fn match_scan(
+    map: &LocalMap,
+    points_robot: &[[f64; 2]],
+    prior: &Pose2,
+    params: &MatcherParams,
+) -> ScanMatch {
+    let start = correlative_search(&map.coarse, points_robot, prior, params);
+    let coarse = refine(&map.coarse, points_robot, &start, &start, params);
+    let pose = refine(&map.fine, points_robot, &coarse, &start, params);
+    let score = mean_value(&map.fine, points_robot, &pose);
+    ScanMatch {
+        pose,
+        score,
+        accepted: score >= params.min_score && points_robot.len() >= params.min_points,
+    }
+}
+
+fn mean_value(field: &LikelihoodField, points: &[[f64; 2]], pose: &Pose2) -> f64 {
+    if points.is_empty() {
+        return 0.0;
+    }
+    let sum: f64 = (points.iter())
+        .map(|&p| field.value_and_gradient(pose.transform_point(p)).0)
+        .sum();
+    sum / points.len() as f64
+}
+
+/// The best pose of a grid around the prior, one coarse cell apart in x and y and
+/// `search_step_rad` in θ, by the sum of the coarse field's cells at the points; ties go to the
+/// pose nearest the prior, and every score is weighed by how far it lies from the prior, so a
+/// corridor, which matches equally well along its length, keeps the odometry's position there.
+fn correlative_search(
+    field: &LikelihoodField,
+    points: &[[f64; 2]],
+    prior: &Pose2,
+    params: &MatcherParams,
+) -> Pose2 {
+    let cell_m = field.cell_m();
+    let steps_xy = (params.search_m / cell_m).round() as isize;
+    let steps_theta = (params.search_rad / params.search_step_rad).round() as isize;
+    let n = points.len().max(1) as f64;
+    let mut best = (f64::NEG_INFINITY, *prior);
+    let mut cells = Vec::with_capacity(points.len());
+    for k in -steps_theta..=steps_theta {
+        let dtheta = k as f64 * params.search_step_rad;
+        let rotated = Pose2::new(prior.x, prior.y, prior.theta + dtheta);
+        cells.clear();
+        cells.extend((points.iter()).map(|&p| field.cell_of(rotated.transform_point(p))));
+        for dy in -steps_xy..=steps_xy {
+            for dx in -steps_xy..=steps_xy {
+                let sum: f64 = (cells.iter())
+                    .map(|&(ix, iy)| field.cell_value(ix + dx, iy + dy))
+                    .sum();
+                let (tx, ty) = (dx as f64 * cell_m, dy as f64 * cell_m);
+                let penalty = params.search_penalty
+                    * ((tx * tx + ty * ty) / (params.search_m * params.search_m)
+                        + (dtheta / params.search_rad).powi(2));
+                let score = sum / n - penalty;
+                if score > best.0 {
+                    best = (score, Pose2::new(prior.x + tx, prior.y + ty, rotated.theta));
+                }
+            }
+        }
+    }
+    best.1
+}
+
+/// Gauss-Newton on Σ (1 − M(T·p))² + the pull back to `anchor` (the search's answer, as
+/// Cartographer's Ceres matcher pulls to its correlative estimate), from `start`.
+fn refine(
+    field: &LikelihoodField,
+    points: &[[f64; 2]],
+    start: &Pose2,
+    anchor: &Pose2,
+    params: &MatcherParams,
+) -> Pose2 {
+    let mut pose = *start;
+    let n = points.len().max(1) as f64;
+    let (w_t, w_r) = (params.anchor_weight_xy, params.anchor_weight_theta);
+    for _ in 0..params.iterations {
+        let (sin, cos) = pose.theta.sin_cos();
+        let mut h = Matrix3::zeros();
+        let mut g = Vector3::zeros();
+        for &[px, py] in points {
+            let world = pose.transform_point([px, py]);
+            let (value, [gx, gy]) = field.value_and_gradient(world);
+            // d(world)/dθ.
+            let (wx, wy) = (-sin * px - cos * py, cos * px - sin * py);
+            let j = Vector3::new(gx, gy, gx * wx + gy * wy);
+            h += j * j.transpose() / n;
+            g += j * (1.0 - value) / n;
+        }
+        let offset = Vector3::new(
+            anchor.x - pose.x,
+            anchor.y - pose.y,
+            wrap_angle(anchor.theta - pose.theta),
+        );
+        h += Matrix3::from_diagonal(&Vector3::new(w_t, w_t, w_r));
+        g += Vector3::new(w_t * offset.x, w_t * offset.y, w_r * offset.z);
+        let Some(step) = h.lu().solve(&g) else {
+            break;
+        };
+        pose = Pose2::new(
+            pose.x + step.x,
+            pose.y + step.y,
+            wrap_angle(pose.theta + step.z),
+        );
+        if step.x.hypot(step.y) < 1e-4 && step.z.abs() < 1e-5 {
+            break;
+        }
+    }
+    pose
+}

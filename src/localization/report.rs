@@ -1,0 +1,110 @@
+//! `report.json`'s `localization`: which poses placed the scans, what the estimator did, and how
+//! far the poses were from the truth where one is known.
+
+use serde::Serialize;
+
+use super::{Corrector, ScanEstimate};
+use crate::geom::{wrap_angle, Pose2};
+use crate::mapping::ScanTiming;
+
+/// The poses a run or replay inserted its scans at, and how good they were.
+#[derive(Clone, Debug, Serialize)]
+pub struct LocalizationReport {
+    /// The pose source: `truth`, `odometry` or `slam` (a run); `logged`, `odometry` or `slam`
+    /// (a replay).
+    pub poses: &'static str,
+    /// The correctors on, in the order they ran (empty unless `slam`).
+    pub correctors: Vec<Corrector>,
+    pub scans: usize,
+    /// Scans the matcher ran on, and of those the ones whose match it accepted (null unless
+    /// scan matching is on).
+    pub scans_matched: Option<usize>,
+    pub scans_match_accepted: Option<usize>,
+    /// Corners the corner corrector saw and used, over all scans (null unless it is on).
+    pub corners_seen: Option<usize>,
+    pub corners_used: Option<usize>,
+    /// The estimator's wall-clock time per scan (null unless `slam`).
+    pub per_scan_ms_p50: Option<f64>,
+    pub per_scan_ms_p99: Option<f64>,
+    /// Root mean square of the position and heading errors against the truth over every scan,
+    /// metres and degrees: the absolute trajectory error, in the world frame the run starts in
+    /// (no alignment: the estimate starts at the true pose); null without a truth.
+    pub ate_m: Option<f64>,
+    pub ate_deg: Option<f64>,
+}
+
+/// What a run's localization saw, scan by scan.
+#[derive(Clone, Debug, Default)]
+pub struct LocalizationTally {
+    /// Each scan's timestamp and the pose it was inserted at: poses.txt.
+    poses: Vec<(f64, Pose2)>,
+    estimates: Vec<ScanEstimate>,
+    scans: usize,
+    squared_m: f64,
+    squared_deg: f64,
+    truths: usize,
+}
+
+impl LocalizationTally {
+    /// One scan of time `time_s` inserted at `pose`, with the estimator's record where it ran
+    /// and the truth where known.
+    pub fn add(
+        &mut self,
+        time_s: f64,
+        pose: &Pose2,
+        estimate: Option<ScanEstimate>,
+        truth: Option<Pose2>,
+    ) {
+        self.scans += 1;
+        self.poses.push((time_s, *pose));
+        self.estimates.extend(estimate);
+        if let Some(truth) = truth {
+            self.squared_m += (pose.x - truth.x).powi(2) + (pose.y - truth.y).powi(2);
+            self.squared_deg += wrap_angle(pose.theta - truth.theta).to_degrees().powi(2);
+            self.truths += 1;
+        }
+    }
+
+    pub fn poses(&self) -> &[(f64, Pose2)] {
+        &self.poses
+    }
+
+    /// poses.txt: `timestamp x y theta` per scan, metres and radians.
+    pub fn poses_txt(&self) -> String {
+        (self.poses.iter())
+            .map(|(t, p)| format!("{t} {:.6} {:.6} {:.6}\n", p.x, p.y, p.theta))
+            .collect()
+    }
+
+    pub fn estimates(&self) -> &[ScanEstimate] {
+        &self.estimates
+    }
+
+    pub fn report(&self, poses: &'static str, correctors: Vec<Corrector>) -> LocalizationReport {
+        let estimated = !self.estimates.is_empty();
+        let count = |keep: &dyn Fn(&ScanEstimate) -> bool| {
+            estimated.then(|| self.estimates.iter().filter(|e| keep(e)).count())
+        };
+        let matching = correctors.contains(&Corrector::ScanMatching);
+        let corners = correctors.contains(&Corrector::Corners);
+        let sum = |f: &dyn Fn(&ScanEstimate) -> usize| {
+            (estimated && corners).then(|| self.estimates.iter().map(f).sum())
+        };
+        let timing = estimated
+            .then(|| ScanTiming::of(&self.estimates.iter().map(|e| e.time).collect::<Vec<_>>()));
+        let rms = |sum: f64| (self.truths > 0).then(|| (sum / self.truths as f64).sqrt());
+        LocalizationReport {
+            poses,
+            scans: self.scans,
+            scans_matched: count(&|e| e.matched.is_some()).filter(|_| matching),
+            scans_match_accepted: count(&|e| e.matched == Some(true)).filter(|_| matching),
+            corners_seen: sum(&|e| e.corners.seen),
+            corners_used: sum(&|e| e.corners.used),
+            per_scan_ms_p50: timing.map(|t| t.per_scan_ms_p50),
+            per_scan_ms_p99: timing.map(|t| t.per_scan_ms_p99),
+            ate_m: rms(self.squared_m),
+            ate_deg: rms(self.squared_deg),
+            correctors,
+        }
+    }
+}

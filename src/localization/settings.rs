@@ -1,0 +1,320 @@
+//! The pose estimator's settings as a scenario file writes them (`localization`), metres and
+//! degrees, and their validated form.
+
+use serde::{Deserialize, Serialize};
+
+use crate::out_of_range::{in_range, OutOfRange};
+
+/// A correction applied to the odometry prior, each switchable.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Corrector {
+    /// Scan-to-map matching against the recent keyframes.
+    ScanMatching,
+    /// The paper's corners as landmarks: an EKF update from the corners associated with the
+    /// hybrid map's confirmed landmarks.
+    Corners,
+}
+
+impl Corrector {
+    pub fn name(self) -> &'static str {
+        match self {
+            Corrector::ScanMatching => "scan_matching",
+            Corrector::Corners => "corners",
+        }
+    }
+}
+
+/// How `pose_source: slam` estimates each scan's pose.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LocalizationSettings {
+    /// The corrections applied after the odometry prior, scan matching first where both are
+    /// on; none is odometry alone (default: `[scan_matching, corners]`).
+    pub correctors: Vec<Corrector>,
+    pub scan_matching: MatcherSettings,
+    pub corners: CornerSettings,
+    pub motion: MotionSettings,
+}
+
+impl Default for LocalizationSettings {
+    fn default() -> Self {
+        Self {
+            correctors: vec![Corrector::ScanMatching, Corrector::Corners],
+            scan_matching: MatcherSettings::default(),
+            corners: CornerSettings::default(),
+            motion: MotionSettings::default(),
+        }
+    }
+}
+
+/// The scan matcher.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MatcherSettings {
+    /// Keyframes in the local map; in [1, 1000] (default: 30).
+    pub keyframes: usize,
+    /// A scan becomes a keyframe once this far from the last, metres; in [0, 10] (default: 0.3).
+    pub keyframe_distance_m: f64,
+    /// …or turned this far, degrees; in [0, 180] (default: 10).
+    pub keyframe_angle_deg: f64,
+    /// Returns matched are thinned to one per square of this side, metres; in [0.001, 1]
+    /// (default: 0.05).
+    pub point_spacing_m: f64,
+    /// The coarse field (correlative search): cell and spread, metres (defaults: 0.1, 0.15).
+    pub coarse_cell_m: f64,
+    pub coarse_sigma_m: f64,
+    /// The fine field (Gauss-Newton): cell and spread, metres (defaults: 0.025, 0.05).
+    pub fine_cell_m: f64,
+    pub fine_sigma_m: f64,
+    /// The correlative search reaches this far from the prior in x and y, metres; in [0, 5]
+    /// (default: 0.3).
+    pub search_m: f64,
+    /// …and this far in θ, degrees, in steps of `search_step_deg`; in [0, 180] (defaults: 6,
+    /// 1).
+    pub search_deg: f64,
+    pub search_step_deg: f64,
+    /// How much a candidate at the search's edge loses from its mean field value, so that an
+    /// ambiguous match stays near the prior; in [0, 1] (default: 0.05).
+    pub search_penalty: f64,
+    /// Gauss-Newton iterations per field; in [1, 100] (default: 10).
+    pub iterations: usize,
+    /// The pull back to the correlative estimate, per m² and per rad² of the mean squared
+    /// residual; in [0, 1e6] (defaults: 1, 1).
+    pub anchor_weight_xy: f64,
+    pub anchor_weight_theta: f64,
+    /// A match replaces the prior only with a mean fine-field value at least this; in [0, 1]
+    /// (default: 0.3).
+    pub min_score: f64,
+    /// …and at least this many thinned returns (default: 20).
+    pub min_points: usize,
+    /// The pose's standard deviation after an accepted match, metres and degrees (defaults:
+    /// 0.03, 1).
+    pub sigma_xy_m: f64,
+    pub sigma_deg: f64,
+}
+
+impl Default for MatcherSettings {
+    fn default() -> Self {
+        Self {
+            keyframes: 30,
+            keyframe_distance_m: 0.3,
+            keyframe_angle_deg: 10.0,
+            point_spacing_m: 0.05,
+            coarse_cell_m: 0.1,
+            coarse_sigma_m: 0.15,
+            fine_cell_m: 0.025,
+            fine_sigma_m: 0.05,
+            search_m: 0.3,
+            search_deg: 6.0,
+            search_step_deg: 1.0,
+            search_penalty: 0.05,
+            iterations: 10,
+            anchor_weight_xy: 1.0,
+            anchor_weight_theta: 1.0,
+            min_score: 0.3,
+            min_points: 20,
+            sigma_xy_m: 0.03,
+            sigma_deg: 1.0,
+        }
+    }
+}
+
+/// The corner corrector: an EKF update of the pose from the scan's corners, each associated
+/// with the nearest confirmed landmark of its kind by Mahalanobis distance.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CornerSettings {
+    /// A corner's position noise in the robot frame beside its own spread, metres; positive
+    /// (default: 0.05).
+    pub position_sigma_m: f64,
+    /// Its orientation noise, degrees; positive (default: 5).
+    pub angle_sigma_deg: f64,
+    /// The association gate: squared Mahalanobis distance of the innovation (3 degrees of
+    /// freedom; 11.34 is χ² at 99 %); positive (default: 11.34).
+    pub gate_chi2: f64,
+    /// …and no farther than this in the world, metres, however uncertain the pose; positive
+    /// (default: 1).
+    pub max_distance_m: f64,
+}
+
+impl Default for CornerSettings {
+    fn default() -> Self {
+        Self {
+            position_sigma_m: 0.05,
+            angle_sigma_deg: 5.0,
+            gate_chi2: 11.34,
+            max_distance_m: 1.0,
+        }
+    }
+}
+
+/// How fast the odometry prior's uncertainty grows.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MotionSettings {
+    /// Translation σ per metre driven; in [0, 10] (default: 0.1).
+    pub translation_per_m: f64,
+    /// Rotation σ per radian turned; in [0, 10] (default: 0.1).
+    pub rotation_per_rad: f64,
+    /// Rotation σ per metre driven, degrees; in [0, 180] (default: 2).
+    pub rotation_deg_per_m: f64,
+}
+
+impl Default for MotionSettings {
+    fn default() -> Self {
+        Self {
+            translation_per_m: 0.1,
+            rotation_per_rad: 0.1,
+            rotation_deg_per_m: 2.0,
+        }
+    }
+}
+
+/// Validated [`MatcherSettings`], angles in radians.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MatcherParams {
+    pub keyframes: usize,
+    pub keyframe_distance_m: f64,
+    pub keyframe_angle_rad: f64,
+    pub point_spacing_m: f64,
+    pub coarse_cell_m: f64,
+    pub coarse_sigma_m: f64,
+    pub fine_cell_m: f64,
+    pub fine_sigma_m: f64,
+    pub search_m: f64,
+    pub search_rad: f64,
+    pub search_step_rad: f64,
+    pub search_penalty: f64,
+    pub iterations: usize,
+    pub anchor_weight_xy: f64,
+    pub anchor_weight_theta: f64,
+    pub min_score: f64,
+    pub min_points: usize,
+    pub sigma_xy_m: f64,
+    pub sigma_rad: f64,
+}
+
+/// Validated [`CornerSettings`], angles in radians.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CornerParams {
+    pub position_sigma_m: f64,
+    pub angle_sigma_rad: f64,
+    pub gate_chi2: f64,
+    pub max_distance_m: f64,
+}
+
+/// Validated [`MotionSettings`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MotionParams {
+    pub translation_per_m: f64,
+    pub rotation_per_rad: f64,
+    pub rotation_rad_per_m: f64,
+}
+
+/// Validated [`LocalizationSettings`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct LocalizationParams {
+    pub scan_matching: Option<MatcherParams>,
+    pub corners: Option<CornerParams>,
+    pub motion: MotionParams,
+}
+
+impl Default for LocalizationParams {
+    fn default() -> Self {
+        Self::try_from(&LocalizationSettings::default()).expect("the defaults are in range")
+    }
+}
+
+fn count(field: &str, value: usize, min: usize, max: usize) -> Result<usize, OutOfRange> {
+    in_range(field, value as f64, min as f64, max as f64).map(|_| value)
+}
+
+impl TryFrom<&MatcherSettings> for MatcherParams {
+    type Error = OutOfRange;
+
+    fn try_from(s: &MatcherSettings) -> Result<Self, OutOfRange> {
+        let cell = |field, v| in_range(field, v, 1e-3, 1.0);
+        let params = Self {
+            keyframes: count("keyframes", s.keyframes, 1, 1000)?,
+            keyframe_distance_m: in_range("keyframe_distance_m", s.keyframe_distance_m, 0.0, 10.0)?,
+            keyframe_angle_rad: in_range("keyframe_angle_deg", s.keyframe_angle_deg, 0.0, 180.0)?
+                .to_radians(),
+            point_spacing_m: in_range("point_spacing_m", s.point_spacing_m, 1e-3, 1.0)?,
+            coarse_cell_m: cell("coarse_cell_m", s.coarse_cell_m)?,
+            coarse_sigma_m: cell("coarse_sigma_m", s.coarse_sigma_m)?,
+            fine_cell_m: cell("fine_cell_m", s.fine_cell_m)?,
+            fine_sigma_m: cell("fine_sigma_m", s.fine_sigma_m)?,
+            search_m: in_range("search_m", s.search_m, 0.0, 5.0)?,
+            search_rad: in_range("search_deg", s.search_deg, 0.0, 180.0)?.to_radians(),
+            search_step_rad: in_range("search_step_deg", s.search_step_deg, 0.01, 45.0)?
+                .to_radians(),
+            search_penalty: in_range("search_penalty", s.search_penalty, 0.0, 1.0)?,
+            iterations: count("iterations", s.iterations, 1, 100)?,
+            anchor_weight_xy: in_range("anchor_weight_xy", s.anchor_weight_xy, 0.0, 1e6)?,
+            anchor_weight_theta: in_range("anchor_weight_theta", s.anchor_weight_theta, 0.0, 1e6)?,
+            min_score: in_range("min_score", s.min_score, 0.0, 1.0)?,
+            min_points: count("min_points", s.min_points, 1, 100_000)?,
+            sigma_xy_m: in_range("sigma_xy_m", s.sigma_xy_m, 1e-6, 10.0)?,
+            sigma_rad: in_range("sigma_deg", s.sigma_deg, 1e-6, 180.0)?.to_radians(),
+        };
+        Ok(params)
+    }
+}
+
+impl TryFrom<&CornerSettings> for CornerParams {
+    type Error = OutOfRange;
+
+    fn try_from(s: &CornerSettings) -> Result<Self, OutOfRange> {
+        Ok(Self {
+            position_sigma_m: in_range("position_sigma_m", s.position_sigma_m, 1e-6, 10.0)?,
+            angle_sigma_rad: in_range("angle_sigma_deg", s.angle_sigma_deg, 1e-6, 180.0)?
+                .to_radians(),
+            gate_chi2: in_range("gate_chi2", s.gate_chi2, 1e-6, 1e6)?,
+            max_distance_m: in_range("max_distance_m", s.max_distance_m, 1e-6, 100.0)?,
+        })
+    }
+}
+
+impl TryFrom<&MotionSettings> for MotionParams {
+    type Error = OutOfRange;
+
+    fn try_from(s: &MotionSettings) -> Result<Self, OutOfRange> {
+        Ok(Self {
+            translation_per_m: in_range("translation_per_m", s.translation_per_m, 0.0, 10.0)?,
+            rotation_per_rad: in_range("rotation_per_rad", s.rotation_per_rad, 0.0, 10.0)?,
+            rotation_rad_per_m: in_range("rotation_deg_per_m", s.rotation_deg_per_m, 0.0, 180.0)?
+                .to_radians(),
+        })
+    }
+}
+
+impl TryFrom<&LocalizationSettings> for LocalizationParams {
+    type Error = OutOfRange;
+
+    fn try_from(s: &LocalizationSettings) -> Result<Self, OutOfRange> {
+        let on = |c| s.correctors.contains(&c);
+        let scan_matching =
+            MatcherParams::try_from(&s.scan_matching).map_err(|e| e.within("scan_matching"))?;
+        let corners = CornerParams::try_from(&s.corners).map_err(|e| e.within("corners"))?;
+        Ok(Self {
+            scan_matching: on(Corrector::ScanMatching).then_some(scan_matching),
+            corners: on(Corrector::Corners).then_some(corners),
+            motion: MotionParams::try_from(&s.motion).map_err(|e| e.within("motion"))?,
+        })
+    }
+}
+
+impl LocalizationParams {
+    /// The correctors on, in the order they run: what report.json names.
+    pub fn correctors(&self) -> Vec<Corrector> {
+        let mut on = Vec::new();
+        if self.scan_matching.is_some() {
+            on.push(Corrector::ScanMatching);
+        }
+        if self.corners.is_some() {
+            on.push(Corrector::Corners);
+        }
+        on
+    }
+}
