@@ -22,6 +22,7 @@ pub mod geom;
 pub mod grid;
 pub mod hybrid;
 pub mod io;
+pub mod localization;
 pub mod mapping;
 pub mod out_of_range;
 pub mod record;

@@ -15,7 +15,7 @@ const LAYERS: &[&[&str]] = &[
     &["hybrid"],
     &["truth"],
     &["io", "render"],
-    &["record"],
+    &["localization", "record"],
     &["replay", "scenario"],
     &["gen", "study"],
     &["sweep"],
