@@ -7,6 +7,7 @@ mod features;
 mod gen;
 mod grid;
 mod mapping;
+mod relations;
 mod render;
 mod replay;
 mod run;
