@@ -8,6 +8,7 @@ mod gen;
 mod grid;
 mod localization;
 mod mapping;
+mod relations;
 mod render;
 mod replay;
 mod run;

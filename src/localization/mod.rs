@@ -1,21 +1,33 @@
-//! Pose estimation before insertion: a pose source that reads each frame and the map so far and
-//! gives the frame its pose (`pose_source: slam`, `replay --poses slam`). Odometry is the prior;
-//! the correctors, each switchable, are scan-to-map matching against the recent keyframes
-//! (`matcher`, on likelihood fields: `field`) and the paper's corners as landmarks (`corners`).
+//! Pose estimation before insertion, and how well poses localize the scans.
+//!
+//! A pose source that reads each frame and the map so far and gives the frame its pose
+//! (`pose_source: slam`, `replay --poses slam`): odometry is the prior; the correctors, each
+//! switchable, are scan-to-map matching against the recent keyframes (`matcher`, on likelihood
+//! fields: `field`) and the paper's corners as landmarks (`corners`).
+//!
+//! What the poses are scored by: `poses.txt`, the pose every scan was inserted at with its stamp
+//! as the log wrote it, and the ground-truth relations of Kümmerle et al. (2009) that come with
+//! the Intel and Freiburg 079 logs (`relations`).
 
 mod corners;
 mod estimator;
 mod field;
 mod matcher;
+mod poses_txt;
+mod relations;
 mod report;
 mod settings;
+mod table;
 
 pub use corners::{correct_with_corners, CornerUpdate};
 pub use estimator::{PoseEstimator, ScanEstimate};
 pub use field::LikelihoodField;
 pub use matcher::{match_scan, thinned_points, LocalMap, ScanMatch};
+pub use poses_txt::{parse_poses_txt, read_poses_txt, write_poses_txt, PosesTxtError, Stamp};
+pub use relations::{Relation, Relations, RelationsError, RelationsScore};
 pub use report::{LocalizationReport, LocalizationTally};
 pub use settings::{
     CornerParams, CornerSettings, Corrector, LocalizationParams, LocalizationSettings,
     MatcherParams, MatcherSettings, MotionParams, MotionSettings,
 };
+pub use table::TableError;
