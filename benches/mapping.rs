@@ -93,6 +93,7 @@ fn tour() -> Vec<SensorFrame> {
             let pose = Pose2::new(a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), heading);
             frames.push(SensorFrame {
                 time_s: frames.len() as f64 * 0.1,
+                time_decimals: 6,
                 scan: scan(&walls, pose),
                 odom: pose,
                 truth: Some(pose),

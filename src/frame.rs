@@ -31,6 +31,9 @@ impl LaserScan {
 #[derive(Clone, Debug, PartialEq)]
 pub struct SensorFrame {
     pub time_s: f64,
+    /// The decimals a log wrote `time_s` with (6, microseconds, for the simulator): poses.txt
+    /// writes the stamp back as the log gave it, so that a relations file's stamps find it.
+    pub time_decimals: u8,
     pub scan: LaserScan,
     /// The robot's pose by odometry (drifts).
     pub odom: Pose2,
@@ -38,4 +41,14 @@ pub struct SensorFrame {
     pub truth: Option<Pose2>,
     /// A corrected pose, where a log carries one (SLAM-corrected logs).
     pub corrected: Option<Pose2>,
+}
+
+impl SensorFrame {
+    /// The frame's timestamp with its decimals.
+    pub fn stamp(&self) -> crate::localization::Stamp {
+        crate::localization::Stamp {
+            time_s: self.time_s,
+            decimals: self.time_decimals,
+        }
+    }
 }

@@ -14,7 +14,7 @@ use crate::hybrid::{hybrid_map, HybridMap};
 use crate::io::carmen_read::{CarmenError, CarmenReader, LogOptions, LogSummary, PoseSource};
 use crate::io::graph_json::GraphJson;
 use crate::localization::{
-    LocalizationParams, LocalizationReport, LocalizationTally, PoseEstimator,
+    LocalizationParams, LocalizationReport, LocalizationTally, PoseEstimator, RelationsScore,
 };
 use crate::mapping::{
     map_frames, GraphSummary, GrowthCounts, IncrementalVsBatch, MapRun, MappingConfig,
@@ -116,6 +116,9 @@ pub struct ReplayReport {
 pub struct ReplayLocalization {
     #[serde(flatten)]
     pub estimate: LocalizationReport,
+    /// The poses scored against a relations file (`--relations`), Kümmerle et al. 2009.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub relations: Option<RelationsScore>,
 }
 
 /// What the reader saw in the log.
@@ -269,7 +272,7 @@ pub fn replay_log(
                 (estimator.as_mut()).map(|e| e.estimate(&frame, features.landmark_store()));
             let world_from_robot =
                 estimate.map_or_else(|| poses.world_from_robot(&frame), |e| e.pose);
-            tally.add(frame.time_s, &world_from_robot, estimate, frame.truth);
+            tally.add(frame.stamp(), &world_from_robot, estimate, frame.truth);
             features.observe(&frame, &world_from_robot, None);
             (frame, world_from_robot)
         })
@@ -313,6 +316,7 @@ pub fn replay_log(
                     _ => Vec::new(),
                 },
             ),
+            relations: None,
         },
         settings,
     };

@@ -894,6 +894,7 @@ fn feature_nodes_reattach_after_a_merge_replaces_the_edge() {
 fn frame_at(scan: LaserScan, pose: Pose2, time_s: f64) -> SensorFrame {
     SensorFrame {
         time_s,
+        time_decimals: 6,
         scan,
         odom: pose,
         truth: Some(pose),

@@ -4,7 +4,7 @@ use std::process::ExitCode;
 use anyhow::Context;
 use thinmap::grid::EvictedCells;
 use thinmap::io::carmen_read::{LogOptions, LogSettings, PoseSource};
-use thinmap::localization::{Corrector, LocalizationParams, LocalizationSettings};
+use thinmap::localization::{Corrector, LocalizationParams, LocalizationSettings, Relations};
 use thinmap::mapping::{MappingConfig, MappingSettings};
 use thinmap::record::RecordOptions;
 use thinmap::replay::{
@@ -35,6 +35,11 @@ pub struct ReplayArgs {
         default_value = "scan_matching,corners"
     )]
     pub correctors: Vec<CorrectorArg>,
+    /// Scores the poses the scans were inserted at against a relations file (Kümmerle et al.
+    /// 2009: `t1 t2 x y z roll pitch yaw` per line, timestamps as in the log) into report.json's
+    /// `localization.relations`.
+    #[arg(long, value_name = "FILE")]
+    pub relations: Option<PathBuf>,
     /// Degrees: the first beam's angle for FLASER lines of 180 or 360 readings over 180°, which
     /// leave it open (181 and 361 readings always span -90..+90) (default: -90, CARMEN's own
     /// reader's choice, which fits the Intel corrected poses best).
@@ -127,6 +132,8 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<ExitCode> {
         None => with_overrides(default_mapping_settings(), args.max_range, args.cell_size),
     };
     let localization = localization_params(&args.correctors);
+    // Read first: a malformed file stops the replay before it starts.
+    let relations = args.relations.as_deref().map(Relations::read).transpose()?;
     if args.bench {
         return bench(&args.log, options, mapping, &localization);
     }
@@ -140,7 +147,11 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<ExitCode> {
         frames_every_scans: args.frames.map(|k| k as usize),
         ..RecordOptions::default()
     };
-    let output = replay_log(&args.log, options, mapping, &localization, Some(record))?;
+    let mut output = replay_log(&args.log, options, mapping, &localization, Some(record))?;
+    if let Some(relations) = &relations {
+        let score = relations.score(&output.localization.timed_poses());
+        output.report.localization.relations = Some(score);
+    }
     let limits = super::run::figure_limits(args.px_per_cell);
     super::run::write_outputs(
         &out,
@@ -148,7 +159,7 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<ExitCode> {
         output.recorded.as_ref().map(|r| (r, &limits)),
         output.map.raster.as_ref(),
         &output.map.scan_ms,
-        &output.localization.poses_txt(),
+        output.localization.poses(),
         &output.report,
     )?;
 
@@ -180,6 +191,19 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<ExitCode> {
             "skipped {} malformed lines (the first on line {})",
             r.log.read.malformed_lines,
             r.log.read.first_malformed_line.unwrap_or(0)
+        );
+    }
+    if let Some(score) = &r.localization.relations {
+        say!(
+            "relations: {} used, {} missing; translation {} m, rotation {}°",
+            score.used,
+            score.missing,
+            score
+                .translation_m_mean
+                .map_or("-".into(), |m| format!("{m:.3}")),
+            score
+                .rotation_deg_mean
+                .map_or("-".into(), |d| format!("{d:.2}"))
         );
     }
     say!("wrote {}", out.path().display());

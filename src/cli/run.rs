@@ -3,9 +3,11 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use serde::Serialize;
+use thinmap::geom::Pose2;
 use thinmap::grid::LocalRaster;
 use thinmap::io::graph_json::GraphJson;
 use thinmap::io::map_server::{map_server_files, MapServerMap};
+use thinmap::localization::{poses_txt, Stamp};
 use thinmap::record::{RecordOptions, Recorded};
 use thinmap::render::{timing_plot, FigureLimits};
 use thinmap::scenario::{check, run_scenario, GraphKind, Report, RunOptions, Scenario};
@@ -114,7 +116,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         output.recorded.as_ref().map(|r| (r, &limits)),
         output.raster.as_ref(),
         &output.scan_ms,
-        &output.localization.poses_txt(),
+        output.localization.poses(),
         &output.report,
     )?;
     say_summary(&scenario, &output.report);
@@ -160,7 +162,7 @@ pub fn write_outputs(
     recorded: Option<(&Recorded, &FigureLimits)>,
     raster: Option<&LocalRaster>,
     scan_ms: &[f64],
-    poses_txt: &str,
+    poses: &[(Stamp, Pose2)],
     report: &impl Serialize,
 ) -> anyhow::Result<()> {
     let mut report_text =
@@ -172,7 +174,8 @@ pub fn write_outputs(
         write_recorded(out, recorded, limits)?;
     }
     write_timing_plot(out, scan_ms)?;
-    out.write("poses.txt", poses_txt.as_bytes())?;
+    let poses = poses_txt(poses, &out.path().join("poses.txt"))?;
+    out.write("poses.txt", poses.as_bytes())?;
     if let Some(raster) = raster {
         let map = MapServerMap {
             frame: raster.frame,

@@ -23,7 +23,9 @@ pub use corners::{correct_with_corners, CornerUpdate};
 pub use estimator::{PoseEstimator, ScanEstimate};
 pub use field::LikelihoodField;
 pub use matcher::{match_scan, thinned_points, LocalMap, ScanMatch};
-pub use poses_txt::{parse_poses_txt, read_poses_txt, write_poses_txt, PosesTxtError, Stamp};
+pub use poses_txt::{
+    parse_poses_txt, poses_txt, read_poses_txt, write_poses_txt, PosesTxtError, Stamp,
+};
 pub use relations::{Relation, Relations, RelationsError, RelationsScore};
 pub use report::{LocalizationReport, LocalizationTally};
 pub use settings::{

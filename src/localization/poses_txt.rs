@@ -55,9 +55,15 @@ impl fmt::Display for Stamp {
     }
 }
 
-/// Writes `rows` (a scan's stamp and the pose it was inserted at) to `path`, atomically. A stamp
-/// or pose that is not finite is refused, naming its row, since no reader could take it back.
+/// Writes `rows` (a scan's stamp and the pose it was inserted at) to `path`, atomically: see
+/// [`poses_txt`].
 pub fn write_poses_txt(path: &Path, rows: &[(Stamp, Pose2)]) -> io::Result<()> {
+    write_atomically(path, poses_txt(rows, path)?.as_bytes())
+}
+
+/// The text of poses.txt for `rows`. A stamp or pose that is not finite is refused, naming its
+/// row (and `path`, the file it was for), since no reader could take it back.
+pub fn poses_txt(rows: &[(Stamp, Pose2)], path: &Path) -> io::Result<String> {
     let mut text = String::from(HEADER);
     for (k, (stamp, pose)) in rows.iter().enumerate() {
         if !(stamp.time_s.is_finite() && pose.is_finite()) {
@@ -76,7 +82,7 @@ pub fn write_poses_txt(path: &Path, rows: &[(Stamp, Pose2)]) -> io::Result<()> {
             pose.x, pose.y, pose.theta
         );
     }
-    write_atomically(path, text.as_bytes())
+    Ok(text)
 }
 
 /// Reads a poses.txt (or any file of `timestamp x y theta` lines) as (timestamp,

@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use super::{Corrector, ScanEstimate};
+use super::{Corrector, ScanEstimate, Stamp};
 use crate::geom::{wrap_angle, Pose2};
 use crate::mapping::ScanTiming;
 
@@ -37,7 +37,7 @@ pub struct LocalizationReport {
 #[derive(Clone, Debug, Default)]
 pub struct LocalizationTally {
     /// Each scan's timestamp and the pose it was inserted at: poses.txt.
-    poses: Vec<(f64, Pose2)>,
+    poses: Vec<(Stamp, Pose2)>,
     estimates: Vec<ScanEstimate>,
     scans: usize,
     squared_m: f64,
@@ -46,17 +46,17 @@ pub struct LocalizationTally {
 }
 
 impl LocalizationTally {
-    /// One scan of time `time_s` inserted at `pose`, with the estimator's record where it ran
+    /// One scan of time `stamp` inserted at `pose`, with the estimator's record where it ran
     /// and the truth where known.
     pub fn add(
         &mut self,
-        time_s: f64,
+        stamp: Stamp,
         pose: &Pose2,
         estimate: Option<ScanEstimate>,
         truth: Option<Pose2>,
     ) {
         self.scans += 1;
-        self.poses.push((time_s, *pose));
+        self.poses.push((stamp, *pose));
         self.estimates.extend(estimate);
         if let Some(truth) = truth {
             self.squared_m += (pose.x - truth.x).powi(2) + (pose.y - truth.y).powi(2);
@@ -65,15 +65,13 @@ impl LocalizationTally {
         }
     }
 
-    pub fn poses(&self) -> &[(f64, Pose2)] {
+    pub fn poses(&self) -> &[(Stamp, Pose2)] {
         &self.poses
     }
 
-    /// poses.txt: `timestamp x y theta` per scan, metres and radians.
-    pub fn poses_txt(&self) -> String {
-        (self.poses.iter())
-            .map(|(t, p)| format!("{t} {:.6} {:.6} {:.6}\n", p.x, p.y, p.theta))
-            .collect()
+    /// The poses by time, as relations are scored.
+    pub fn timed_poses(&self) -> Vec<(f64, Pose2)> {
+        self.poses.iter().map(|(s, p)| (s.time_s, *p)).collect()
     }
 
     pub fn estimates(&self) -> &[ScanEstimate] {

@@ -286,7 +286,7 @@ fn map_simulation<'a>(
                 (PoseSourceSpec::Odometry | PoseSourceSpec::Slam, None) => frame.odom,
                 (PoseSourceSpec::Truth, None) => frame.truth.unwrap_or(frame.odom),
             };
-            localization.add(frame.time_s, &world_from_robot, estimate, frame.truth);
+            localization.add(frame.stamp(), &world_from_robot, estimate, frame.truth);
             features.observe(&frame, &world_from_robot, Some(world));
             Some(Ok((frame, world_from_robot)))
         }

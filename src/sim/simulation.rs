@@ -240,6 +240,7 @@ impl Simulation {
             self.stats.scans += 1;
             let frame = SensorFrame {
                 time_s: t,
+                time_decimals: 6,
                 scan,
                 odom,
                 truth: Some(self.truth),

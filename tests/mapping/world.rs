@@ -106,6 +106,7 @@ pub fn drive(waypoints: &[[f64; 2]], step_m: f64) -> Vec<Pose2> {
 pub fn frame(world: &World, pose: Pose2, time_s: f64) -> SensorFrame {
     SensorFrame {
         time_s,
+        time_decimals: 6,
         scan: world.scan(pose),
         odom: pose,
         truth: Some(pose),

@@ -5,6 +5,7 @@ use std::str::SplitAsciiWhitespace;
 
 use super::error::{CarmenError, FieldProblem, LineKind};
 use crate::geom::Pose2;
+use crate::localization::Stamp;
 
 /// Walks a line's tokens, naming each field for the errors.
 pub struct Cursor<'a> {
@@ -111,6 +112,24 @@ impl<'a> Cursor<'a> {
             }
             Ok(v) if !ok(v) => Err(self.bad(token, name, FieldProblem::OutOfRange, expected)),
             Ok(v) => Ok(v),
+        }
+    }
+
+    /// A finite timestamp and the decimals its text has, so that it can be written back as the
+    /// log wrote it (see `Stamp`).
+    pub fn stamp(&mut self, name: &'static str) -> Result<Stamp, CarmenError> {
+        let token = self.word()?;
+        if let Some(stamp) = Stamp::parse(token) {
+            return Ok(stamp);
+        }
+        // An exponent form (`9.76e8`): its value, written back at microseconds.
+        match token.parse::<f64>() {
+            Ok(time_s) if time_s.is_finite() => Ok(Stamp {
+                time_s,
+                decimals: 6,
+            }),
+            Ok(_) => Err(self.bad(token, name, FieldProblem::NotFinite, "a finite number")),
+            Err(_) => Err(self.bad(token, name, FieldProblem::NotANumber, "a finite number")),
         }
     }
 

@@ -28,6 +28,8 @@ pub struct BeamGeometry {
 #[derive(Clone, Debug, PartialEq)]
 pub struct RawScan {
     pub time_s: f64,
+    /// Decimals of the timestamp's text, to write it back as logged.
+    pub time_decimals: u8,
     pub ranges_m: Vec<f64>,
     /// Where the laser was in the world, as logged (FLASER `x y theta`, ROBOTLASER1's laser pose):
     /// SLAM-corrected in a corrected log.
@@ -117,9 +119,10 @@ fn flaser(c: &mut Cursor) -> Result<RawScan, CarmenError> {
     let ranges_m = c.ranges(n)?;
     let world_from_laser = c.pose(["x", "y", "theta"])?;
     let odom = c.pose(["odom_x", "odom_y", "odom_theta"])?;
-    let time_s = c.finite("ipc_timestamp")?;
+    let stamp = c.stamp("ipc_timestamp")?;
     Ok(RawScan {
-        time_s,
+        time_s: stamp.time_s,
+        time_decimals: stamp.decimals,
         ranges_m,
         world_from_laser,
         odom,
@@ -151,7 +154,7 @@ fn robot_laser1(c: &mut Cursor) -> Result<RawScan, CarmenError> {
     for name in ["tv", "rv", "forward_safety", "side_safety", "turn_axis"] {
         c.finite(name)?;
     }
-    let time_s = c.finite("ipc_timestamp")?;
+    let stamp = c.stamp("ipc_timestamp")?;
     let geometry = BeamGeometry {
         start_angle_rad,
         angle_step_rad,
@@ -159,7 +162,8 @@ fn robot_laser1(c: &mut Cursor) -> Result<RawScan, CarmenError> {
     };
     let robot_from_laser = world_from_robot.inverse().compose(&world_from_laser);
     Ok(RawScan {
-        time_s,
+        time_s: stamp.time_s,
+        time_decimals: stamp.decimals,
         ranges_m,
         world_from_laser,
         // CARMEN's robot pose in a ROBOTLASER1 line is its odometry (thinmap's writer too).
@@ -213,6 +217,7 @@ mod tests {
             r,
             Record::Scan(RawScan {
                 time_s: 5.5,
+                time_decimals: 1,
                 ranges_m: vec![1.5, 81.83],
                 world_from_laser: Pose2::new(0.1, 0.2, 0.3),
                 odom: Pose2::new(1.1, 1.2, 1.3),
@@ -229,7 +234,7 @@ mod tests {
             panic!("not a scan")
         };
         assert_eq!(scan.ranges_m, [1.0, 2.0]);
-        assert_eq!(scan.time_s, 4.0);
+        assert_eq!((scan.time_s, scan.time_decimals), (4.0, 1));
         assert_eq!(scan.odom, Pose2::new(0.5, 0.0, 0.0));
         let (geometry, robot_from_laser) = scan.described.unwrap();
         assert_eq!(

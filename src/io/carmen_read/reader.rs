@@ -220,6 +220,7 @@ impl<'a> CarmenReader<'a> {
             };
         SensorFrame {
             time_s: raw.time_s,
+            time_decimals: raw.time_decimals,
             odom: self.last_odom.map_or(raw.odom, |odom| odom.pose),
             truth: self.last_truth,
             // The robot's logged pose is where it must be for its laser to land on the logged pose.
