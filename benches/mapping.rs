@@ -94,6 +94,7 @@ fn tour() -> Vec<SensorFrame> {
             frames.push(SensorFrame {
                 time_s: frames.len() as f64 * 0.1,
                 time_decimals: 6,
+                scan_odom: None,
                 scan: scan(&walls, pose),
                 odom: pose,
                 truth: Some(pose),

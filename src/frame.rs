@@ -37,6 +37,11 @@ pub struct SensorFrame {
     pub scan: LaserScan,
     /// The robot's pose by odometry (drifts).
     pub odom: Pose2,
+    /// The odometry a log wrote in the scan line itself, where it has one: the logger's pairing
+    /// of odometry with this scan. In a log whose scans were written out of step with its ODOM
+    /// stream (the rebuilt Intel log, at about 3 % of its scans) it agrees with the scan where
+    /// `odom` does not, so the pose estimator takes its increments from it.
+    pub scan_odom: Option<Pose2>,
     /// The true pose, where the simulator knows it.
     pub truth: Option<Pose2>,
     /// A corrected pose, where a log carries one (SLAM-corrected logs).

@@ -895,6 +895,7 @@ fn frame_at(scan: LaserScan, pose: Pose2, time_s: f64) -> SensorFrame {
     SensorFrame {
         time_s,
         time_decimals: 6,
+        scan_odom: None,
         scan,
         odom: pose,
         truth: Some(pose),

@@ -58,7 +58,7 @@ impl PoseEstimator {
     /// `landmarks` are the hybrid map's so far (this frame's corners not yet fused).
     pub fn estimate(&mut self, frame: &SensorFrame, landmarks: &LandmarkStore) -> ScanEstimate {
         let started = Instant::now();
-        self.predict(&frame.odom);
+        self.predict(&frame.scan_odom.unwrap_or(frame.odom));
         let laser = frame.scan.robot_from_laser;
         let mut matched = None;
         if let (Some(matcher), Some(map)) = (&self.params.scan_matching, &mut self.local_map) {

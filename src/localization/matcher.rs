@@ -5,18 +5,24 @@
 //! No kept crate does this for a 2D scan against a grid: the ICP crates seen (`kiss-icp` ports,
 //! `icp`, `rusty-icp`) match point clouds to point clouds, and nalgebra gives the 3 × 3 solve.
 
-use std::collections::VecDeque;
-
 use nalgebra::{Matrix3, Vector3};
 
 use super::field::LikelihoodField;
 use super::settings::MatcherParams;
 use crate::geom::{wrap_angle, Pose2};
 
-/// The recent keyframes, in the world, and their two likelihood fields.
+/// A scan kept to match against: where it was taken and its returns in the world.
+#[derive(Clone, Debug)]
+struct Keyframe {
+    pose: Pose2,
+    points: Vec<[f64; 2]>,
+}
+
+/// The keyframes matched against, in the world, and their two likelihood fields: the most
+/// recent, and older ones taken near the current pose (a place seen again).
 #[derive(Clone, Debug)]
 pub struct LocalMap {
-    keyframes: VecDeque<Vec<[f64; 2]>>,
+    keyframes: Vec<Keyframe>,
     last_keyframe: Option<Pose2>,
     coarse: LikelihoodField,
     fine: LikelihoodField,
@@ -25,7 +31,7 @@ pub struct LocalMap {
 impl LocalMap {
     pub fn new(params: &MatcherParams) -> Self {
         Self {
-            keyframes: VecDeque::new(),
+            keyframes: Vec::new(),
             last_keyframe: None,
             coarse: LikelihoodField::of_points(&[], params.coarse_cell_m, params.coarse_sigma_m),
             fine: LikelihoodField::of_points(&[], params.fine_cell_m, params.fine_sigma_m),
@@ -56,15 +62,28 @@ impl LocalMap {
         if points_robot.is_empty() {
             return false;
         }
-        let world: Vec<_> = (points_robot.iter())
+        let points = (points_robot.iter())
             .map(|&p| world_from_robot.transform_point(p))
             .collect();
-        self.keyframes.push_back(world);
-        while self.keyframes.len() > params.keyframes {
-            self.keyframes.pop_front();
-        }
+        self.keyframes.push(Keyframe {
+            pose: *world_from_robot,
+            points,
+        });
         self.last_keyframe = Some(*world_from_robot);
-        let all: Vec<_> = self.keyframes.iter().flatten().copied().collect();
+        let recent_from = self.keyframes.len().saturating_sub(params.keyframes);
+        let mut near: Vec<(f64, usize)> = (self.keyframes[..recent_from].iter().enumerate())
+            .map(|(i, k)| {
+                let d = (k.pose.x - world_from_robot.x).hypot(k.pose.y - world_from_robot.y);
+                (d, i)
+            })
+            .filter(|(d, _)| *d <= params.revisit_radius_m)
+            .collect();
+        near.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        near.truncate(params.revisit_keyframes);
+        let chosen = (near.iter().map(|&(_, i)| i)).chain(recent_from..self.keyframes.len());
+        let all: Vec<_> = chosen
+            .flat_map(|i| self.keyframes[i].points.iter().copied())
+            .collect();
         self.coarse = LikelihoodField::of_points(&all, params.coarse_cell_m, params.coarse_sigma_m);
         self.fine = LikelihoodField::of_points(&all, params.fine_cell_m, params.fine_sigma_m);
         true

@@ -54,6 +54,11 @@ impl Default for LocalizationSettings {
 pub struct MatcherSettings {
     /// Keyframes in the local map; in [1, 1000] (default: 30).
     pub keyframes: usize,
+    /// Older keyframes taken within this distance of a new keyframe join the local map, the
+    /// nearest first, at most `revisit_keyframes` of them: a place seen again is matched
+    /// against what was mapped there; metres, in [0, 100] (defaults: 3, 30).
+    pub revisit_radius_m: f64,
+    pub revisit_keyframes: usize,
     /// A scan becomes a keyframe once this far from the last, metres; in [0, 10] (default: 0.3).
     pub keyframe_distance_m: f64,
     /// …or turned this far, degrees; in [0, 180] (default: 10).
@@ -98,6 +103,8 @@ impl Default for MatcherSettings {
     fn default() -> Self {
         Self {
             keyframes: 30,
+            revisit_radius_m: 3.0,
+            revisit_keyframes: 30,
             keyframe_distance_m: 0.3,
             keyframe_angle_deg: 10.0,
             point_spacing_m: 0.05,
@@ -175,6 +182,8 @@ impl Default for MotionSettings {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MatcherParams {
     pub keyframes: usize,
+    pub revisit_radius_m: f64,
+    pub revisit_keyframes: usize,
     pub keyframe_distance_m: f64,
     pub keyframe_angle_rad: f64,
     pub point_spacing_m: f64,
@@ -237,6 +246,8 @@ impl TryFrom<&MatcherSettings> for MatcherParams {
         let cell = |field, v| in_range(field, v, 1e-3, 1.0);
         let params = Self {
             keyframes: count("keyframes", s.keyframes, 1, 1000)?,
+            revisit_radius_m: in_range("revisit_radius_m", s.revisit_radius_m, 0.0, 100.0)?,
+            revisit_keyframes: count("revisit_keyframes", s.revisit_keyframes, 0, 1000)?,
             keyframe_distance_m: in_range("keyframe_distance_m", s.keyframe_distance_m, 0.0, 10.0)?,
             keyframe_angle_rad: in_range("keyframe_angle_deg", s.keyframe_angle_deg, 0.0, 180.0)?
                 .to_radians(),

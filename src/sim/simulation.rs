@@ -241,6 +241,7 @@ impl Simulation {
             let frame = SensorFrame {
                 time_s: t,
                 time_decimals: 6,
+                scan_odom: None,
                 scan,
                 odom,
                 truth: Some(self.truth),

@@ -107,6 +107,7 @@ pub fn frame(world: &World, pose: Pose2, time_s: f64) -> SensorFrame {
     SensorFrame {
         time_s,
         time_decimals: 6,
+        scan_odom: None,
         scan: world.scan(pose),
         odom: pose,
         truth: Some(pose),

@@ -222,6 +222,7 @@ impl<'a> CarmenReader<'a> {
             time_s: raw.time_s,
             time_decimals: raw.time_decimals,
             odom: self.last_odom.map_or(raw.odom, |odom| odom.pose),
+            scan_odom: Some(raw.odom),
             truth: self.last_truth,
             // The robot's logged pose is where it must be for its laser to land on the logged pose.
             corrected: Some(raw.world_from_laser.compose(&robot_from_laser.inverse())),
