@@ -448,6 +448,7 @@ enum Law {
 /// thinned (issue 19: the default stages close them), `artefacts` where known to fail.
 fn incremental_equals_batch_on(log: &str, expected: Law, artefacts: Law) {
     use thinmap::io::carmen_read::LogOptions;
+    use thinmap::localization::LocalizationParams;
     use thinmap::mapping::MappingConfig;
     use thinmap::replay::{default_mapping_settings, replay_log};
 
@@ -568,7 +569,7 @@ fn a_settings_file_without_stages_thins_what_the_default_reports_as_raw() {
             &log,
             LogOptions::default(),
             mapping,
-            &LocalizationParams::default(),
+            &thinmap::localization::LocalizationParams::default(),
             None,
         )
         .unwrap()

@@ -569,6 +569,8 @@ fn every_metric() -> Vec<thinmap::scenario::check::Metric> {
         ShiftCountChange,
         Flicker,
         ScansToFollowChange,
+        AteM,
+        AteDeg,
     ];
     let _reminder = |m: Metric| match m {
         BoundaryEdges
@@ -601,7 +603,9 @@ fn every_metric() -> Vec<thinmap::scenario::check::Metric> {
         | ShiftJunctionsMatched
         | ShiftCountChange
         | Flicker
-        | ScansToFollowChange => {}
+        | ScansToFollowChange
+        | AteM
+        | AteDeg => {}
     };
     all
 }

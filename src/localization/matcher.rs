@@ -126,8 +126,8 @@ pub fn match_scan(
     params: &MatcherParams,
 ) -> ScanMatch {
     let start = correlative_search(&map.coarse, points_robot, prior, params);
-    let coarse = refine(&map.coarse, points_robot, &start, &start, params);
-    let pose = refine(&map.fine, points_robot, &coarse, &start, params);
+    let coarse = refine(&map.coarse, points_robot, &start, prior, params);
+    let pose = refine(&map.fine, points_robot, &coarse, prior, params);
     let score = mean_value(&map.fine, points_robot, &pose);
     ScanMatch {
         pose,
@@ -186,8 +186,11 @@ fn correlative_search(
     best.1
 }
 
-/// Gauss-Newton on Σ (1 − M(T·p))² + the pull back to `anchor` (the search's answer, as
-/// Cartographer's Ceres matcher pulls to its correlative estimate), from `start`.
+/// Gauss-Newton on mean (1 − M(T·p))² + the pull back to `anchor`, from `start` (the search's
+/// answer). The anchor is the prior, as Cartographer's Ceres matcher pulls to its pose
+/// prediction: where the scan says nothing (along a bare corridor) the odometry's increment
+/// stands, instead of the search's pick among cells that match about as well, a step of a
+/// cell at random.
 fn refine(
     field: &LikelihoodField,
     points: &[[f64; 2]],

@@ -84,7 +84,7 @@ pub struct MatcherSettings {
     pub search_penalty: f64,
     /// Gauss-Newton iterations per field; in [1, 100] (default: 10).
     pub iterations: usize,
-    /// The pull back to the correlative estimate, per m² and per rad² of the mean squared
+    /// Gauss-Newton's pull back to the prior, per m² and per rad² of the mean squared
     /// residual; in [0, 1e6] (defaults: 1, 1).
     pub anchor_weight_xy: f64,
     pub anchor_weight_theta: f64,
