@@ -1,4 +1,5 @@
-//! `thinmap study indents [--out DIR]`: the indent study's table, plot and finding.
+//! `thinmap study indents [--out DIR]`: the indent study's table, plot and finding;
+//! `thinmap study localization [--out DIR]`: the localization ablation's table.
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -6,7 +7,11 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use thinmap::render::indent_study_plot;
-use thinmap::study::{run_indent_study, smallest_branching_depth, IndentResult, IndentStudy};
+use thinmap::study::{
+    default_cases, markdown_table, run_indent_study, run_localization_study,
+    smallest_branching_depth, IndentResult, IndentStudy, LocalizationCase, LocalizationRow,
+    LocalizationStudy, CORNER_GROUPS,
+};
 
 use super::out_dir::OutDir;
 
@@ -20,6 +25,31 @@ pub struct StudyArgs {
 enum Study {
     /// Corridors 2 m wide with one indent each: which graphs grow a meet point at it.
     Indents(IndentArgs),
+    /// The pose estimator's correctors (none, corners, scan matching, both) on simulated runs
+    /// (ATE against the truth) and raw logs (errors against the relations), and the error by
+    /// the corners in view: do the paper's corners serve localization?
+    Localization(LocalizationArgs),
+}
+
+#[derive(Debug, clap::Args)]
+struct LocalizationArgs {
+    /// Output folder for localization.md and localization.csv (default:
+    /// out/study_localization).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// A scenario to run with `pose_source: slam` (repeatable). Without any --scenario or
+    /// --log: scenarios/office.ron, scenarios/noisy.ron and the Intel and fr079 raw logs.
+    #[arg(long = "scenario", value_name = "FILE.ron")]
+    scenarios: Vec<PathBuf>,
+    /// A raw CARMEN log to replay with `--poses slam` (repeatable, each with a --relations).
+    #[arg(long = "log", value_name = "LOG")]
+    logs: Vec<PathBuf>,
+    /// The relations file of the --log in the same place.
+    #[arg(long = "relations", value_name = "FILE")]
+    relations: Vec<PathBuf>,
+    /// Where the shared data sits, for the default logs (default: ../shared).
+    #[arg(long, value_name = "DIR", default_value = "../shared")]
+    shared: PathBuf,
 }
 
 #[derive(Debug, clap::Args)]
@@ -48,7 +78,10 @@ fn positive_m(text: &str) -> Result<f64, String> {
 }
 
 pub fn run(args: StudyArgs) -> anyhow::Result<ExitCode> {
-    let Study::Indents(args) = args.study;
+    let args = match args.study {
+        Study::Indents(args) => args,
+        Study::Localization(args) => return localization(args),
+    };
     let mut study = IndentStudy::default();
     if !args.depths.is_empty() {
         study.depths_m = args.depths;
@@ -109,6 +142,72 @@ fn csv(results: &[IndentResult]) -> String {
             r.meet_points,
             r.grew_meet_point()
         );
+    }
+    text
+}
+
+fn localization(args: LocalizationArgs) -> anyhow::Result<ExitCode> {
+    if args.logs.len() != args.relations.len() {
+        anyhow::bail!(
+            "{} --log and {} --relations: give each log its relations file",
+            args.logs.len(),
+            args.relations.len()
+        );
+    }
+    let mut cases: Vec<_> = (args.scenarios.iter().cloned())
+        .map(LocalizationCase::Scenario)
+        .collect();
+    cases.extend(
+        (args.logs.iter().zip(&args.relations)).map(|(log, relations)| LocalizationCase::Log {
+            log: log.clone(),
+            relations: relations.clone(),
+        }),
+    );
+    if cases.is_empty() {
+        cases = default_cases(std::path::Path::new("."), &args.shared);
+    }
+    let out = OutDir::prepare(
+        &args
+            .out
+            .unwrap_or_else(|| PathBuf::from("out").join("study_localization")),
+    )?;
+    let rows = run_localization_study(&LocalizationStudy::ablation(cases))
+        .context("localization study")?;
+    let table = markdown_table(&rows);
+    out.write("localization.md", table.as_bytes())?;
+    out.write("localization.csv", localization_csv(&rows).as_bytes())?;
+    print!("{table}");
+    say!("wrote {}", out.path().display());
+    Ok(ExitCode::SUCCESS)
+}
+
+fn localization_csv(rows: &[LocalizationRow]) -> String {
+    let opt = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
+    let mut text = String::from(
+        "case,correctors,scans,translation_m_mean,translation_m_std,rotation_deg_mean,ate_m,ate_deg,per_scan_ms_p50",
+    );
+    for group in CORNER_GROUPS {
+        let _ = write!(text, ",error_m_corners_{group},count_corners_{group}");
+    }
+    text.push('\n');
+    for r in rows {
+        let _ = write!(
+            text,
+            "{},{},{},{},{},{},{},{},{}",
+            r.case,
+            r.correctors_name(),
+            r.scans,
+            opt(r.translation_m_mean),
+            opt(r.translation_m_std),
+            opt(r.rotation_deg_mean),
+            opt(r.ate_m),
+            opt(r.ate_deg),
+            opt(r.per_scan_ms_p50)
+        );
+        for (error, n) in r.by_corners {
+            let _ = write!(text, ",{},{n}", opt(error));
+        }
+        text.push('\n');
     }
     text
 }

@@ -77,6 +77,24 @@ impl Relations {
     /// Scores `poses`, (timestamp, `world_from_robot`) in any order, each relation's ends taken
     /// at the pose of the same timestamp (to the microsecond).
     pub fn score(&self, poses: &[(f64, Pose2)]) -> RelationsScore {
+        let errors: Vec<_> = self.errors(poses).into_iter().flatten().collect();
+        let translation_m: Vec<_> = errors.iter().map(|e| e[0]).collect();
+        let rotation_deg: Vec<_> = errors.iter().map(|e| e[1]).collect();
+        let (translation_m_mean, translation_m_std) = mean_std(&translation_m);
+        let (rotation_deg_mean, rotation_deg_std) = mean_std(&rotation_deg);
+        RelationsScore {
+            used: translation_m.len(),
+            missing: self.relations.len() - translation_m.len(),
+            translation_m_mean,
+            translation_m_std,
+            rotation_deg_mean,
+            rotation_deg_std,
+        }
+    }
+
+    /// Each relation's translation and rotation error (metres, degrees) under `poses`, in the
+    /// file's order; `None` where an end has no pose.
+    pub fn errors(&self, poses: &[(f64, Pose2)]) -> Vec<Option<[f64; 2]>> {
         let mut by_time: Vec<(f64, Pose2)> = poses
             .iter()
             .copied()
@@ -94,28 +112,15 @@ impl Relations {
                 .min_by(|a, b| a.0.total_cmp(&b.0))
                 .map(|(_, pose)| pose)
         };
-        let mut translation_m = Vec::new();
-        let mut rotation_deg = Vec::new();
-        for r in &self.relations {
-            let (Some(p1), Some(p2)) = (at(r.t1_s), at(r.t2_s)) else {
-                continue;
-            };
-            let estimated = p1.inverse().compose(&p2);
-            let error = r.first_from_second.inverse().compose(&estimated);
-            translation_m.push(error.x.hypot(error.y));
-            // `compose` wraps the angle into (−π, π].
-            rotation_deg.push(error.theta.abs().to_degrees());
-        }
-        let (translation_m_mean, translation_m_std) = mean_std(&translation_m);
-        let (rotation_deg_mean, rotation_deg_std) = mean_std(&rotation_deg);
-        RelationsScore {
-            used: translation_m.len(),
-            missing: self.relations.len() - translation_m.len(),
-            translation_m_mean,
-            translation_m_std,
-            rotation_deg_mean,
-            rotation_deg_std,
-        }
+        (self.relations.iter())
+            .map(|r| {
+                let (p1, p2) = (at(r.t1_s)?, at(r.t2_s)?);
+                let estimated = p1.inverse().compose(&p2);
+                let error = r.first_from_second.inverse().compose(&estimated);
+                // `compose` wraps the angle into (−π, π].
+                Some([error.x.hypot(error.y), error.theta.abs().to_degrees()])
+            })
+            .collect()
     }
 }
 

@@ -39,6 +39,8 @@ pub struct LocalizationTally {
     /// Each scan's timestamp and the pose it was inserted at: poses.txt.
     poses: Vec<(Stamp, Pose2)>,
     estimates: Vec<ScanEstimate>,
+    /// Each scan's position and heading error against the truth (metres, degrees), where known.
+    errors: Vec<Option<[f64; 2]>>,
     scans: usize,
     squared_m: f64,
     squared_deg: f64,
@@ -58,11 +60,16 @@ impl LocalizationTally {
         self.scans += 1;
         self.poses.push((stamp, *pose));
         self.estimates.extend(estimate);
-        if let Some(truth) = truth {
-            self.squared_m += (pose.x - truth.x).powi(2) + (pose.y - truth.y).powi(2);
-            self.squared_deg += wrap_angle(pose.theta - truth.theta).to_degrees().powi(2);
+        let error = truth.map(|truth| {
+            let m = (pose.x - truth.x).hypot(pose.y - truth.y);
+            [m, wrap_angle(pose.theta - truth.theta).to_degrees().abs()]
+        });
+        if let Some([m, deg]) = error {
+            self.squared_m += m * m;
+            self.squared_deg += deg * deg;
             self.truths += 1;
         }
+        self.errors.push(error);
     }
 
     pub fn poses(&self) -> &[(Stamp, Pose2)] {
@@ -74,6 +81,12 @@ impl LocalizationTally {
         self.poses.iter().map(|(s, p)| (s.time_s, *p)).collect()
     }
 
+    /// Each scan's error against the truth, in order (`None` where the frame had no truth).
+    pub fn errors(&self) -> &[Option<[f64; 2]>] {
+        &self.errors
+    }
+
+    /// The estimator's record of each scan, in order (empty when it did not run).
     pub fn estimates(&self) -> &[ScanEstimate] {
         &self.estimates
     }

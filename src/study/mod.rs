@@ -2,8 +2,13 @@
 //! show where a claim holds and where it stops holding.
 
 mod indents;
+mod localization;
 
 pub use indents::{
     indent_world, run_indent_study, smallest_branching_depth, IndentCase, IndentResult,
     IndentStudy, StudyError, CORRIDOR_LENGTH_M, CORRIDOR_WIDTH_M,
+};
+pub use localization::{
+    default_cases, markdown_table, run_localization_study, LocalizationCase, LocalizationRow,
+    LocalizationStudy, LocalizationStudyError, CORNER_GROUPS,
 };

@@ -1,0 +1,321 @@
+//! The localization study (`thinmap study localization`): the paper's second conclusion, that
+//! its corners "serve as natural landmarks in localization", as an ablation of the pose
+//! estimator's correctors (none, corners, scan matching, both) on simulated runs, scored by
+//! their truth, and on raw logs, scored by their relations; and the error split by how many
+//! corners each scan held, since the paper says corridors show few and rooms many.
+
+use std::path::{Path, PathBuf};
+
+use rayon::prelude::*;
+
+use crate::io::carmen_read::{CarmenError, LogOptions, PoseSource};
+use crate::localization::{
+    Corrector, LocalizationParams, LocalizationSettings, LocalizationTally, Relations,
+    RelationsError,
+};
+use crate::mapping::MappingConfig;
+use crate::replay::{default_mapping_settings, replay_log, ReplayError};
+use crate::scenario::{run_scenario, PoseSourceSpec, RunOptions, Scenario, ScenarioError};
+
+/// Why the study stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum LocalizationStudyError {
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    #[error(transparent)]
+    Replay(#[from] ReplayError),
+    #[error(transparent)]
+    Relations(#[from] RelationsError),
+    #[error(transparent)]
+    Log(#[from] CarmenError),
+}
+
+/// What the estimator is scored on.
+#[derive(Clone, Debug, PartialEq)]
+pub enum LocalizationCase {
+    /// A scenario file, run with `pose_source: slam`: scored by the simulator's truth (ATE).
+    Scenario(PathBuf),
+    /// A raw CARMEN log and its relations file: scored by the relations.
+    Log { log: PathBuf, relations: PathBuf },
+}
+
+impl LocalizationCase {
+    pub fn name(&self) -> String {
+        let path = match self {
+            LocalizationCase::Scenario(path) | LocalizationCase::Log { log: path, .. } => path,
+        };
+        path.file_name().map_or_else(
+            || path.display().to_string(),
+            |n| n.to_string_lossy().into(),
+        )
+    }
+}
+
+/// The ablation: every case with every set of correctors.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LocalizationStudy {
+    pub cases: Vec<LocalizationCase>,
+    pub correctors: Vec<Vec<Corrector>>,
+}
+
+impl LocalizationStudy {
+    /// The issue's ablation on `cases`: none (odometry), corners, scan matching, both.
+    pub fn ablation(cases: Vec<LocalizationCase>) -> Self {
+        use Corrector::{Corners, ScanMatching};
+        Self {
+            cases,
+            correctors: vec![
+                vec![],
+                vec![Corners],
+                vec![ScanMatching],
+                vec![ScanMatching, Corners],
+            ],
+        }
+    }
+}
+
+/// Corners in view, grouped: none, one, two or more.
+pub const CORNER_GROUPS: [&str; 3] = ["0", "1", "2+"];
+
+fn corner_group(corners: usize) -> usize {
+    corners.min(2)
+}
+
+/// One case with one set of correctors.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LocalizationRow {
+    pub case: String,
+    pub correctors: Vec<Corrector>,
+    pub scans: usize,
+    /// Against the relations (logs): means and the translation's standard deviation.
+    pub translation_m_mean: Option<f64>,
+    pub translation_m_std: Option<f64>,
+    pub rotation_deg_mean: Option<f64>,
+    /// Against the truth (scenarios).
+    pub ate_m: Option<f64>,
+    pub ate_deg: Option<f64>,
+    /// The estimator's median time per scan, ms (wall-clock).
+    pub per_scan_ms_p50: Option<f64>,
+    /// The mean position error (scenarios: of the scans; logs: of the relations, by their
+    /// second scan) and how many were averaged, grouped by the corners the scan held
+    /// ([`CORNER_GROUPS`]), counted by the paper's extractor.
+    pub by_corners: [(Option<f64>, usize); 3],
+}
+
+impl LocalizationRow {
+    /// The correctors as the command line writes them.
+    pub fn correctors_name(&self) -> String {
+        if self.correctors.is_empty() {
+            return "none".to_owned();
+        }
+        let names: Vec<_> = self.correctors.iter().map(|c| c.name()).collect();
+        names.join("+")
+    }
+}
+
+/// Each scan's corners in view, by the paper's extractor: the same frames whatever the
+/// correctors, so the rows of a case share them.
+fn corners_per_scan(tally: &LocalizationTally) -> Vec<usize> {
+    tally.estimates().iter().map(|e| e.corners.seen).collect()
+}
+
+/// What one run of a case gives before its corner split.
+struct Scored {
+    tally: LocalizationTally,
+    /// Per scan (scenarios) or per relation (logs): the position error and the index of the
+    /// scan it is grouped by.
+    errors: Vec<(f64, usize)>,
+    translation: [Option<f64>; 3],
+    ate: [Option<f64>; 2],
+    per_scan_ms_p50: Option<f64>,
+}
+
+fn params_with(correctors: &[Corrector]) -> LocalizationParams {
+    let settings = LocalizationSettings {
+        correctors: correctors.to_vec(),
+        ..LocalizationSettings::default()
+    };
+    LocalizationParams::try_from(&settings).expect("the default settings are in range")
+}
+
+fn run_case(
+    case: &LocalizationCase,
+    correctors: &[Corrector],
+) -> Result<Scored, LocalizationStudyError> {
+    let params = params_with(correctors);
+    match case {
+        LocalizationCase::Scenario(path) => {
+            let mut scenario = Scenario::load(path)?;
+            scenario.spec.pose_source = PoseSourceSpec::Slam;
+            scenario.localization = params;
+            let out = run_scenario(&scenario, &RunOptions::default())?;
+            let errors = (out.localization.errors().iter().enumerate())
+                .filter_map(|(i, e)| e.map(|[m, _]| (m, i)))
+                .collect();
+            let l = &out.report.localization;
+            Ok(Scored {
+                errors,
+                translation: [None; 3],
+                ate: [l.ate_m, l.ate_deg],
+                per_scan_ms_p50: l.per_scan_ms_p50,
+                tally: out.localization,
+            })
+        }
+        LocalizationCase::Log { log, relations } => {
+            let relations = Relations::read(relations)?;
+            let options = LogOptions {
+                poses: PoseSource::Slam,
+                ..LogOptions::default()
+            };
+            let mapping = MappingConfig::try_from(default_mapping_settings())
+                .expect("the default mapping settings are valid");
+            let out = replay_log(log, options, mapping, &params, None)?;
+            let poses = out.localization.timed_poses();
+            let score = relations.score(&poses);
+            let index_of = |t: f64| poses.iter().position(|(s, _)| *s == t);
+            let errors = (relations.errors(&poses).iter().zip(relations.relations()))
+                .filter_map(|(e, r)| Some((e.as_ref()?[0], index_of(r.t2_s)?)))
+                .collect();
+            Ok(Scored {
+                errors,
+                translation: [
+                    score.translation_m_mean,
+                    score.translation_m_std,
+                    score.rotation_deg_mean,
+                ],
+                ate: [None; 2],
+                per_scan_ms_p50: out.report.localization.estimate.per_scan_ms_p50,
+                tally: out.localization,
+            })
+        }
+    }
+}
+
+/// Runs every case with every set of correctors (in parallel) and splits each row's errors by
+/// the corners in view, counted in the case's run with the corner corrector on.
+pub fn run_localization_study(
+    study: &LocalizationStudy,
+) -> Result<Vec<LocalizationRow>, LocalizationStudyError> {
+    let jobs: Vec<_> = (study.cases.iter())
+        .flat_map(|case| study.correctors.iter().map(move |c| (case, c)))
+        .collect();
+    let scored: Vec<_> = jobs
+        .par_iter()
+        .map(|(case, correctors)| run_case(case, correctors))
+        .collect::<Result<_, _>>()?;
+    // The corner counts of each case, from whichever of its runs extracted corners.
+    let counts: Vec<Vec<usize>> = (jobs.iter())
+        .map(|(case, _)| {
+            (jobs.iter().zip(&scored))
+                .find(|((c, correctors), _)| c == case && correctors.contains(&Corrector::Corners))
+                .map(|(_, s)| corners_per_scan(&s.tally))
+                .unwrap_or_default()
+        })
+        .collect();
+    Ok((jobs.iter().zip(scored).zip(counts))
+        .map(|(((case, correctors), s), counts)| {
+            let mut sums = [(0.0, 0usize); 3];
+            for &(error, scan) in &s.errors {
+                if let Some(&n) = counts.get(scan) {
+                    let group = &mut sums[corner_group(n)];
+                    group.0 += error;
+                    group.1 += 1;
+                }
+            }
+            LocalizationRow {
+                case: case.name(),
+                correctors: (*correctors).clone(),
+                scans: s.tally.poses().len(),
+                translation_m_mean: s.translation[0],
+                translation_m_std: s.translation[1],
+                rotation_deg_mean: s.translation[2],
+                ate_m: s.ate[0],
+                ate_deg: s.ate[1],
+                per_scan_ms_p50: s.per_scan_ms_p50,
+                by_corners: sums.map(|(sum, n)| ((n > 0).then(|| sum / n as f64), n)),
+            }
+        })
+        .collect())
+}
+
+/// The study's cases beside the repository: the simulated office with odometry noise, the
+/// noisy scenario, and the two raw logs with their relations.
+pub fn default_cases(repo: &Path, shared: &Path) -> Vec<LocalizationCase> {
+    vec![
+        LocalizationCase::Scenario(repo.join("scenarios/office.ron")),
+        LocalizationCase::Scenario(repo.join("scenarios/noisy.ron")),
+        LocalizationCase::Log {
+            log: shared.join("data/intel/intel.clf.gz"),
+            relations: shared.join("data/intel/intel.relations"),
+        },
+        LocalizationCase::Log {
+            log: shared.join("data/fr079/fr079.clf.gz"),
+            relations: shared.join("data/fr079/fr079.relations"),
+        },
+    ]
+}
+
+/// The rows as a Markdown table (the findings' form).
+pub fn markdown_table(rows: &[LocalizationRow]) -> String {
+    let opt =
+        |v: Option<f64>, digits: usize| v.map_or("–".to_owned(), |v| format!("{v:.digits$}"));
+    let mut text = String::from(
+        "| case | correctors | relations: translation m (std) | rotation ° | ATE m | ATE ° | estimator ms/scan p50 | error m by corners in view: 0 / 1 / 2+ (count) |\n|---|---|---|---|---|---|---|---|\n",
+    );
+    for r in rows {
+        let by = (r.by_corners.iter())
+            .map(|(e, n)| format!("{} ({n})", opt(*e, 3)))
+            .collect::<Vec<_>>()
+            .join(" / ");
+        let translation = match (r.translation_m_mean, r.translation_m_std) {
+            (Some(m), Some(s)) => format!("{m:.3} ({s:.3})"),
+            _ => "–".to_owned(),
+        };
+        text.push_str(&format!(
+            "| {} | {} | {translation} | {} | {} | {} | {} | {by} |\n",
+            r.case,
+            r.correctors_name(),
+            opt(r.rotation_deg_mean, 2),
+            opt(r.ate_m, 3),
+            opt(r.ate_deg, 2),
+            opt(r.per_scan_ms_p50, 3),
+        ));
+    }
+    text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn corners_group_as_none_one_and_more() {
+        assert_eq!([0, 1, 2, 7].map(corner_group), [0, 1, 2, 2]);
+    }
+
+    #[test]
+    fn the_ablation_has_the_four_sets_of_the_issue() {
+        let study = LocalizationStudy::ablation(Vec::new());
+        let names: Vec<_> = (study.correctors.iter())
+            .map(|c| {
+                LocalizationRow {
+                    case: String::new(),
+                    correctors: c.clone(),
+                    scans: 0,
+                    translation_m_mean: None,
+                    translation_m_std: None,
+                    rotation_deg_mean: None,
+                    ate_m: None,
+                    ate_deg: None,
+                    per_scan_ms_p50: None,
+                    by_corners: [(None, 0); 3],
+                }
+                .correctors_name()
+            })
+            .collect();
+        assert_eq!(
+            names,
+            ["none", "corners", "scan_matching", "scan_matching+corners"]
+        );
+    }
+}
