@@ -38,6 +38,14 @@ const SIM: &[&str] = &["sim", "@/s.ron", "--log", "@/x.log"];
 const THIN: &[&str] = &["thin", "@/m.pgm", "@/out.pgm"];
 const GRAPH_YAML: &[&str] = &["graph", "@/m.yaml", "--json", "@/g.json"];
 const REPLAY: &[&str] = &["replay", "@/x.log", "--out", "@/out"];
+const REPLAY_RELATIONS: &[&str] = &[
+    "replay",
+    "@/x.log",
+    "--out",
+    "@/out",
+    "--relations",
+    "@/r.relations",
+];
 const REPLAY_SETTINGS: &[&str] = &[
     "replay",
     "@/x.log",
@@ -469,6 +477,23 @@ fn cases() -> Vec<Case> {
             &["m.yaml", "m.pgm", "100000000"],
         ),
         case("yaml missing file", &[], GRAPH_YAML, &["m.yaml"]),
+        // Relations files (through `thinmap replay --relations`), read before the replay.
+        case(
+            "relations not a number",
+            &[
+                ("x.log", good_log.as_bytes()),
+                ("r.relations", b"1.0 2.0 0 0 0 0 0 0\n1.0 2.0 abc 0 0 0 0 0\n"),
+            ],
+            REPLAY_RELATIONS,
+            &["r.relations:2:", "field 3 (x)", "abc"],
+        ),
+        case(
+            "relations short line",
+            &[("x.log", good_log.as_bytes()), ("r.relations", b"1.0 2.0 0 0\n")],
+            REPLAY_RELATIONS,
+            &["r.relations:1:", "4 fields, expected 8"],
+        ),
+        case("relations missing file", &[("x.log", good_log.as_bytes())], REPLAY_RELATIONS, &["r.relations"]),
         // CARMEN logs (through `thinmap replay`).
         case(
             "log syntax",

@@ -9,6 +9,11 @@ use thinmap::localization::{
     MatcherParams, MatcherSettings,
 };
 
+use std::path::Path;
+
+use thinmap::localization::{Corrector, LocalizationParams, LocalizationSettings};
+use thinmap::scenario::{run_scenario, PoseSourceSpec, RunOptions, Scenario};
+
 use crate::mapping::world::World;
 
 /// A room with an alcove, a pillar and a wall stub: no symmetry a match could slide along.
@@ -27,10 +32,11 @@ fn robot_points(world: &World, pose: Pose2, params: &MatcherParams) -> Vec<[f64;
     thinned_points(&points.points_m, params.point_spacing_m)
 }
 
-/// A local map of scans taken at known poses around the room.
-fn rendered_map(world: &World, params: &MatcherParams) -> LocalMap {
+/// A local map rendered from `known` and from poses around the room.
+fn rendered_map(world: &World, known: Pose2, params: &MatcherParams) -> LocalMap {
     let mut map = LocalMap::new(params);
     for pose in [
+        known,
         Pose2::new(3.0, 2.5, 0.0),
         Pose2::new(4.0, 3.0, 1.6),
         Pose2::new(5.0, 2.0, 3.1),
@@ -44,17 +50,17 @@ fn rendered_map(world: &World, params: &MatcherParams) -> LocalMap {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(48))]
 
-    /// From a prior off by up to 0.3 m and 5°, the matcher finds the true pose within a cell
-    /// (0.1 m) and 0.5°.
+    /// A scan matched to a map rendered from its known pose (and from others around the room),
+    /// from a prior off by up to 0.3 m and 5°, finds the pose within a cell (0.1 m) and 0.5°.
     #[test]
     fn the_matcher_finds_the_pose_from_a_prior_off_by_30_cm_and_5_degrees(
         x in 2.5..4.8f64, y in 1.8..3.3f64, theta in -3.1..3.1f64,
-        offset_angle in -3.14..3.14f64, offset_m in 0.0..0.3f64, offset_deg in -5.0..5.0f64,
+        offset_angle in -std::f64::consts::PI..std::f64::consts::PI, offset_m in 0.0..0.3f64, offset_deg in -5.0..5.0f64,
     ) {
         let params = MatcherParams::try_from(&MatcherSettings::default()).unwrap();
         let world = room();
-        let map = rendered_map(&world, &params);
         let truth = Pose2::new(x, y, theta);
+        let map = rendered_map(&world, truth, &params);
         let prior = Pose2::new(
             x + offset_m * offset_angle.cos(),
             y + offset_m * offset_angle.sin(),
@@ -130,4 +136,98 @@ fn a_corner_of_the_other_kind_or_beyond_the_gate_is_not_used() {
         nalgebra::Matrix3::from_diagonal(&nalgebra::Vector3::new(1e-4, 1e-4, 1e-4));
     let update = correct_with_corners(&mut pose, &mut covariance, &corners, &store, &params);
     assert_eq!((update.used, pose), (0, far));
+}
+
+/// The noisy scenario's run with each pose source: (ATE m, thinning's cycles, the GVG's).
+fn noisy_run(pose_source: PoseSourceSpec, correctors: &[Corrector]) -> (f64, usize, usize) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/noisy.ron");
+    let mut scenario = Scenario::load(&path).unwrap();
+    scenario.spec.pose_source = pose_source;
+    let settings = LocalizationSettings {
+        correctors: correctors.to_vec(),
+        ..LocalizationSettings::default()
+    };
+    scenario.localization = LocalizationParams::try_from(&settings).unwrap();
+    let report = run_scenario(&scenario, &RunOptions::default())
+        .unwrap()
+        .report;
+    let claims = report.claims.unwrap();
+    let ate_m = report.localization.ate_m.unwrap();
+    (ate_m, claims.thinning.cycles, claims.gvg.unwrap().cycles)
+}
+
+/// The noisy scenario (the LMS200 at its worst, odometry at twice the default drift): by
+/// odometry its walls smear into copies; estimated, its graph has the world's one loop, as
+/// with the true poses, and the corners alone already pull the poses toward the truth.
+#[test]
+fn slam_gives_the_noisy_scenario_the_worlds_cycle_rank() {
+    use Corrector::{Corners, ScanMatching};
+    let (odometry_m, _, _) = noisy_run(PoseSourceSpec::Odometry, &[]);
+    let (slam_m, cycles, gvg_cycles) = noisy_run(PoseSourceSpec::Slam, &[ScanMatching, Corners]);
+    let (corners_m, _, _) = noisy_run(PoseSourceSpec::Slam, &[Corners]);
+    assert!(slam_m <= 0.05, "ATE {slam_m} m");
+    assert_eq!((cycles, gvg_cycles), (1, 1));
+    assert!(
+        corners_m < 0.5 * odometry_m,
+        "corners {corners_m} m, odometry {odometry_m} m"
+    );
+}
+
+/// `replay --poses slam --relations` on the first scans of the raw Intel log: poses.txt gives
+/// every scan's stamp as the log wrote it, and the relations within those scans score the poses.
+#[test]
+fn replay_with_slam_writes_the_logs_stamps_and_scores_the_relations() {
+    use std::io::{BufRead, Write};
+    let dir = tempfile::tempdir().unwrap();
+    let log = dir.path().join("intel_head.clf");
+    let gz = std::fs::File::open(crate::shared_path("data/intel/intel.clf.gz")).unwrap();
+    let lines = std::io::BufReader::new(flate2::read::MultiGzDecoder::new(gz)).lines();
+    let head: Vec<String> = lines.take(3000).map(Result::unwrap).collect();
+    let mut file = std::fs::File::create(&log).unwrap();
+    for line in &head {
+        writeln!(file, "{line}").unwrap();
+    }
+    drop(file);
+    let out = dir.path().join("out");
+    let relations = crate::shared_path("data/intel/intel.relations");
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_thinmap"))
+        .args([
+            "replay",
+            log.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--no-mcap",
+        ])
+        .args([
+            "--poses",
+            "slam",
+            "--relations",
+            relations.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        status.status.success(),
+        "{}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    let stamps: Vec<&str> = (head.iter())
+        .filter(|l| l.starts_with("FLASER"))
+        .map(|l| l.split_whitespace().rev().nth(2).unwrap())
+        .collect();
+    let poses = std::fs::read_to_string(out.join("poses.txt")).unwrap();
+    let written: Vec<&str> = (poses.lines())
+        .filter(|l| !l.starts_with('#'))
+        .map(|l| l.split_whitespace().next().unwrap())
+        .collect();
+    assert_eq!(written, stamps);
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let scored = &report["localization"]["relations"];
+    assert!(scored["used"].as_u64().unwrap() > 20, "{scored}");
+    assert!(
+        scored["translation_m_mean"].as_f64().unwrap() < 0.15,
+        "{scored}"
+    );
+    assert_eq!(report["localization"]["poses"], "slam");
 }

@@ -126,7 +126,10 @@ pub fn match_scan(
     params: &MatcherParams,
 ) -> ScanMatch {
     let start = correlative_search(&map.coarse, points_robot, prior, params);
-    let coarse = refine(&map.coarse, points_robot, &start, prior, params);
+    // The coarse field's slopes are gentle: pulled to the prior, it would give back much of
+    // what the search found; the fine field's are steep, and only where it has none (along a
+    // bare corridor) does the prior win.
+    let coarse = refine(&map.coarse, points_robot, &start, &start, params);
     let pose = refine(&map.fine, points_robot, &coarse, prior, params);
     let score = mean_value(&map.fine, points_robot, &pose);
     ScanMatch {
@@ -186,8 +189,8 @@ fn correlative_search(
     best.1
 }
 
-/// Gauss-Newton on mean (1 − M(T·p))² + the pull back to `anchor`, from `start` (the search's
-/// answer). The anchor is the prior, as Cartographer's Ceres matcher pulls to its pose
+/// Gauss-Newton on mean (1 − M(T·p))² + the pull back to `anchor`, from `start`. On the fine
+/// field the anchor is the prior, as Cartographer's Ceres matcher pulls to its pose
 /// prediction: where the scan says nothing (along a bare corridor) the odometry's increment
 /// stands, instead of the search's pick among cells that match about as well, a step of a
 /// cell at random.
@@ -198,9 +201,28 @@ fn refine(
     anchor: &Pose2,
     params: &MatcherParams,
 ) -> Pose2 {
-    let mut pose = *start;
     let n = points.len().max(1) as f64;
-    let (w_t, w_r) = (params.anchor_weight_xy, params.anchor_weight_theta);
+    let weights = Vector3::new(
+        params.anchor_weight_xy,
+        params.anchor_weight_xy,
+        params.anchor_weight_theta,
+    );
+    let offset = |pose: &Pose2| {
+        Vector3::new(
+            anchor.x - pose.x,
+            anchor.y - pose.y,
+            wrap_angle(anchor.theta - pose.theta),
+        )
+    };
+    let cost = |pose: &Pose2| {
+        let residual: f64 = (points.iter())
+            .map(|&p| (1.0 - field.value_and_gradient(pose.transform_point(p)).0).powi(2))
+            .sum();
+        let o = offset(pose);
+        residual / n + o.component_mul(&o).dot(&weights)
+    };
+    let mut pose = *start;
+    let mut current = cost(&pose);
     for _ in 0..params.iterations {
         let (sin, cos) = pose.theta.sin_cos();
         let mut h = Matrix3::zeros();
@@ -214,21 +236,32 @@ fn refine(
             h += j * j.transpose() / n;
             g += j * (1.0 - value) / n;
         }
-        let offset = Vector3::new(
-            anchor.x - pose.x,
-            anchor.y - pose.y,
-            wrap_angle(anchor.theta - pose.theta),
-        );
-        h += Matrix3::from_diagonal(&Vector3::new(w_t, w_t, w_r));
-        g += Vector3::new(w_t * offset.x, w_t * offset.y, w_r * offset.z);
-        let Some(step) = h.lu().solve(&g) else {
+        h += Matrix3::from_diagonal(&weights);
+        g += offset(&pose).component_mul(&weights);
+        let Some(mut step) = h.lu().solve(&g) else {
             break;
         };
-        pose = Pose2::new(
-            pose.x + step.x,
-            pose.y + step.y,
-            wrap_angle(pose.theta + step.z),
-        );
+        // A bilinear field is only piecewise smooth: a full step can overshoot into flat
+        // cells and back again. Halve it until the cost falls, or stop.
+        let mut next = None;
+        for _ in 0..6 {
+            let trial = Pose2::new(
+                pose.x + step.x,
+                pose.y + step.y,
+                wrap_angle(pose.theta + step.z),
+            );
+            let trial_cost = cost(&trial);
+            if trial_cost < current {
+                next = Some((trial, trial_cost));
+                break;
+            }
+            step *= 0.5;
+        }
+        let Some((trial, trial_cost)) = next else {
+            break;
+        };
+        pose = trial;
+        current = trial_cost;
         if step.x.hypot(step.y) < 1e-4 && step.z.abs() < 1e-5 {
             break;
         }
