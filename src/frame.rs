@@ -1,5 +1,7 @@
 //! The sensor stream: what the mapping stack consumes, from the simulator or from a log alike.
 
+use std::fmt;
+
 use crate::geom::Pose2;
 
 /// One planar laser scan: ranges in metres, beam `i` at `start_angle_rad + i · angle_step_rad`
@@ -50,10 +52,42 @@ pub struct SensorFrame {
 
 impl SensorFrame {
     /// The frame's timestamp with its decimals.
-    pub fn stamp(&self) -> crate::localization::Stamp {
-        crate::localization::Stamp {
+    pub fn stamp(&self) -> Stamp {
+        Stamp {
             time_s: self.time_s,
             decimals: self.time_decimals,
         }
+    }
+}
+
+/// A timestamp with the number of decimals its log wrote, so that it is written back the same:
+/// `976052857.337530` stays that, `0.2` stays `0.2`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Stamp {
+    pub time_s: f64,
+    pub decimals: u8,
+}
+
+impl Stamp {
+    /// A stamp written as decimal digits with an optional sign and point (`976052857.337530`,
+    /// `0.2`, `12`), finite, with at most 255 decimals; `None` for anything else (`1e3`, `inf`).
+    /// Display gives the text back for any stamp with no `+`, no needless leading zero and at
+    /// most 15 significant digits (an `f64` holds 15 exactly): every CARMEN log's.
+    pub fn parse(text: &str) -> Option<Stamp> {
+        let unsigned = text.strip_prefix(['-', '+']).unwrap_or(text);
+        let (whole, fraction) = unsigned.split_once('.').unwrap_or((unsigned, ""));
+        let digits = |s: &str| s.bytes().all(|b| b.is_ascii_digit());
+        if (whole.is_empty() && fraction.is_empty()) || !digits(whole) || !digits(fraction) {
+            return None;
+        }
+        let decimals = u8::try_from(fraction.len()).ok()?;
+        let time_s: f64 = text.parse().ok()?;
+        time_s.is_finite().then_some(Stamp { time_s, decimals })
+    }
+}
+
+impl fmt::Display for Stamp {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{:.*}", usize::from(self.decimals), self.time_s)
     }
 }

@@ -27,12 +27,13 @@ pub struct ReplayArgs {
     #[arg(long, value_enum, default_value = "logged")]
     pub poses: Poses,
     /// With `--poses slam`: the correctors applied to the odometry prior, comma-separated:
-    /// `scan_matching`, `corners`, or `none` for odometry alone through the estimator.
+    /// `scan_matching`, `corners`, or `none` for the scan line's odometry alone (default:
+    /// `scan_matching`, the best of `thinmap study localization`).
     #[arg(
         long,
         value_name = "LIST",
         value_delimiter = ',',
-        default_value = "scan_matching,corners"
+        default_value = "scan_matching"
     )]
     pub correctors: Vec<CorrectorArg>,
     /// Scores the poses the scans were inserted at against a relations file (Kümmerle et al.

@@ -7,11 +7,12 @@
 //! `976052857.337530`). Poses are written at 6 decimals (1 µm, 1 µrad), so the same poses give
 //! the same bytes on every machine.
 
-use std::fmt::{self, Write as _};
+use std::fmt::Write as _;
 use std::io;
 use std::path::Path;
 
 use super::table::{read_text, rows, TableError};
+pub use crate::frame::Stamp;
 use crate::geom::Pose2;
 use crate::io::write_atomically;
 
@@ -22,38 +23,6 @@ const FIELDS: [&str; 4] = ["timestamp", "x", "y", "theta"];
 
 /// The first line of every poses.txt (readers skip `#` lines).
 const HEADER: &str = "# timestamp x y theta (s, m, m, rad): the pose each scan was inserted at\n";
-
-/// A timestamp with the number of decimals its log wrote, so that it is written back the same:
-/// `976052857.337530` stays that, `0.2` stays `0.2`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Stamp {
-    pub time_s: f64,
-    pub decimals: u8,
-}
-
-impl Stamp {
-    /// A stamp written as decimal digits with an optional sign and point (`976052857.337530`,
-    /// `0.2`, `12`), finite, with at most 255 decimals; `None` for anything else (`1e3`, `inf`).
-    /// Display gives the text back for any stamp with no `+`, no needless leading zero and at
-    /// most 15 significant digits (an `f64` holds 15 exactly): every CARMEN log's.
-    pub fn parse(text: &str) -> Option<Stamp> {
-        let unsigned = text.strip_prefix(['-', '+']).unwrap_or(text);
-        let (whole, fraction) = unsigned.split_once('.').unwrap_or((unsigned, ""));
-        let digits = |s: &str| s.bytes().all(|b| b.is_ascii_digit());
-        if (whole.is_empty() && fraction.is_empty()) || !digits(whole) || !digits(fraction) {
-            return None;
-        }
-        let decimals = u8::try_from(fraction.len()).ok()?;
-        let time_s: f64 = text.parse().ok()?;
-        time_s.is_finite().then_some(Stamp { time_s, decimals })
-    }
-}
-
-impl fmt::Display for Stamp {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{:.*}", usize::from(self.decimals), self.time_s)
-    }
-}
 
 /// Writes `rows` (a scan's stamp and the pose it was inserted at) to `path`, atomically: see
 /// [`poses_txt`].

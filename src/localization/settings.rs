@@ -30,7 +30,8 @@ impl Corrector {
 #[serde(deny_unknown_fields, default)]
 pub struct LocalizationSettings {
     /// The corrections applied after the odometry prior, scan matching first where both are
-    /// on; none is odometry alone (default: `[scan_matching, corners]`).
+    /// on; none is odometry alone (default: `[scan_matching]`: the corners added to it do not
+    /// help on every case of `thinmap study localization`, see docs/findings.md).
     pub correctors: Vec<Corrector>,
     pub scan_matching: MatcherSettings,
     pub corners: CornerSettings,
@@ -40,7 +41,7 @@ pub struct LocalizationSettings {
 impl Default for LocalizationSettings {
     fn default() -> Self {
         Self {
-            correctors: vec![Corrector::ScanMatching, Corrector::Corners],
+            correctors: vec![Corrector::ScanMatching],
             scan_matching: MatcherSettings::default(),
             corners: CornerSettings::default(),
             motion: MotionSettings::default(),

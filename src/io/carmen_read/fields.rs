@@ -5,7 +5,7 @@ use std::str::SplitAsciiWhitespace;
 
 use super::error::{CarmenError, FieldProblem, LineKind};
 use crate::geom::Pose2;
-use crate::localization::Stamp;
+use crate::frame::Stamp;
 
 /// Walks a line's tokens, naming each field for the errors.
 pub struct Cursor<'a> {
