@@ -7,7 +7,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::field::LikelihoodField;
+use super::field::{bounds_of, LikelihoodField};
 use super::settings::MatcherParams;
 use crate::geom::{wrap_angle, Pose2};
 
@@ -26,7 +26,13 @@ pub struct LocalMap {
     last_keyframe: Option<Pose2>,
     coarse: LikelihoodField,
     fine: LikelihoodField,
+    /// Keyframes drawn into the fields since they were last built afresh.
+    drawn_since_built: usize,
 }
+
+/// Metres of room the fields are built with around their keyframes, for those drawn in before
+/// the next rebuild.
+const ROOM_M: f64 = 2.0;
 
 impl LocalMap {
     pub fn new(params: &MatcherParams) -> Self {
@@ -35,6 +41,7 @@ impl LocalMap {
             last_keyframe: None,
             coarse: LikelihoodField::of_points(&[], params.coarse_cell_m, params.coarse_sigma_m),
             fine: LikelihoodField::of_points(&[], params.fine_cell_m, params.fine_sigma_m),
+            drawn_since_built: 0,
         }
     }
 
@@ -43,8 +50,10 @@ impl LocalMap {
     }
 
     /// Adds the scan at `world_from_robot` as a keyframe when it has moved or turned far enough
-    /// from the last one (the first always is), dropping the oldest beyond the limit and
-    /// rebuilding the fields. Returns whether it was added.
+    /// from the last one (the first always is). Every `rebuild_every` keyframes (or sooner,
+    /// when one falls outside the fields) the fields are built afresh from the latest
+    /// `keyframes` and the older ones near the new one; in between a keyframe is drawn into
+    /// them, so they hold up to `rebuild_every − 1` more. Returns whether it was added.
     pub fn add_if_keyframe(
         &mut self,
         world_from_robot: &Pose2,
@@ -62,14 +71,25 @@ impl LocalMap {
         if points_robot.is_empty() {
             return false;
         }
-        let points = (points_robot.iter())
+        let points: Vec<_> = (points_robot.iter())
             .map(|&p| world_from_robot.transform_point(p))
             .collect();
+        let segments: Vec<_> = points.iter().map(|&p| [p, p]).collect();
+        let fits = bounds_of(&segments)
+            .is_some_and(|(lo, hi)| self.fine.covers(lo, hi) && self.coarse.covers(lo, hi));
+        let draw = fits && self.drawn_since_built + 1 < params.rebuild_every;
         self.keyframes.push(Keyframe {
             pose: *world_from_robot,
             points,
         });
         self.last_keyframe = Some(*world_from_robot);
+        if draw {
+            self.coarse.draw(&segments);
+            self.fine.draw(&segments);
+            self.drawn_since_built += 1;
+            return true;
+        }
+        self.drawn_since_built = 0;
         let recent_from = self.keyframes.len().saturating_sub(params.keyframes);
         let mut near: Vec<(f64, usize)> = (self.keyframes[..recent_from].iter().enumerate())
             .map(|(i, k)| {
@@ -82,10 +102,14 @@ impl LocalMap {
         near.truncate(params.revisit_keyframes);
         let chosen = (near.iter().map(|&(_, i)| i)).chain(recent_from..self.keyframes.len());
         let all: Vec<_> = chosen
-            .flat_map(|i| self.keyframes[i].points.iter().copied())
+            .flat_map(|i| self.keyframes[i].points.iter().map(|&p| [p, p]))
             .collect();
-        self.coarse = LikelihoodField::of_points(&all, params.coarse_cell_m, params.coarse_sigma_m);
-        self.fine = LikelihoodField::of_points(&all, params.fine_cell_m, params.fine_sigma_m);
+        let (coarse, fine) = (
+            (params.coarse_cell_m, params.coarse_sigma_m),
+            (params.fine_cell_m, params.fine_sigma_m),
+        );
+        self.coarse = LikelihoodField::with_margin(&all, coarse.0, coarse.1, ROOM_M);
+        self.fine = LikelihoodField::with_margin(&all, fine.0, fine.1, ROOM_M);
         true
     }
 }

@@ -60,6 +60,9 @@ pub struct MatcherSettings {
     /// against what was mapped there; metres, in [0, 100] (defaults: 3, 30).
     pub revisit_radius_m: f64,
     pub revisit_keyframes: usize,
+    /// The fields are built afresh every this many keyframes, the new ones drawn into them in
+    /// between; in [1, 1000] (default: 4).
+    pub rebuild_every: usize,
     /// A scan becomes a keyframe once this far from the last, metres; in [0, 10] (default: 0.3).
     pub keyframe_distance_m: f64,
     /// …or turned this far, degrees; in [0, 180] (default: 10).
@@ -106,6 +109,7 @@ impl Default for MatcherSettings {
             keyframes: 30,
             revisit_radius_m: 3.0,
             revisit_keyframes: 30,
+            rebuild_every: 4,
             keyframe_distance_m: 0.3,
             keyframe_angle_deg: 10.0,
             point_spacing_m: 0.05,
@@ -185,6 +189,7 @@ pub struct MatcherParams {
     pub keyframes: usize,
     pub revisit_radius_m: f64,
     pub revisit_keyframes: usize,
+    pub rebuild_every: usize,
     pub keyframe_distance_m: f64,
     pub keyframe_angle_rad: f64,
     pub point_spacing_m: f64,
@@ -249,6 +254,7 @@ impl TryFrom<&MatcherSettings> for MatcherParams {
             keyframes: count("keyframes", s.keyframes, 1, 1000)?,
             revisit_radius_m: in_range("revisit_radius_m", s.revisit_radius_m, 0.0, 100.0)?,
             revisit_keyframes: count("revisit_keyframes", s.revisit_keyframes, 0, 1000)?,
+            rebuild_every: count("rebuild_every", s.rebuild_every, 1, 1000)?,
             keyframe_distance_m: in_range("keyframe_distance_m", s.keyframe_distance_m, 0.0, 10.0)?,
             keyframe_angle_rad: in_range("keyframe_angle_deg", s.keyframe_angle_deg, 0.0, 180.0)?
                 .to_radians(),

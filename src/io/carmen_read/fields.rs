@@ -4,8 +4,8 @@ use std::path::Path;
 use std::str::SplitAsciiWhitespace;
 
 use super::error::{CarmenError, FieldProblem, LineKind};
-use crate::geom::Pose2;
 use crate::frame::Stamp;
+use crate::geom::Pose2;
 
 /// Walks a line's tokens, naming each field for the errors.
 pub struct Cursor<'a> {
