@@ -231,3 +231,25 @@ fn replay_with_slam_writes_the_logs_stamps_and_scores_the_relations() {
     );
     assert_eq!(report["localization"]["poses"], "slam");
 }
+
+/// Relocalization in the corrected Intel log, every 30th scan held out: where a scan holds a
+/// corner of a mapped kind, its corners find the pose (within 0.3 m and 5°) far more often than
+/// not; the brute-force search always answers.
+#[test]
+fn corners_relocalize_the_scans_that_hold_them() {
+    use thinmap::study::{run_relocalization_study, RelocalizationStudy};
+    let study = RelocalizationStudy {
+        log: crate::shared_path("data/intel/intel-corrected.log.gz"),
+        hold_out_every: 30,
+        search_step_m: 1.0,
+        search_step_deg: 5.0,
+    };
+    let [corners, search] = run_relocalization_study(&study).unwrap();
+    assert_eq!((corners.scans, search.scans), (31, 31));
+    assert!(corners.answered >= 5, "{corners:?}");
+    assert!(
+        corners.succeeded * 10 >= corners.answered * 7,
+        "{corners:?}"
+    );
+    assert_eq!(search.answered, search.scans, "{search:?}");
+}

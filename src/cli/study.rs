@@ -9,8 +9,9 @@ use anyhow::Context;
 use thinmap::render::indent_study_plot;
 use thinmap::study::{
     default_cases, markdown_table, run_indent_study, run_localization_study,
-    smallest_branching_depth, IndentResult, IndentStudy, LocalizationCase, LocalizationRow,
-    LocalizationStudy, CORNER_GROUPS,
+    run_relocalization_study, smallest_branching_depth, IndentResult, IndentStudy,
+    LocalizationCase, LocalizationRow, LocalizationStudy, RelocalizationStudy, CORNER_GROUPS,
+    RELOCALIZED_DEG, RELOCALIZED_M,
 };
 
 use super::out_dir::OutDir;
@@ -50,6 +51,20 @@ struct LocalizationArgs {
     /// Where the shared data sits, for the default logs (default: ../shared).
     #[arg(long, value_name = "DIR", default_value = "../shared")]
     shared: PathBuf,
+    /// A log with corrected poses to relocalize in: every 4th scan held out of a map of the
+    /// others and found again from its corners and, as the baseline, by a brute-force search
+    /// (default, without --scenario or --log: the corrected Intel log).
+    #[arg(long, value_name = "LOG")]
+    relocalize: Option<PathBuf>,
+    /// Every this-many-th scan of the --relocalize log is held out (default: 4).
+    #[arg(long, value_name = "K", default_value_t = 4, value_parser = clap::value_parser!(u64).range(2..=1000))]
+    relocalize_every: u64,
+    /// The baseline's grid over the whole map, metres apart (default: 1).
+    #[arg(long, value_name = "M", default_value_t = 1.0, value_parser = positive_m)]
+    search_step_m: f64,
+    /// …and degrees apart in heading (default: 5).
+    #[arg(long, value_name = "DEG", default_value_t = 5.0, value_parser = positive_m)]
+    search_step_deg: f64,
 }
 
 #[derive(Debug, clap::Args)]
@@ -163,8 +178,10 @@ fn localization(args: LocalizationArgs) -> anyhow::Result<ExitCode> {
             relations: relations.clone(),
         }),
     );
+    let mut relocalize = args.relocalize.clone();
     if cases.is_empty() {
         cases = default_cases(std::path::Path::new("."), &args.shared);
+        relocalize.get_or_insert_with(|| args.shared.join("data/intel/intel-corrected.log.gz"));
     }
     let out = OutDir::prepare(
         &args
@@ -173,7 +190,35 @@ fn localization(args: LocalizationArgs) -> anyhow::Result<ExitCode> {
     )?;
     let rows = run_localization_study(&LocalizationStudy::ablation(cases))
         .context("localization study")?;
-    let table = markdown_table(&rows);
+    let mut table = markdown_table(&rows);
+    if let Some(log) = relocalize {
+        let study = RelocalizationStudy {
+            log,
+            hold_out_every: args.relocalize_every,
+            search_step_m: args.search_step_m,
+            search_step_deg: args.search_step_deg,
+        };
+        let results = run_relocalization_study(&study).context("relocalization")?;
+        let _ = write!(
+            table,
+            "\nRelocalization in {} (every {}th scan held out; success within {RELOCALIZED_M} m and {RELOCALIZED_DEG}°):\n\n| method | scans | answered | succeeded | success rate | ms per scan: mean / p50 |\n|---|---|---|---|---|---|\n",
+            study.log.display(),
+            study.hold_out_every
+        );
+        for r in &results {
+            let _ = writeln!(
+                table,
+                "| {} | {} | {} | {} | {:.3} | {:.1} / {:.1} |",
+                r.method,
+                r.scans,
+                r.answered,
+                r.succeeded,
+                r.success_rate(),
+                r.ms_mean,
+                r.ms_p50
+            );
+        }
+    }
     out.write("localization.md", table.as_bytes())?;
     out.write("localization.csv", localization_csv(&rows).as_bytes())?;
     print!("{table}");

@@ -155,6 +155,15 @@ impl LikelihoodField {
         }
     }
 
+    /// The corners of the region the field covers, metres.
+    pub fn extent(&self) -> ([f64; 2], [f64; 2]) {
+        let end = [
+            self.origin_m[0] + self.width as f64 * self.cell_m,
+            self.origin_m[1] + self.height as f64 * self.cell_m,
+        ];
+        (self.origin_m, end)
+    }
+
     pub fn cell_m(&self) -> f64 {
         self.cell_m
     }

@@ -49,6 +49,39 @@ impl LocalMap {
         self.keyframes.is_empty()
     }
 
+    /// A map of every scan given, each `(world_from_robot, returns in the robot frame)`: the
+    /// whole map a scan with no pose is relocalized in.
+    pub fn of_scans(scans: &[(Pose2, Vec<[f64; 2]>)], params: &MatcherParams) -> Self {
+        let all: Vec<_> = (scans.iter())
+            .flat_map(|(pose, points)| points.iter().map(|&p| pose.transform_point(p)))
+            .map(|p| [p, p])
+            .collect();
+        Self {
+            keyframes: Vec::new(),
+            last_keyframe: None,
+            coarse: LikelihoodField::of_segments(&all, params.coarse_cell_m, params.coarse_sigma_m),
+            fine: LikelihoodField::of_segments(&all, params.fine_cell_m, params.fine_sigma_m),
+            drawn_since_built: 0,
+        }
+    }
+
+    /// The corners of the region the fields cover, metres.
+    pub fn extent(&self) -> ([f64; 2], [f64; 2]) {
+        self.coarse.extent()
+    }
+
+    /// The mean coarse-field value of `points` (robot frame) at `pose`, from the cells alone:
+    /// a cheap score to rank many candidate poses by.
+    pub fn coarse_score(&self, points: &[[f64; 2]], pose: &Pose2) -> f64 {
+        let sum: f64 = (points.iter())
+            .map(|&p| {
+                let (ix, iy) = self.coarse.cell_of(pose.transform_point(p));
+                self.coarse.cell_value(ix, iy)
+            })
+            .sum();
+        sum / points.len().max(1) as f64
+    }
+
     /// Adds the scan at `world_from_robot` as a keyframe when it has moved or turned far enough
     /// from the last one (the first always is). Every `rebuild_every` keyframes (or sooner,
     /// when one falls outside the fields) the fields are built afresh from the latest

@@ -15,6 +15,7 @@ mod field;
 mod matcher;
 mod poses_txt;
 mod relations;
+mod relocalize;
 mod report;
 mod settings;
 mod table;
@@ -27,6 +28,7 @@ pub use poses_txt::{
     parse_poses_txt, poses_txt, read_poses_txt, write_poses_txt, PosesTxtError, Stamp,
 };
 pub use relations::{Relation, Relations, RelationsError, RelationsScore};
+pub use relocalize::{relocalize_by_corners, relocalize_by_search, Relocalization};
 pub use report::{LocalizationReport, LocalizationTally};
 pub use settings::{
     CornerParams, CornerSettings, Corrector, LocalizationParams, LocalizationSettings,

@@ -3,6 +3,7 @@
 
 mod indents;
 mod localization;
+mod relocalization;
 
 pub use indents::{
     indent_world, run_indent_study, smallest_branching_depth, IndentCase, IndentResult,
@@ -11,4 +12,8 @@ pub use indents::{
 pub use localization::{
     default_cases, markdown_table, run_localization_study, LocalizationCase, LocalizationRow,
     LocalizationStudy, LocalizationStudyError, CORNER_GROUPS,
+};
+pub use relocalization::{
+    run_relocalization_study, RelocalizationResult, RelocalizationStudy, RELOCALIZED_DEG,
+    RELOCALIZED_M,
 };
