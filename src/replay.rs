@@ -309,13 +309,7 @@ pub fn replay_log(
         topology: map.topology.clone(),
         features: features.report(),
         localization: ReplayLocalization {
-            estimate: tally.report(
-                poses.name(),
-                match poses {
-                    PoseSource::Slam => localization.correctors(),
-                    _ => Vec::new(),
-                },
-            ),
+            estimate: tally.report(poses.name(), localization.correctors()),
             relations: None,
         },
         settings,

@@ -8,7 +8,7 @@ use thinmap::localization::{Corrector, LocalizationParams, LocalizationSettings,
 use thinmap::mapping::{MappingConfig, MappingSettings};
 use thinmap::record::RecordOptions;
 use thinmap::replay::{
-    default_mapping_settings, load_mapping_settings, replay_log, with_overrides,
+    default_mapping_settings, load_mapping_settings, replay_log, with_overrides, ReplayReport,
 };
 
 use super::out_dir::OutDir;
@@ -164,7 +164,13 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<ExitCode> {
         &output.report,
     )?;
 
-    let r = &output.report;
+    say_summary(&args.log, &output.report);
+    say!("wrote {}", out.path().display());
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The replay's timing, graph, skipped lines and relations' score, a line each.
+fn say_summary(log: &Path, r: &ReplayReport) {
     let (t, g) = (&r.timing, &r.graph);
     let factor = t
         .real_time_factor
@@ -173,7 +179,7 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<ExitCode> {
         });
     say!(
         "{}: {} scans in {:.2} s; per scan p50 {:.3} ms, p99 {:.3} ms; real-time factor {factor}",
-        args.log.display(),
+        log.display(),
         t.scans,
         t.wall_time_s,
         t.per_scan_ms_p50,
@@ -207,8 +213,6 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<ExitCode> {
                 .map_or("-".into(), |d| format!("{d:.2}"))
         );
     }
-    say!("wrote {}", out.path().display());
-    Ok(ExitCode::SUCCESS)
 }
 
 /// `--bench`: the log mapped with each eviction mode and without eviction, one line each.

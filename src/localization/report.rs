@@ -91,8 +91,10 @@ impl LocalizationTally {
         &self.estimates
     }
 
+    /// The report, naming `correctors` (the estimator's settings) only where it ran.
     pub fn report(&self, poses: &'static str, correctors: Vec<Corrector>) -> LocalizationReport {
         let estimated = !self.estimates.is_empty();
+        let correctors = if estimated { correctors } else { Vec::new() };
         let count = |keep: &dyn Fn(&ScanEstimate) -> bool| {
             estimated.then(|| self.estimates.iter().filter(|e| keep(e)).count())
         };

@@ -88,22 +88,16 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
     let world = shifted_world(scenario, options);
     let mut sim = start_simulation(scenario, options, &world)?;
     let mut recording = start_recording(scenario, options, &world)?;
-    let mapped = map_simulation(scenario, &world, &mut sim, &mut recording)?;
-    let stats = sim.stats().clone();
     let Mapped {
         map,
         features,
         localization: tally,
         flicker,
         beside,
-    } = mapped;
-    let localization = tally.report(
-        scenario.spec.pose_source.name(),
-        match scenario.spec.pose_source {
-            PoseSourceSpec::Slam => scenario.localization.correctors(),
-            _ => Vec::new(),
-        },
-    );
+    } = map_simulation(scenario, &world, &mut sim, &mut recording)?;
+    let stats = sim.stats().clone();
+    let pose_source = scenario.spec.pose_source.name();
+    let localization = tally.report(pose_source, scenario.localization.correctors());
     let drawn = Drawn::new(scenario, &world, &map)?;
     let mut stability = flicker.report();
     stability.shift = shift_beside(scenario, options.shift_m, &map.graph, |moved, shift_m| {
@@ -158,16 +152,12 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
             distance_m: stats.distance_m,
         },
     };
-    let recorded = match recording {
-        Some(recording) => {
-            let overlay = (options.record.as_ref())
-                .and_then(|r| r.overlay)
-                .and_then(|kind| drawn.graphs.as_ref()?.get(kind));
-            let marks = hybrid_marks(&features, &hybrid);
-            Some(finish_recording(scenario, recording, &map, overlay, marks)?)
-        }
-        None => None,
-    };
+    let overlay = (options.record.as_ref())
+        .and_then(|r| r.overlay)
+        .and_then(|kind| drawn.graphs.as_ref()?.get(kind));
+    let marks = hybrid_marks(&features, &hybrid);
+    let recorded =
+        (recording.map(|r| finish_recording(scenario, r, &map, overlay, marks))).transpose()?;
     Ok(RunOutput {
         report,
         graph: map.graph,
