@@ -7,6 +7,7 @@ mod features;
 mod gen;
 mod grid;
 mod localization;
+mod loops;
 mod mapping;
 mod relations;
 mod render;

@@ -13,6 +13,7 @@ mod corners;
 mod estimator;
 mod field;
 mod matcher;
+mod pose_graph;
 mod poses_txt;
 mod relations;
 mod relocalize;
@@ -24,6 +25,7 @@ pub use corners::{correct_with_corners, CornerUpdate};
 pub use estimator::{PoseEstimator, ScanEstimate};
 pub use field::LikelihoodField;
 pub use matcher::{match_scan, thinned_points, LocalMap, ScanMatch};
+pub use pose_graph::{Constraint, PoseGraph, PoseGraphError, Solve};
 pub use poses_txt::{
     parse_poses_txt, poses_txt, read_poses_txt, write_poses_txt, PosesTxtError, Stamp,
 };
