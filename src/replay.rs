@@ -287,6 +287,9 @@ pub fn replay_log(
             None => Ok(()),
         },
     )?;
+    if let Some(estimator) = &estimator {
+        tally.finish(estimator);
+    }
     let hybrid = hybrid_map(&map.graph, &map.node_ids, &features.confirmed_landmarks());
     let graph_json = GraphJson::from_hybrid(&hybrid);
     let recorded = match recording {

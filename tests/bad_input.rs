@@ -46,6 +46,16 @@ const REPLAY_RELATIONS: &[&str] = &[
     "--relations",
     "@/r.relations",
 ];
+const REPLAY_LOCALIZATION: &[&str] = &[
+    "replay",
+    "@/x.log",
+    "--out",
+    "@/out",
+    "--poses",
+    "slam",
+    "--localization",
+    "@/l.ron",
+];
 const REPLAY_SETTINGS: &[&str] = &[
     "replay",
     "@/x.log",
@@ -494,6 +504,20 @@ fn cases() -> Vec<Case> {
             &["r.relations:1:", "4 fields, expected 8"],
         ),
         case("relations missing file", &[("x.log", good_log.as_bytes())], REPLAY_RELATIONS, &["r.relations"]),
+        // The estimator's settings (through `thinmap replay --localization`).
+        case(
+            "localization out of range",
+            &[("x.log", good_log.as_bytes()), ("l.ron", b"(\n  loops: (\n    max_ambiguity: 2,\n  ),\n)\n")],
+            REPLAY_LOCALIZATION,
+            &["l.ron:3", "loops.max_ambiguity = 2", "[0, 1]"],
+        ),
+        case(
+            "localization unknown field",
+            &[("x.log", good_log.as_bytes()), ("l.ron", b"(\n  loop_closure: true,\n  loopz: (),\n)\n")],
+            REPLAY_LOCALIZATION,
+            &["l.ron:3", "loopz"],
+        ),
+        case("localization missing file", &[("x.log", good_log.as_bytes())], REPLAY_LOCALIZATION, &["l.ron"]),
         // CARMEN logs (through `thinmap replay`).
         case(
             "log syntax",

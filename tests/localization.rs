@@ -230,6 +230,21 @@ fn replay_with_slam_writes_the_logs_stamps_and_scores_the_relations() {
         "{scored}"
     );
     assert_eq!(report["localization"]["poses"], "slam");
+    // Loop closure is on by default: its loops are a relations file of their own.
+    let loops = thinmap::localization::Relations::read(&out.join("loops.txt")).unwrap();
+    let tallies = report["localization"]["loops"].as_object().unwrap();
+    let accepted: u64 = tallies
+        .values()
+        .map(|t| t["accepted"].as_u64().unwrap())
+        .sum();
+    assert_eq!(loops.relations().len() as u64, accepted);
+    let graph = &report["localization"]["pose_graph"];
+    assert!(graph["nodes"].as_u64().unwrap() > 100, "{graph}");
+    assert_eq!(
+        graph["loop_constraints"].as_u64().unwrap(),
+        accepted,
+        "{graph}"
+    );
 }
 
 /// Relocalization in the corrected Intel log, every 30th scan held out: where a scan holds a

@@ -1,8 +1,18 @@
-//! Loop closure: the pose-graph wrapper against graphs of known solution.
+//! Loop closure: the pose-graph wrapper against graphs of known solution, the verifier against
+//! a false loop, and loops closed on a simulated office driven twice round.
 
 use proptest::prelude::*;
+use thinmap::features::{FeatureParams, LandmarkParams, LandmarkStore};
 use thinmap::geom::{wrap_angle, Pose2};
-use thinmap::localization::{Constraint, PoseGraph};
+use thinmap::localization::{
+    Constraint, LocalizationParams, LocalizationSettings, LoopDetector, LoopSettings, LoopTally,
+    LoopTruth, PoseEstimator, PoseGraph,
+};
+
+use std::path::Path;
+use thinmap::scenario::{run_scenario, PoseSourceSpec, RunOptions, Scenario};
+
+use crate::mapping::world::{drive, frame, World};
 
 /// A random walk of `n` poses, each step up to 1 m and 30°.
 fn walk(steps: &[(f64, f64, f64)]) -> Vec<Pose2> {
@@ -99,4 +109,153 @@ proptest! {
         prop_assert!(with_kernel < 0.1, "robust: {with_kernel} m");
         prop_assert!(without > 0.3, "plain: {without} m");
     }
+}
+
+/// A room of 5 m × 4 m at `x0` with its door at the top, a pillar and a wall stub inside: no
+/// symmetry a match could slide along.
+fn room(world: World, x0: f64) -> World {
+    let at = |x: f64, y: f64| [x0 + x, y];
+    world
+        .wall(at(0.0, 0.0), at(5.0, 0.0))
+        .wall(at(5.0, 0.0), at(5.0, 4.0))
+        .wall(at(0.0, 4.0), at(0.0, 0.0))
+        .wall(at(0.0, 4.0), at(2.0, 4.0))
+        .wall(at(3.0, 4.0), at(5.0, 4.0))
+        .rect(at(1.0, 1.0), at(1.4, 1.4))
+        .wall(at(3.5, 1.0), at(4.5, 1.0))
+}
+
+/// Two identical rooms 7 m apart on one corridor: from inside the second, the first looks
+/// the same.
+fn twin_rooms() -> World {
+    room(room(World::default(), 0.0), 7.0)
+        .wall([-1.0, 4.0], [0.0, 4.0])
+        .wall([5.0, 4.0], [7.0, 4.0])
+        .wall([12.0, 4.0], [13.0, 4.0])
+        .wall([-1.0, 6.0], [13.0, 6.0])
+        .wall([-1.0, 4.0], [-1.0, 6.0])
+        .wall([13.0, 4.0], [13.0, 6.0])
+}
+
+/// The twin rooms toured, the first, the corridor, then the second, with loop detection
+/// reaching 8 m (the other room) and the gate at `gate_chi2`: each loop detector's tally and
+/// the loops accepted, against the truth.
+fn twin_room_tour(gate_chi2: f64) -> (LoopTally, LoopTruth) {
+    let world = twin_rooms();
+    let poses = drive(
+        &[
+            [1.0, 3.0],
+            [4.0, 3.0],
+            [4.0, 2.0],
+            [2.5, 2.5],
+            [2.5, 5.0],
+            [9.5, 5.0],
+            [9.5, 2.5],
+            [8.0, 3.0],
+            [11.0, 3.0],
+            [11.0, 2.0],
+        ],
+        0.1,
+    );
+    let settings = LocalizationSettings {
+        loops: LoopSettings {
+            min_path_m: 5.0,
+            min_radius_m: 8.0,
+            max_radius_m: 8.0,
+            min_search_deg: 2.0,
+            max_search_deg: 2.0,
+            gate_chi2,
+            ..LoopSettings::default()
+        },
+        ..LocalizationSettings::default()
+    };
+    let params = LocalizationParams::try_from(&settings).unwrap();
+    let mut estimator = PoseEstimator::new(params, FeatureParams::default());
+    let landmarks = LandmarkStore::new(LandmarkParams::default());
+    for (k, pose) in poses.iter().enumerate() {
+        estimator.estimate(&frame(&world, *pose, 0.1 * k as f64), &landmarks);
+    }
+    let loops = estimator.loops().unwrap();
+    let scan_of = estimator.keyframe_scans();
+    let truth = LoopTruth::of((loops.accepted().iter()).map(|&(from, to, measured)| {
+        (
+            Some(poses[scan_of[from]]),
+            Some(poses[scan_of[to]]),
+            measured,
+        )
+    }))
+    .unwrap_or(LoopTruth {
+        checked: 0,
+        false_loops: 0,
+        worst_m: 0.0,
+        worst_deg: 0.0,
+    });
+    (loops.tallies()[&LoopDetector::ScanToSubmap], truth)
+}
+
+/// The false-loop trap: seen from the second of two identical rooms, the first matches
+/// perfectly 7 m away. The detector proposes it; the verifier refuses it, since the pose
+/// cannot be that far off after 20 m of matched scans. Without the gate it is accepted: the
+/// trap is real.
+#[test]
+fn the_verifier_refuses_the_twin_room() {
+    let (tally, truth) = twin_room_tour(LoopSettings::default().gate_chi2);
+    assert!(tally.proposed > 0, "{tally:?}");
+    assert_eq!(truth.false_loops, 0, "{tally:?} {truth:?}");
+    let (ungated, wrong) = twin_room_tour(1e6);
+    assert!(
+        ungated.accepted > 0 && wrong.false_loops > 0,
+        "{ungated:?} {wrong:?}"
+    );
+    assert!(wrong.worst_m > 5.0, "{wrong:?}");
+}
+
+/// The office of scenarios/office.ron driven twice round (350 s) with the default odometry
+/// noise, with `seed`: the ATE and the loops accepted with loop closure `on`.
+fn office_twice(seed: u64, on: bool) -> (f64, usize) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/office.ron");
+    let mut scenario = Scenario::load(&path).unwrap();
+    scenario.spec.pose_source = PoseSourceSpec::Slam;
+    scenario.spec.duration_s = 350.0;
+    scenario.spec.seed = seed;
+    scenario.spec.checks.clear();
+    let settings = LocalizationSettings {
+        loop_closure: on,
+        ..LocalizationSettings::default()
+    };
+    let scenario = Scenario::with_world(scenario.spec.clone(), &path, scenario.world.clone())
+        .map(|mut s| {
+            s.localization = LocalizationParams::try_from(&settings).unwrap();
+            s
+        })
+        .unwrap();
+    let localization = run_scenario(&scenario, &RunOptions::default())
+        .unwrap()
+        .report
+        .localization;
+    let accepted = (localization.loops.iter().flat_map(|t| t.values()))
+        .map(|t| t.accepted)
+        .sum();
+    (localization.ate_m.unwrap(), accepted)
+}
+
+/// The office driven twice round closes its loops: over three seeds the loops bring the ATE
+/// below the front end's on average and on at least two of them (seed 7, the office's own, is
+/// the one where they do not: docs/findings.md).
+#[test]
+fn loops_closed_round_the_office_lower_the_ate() {
+    let seeds = [7, 1, 2];
+    // Per seed: (ATE, loops accepted) without loop closure, then with.
+    let runs: Vec<_> = (seeds.iter())
+        .map(|&seed| (office_twice(seed, false), office_twice(seed, true)))
+        .collect();
+    let n = runs.len() as f64;
+    let front = runs.iter().map(|r| r.0 .0).sum::<f64>() / n;
+    let closed = runs.iter().map(|r| r.1 .0).sum::<f64>() / n;
+    assert!(closed < front, "{runs:?}");
+    assert!(
+        runs.iter().filter(|r| r.1 .0 < r.0 .0).count() >= 2,
+        "{runs:?}"
+    );
+    assert!(runs.iter().all(|r| r.1 .1 > 0 && r.0 .1 == 0), "{runs:?}");
 }

@@ -4,12 +4,16 @@ use std::process::ExitCode;
 use anyhow::Context;
 use thinmap::grid::EvictedCells;
 use thinmap::io::carmen_read::{LogOptions, LogSettings, PoseSource};
-use thinmap::localization::{Corrector, LocalizationParams, LocalizationSettings, Relations};
+use thinmap::localization::{
+    Corrector, LocalizationParams, LocalizationSettings, LoopDetector, Relations,
+};
 use thinmap::mapping::{MappingConfig, MappingSettings};
+use thinmap::out_of_range::{Located, OutOfRange};
 use thinmap::record::RecordOptions;
 use thinmap::replay::{
     default_mapping_settings, load_mapping_settings, replay_log, with_overrides, ReplayReport,
 };
+use thinmap::ron_file::{implicit_some, RonFile};
 
 use super::out_dir::OutDir;
 
@@ -26,16 +30,26 @@ pub struct ReplayArgs {
     /// odometry and the scans by the `--correctors`).
     #[arg(long, value_enum, default_value = "logged")]
     pub poses: Poses,
+    /// With `--poses slam`: a RON file of the estimator's settings, a scenario's
+    /// `localization` section (`LocalizationSettings`; missing fields take their defaults).
+    /// `--correctors`, `--loop-closure` and `--loop-detectors` override it.
+    #[arg(long, value_name = "FILE.ron")]
+    pub localization: Option<PathBuf>,
     /// With `--poses slam`: the correctors applied to the odometry prior, comma-separated:
     /// `scan_matching`, `corners`, or `none` for the scan line's odometry alone (default:
     /// `scan_matching`, the best of `thinmap study localization`).
-    #[arg(
-        long,
-        value_name = "LIST",
-        value_delimiter = ',',
-        default_value = "scan_matching"
-    )]
-    pub correctors: Vec<CorrectorArg>,
+    #[arg(long, value_name = "LIST", value_delimiter = ',')]
+    pub correctors: Option<Vec<CorrectorArg>>,
+    /// With `--poses slam`: a pose graph of the keyframes under the front end, its loops
+    /// closed and solved; poses.txt then holds the last solve's poses and loops.txt the loops
+    /// (default: true; it needs the `scan_matching` corrector).
+    #[arg(long, value_name = "BOOL", action = clap::ArgAction::Set)]
+    pub loop_closure: Option<bool>,
+    /// With loop closure: the loop detectors, comma-separated: `scan_to_submap` (a correlative
+    /// search against older keyframes near the pose), `corners` (the keyframe's corners paired
+    /// with older ones) (default: `scan_to_submap`).
+    #[arg(long, value_name = "LIST", value_delimiter = ',')]
+    pub loop_detectors: Option<Vec<LoopDetectorArg>>,
     /// Scores the poses the scans were inserted at against a relations file (Kümmerle et al.
     /// 2009: `t1 t2 x y z roll pitch yaw` per line, timestamps as in the log) into report.json's
     /// `localization.relations`.
@@ -99,19 +113,64 @@ pub enum CorrectorArg {
     None,
 }
 
-/// The estimator's settings with the command line's correctors.
-fn localization_params(correctors: &[CorrectorArg]) -> LocalizationParams {
-    let settings = LocalizationSettings {
-        correctors: (correctors.iter())
+/// `--loop-detectors`, as the command line spells them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+#[value(rename_all = "snake_case")]
+pub enum LoopDetectorArg {
+    ScanToSubmap,
+    Corners,
+}
+
+/// The estimator's settings: `--localization`'s file or the defaults, with the command line's
+/// correctors and loop closure over them. A value out of range names the file's line.
+fn localization_params(args: &ReplayArgs) -> anyhow::Result<LocalizationParams> {
+    let file = args
+        .localization
+        .as_deref()
+        .map(RonFile::read)
+        .transpose()?;
+    let mut settings: LocalizationSettings = match &file {
+        Some(file) => file.parse(&implicit_some())?,
+        None => LocalizationSettings::default(),
+    };
+    if let Some(correctors) = &args.correctors {
+        settings.correctors = (correctors.iter())
             .filter_map(|c| match c {
                 CorrectorArg::ScanMatching => Some(Corrector::ScanMatching),
                 CorrectorArg::Corners => Some(Corrector::Corners),
                 CorrectorArg::None => None,
             })
-            .collect(),
-        ..LocalizationSettings::default()
-    };
-    LocalizationParams::try_from(&settings).expect("the default settings are in range")
+            .collect();
+    }
+    if let Some(on) = args.loop_closure {
+        settings.loop_closure = on;
+    }
+    if let Some(detectors) = &args.loop_detectors {
+        settings.loops.detectors = (detectors.iter())
+            .map(|d| match d {
+                LoopDetectorArg::ScanToSubmap => LoopDetector::ScanToSubmap,
+                LoopDetectorArg::Corners => LoopDetector::Corners,
+            })
+            .collect();
+    }
+    LocalizationParams::try_from(&settings).map_err(|error| {
+        let at = Located {
+            path: args
+                .localization
+                .clone()
+                .unwrap_or_else(|| "--localization".into()),
+            line: file.as_ref().and_then(|f| f.line_of(&error.field)),
+        };
+        anyhow::Error::new(BadSetting { at, error })
+    })
+}
+
+/// A setting of `--localization` out of range, at its line.
+#[derive(Debug, thiserror::Error)]
+#[error("{at}: {error}")]
+struct BadSetting {
+    at: Located,
+    error: OutOfRange,
 }
 
 pub fn run(args: ReplayArgs) -> anyhow::Result<ExitCode> {
@@ -132,7 +191,7 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<ExitCode> {
         Some(path) => with_overrides(load_mapping_settings(path)?, args.max_range, args.cell_size),
         None => with_overrides(default_mapping_settings(), args.max_range, args.cell_size),
     };
-    let localization = localization_params(&args.correctors);
+    let localization = localization_params(&args)?;
     // Read first: a malformed file stops the replay before it starts.
     let relations = args.relations.as_deref().map(Relations::read).transpose()?;
     if args.bench {
@@ -160,7 +219,7 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<ExitCode> {
         output.recorded.as_ref().map(|r| (r, &limits)),
         output.map.raster.as_ref(),
         &output.map.scan_ms,
-        output.localization.poses(),
+        &output.localization,
         &output.report,
     )?;
 

@@ -3,11 +3,10 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use serde::Serialize;
-use thinmap::geom::Pose2;
 use thinmap::grid::LocalRaster;
 use thinmap::io::graph_json::GraphJson;
 use thinmap::io::map_server::{map_server_files, MapServerMap};
-use thinmap::localization::{poses_txt, Stamp};
+use thinmap::localization::{loops_txt, poses_txt, LocalizationTally};
 use thinmap::record::{RecordOptions, Recorded};
 use thinmap::render::{timing_plot, FigureLimits};
 use thinmap::scenario::{check, run_scenario, GraphKind, Report, RunOptions, Scenario};
@@ -116,7 +115,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
         output.recorded.as_ref().map(|r| (r, &limits)),
         output.raster.as_ref(),
         &output.scan_ms,
-        output.localization.poses(),
+        &output.localization,
         &output.report,
     )?;
     say_summary(&scenario, &output.report);
@@ -162,7 +161,7 @@ pub fn write_outputs(
     recorded: Option<(&Recorded, &FigureLimits)>,
     raster: Option<&LocalRaster>,
     scan_ms: &[f64],
-    poses: &[(Stamp, Pose2)],
+    localization: &LocalizationTally,
     report: &impl Serialize,
 ) -> anyhow::Result<()> {
     let mut report_text =
@@ -174,8 +173,12 @@ pub fn write_outputs(
         write_recorded(out, recorded, limits)?;
     }
     write_timing_plot(out, scan_ms)?;
-    let poses = poses_txt(poses, &out.path().join("poses.txt"))?;
+    let poses = poses_txt(localization.poses(), &out.path().join("poses.txt"))?;
     out.write("poses.txt", poses.as_bytes())?;
+    if let Some(loops) = localization.loop_relations() {
+        let loops = loops_txt(loops, &out.path().join("loops.txt"))?;
+        out.write("loops.txt", loops.as_bytes())?;
+    }
     if let Some(raster) = raster {
         let map = MapServerMap {
             frame: raster.frame,

@@ -176,6 +176,7 @@ fn localization(args: LocalizationArgs) -> anyhow::Result<ExitCode> {
         (args.logs.iter().zip(&args.relations)).map(|(log, relations)| LocalizationCase::Log {
             log: log.clone(),
             relations: relations.clone(),
+            truth: None,
         }),
     );
     let mut relocalize = args.relocalize.clone();
@@ -229,7 +230,7 @@ fn localization(args: LocalizationArgs) -> anyhow::Result<ExitCode> {
 fn localization_csv(rows: &[LocalizationRow]) -> String {
     let opt = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
     let mut text = String::from(
-        "case,correctors,scans,translation_m_mean,translation_m_std,rotation_deg_mean,ate_m,ate_deg,per_scan_ms_p50",
+        "case,correctors,scans,translation_m_mean,translation_m_std,rotation_deg_mean,ate_m,ate_deg,per_scan_ms_p50,loops_proposed,loops_accepted,loops_checked,false_loops",
     );
     for group in CORNER_GROUPS {
         let _ = write!(text, ",error_m_corners_{group},count_corners_{group}");
@@ -240,7 +241,7 @@ fn localization_csv(rows: &[LocalizationRow]) -> String {
             text,
             "{},{},{},{},{},{},{},{},{}",
             r.case,
-            r.correctors_name(),
+            r.variant.name(),
             r.scans,
             opt(r.translation_m_mean),
             opt(r.translation_m_std),
@@ -248,6 +249,15 @@ fn localization_csv(rows: &[LocalizationRow]) -> String {
             opt(r.ate_m),
             opt(r.ate_deg),
             opt(r.per_scan_ms_p50)
+        );
+        let count = |v: Option<usize>| v.map_or(String::new(), |v| v.to_string());
+        let _ = write!(
+            text,
+            ",{},{},{},{}",
+            count(r.loops.map(|l| l[0])),
+            count(r.loops.map(|l| l[1])),
+            count(r.loop_truth.map(|t| t.checked)),
+            count(r.loop_truth.map(|t| t.false_loops)),
         );
         for (error, n) in r.by_corners {
             let _ = write!(text, ",{},{n}", opt(error));

@@ -6,6 +6,7 @@ use std::time::{Duration, Instant};
 use nalgebra::{Matrix3, Vector3};
 
 use super::corners::{correct_with_corners, CornerUpdate};
+use super::loops::LoopCloser;
 use super::matcher::{match_scan, thinned_points, LocalMap};
 use super::settings::LocalizationParams;
 use crate::features::{Extractor, FeatureParams, LandmarkStore, ScanPoints};
@@ -35,11 +36,21 @@ pub struct PoseEstimator {
     /// Of the pose (x, y, θ), in the world frame.
     covariance: Matrix3<f64>,
     local_map: Option<LocalMap>,
+    loops: Option<LoopCloser>,
+    /// Each scan's pose as the keyframe it follows and the offset from it (or, before the
+    /// first keyframe, the pose alone): a loop closure moves the keyframes, and the scans with
+    /// them.
+    anchors: Vec<(Option<usize>, Pose2)>,
+    /// The scan (its index among those estimated) each keyframe was taken at.
+    keyframe_scans: Vec<usize>,
 }
 
 impl PoseEstimator {
     pub fn new(params: LocalizationParams, features: FeatureParams) -> Self {
         let local_map = params.scan_matching.as_ref().map(LocalMap::new);
+        let loops = (params.loops.clone())
+            .zip(params.scan_matching)
+            .map(|(loops, matcher)| LoopCloser::new(loops, matcher));
         Self {
             params,
             features,
@@ -47,7 +58,34 @@ impl PoseEstimator {
             pose: Pose2::IDENTITY,
             covariance: Matrix3::zeros(),
             local_map,
+            loops,
+            anchors: Vec::new(),
+            keyframe_scans: Vec::new(),
         }
+    }
+
+    /// The loop closer, where loop closure is on.
+    pub fn loops(&self) -> Option<&LoopCloser> {
+        self.loops.as_ref()
+    }
+
+    /// The scan each keyframe was taken at, by its index among the scans estimated.
+    pub fn keyframe_scans(&self) -> &[usize] {
+        &self.keyframe_scans
+    }
+
+    /// Every scan's pose after the last loop closed, in order: the poses moved with their
+    /// keyframes. `None` without loop closure (the poses are those estimated).
+    pub fn final_poses(&self) -> Option<Vec<Pose2>> {
+        self.loops.as_ref()?;
+        let keyframes = self.local_map.as_ref()?.keyframes();
+        let poses = (self.anchors.iter())
+            .map(|(keyframe, offset)| match keyframe {
+                Some(k) => keyframes[*k].pose.compose(offset),
+                None => *offset,
+            })
+            .collect();
+        Some(poses)
     }
 
     pub fn params(&self) -> &LocalizationParams {
@@ -73,7 +111,24 @@ impl PoseEstimator {
                 }
                 matched = Some(found.accepted);
             }
-            map.add_if_keyframe(&self.pose, &points, matcher);
+            if map.add_if_keyframe(&self.pose, &points, matcher) {
+                self.keyframe_scans.push(self.anchors.len());
+                if let Some(loops) = &mut self.loops {
+                    let corners = match loops.wants_corners() {
+                        true => (Extractor::Paper
+                            .extract(&frame.scan, &self.features)
+                            .corners)
+                            .iter()
+                            .map(|c| c.transformed(&laser))
+                            .collect(),
+                        false => Vec::new(),
+                    };
+                    if let Some(poses) = loops.on_keyframe(map, corners) {
+                        map.repose(poses, matcher);
+                        self.pose = map.keyframes().last().map_or(self.pose, |k| k.pose);
+                    }
+                }
+            }
         }
         let mut corners = CornerUpdate::default();
         if let Some(params) = &self.params.corners {
@@ -89,6 +144,15 @@ impl PoseEstimator {
                 params,
             );
         }
+        let anchor = (self.local_map.as_ref())
+            .and_then(|map| map.keyframes().len().checked_sub(1).map(|k| (k, map)))
+            .map(|(k, map)| {
+                (
+                    Some(k),
+                    map.keyframes()[k].pose.inverse().compose(&self.pose),
+                )
+            });
+        self.anchors.push(anchor.unwrap_or((None, self.pose)));
         ScanEstimate {
             pose: self.pose,
             matched,

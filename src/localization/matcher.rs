@@ -11,11 +11,22 @@ use super::field::{bounds_of, LikelihoodField};
 use super::settings::MatcherParams;
 use crate::geom::{wrap_angle, Pose2};
 
-/// A scan kept to match against: where it was taken and its returns in the world.
+/// A scan kept to match against: where it was taken and its returns in the robot's frame (a
+/// loop closure moves the pose, not the returns).
 #[derive(Clone, Debug)]
-struct Keyframe {
-    pose: Pose2,
-    points: Vec<[f64; 2]>,
+pub struct Keyframe {
+    pub pose: Pose2,
+    pub points: Vec<[f64; 2]>,
+}
+
+impl Keyframe {
+    /// Its returns in the world, as segments of no length (what a field is drawn from).
+    fn world_segments(&self) -> impl Iterator<Item = [[f64; 2]; 2]> + '_ {
+        (self.points.iter()).map(|&p| {
+            let world = self.pose.transform_point(p);
+            [world, world]
+        })
+    }
 }
 
 /// The keyframes matched against, in the world, and their two likelihood fields: the most
@@ -47,6 +58,39 @@ impl LocalMap {
 
     pub fn is_empty(&self) -> bool {
         self.keyframes.is_empty()
+    }
+
+    /// Every keyframe so far, in the order taken.
+    pub fn keyframes(&self) -> &[Keyframe] {
+        &self.keyframes
+    }
+
+    /// Moves every keyframe to `poses` (one each, in order: a pose graph's solution) and builds
+    /// the fields afresh around the last.
+    pub fn repose(&mut self, poses: &[Pose2], params: &MatcherParams) {
+        debug_assert_eq!(poses.len(), self.keyframes.len());
+        for (keyframe, pose) in self.keyframes.iter_mut().zip(poses) {
+            keyframe.pose = *pose;
+        }
+        self.last_keyframe = self.keyframes.last().map(|k| k.pose);
+        if let Some(last) = self.last_keyframe {
+            self.rebuild(&last, params);
+        }
+    }
+
+    /// A map of `keyframes` alone, the fields fitted to them: a submap a loop is closed against.
+    pub fn of_keyframes<'a>(
+        keyframes: impl Iterator<Item = &'a Keyframe>,
+        params: &MatcherParams,
+    ) -> Self {
+        let all: Vec<_> = keyframes.flat_map(Keyframe::world_segments).collect();
+        Self {
+            keyframes: Vec::new(),
+            last_keyframe: None,
+            coarse: LikelihoodField::of_segments(&all, params.coarse_cell_m, params.coarse_sigma_m),
+            fine: LikelihoodField::of_segments(&all, params.fine_cell_m, params.fine_sigma_m),
+            drawn_since_built: 0,
+        }
     }
 
     /// A map of every scan given, each `(world_from_robot, returns in the robot frame)`: the
@@ -104,38 +148,39 @@ impl LocalMap {
         if points_robot.is_empty() {
             return false;
         }
-        let points: Vec<_> = (points_robot.iter())
-            .map(|&p| world_from_robot.transform_point(p))
-            .collect();
-        let segments: Vec<_> = points.iter().map(|&p| [p, p]).collect();
+        let keyframe = Keyframe {
+            pose: *world_from_robot,
+            points: points_robot.to_vec(),
+        };
+        let segments: Vec<_> = keyframe.world_segments().collect();
         let fits = bounds_of(&segments)
             .is_some_and(|(lo, hi)| self.fine.covers(lo, hi) && self.coarse.covers(lo, hi));
         let draw = fits && self.drawn_since_built + 1 < params.rebuild_every;
-        self.keyframes.push(Keyframe {
-            pose: *world_from_robot,
-            points,
-        });
+        self.keyframes.push(keyframe);
         self.last_keyframe = Some(*world_from_robot);
         if draw {
             self.coarse.draw(&segments);
             self.fine.draw(&segments);
             self.drawn_since_built += 1;
-            return true;
+        } else {
+            self.rebuild(world_from_robot, params);
         }
+        true
+    }
+
+    /// Builds the fields afresh from the latest `keyframes` and the older ones near `around`.
+    fn rebuild(&mut self, around: &Pose2, params: &MatcherParams) {
         self.drawn_since_built = 0;
         let recent_from = self.keyframes.len().saturating_sub(params.keyframes);
         let mut near: Vec<(f64, usize)> = (self.keyframes[..recent_from].iter().enumerate())
-            .map(|(i, k)| {
-                let d = (k.pose.x - world_from_robot.x).hypot(k.pose.y - world_from_robot.y);
-                (d, i)
-            })
+            .map(|(i, k)| ((k.pose.x - around.x).hypot(k.pose.y - around.y), i))
             .filter(|(d, _)| *d <= params.revisit_radius_m)
             .collect();
         near.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         near.truncate(params.revisit_keyframes);
         let chosen = (near.iter().map(|&(_, i)| i)).chain(recent_from..self.keyframes.len());
         let all: Vec<_> = chosen
-            .flat_map(|i| self.keyframes[i].points.iter().map(|&p| [p, p]))
+            .flat_map(|i| self.keyframes[i].world_segments())
             .collect();
         let (coarse, fine) = (
             (params.coarse_cell_m, params.coarse_sigma_m),
@@ -143,7 +188,6 @@ impl LocalMap {
         );
         self.coarse = LikelihoodField::with_margin(&all, coarse.0, coarse.1, ROOM_M);
         self.fine = LikelihoodField::with_margin(&all, fine.0, fine.1, ROOM_M);
-        true
     }
 }
 
@@ -156,7 +200,21 @@ pub struct ScanMatch {
     pub score: f64,
     /// Whether the score reached `min_score`: only then does the match replace the prior.
     pub accepted: bool,
+    /// How well the returns fix the position there: the smaller over the larger eigenvalue of
+    /// the fine field's Gauss-Newton information in x and y, in [0, 1]. Near 0 the scan slides
+    /// along one direction (a bare corridor), 1 where it is held equally every way.
+    pub constraint_ratio: f64,
+    /// The best fine score of a rival pose at least [`AMBIGUOUS_M`] from the match over the
+    /// match's, in [0, 1] (0 when there was none in the search), from [`match_scan_unique`]
+    /// (`None` from [`match_scan`]). Near 1 another place matches about as well: along a
+    /// corridor, or in a room like another.
+    pub ambiguity: Option<f64>,
 }
+
+/// How far a rival pose must lie from the correlative search's pick to count against it:
+/// twice the coarse field's spread, beyond which one place's walls no longer score for the
+/// other's.
+pub const AMBIGUOUS_M: f64 = 0.3;
 
 /// Points at least `spacing_m` apart, the first of each square of that side kept: near walls,
 /// where beams crowd, would otherwise outweigh far ones.
@@ -182,7 +240,7 @@ pub fn match_scan(
     prior: &Pose2,
     params: &MatcherParams,
 ) -> ScanMatch {
-    let start = correlative_search(&map.coarse, points_robot, prior, params);
+    let start = correlative_search(&map.coarse, points_robot, prior, params).best;
     // The coarse field's slopes are gentle: pulled to the prior, it would give back much of
     // what the search found; the fine field's are steep, and only where it has none (along a
     // bare corridor) does the prior win.
@@ -193,7 +251,57 @@ pub fn match_scan(
         pose,
         score,
         accepted: score >= params.min_score && points_robot.len() >= params.min_points,
+        constraint_ratio: constraint_ratio(&map.fine, points_robot, &pose),
+        ambiguity: None,
     }
+}
+
+/// Rival peaks of the correlative search refined beside its pick.
+const RIVALS: usize = 3;
+
+/// [`match_scan`], and how unique the match is: the search's best rival peaks away from its
+/// pick are refined as the pick is, and the best of their fine scores over the pick's is the
+/// match's [`ScanMatch::ambiguity`]. A loop, not the next scan, needs to know.
+pub fn match_scan_unique(
+    map: &LocalMap,
+    points_robot: &[[f64; 2]],
+    prior: &Pose2,
+    params: &MatcherParams,
+) -> ScanMatch {
+    let search = correlative_search(&map.coarse, points_robot, prior, params);
+    let place = |start: &Pose2| {
+        let coarse = refine(&map.coarse, points_robot, start, start, params);
+        let pose = refine(&map.fine, points_robot, &coarse, &coarse, params);
+        (pose, mean_value(&map.fine, points_robot, &pose))
+    };
+    let (pose, score) = place(&search.best);
+    let rival = (search.rivals(RIVALS).iter())
+        .map(|start| place(start).1)
+        .fold(0.0, f64::max);
+    ScanMatch {
+        pose,
+        score,
+        accepted: score >= params.min_score && points_robot.len() >= params.min_points,
+        constraint_ratio: constraint_ratio(&map.fine, points_robot, &pose),
+        ambiguity: Some(match score > 0.0 {
+            true => (rival / score).min(1.0),
+            false => 1.0,
+        }),
+    }
+}
+
+/// See [`ScanMatch::constraint_ratio`].
+fn constraint_ratio(field: &LikelihoodField, points: &[[f64; 2]], pose: &Pose2) -> f64 {
+    let (mut xx, mut xy, mut yy) = (0.0, 0.0, 0.0);
+    for &p in points {
+        let (_, [gx, gy]) = field.value_and_gradient(pose.transform_point(p));
+        (xx, xy, yy) = (xx + gx * gx, xy + gx * gy, yy + gy * gy);
+    }
+    let (mean, half_gap) = ((xx + yy) / 2.0, ((xx - yy) / 2.0).hypot(xy));
+    if mean + half_gap <= 0.0 {
+        return 0.0;
+    }
+    ((mean - half_gap) / (mean + half_gap)).max(0.0)
 }
 
 fn mean_value(field: &LikelihoodField, points: &[[f64; 2]], pose: &Pose2) -> f64 {
@@ -215,13 +323,15 @@ fn correlative_search(
     points: &[[f64; 2]],
     prior: &Pose2,
     params: &MatcherParams,
-) -> Pose2 {
+) -> Search {
     let cell_m = field.cell_m();
     let steps_xy = (params.search_m / cell_m).round() as isize;
     let steps_theta = (params.search_rad / params.search_step_rad).round() as isize;
     let n = points.len().max(1) as f64;
     let mut best = (f64::NEG_INFINITY, *prior);
     let mut cells = Vec::with_capacity(points.len());
+    let side = (2 * steps_xy + 1) as usize;
+    let mut by_offset = vec![(f64::NEG_INFINITY, *prior); side * side];
     for k in -steps_theta..=steps_theta {
         let dtheta = k as f64 * params.search_step_rad;
         let rotated = Pose2::new(prior.x, prior.y, prior.theta + dtheta);
@@ -237,13 +347,60 @@ fn correlative_search(
                     * ((tx * tx + ty * ty) / (params.search_m * params.search_m)
                         + (dtheta / params.search_rad).powi(2));
                 let score = sum / n - penalty;
+                let pose = Pose2::new(prior.x + tx, prior.y + ty, rotated.theta);
+                let at = (dy + steps_xy) as usize * side + (dx + steps_xy) as usize;
+                if score > by_offset[at].0 {
+                    by_offset[at] = (score, pose);
+                }
                 if score > best.0 {
-                    best = (score, Pose2::new(prior.x + tx, prior.y + ty, rotated.theta));
+                    best = (score, pose);
                 }
             }
         }
     }
-    best.1
+    Search {
+        best: best.1,
+        side,
+        by_offset,
+    }
+}
+
+/// What the correlative search saw: its pick, and the best pose and score of each offset in
+/// x and y (over θ), row by row.
+struct Search {
+    best: Pose2,
+    side: usize,
+    by_offset: Vec<(f64, Pose2)>,
+}
+
+impl Search {
+    /// The offsets' local maxima (each at least as good as its 3 × 3 neighbours: a plateau,
+    /// as along a corridor, is all peaks) at least [`AMBIGUOUS_M`] from the pick, the `count`
+    /// best first.
+    fn rivals(&self, count: usize) -> Vec<Pose2> {
+        let side = self.side as isize;
+        let score = |x: isize, y: isize| match (0..side).contains(&x) && (0..side).contains(&y) {
+            true => self.by_offset[(y * side + x) as usize].0,
+            false => f64::NEG_INFINITY,
+        };
+        let mut peaks: Vec<(f64, Pose2)> = (0..side * side)
+            .filter_map(|at| {
+                let (x, y) = (at % side, at / side);
+                let (here, pose) = self.by_offset[at as usize];
+                let far = (pose.x - self.best.x).hypot(pose.y - self.best.y) >= AMBIGUOUS_M;
+                let peak = (-1..=1)
+                    .flat_map(|dy| (-1..=1).map(move |dx| (dx, dy)))
+                    .all(|(dx, dy)| score(x + dx, y + dy) <= here);
+                (far && peak && here.is_finite()).then_some((here, pose))
+            })
+            .collect();
+        peaks.sort_by(|a, b| b.0.total_cmp(&a.0));
+        peaks
+            .into_iter()
+            .take(count)
+            .map(|(_, pose)| pose)
+            .collect()
+    }
 }
 
 /// Gauss-Newton on mean (1 − M(T·p))² + the pull back to `anchor`, from `start`. On the fine

@@ -12,6 +12,7 @@
 mod corners;
 mod estimator;
 mod field;
+mod loops;
 mod matcher;
 mod pose_graph;
 mod poses_txt;
@@ -24,16 +25,22 @@ mod table;
 pub use corners::{correct_with_corners, CornerUpdate};
 pub use estimator::{PoseEstimator, ScanEstimate};
 pub use field::LikelihoodField;
-pub use matcher::{match_scan, thinned_points, LocalMap, ScanMatch};
+pub use loops::{LoopCloser, LoopTally, PoseGraphReport};
+pub use matcher::{
+    match_scan, match_scan_unique, thinned_points, Keyframe, LocalMap, ScanMatch, AMBIGUOUS_M,
+};
 pub use pose_graph::{Constraint, PoseGraph, PoseGraphError, Solve};
 pub use poses_txt::{
-    parse_poses_txt, poses_txt, read_poses_txt, write_poses_txt, PosesTxtError, Stamp,
+    loops_txt, parse_poses_txt, poses_txt, read_poses_txt, write_poses_txt, PosesTxtError, Stamp,
 };
 pub use relations::{Relation, Relations, RelationsError, RelationsScore};
 pub use relocalize::{relocalize_by_corners, relocalize_by_search, Relocalization};
-pub use report::{LocalizationReport, LocalizationTally};
+pub use report::{
+    LocalizationReport, LocalizationTally, LoopTruth, BRIDGE_S, FALSE_LOOP_DEG, FALSE_LOOP_M,
+};
 pub use settings::{
     CornerParams, CornerSettings, Corrector, LocalizationParams, LocalizationSettings,
-    MatcherParams, MatcherSettings, MotionParams, MotionSettings,
+    LoopDetector, LoopParams, LoopSettings, MatcherParams, MatcherSettings, MotionParams,
+    MotionSettings,
 };
 pub use table::TableError;

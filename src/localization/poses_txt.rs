@@ -54,6 +54,37 @@ pub fn poses_txt(rows: &[(Stamp, Pose2)], path: &Path) -> io::Result<String> {
     Ok(text)
 }
 
+/// The first line of every loops.txt.
+const LOOPS_HEADER: &str =
+    "# t1 t2 x y z roll pitch yaw (s, s, m, m, m, rad, rad, rad): each loop accepted, \
+     the pose of t2's scan in t1's frame, as a relations file writes it\n";
+
+/// The text of loops.txt for `rows` (the stamps of a loop's two keyframe scans and the pose
+/// of the second in the first's frame): the relations format of Kümmerle et al., so the loops
+/// can be scored against any poses as relations are. A row that is not finite is refused, as
+/// in [`poses_txt`].
+pub fn loops_txt(rows: &[(Stamp, Stamp, Pose2)], path: &Path) -> io::Result<String> {
+    let mut text = String::from(LOOPS_HEADER);
+    for (k, (from, to, pose)) in rows.iter().enumerate() {
+        if !(from.time_s.is_finite() && to.time_s.is_finite() && pose.is_finite()) {
+            return Err(io::Error::new(
+                io::ErrorKind::InvalidInput,
+                format!(
+                    "{}: row {}: {from} {to} {pose:?} is not finite",
+                    path.display(),
+                    k + 1
+                ),
+            ));
+        }
+        let _ = writeln!(
+            text,
+            "{from} {to} {:.6} {:.6} 0 0 0 {:.6}",
+            pose.x, pose.y, pose.theta
+        );
+    }
+    Ok(text)
+}
+
 /// Reads a poses.txt (or any file of `timestamp x y theta` lines) as (timestamp,
 /// `world_from_robot`), in file order.
 pub fn read_poses_txt(path: &Path) -> Result<Vec<(f64, Pose2)>, PosesTxtError> {

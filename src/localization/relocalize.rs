@@ -26,11 +26,17 @@ const REFINED: usize = 5;
 /// The pose where `corner` (robot frame) lands on `landmark`: θ from their orientations, then
 /// the translation that puts the corner's point on the landmark's.
 fn pose_from_pair(corner: &Corner, landmark: &Landmark) -> Pose2 {
-    let theta = wrap_angle(landmark.alpha_rad - corner.alpha_rad);
+    pose_putting(corner, landmark.point_m(), landmark.alpha_rad)
+}
+
+/// The pose where `corner` (robot frame) lands on the point `at` (world) with orientation
+/// `alpha_rad`.
+pub(super) fn pose_putting(corner: &Corner, at: [f64; 2], alpha_rad: f64) -> Pose2 {
+    let theta = wrap_angle(alpha_rad - corner.alpha_rad);
     let (s, c) = theta.sin_cos();
     Pose2::new(
-        landmark.x_m - (c * corner.x_m - s * corner.y_m),
-        landmark.y_m - (s * corner.x_m + c * corner.y_m),
+        at[0] - (c * corner.x_m - s * corner.y_m),
+        at[1] - (s * corner.x_m + c * corner.y_m),
         theta,
     )
 }

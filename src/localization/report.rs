@@ -1,9 +1,13 @@
 //! `report.json`'s `localization`: which poses placed the scans, what the estimator did, and how
 //! far the poses were from the truth where one is known.
 
+use std::collections::BTreeMap;
+
 use serde::Serialize;
 
-use super::{Corrector, ScanEstimate, Stamp};
+use super::{
+    Corrector, LoopDetector, LoopTally, PoseEstimator, PoseGraphReport, ScanEstimate, Stamp,
+};
 use crate::geom::{wrap_angle, Pose2};
 use crate::mapping::ScanTiming;
 
@@ -31,6 +35,89 @@ pub struct LocalizationReport {
     /// (no alignment: the estimate starts at the true pose); null without a truth.
     pub ate_m: Option<f64>,
     pub ate_deg: Option<f64>,
+    /// Each loop detector's candidates, and the pose graph under the front end (null unless
+    /// loop closure ran). With it, the poses (poses.txt, the errors above, relations) are the
+    /// last solve's.
+    pub loops: Option<BTreeMap<LoopDetector, LoopTally>>,
+    pub pose_graph: Option<PoseGraphReport>,
+    /// The loops accepted against the truth, where both ends have one (null otherwise).
+    pub loop_truth: Option<LoopTruth>,
+}
+
+/// Accepted loops scored against the truth: each loop's measured pose against the true pose
+/// of its second scan in its first's frame.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct LoopTruth {
+    pub checked: usize,
+    /// Loops off by more than [`FALSE_LOOP_M`] or [`FALSE_LOOP_DEG`]: a place taken for
+    /// another.
+    pub false_loops: usize,
+    pub worst_m: f64,
+    pub worst_deg: f64,
+}
+
+/// A loop this far from the truth is false: several times what a scan match is off by.
+pub const FALSE_LOOP_M: f64 = 0.3;
+pub const FALSE_LOOP_DEG: f64 = 3.0;
+
+/// How far a loop's scan may lie from the nearest scan of a sparse truth for
+/// [`LoopTruth::bridged`]: the estimate's own drift over that long is a few millimetres.
+pub const BRIDGE_S: f64 = 3.0;
+
+impl LoopTruth {
+    /// Scores `loops` against a sparse truth (`truth`, e.g. the corrected poses of a few scans
+    /// of a log), each loop end's true pose taken from the nearest scan the truth has, within
+    /// [`BRIDGE_S`], and carried to the loop's scan by the estimate's own motion in between
+    /// (`estimate`, every scan's pose by time).
+    pub fn bridged(
+        loops: &[(Stamp, Stamp, Pose2)],
+        truth: &[(f64, Pose2)],
+        estimate: &[(f64, Pose2)],
+    ) -> Option<Self> {
+        let mut truth = truth.to_vec();
+        truth.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut estimated = estimate.to_vec();
+        estimated.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let at = |poses: &[(f64, Pose2)], t: f64| {
+            let i = poses.partition_point(|p| p.0 < t);
+            (poses.get(i)).filter(|p| p.0 == t).map(|p| p.1)
+        };
+        let true_at = |t: f64| {
+            let i = truth.partition_point(|p| p.0 < t);
+            let near = (i.checked_sub(1).into_iter().chain([i]))
+                .filter_map(|j| truth.get(j))
+                .min_by(|a, b| (a.0 - t).abs().total_cmp(&(b.0 - t).abs()))
+                .filter(|p| (p.0 - t).abs() <= BRIDGE_S)?;
+            let (from, to) = (at(&estimated, near.0)?, at(&estimated, t)?);
+            Some(near.1.compose(&from.inverse().compose(&to)))
+        };
+        Self::of(
+            (loops.iter())
+                .map(|(from, to, measured)| (true_at(from.time_s), true_at(to.time_s), *measured)),
+        )
+    }
+
+    /// Scores loops `(from, to, measured)` given each end's true pose (`None` unknown).
+    pub fn of(loops: impl Iterator<Item = (Option<Pose2>, Option<Pose2>, Pose2)>) -> Option<Self> {
+        let errors: Vec<[f64; 2]> = loops
+            .filter_map(|(from, to, measured)| {
+                let truth = from?.inverse().compose(&to?);
+                let m = (truth.x - measured.x).hypot(truth.y - measured.y);
+                Some([
+                    m,
+                    wrap_angle(truth.theta - measured.theta).to_degrees().abs(),
+                ])
+            })
+            .collect();
+        (!errors.is_empty()).then(|| LoopTruth {
+            checked: errors.len(),
+            false_loops: (errors.iter())
+                .filter(|e| e[0] > FALSE_LOOP_M || e[1] > FALSE_LOOP_DEG)
+                .count(),
+            worst_m: errors.iter().map(|e| e[0]).fold(0.0, f64::max),
+            worst_deg: errors.iter().map(|e| e[1]).fold(0.0, f64::max),
+        })
+    }
 }
 
 /// What a run's localization saw, scan by scan.
@@ -39,12 +126,11 @@ pub struct LocalizationTally {
     /// Each scan's timestamp and the pose it was inserted at: poses.txt.
     poses: Vec<(Stamp, Pose2)>,
     estimates: Vec<ScanEstimate>,
-    /// Each scan's position and heading error against the truth (metres, degrees), where known.
-    errors: Vec<Option<[f64; 2]>>,
-    scans: usize,
-    squared_m: f64,
-    squared_deg: f64,
-    truths: usize,
+    truths: Vec<Option<Pose2>>,
+    loops: Option<(BTreeMap<LoopDetector, LoopTally>, PoseGraphReport)>,
+    /// The loops accepted, between the stamps of their keyframes' scans: loops.txt.
+    loop_relations: Vec<(Stamp, Stamp, Pose2)>,
+    loop_truth: Option<LoopTruth>,
 }
 
 impl LocalizationTally {
@@ -57,19 +143,38 @@ impl LocalizationTally {
         estimate: Option<ScanEstimate>,
         truth: Option<Pose2>,
     ) {
-        self.scans += 1;
         self.poses.push((stamp, *pose));
         self.estimates.extend(estimate);
-        let error = truth.map(|truth| {
-            let m = (pose.x - truth.x).hypot(pose.y - truth.y);
-            [m, wrap_angle(pose.theta - truth.theta).to_degrees().abs()]
-        });
-        if let Some([m, deg]) = error {
-            self.squared_m += m * m;
-            self.squared_deg += deg * deg;
-            self.truths += 1;
+        self.truths.push(truth);
+    }
+
+    /// The estimator's last word once every scan is in: where loop closure ran, each pose
+    /// becomes the one its keyframe was solved to, and its loops are reported.
+    pub fn finish(&mut self, estimator: &PoseEstimator) {
+        let Some(loops) = estimator.loops() else {
+            return;
+        };
+        if let Some(poses) = estimator.final_poses() {
+            debug_assert_eq!(poses.len(), self.poses.len());
+            for ((_, pose), moved) in self.poses.iter_mut().zip(poses) {
+                *pose = moved;
+            }
         }
-        self.errors.push(error);
+        self.loops = Some((loops.tallies(), loops.graph_report()));
+        let scan = |node: usize| estimator.keyframe_scans()[node];
+        self.loop_truth = LoopTruth::of((loops.accepted().iter()).map(|&(from, to, measured)| {
+            (self.truths[scan(from)], self.truths[scan(to)], measured)
+        }));
+        let stamp = |node: usize| self.poses[scan(node)].0;
+        self.loop_relations = (loops.accepted().iter())
+            .map(|&(from, to, measured)| (stamp(from), stamp(to), measured))
+            .collect();
+    }
+
+    /// The loops accepted, `(t1, t2, pose of t2's scan in t1's frame)`, where loop closure
+    /// ran (`None` otherwise).
+    pub fn loop_relations(&self) -> Option<&[(Stamp, Stamp, Pose2)]> {
+        self.loops.as_ref().map(|_| self.loop_relations.as_slice())
     }
 
     pub fn poses(&self) -> &[(Stamp, Pose2)] {
@@ -81,9 +186,17 @@ impl LocalizationTally {
         self.poses.iter().map(|(s, p)| (s.time_s, *p)).collect()
     }
 
-    /// Each scan's error against the truth, in order (`None` where the frame had no truth).
-    pub fn errors(&self) -> &[Option<[f64; 2]>] {
-        &self.errors
+    /// Each scan's position and heading error against the truth (metres, degrees), in order
+    /// (`None` where the frame had no truth).
+    pub fn errors(&self) -> Vec<Option<[f64; 2]>> {
+        (self.poses.iter().zip(&self.truths))
+            .map(|((_, pose), truth)| {
+                truth.map(|truth| {
+                    let m = (pose.x - truth.x).hypot(pose.y - truth.y);
+                    [m, wrap_angle(pose.theta - truth.theta).to_degrees().abs()]
+                })
+            })
+            .collect()
     }
 
     /// The estimator's record of each scan, in order (empty when it did not run).
@@ -105,18 +218,26 @@ impl LocalizationTally {
         };
         let timing = estimated
             .then(|| ScanTiming::of(&self.estimates.iter().map(|e| e.time).collect::<Vec<_>>()));
-        let rms = |sum: f64| (self.truths > 0).then(|| (sum / self.truths as f64).sqrt());
+        let errors: Vec<[f64; 2]> = self.errors().into_iter().flatten().collect();
+        let rms = |i: usize| {
+            let sum: f64 = errors.iter().map(|e| e[i] * e[i]).sum();
+            (!errors.is_empty()).then(|| (sum / errors.len() as f64).sqrt())
+        };
+        let (loops, pose_graph) = self.loops.clone().unzip();
         LocalizationReport {
             poses,
-            scans: self.scans,
+            scans: self.poses.len(),
             scans_matched: count(&|e| e.matched.is_some()).filter(|_| matching),
             scans_match_accepted: count(&|e| e.matched == Some(true)).filter(|_| matching),
             corners_seen: sum(&|e| e.corners.seen),
             corners_used: sum(&|e| e.corners.used),
             per_scan_ms_p50: timing.map(|t| t.per_scan_ms_p50),
             per_scan_ms_p99: timing.map(|t| t.per_scan_ms_p99),
-            ate_m: rms(self.squared_m),
-            ate_deg: rms(self.squared_deg),
+            ate_m: rms(0),
+            ate_deg: rms(1),
+            loops,
+            pose_graph,
+            loop_truth: self.loop_truth,
             correctors,
         }
     }

@@ -25,6 +25,27 @@ impl Corrector {
     }
 }
 
+/// A way of finding that a place is seen again, each switchable.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LoopDetector {
+    /// The keyframe matched against a submap of older keyframes near it, by a correlative
+    /// search as wide as the pose's uncertainty.
+    ScanToSubmap,
+    /// The keyframe's corners matched with the older landmarks of their kind near it: the
+    /// paper's landmarks as place signatures.
+    Corners,
+}
+
+impl LoopDetector {
+    pub fn name(self) -> &'static str {
+        match self {
+            LoopDetector::ScanToSubmap => "scan_to_submap",
+            LoopDetector::Corners => "corners",
+        }
+    }
+}
+
 /// How `pose_source: slam` estimates each scan's pose.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -36,6 +57,11 @@ pub struct LocalizationSettings {
     pub scan_matching: MatcherSettings,
     pub corners: CornerSettings,
     pub motion: MotionSettings,
+    /// A pose graph of the keyframes under the front end, closed where a place is seen again
+    /// and solved, the poses then moved to its solution (default: true; it needs
+    /// `scan_matching`, whose keyframes are its nodes).
+    pub loop_closure: bool,
+    pub loops: LoopSettings,
 }
 
 impl Default for LocalizationSettings {
@@ -45,6 +71,92 @@ impl Default for LocalizationSettings {
             scan_matching: MatcherSettings::default(),
             corners: CornerSettings::default(),
             motion: MotionSettings::default(),
+            loop_closure: true,
+            loops: LoopSettings::default(),
+        }
+    }
+}
+
+/// Loop detection and its verification.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LoopSettings {
+    /// The detectors on (default: `[scan_to_submap]`).
+    pub detectors: Vec<LoopDetector>,
+    /// A loop is looked for at every this many keyframes; in [1, 1000] (default: 2).
+    pub every_keyframes: usize,
+    /// Only keyframes at least this far back along the path are a loop's other end, metres: the
+    /// nearer ones are the front end's own; in [0, 1e6] (default: 10).
+    pub min_path_m: f64,
+    /// A submap holds the keyframes this many either side of the candidate; in [0, 1000]
+    /// (default: 10).
+    pub submap_half_keyframes: usize,
+    /// How fast the pose's uncertainty grows along the path since the last closed loop: σ of
+    /// position per metre and of heading in degrees per metre (defaults: 0.02, 0.2).
+    pub drift_per_m: f64,
+    pub drift_deg_per_m: f64,
+    /// The search reaches 3 σ from the pose, within these bounds, metres and degrees
+    /// (defaults: 0.5 to 3 m, 3 to 15°).
+    pub min_radius_m: f64,
+    pub max_radius_m: f64,
+    pub min_search_deg: f64,
+    pub max_search_deg: f64,
+    /// A match is a candidate with a mean fine-field value at least this; in [0, 1]
+    /// (default: 0.5).
+    pub min_score: f64,
+    /// …that holds the position in every direction: the matcher's constraint ratio (the
+    /// smaller over the larger eigenvalue of its information in x and y) at least this; a
+    /// corridor's scan slides along it; in [0, 1] (default: 0.15).
+    pub min_constraint_ratio: f64,
+    /// …that no pose 0.3 m or more away matches nearly as well: the search's runner-up over
+    /// its best at most this; in [0, 1] (default: 0.8).
+    pub max_ambiguity: f64,
+    /// …and a correction within this squared Mahalanobis distance of the pose's uncertainty (3
+    /// degrees of freedom; 11.34 is χ² at 99 %) (default: 11.34).
+    pub gate_chi2: f64,
+    /// A candidate is accepted once another from one of the next `agree_within` attempts
+    /// implies the same correction, within these, metres and degrees (defaults: 3, 0.2, 2).
+    pub agree_within: usize,
+    pub agree_m: f64,
+    pub agree_deg: f64,
+    /// A loop constraint's standard deviations, metres and degrees: a loop's match is off by
+    /// several centimetres, and by more where the submap's keyframes disagree (defaults: 0.1,
+    /// 2).
+    pub sigma_xy_m: f64,
+    pub sigma_deg: f64,
+    /// The front end's step between consecutive keyframes: its standard deviations, metres
+    /// and degrees (defaults: 0.03, 1).
+    pub step_sigma_xy_m: f64,
+    pub step_sigma_deg: f64,
+    /// Gauss-Newton iterations per solve; in [1, 1000] (default: 20).
+    pub iterations: usize,
+}
+
+impl Default for LoopSettings {
+    fn default() -> Self {
+        Self {
+            detectors: vec![LoopDetector::ScanToSubmap],
+            every_keyframes: 2,
+            min_path_m: 10.0,
+            submap_half_keyframes: 10,
+            drift_per_m: 0.02,
+            drift_deg_per_m: 0.2,
+            min_radius_m: 0.5,
+            max_radius_m: 3.0,
+            min_search_deg: 3.0,
+            max_search_deg: 15.0,
+            min_score: 0.5,
+            min_constraint_ratio: 0.15,
+            max_ambiguity: 0.8,
+            gate_chi2: 11.34,
+            agree_within: 3,
+            agree_m: 0.2,
+            agree_deg: 2.0,
+            sigma_xy_m: 0.1,
+            sigma_deg: 2.0,
+            step_sigma_xy_m: 0.03,
+            step_sigma_deg: 1.0,
+            iterations: 20,
         }
     }
 }
@@ -227,12 +339,85 @@ pub struct MotionParams {
     pub rotation_rad_per_m: f64,
 }
 
+/// Validated [`LoopSettings`], angles in radians.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LoopParams {
+    pub detectors: Vec<LoopDetector>,
+    pub every_keyframes: usize,
+    pub min_path_m: f64,
+    pub submap_half_keyframes: usize,
+    pub drift_per_m: f64,
+    pub drift_rad_per_m: f64,
+    pub min_radius_m: f64,
+    pub max_radius_m: f64,
+    pub min_search_rad: f64,
+    pub max_search_rad: f64,
+    pub min_score: f64,
+    pub min_constraint_ratio: f64,
+    pub max_ambiguity: f64,
+    pub gate_chi2: f64,
+    pub agree_within: usize,
+    pub agree_m: f64,
+    pub agree_rad: f64,
+    pub sigma_xy_m: f64,
+    pub sigma_rad: f64,
+    pub step_sigma_xy_m: f64,
+    pub step_sigma_rad: f64,
+    pub iterations: usize,
+}
+
+impl TryFrom<&LoopSettings> for LoopParams {
+    type Error = OutOfRange;
+
+    fn try_from(s: &LoopSettings) -> Result<Self, OutOfRange> {
+        let deg = |field, v| in_range(field, v, 0.0, 180.0).map(f64::to_radians);
+        let params = Self {
+            detectors: s.detectors.clone(),
+            every_keyframes: count("every_keyframes", s.every_keyframes, 1, 1000)?,
+            min_path_m: in_range("min_path_m", s.min_path_m, 0.0, 1e6)?,
+            submap_half_keyframes: count(
+                "submap_half_keyframes",
+                s.submap_half_keyframes,
+                0,
+                1000,
+            )?,
+            drift_per_m: in_range("drift_per_m", s.drift_per_m, 0.0, 10.0)?,
+            drift_rad_per_m: deg("drift_deg_per_m", s.drift_deg_per_m)?,
+            min_radius_m: in_range("min_radius_m", s.min_radius_m, 0.0, 100.0)?,
+            max_radius_m: in_range("max_radius_m", s.max_radius_m, s.min_radius_m, 100.0)?,
+            min_search_rad: deg("min_search_deg", s.min_search_deg)?,
+            max_search_rad: deg("max_search_deg", s.max_search_deg)?,
+            min_score: in_range("min_score", s.min_score, 0.0, 1.0)?,
+            min_constraint_ratio: in_range(
+                "min_constraint_ratio",
+                s.min_constraint_ratio,
+                0.0,
+                1.0,
+            )?,
+            max_ambiguity: in_range("max_ambiguity", s.max_ambiguity, 0.0, 1.0)?,
+            gate_chi2: in_range("gate_chi2", s.gate_chi2, 1e-6, 1e6)?,
+            agree_within: count("agree_within", s.agree_within, 0, 1000)?,
+            agree_m: in_range("agree_m", s.agree_m, 0.0, 100.0)?,
+            agree_rad: deg("agree_deg", s.agree_deg)?,
+            sigma_xy_m: in_range("sigma_xy_m", s.sigma_xy_m, 1e-6, 10.0)?,
+            sigma_rad: in_range("sigma_deg", s.sigma_deg, 1e-6, 180.0)?.to_radians(),
+            step_sigma_xy_m: in_range("step_sigma_xy_m", s.step_sigma_xy_m, 1e-6, 10.0)?,
+            step_sigma_rad: in_range("step_sigma_deg", s.step_sigma_deg, 1e-6, 180.0)?.to_radians(),
+            iterations: count("iterations", s.iterations, 1, 1000)?,
+        };
+        in_range("max_search_deg", s.max_search_deg, s.min_search_deg, 180.0)?;
+        Ok(params)
+    }
+}
+
 /// Validated [`LocalizationSettings`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct LocalizationParams {
     pub scan_matching: Option<MatcherParams>,
     pub corners: Option<CornerParams>,
     pub motion: MotionParams,
+    /// Loop closure, where it is on and scan matching gives it keyframes.
+    pub loops: Option<LoopParams>,
 }
 
 impl Default for LocalizationParams {
@@ -315,10 +500,13 @@ impl TryFrom<&LocalizationSettings> for LocalizationParams {
         let scan_matching =
             MatcherParams::try_from(&s.scan_matching).map_err(|e| e.within("scan_matching"))?;
         let corners = CornerParams::try_from(&s.corners).map_err(|e| e.within("corners"))?;
+        let loops = LoopParams::try_from(&s.loops).map_err(|e| e.within("loops"))?;
+        let matching = on(Corrector::ScanMatching);
         Ok(Self {
-            scan_matching: on(Corrector::ScanMatching).then_some(scan_matching),
+            scan_matching: matching.then_some(scan_matching),
             corners: on(Corrector::Corners).then_some(corners),
             motion: MotionParams::try_from(&s.motion).map_err(|e| e.within("motion"))?,
+            loops: (matching && s.loop_closure).then_some(loops),
         })
     }
 }

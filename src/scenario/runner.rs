@@ -297,6 +297,9 @@ fn map_simulation<'a>(
             flicker.after_scan(frame.time_s, mapper, full_grid)
         },
     )?;
+    if let Some(estimator) = &estimator {
+        localization.finish(estimator);
+    }
     let beside = beside_runs(&beside, &map.batch);
     Ok(Mapped {
         map,

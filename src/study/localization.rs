@@ -2,7 +2,8 @@
 //! its corners "serve as natural landmarks in localization", as an ablation of the pose
 //! estimator's correctors (none, corners, scan matching, both) on simulated runs, scored by
 //! their truth, and on raw logs, scored by their relations; and the error split by how many
-//! corners each scan held, since the paper says corridors show few and rooms many.
+//! corners each scan held, since the paper says corridors show few and rooms many. Beside them,
+//! scan matching with loop closure, by each loop detector and by both.
 
 use std::path::{Path, PathBuf};
 
@@ -10,8 +11,8 @@ use rayon::prelude::*;
 
 use crate::io::carmen_read::{CarmenError, LogOptions, PoseSource};
 use crate::localization::{
-    Corrector, LocalizationParams, LocalizationSettings, LocalizationTally, Relations,
-    RelationsError,
+    read_poses_txt, Corrector, LocalizationParams, LocalizationSettings, LocalizationTally,
+    LoopDetector, LoopSettings, LoopTruth, Relations, RelationsError,
 };
 use crate::mapping::MappingConfig;
 use crate::replay::{default_mapping_settings, replay_log, ReplayError};
@@ -24,6 +25,7 @@ pub enum LocalizationStudyError {
     Scenario(#[from] ScenarioError),
     #[error(transparent)]
     Replay(#[from] ReplayError),
+    /// A relations file's error, or a truth poses file's (the same table reader).
     #[error(transparent)]
     Relations(#[from] RelationsError),
     #[error(transparent)]
@@ -35,8 +37,14 @@ pub enum LocalizationStudyError {
 pub enum LocalizationCase {
     /// A scenario file, run with `pose_source: slam`: scored by the simulator's truth (ATE).
     Scenario(PathBuf),
-    /// A raw CARMEN log and its relations file: scored by the relations.
-    Log { log: PathBuf, relations: PathBuf },
+    /// A raw CARMEN log and its relations file: scored by the relations; its accepted loops
+    /// are checked against `truth` where given (poses of some of its scans, poses.txt's
+    /// format: the shared corrected poses at raw timestamps).
+    Log {
+        log: PathBuf,
+        relations: PathBuf,
+        truth: Option<PathBuf>,
+    },
 }
 
 impl LocalizationCase {
@@ -51,24 +59,63 @@ impl LocalizationCase {
     }
 }
 
-/// The ablation: every case with every set of correctors.
+/// One way of estimating the poses: the correctors, and the loop detectors where loop
+/// closure is on.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Variant {
+    pub correctors: Vec<Corrector>,
+    pub loops: Option<Vec<LoopDetector>>,
+}
+
+impl Variant {
+    /// As the table writes it: the correctors as the command line does, then the detectors
+    /// (`scan_matching+loops:scan_to_submap,corners`).
+    pub fn name(&self) -> String {
+        let mut name = match self.correctors.is_empty() {
+            true => "none".to_owned(),
+            false => (self.correctors.iter().map(|c| c.name()))
+                .collect::<Vec<_>>()
+                .join("+"),
+        };
+        if let Some(detectors) = &self.loops {
+            let names: Vec<_> = detectors.iter().map(|d| d.name()).collect();
+            name = format!("{name}+loops:{}", names.join(","));
+        }
+        name
+    }
+}
+
+/// The ablation: every case with every variant.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LocalizationStudy {
     pub cases: Vec<LocalizationCase>,
-    pub correctors: Vec<Vec<Corrector>>,
+    pub variants: Vec<Variant>,
 }
 
 impl LocalizationStudy {
-    /// The issue's ablation on `cases`: none (odometry), corners, scan matching, both.
+    /// The issue's ablation on `cases`: none (odometry), corners, scan matching, both, with
+    /// no loop closure; then scan matching with loop closure by each detector and by both.
     pub fn ablation(cases: Vec<LocalizationCase>) -> Self {
         use Corrector::{Corners, ScanMatching};
+        use LoopDetector::{Corners as CornerLoops, ScanToSubmap};
+        let front = |correctors: Vec<Corrector>| Variant {
+            correctors,
+            loops: None,
+        };
+        let closed = |detectors: Vec<LoopDetector>| Variant {
+            correctors: vec![ScanMatching],
+            loops: Some(detectors),
+        };
         Self {
             cases,
-            correctors: vec![
-                vec![],
-                vec![Corners],
-                vec![ScanMatching],
-                vec![ScanMatching, Corners],
+            variants: vec![
+                front(vec![]),
+                front(vec![Corners]),
+                front(vec![ScanMatching]),
+                front(vec![ScanMatching, Corners]),
+                closed(vec![ScanToSubmap]),
+                closed(vec![CornerLoops]),
+                closed(vec![ScanToSubmap, CornerLoops]),
             ],
         }
     }
@@ -81,11 +128,11 @@ fn corner_group(corners: usize) -> usize {
     corners.min(2)
 }
 
-/// One case with one set of correctors.
+/// One case with one variant.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LocalizationRow {
     pub case: String,
-    pub correctors: Vec<Corrector>,
+    pub variant: Variant,
     pub scans: usize,
     /// Against the relations (logs): means and the translation's standard deviation.
     pub translation_m_mean: Option<f64>,
@@ -100,17 +147,10 @@ pub struct LocalizationRow {
     /// second scan) and how many were averaged, grouped by the corners the scan held
     /// ([`CORNER_GROUPS`]), counted by the paper's extractor.
     pub by_corners: [(Option<f64>, usize); 3],
-}
-
-impl LocalizationRow {
-    /// The correctors as the command line writes them.
-    pub fn correctors_name(&self) -> String {
-        if self.correctors.is_empty() {
-            return "none".to_owned();
-        }
-        let names: Vec<_> = self.correctors.iter().map(|c| c.name()).collect();
-        names.join("+")
-    }
+    /// With loop closure: the loops proposed and accepted over all detectors, and the
+    /// accepted ones against the truth (scenarios: the simulator's; logs: their `truth`).
+    pub loops: Option<[usize; 2]>,
+    pub loop_truth: Option<LoopTruth>,
 }
 
 /// Each scan's corners in view, by the paper's extractor: the same frames whatever the
@@ -128,21 +168,24 @@ struct Scored {
     translation: [Option<f64>; 3],
     ate: [Option<f64>; 2],
     per_scan_ms_p50: Option<f64>,
+    loop_truth: Option<LoopTruth>,
 }
 
-fn params_with(correctors: &[Corrector]) -> LocalizationParams {
+fn params_with(variant: &Variant) -> LocalizationParams {
     let settings = LocalizationSettings {
-        correctors: correctors.to_vec(),
+        correctors: variant.correctors.clone(),
+        loop_closure: variant.loops.is_some(),
+        loops: LoopSettings {
+            detectors: variant.loops.clone().unwrap_or_default(),
+            ..LoopSettings::default()
+        },
         ..LocalizationSettings::default()
     };
     LocalizationParams::try_from(&settings).expect("the default settings are in range")
 }
 
-fn run_case(
-    case: &LocalizationCase,
-    correctors: &[Corrector],
-) -> Result<Scored, LocalizationStudyError> {
-    let params = params_with(correctors);
+fn run_case(case: &LocalizationCase, variant: &Variant) -> Result<Scored, LocalizationStudyError> {
+    let params = params_with(variant);
     match case {
         LocalizationCase::Scenario(path) => {
             let mut scenario = Scenario::load(path)?;
@@ -158,10 +201,15 @@ fn run_case(
                 translation: [None; 3],
                 ate: [l.ate_m, l.ate_deg],
                 per_scan_ms_p50: l.per_scan_ms_p50,
+                loop_truth: l.loop_truth,
                 tally: out.localization,
             })
         }
-        LocalizationCase::Log { log, relations } => {
+        LocalizationCase::Log {
+            log,
+            relations,
+            truth,
+        } => {
             let relations = Relations::read(relations)?;
             let options = LogOptions {
                 poses: PoseSource::Slam,
@@ -176,7 +224,12 @@ fn run_case(
             let errors = (relations.errors(&poses).iter().zip(relations.relations()))
                 .filter_map(|(e, r)| Some((e.as_ref()?[0], index_of(r.t2_s)?)))
                 .collect();
+            let truth = truth.as_deref().map(read_poses_txt).transpose()?;
+            let loops = out.localization.loop_relations();
+            let loop_truth = (truth.zip(loops))
+                .and_then(|(truth, loops)| LoopTruth::bridged(loops, &truth, &poses));
             Ok(Scored {
+                loop_truth,
                 errors,
                 translation: [
                     score.translation_m_mean,
@@ -197,23 +250,23 @@ pub fn run_localization_study(
     study: &LocalizationStudy,
 ) -> Result<Vec<LocalizationRow>, LocalizationStudyError> {
     let jobs: Vec<_> = (study.cases.iter())
-        .flat_map(|case| study.correctors.iter().map(move |c| (case, c)))
+        .flat_map(|case| study.variants.iter().map(move |v| (case, v)))
         .collect();
     let scored: Vec<_> = jobs
         .par_iter()
-        .map(|(case, correctors)| run_case(case, correctors))
+        .map(|(case, variant)| run_case(case, variant))
         .collect::<Result<_, _>>()?;
     // The corner counts of each case, from whichever of its runs extracted corners.
     let counts: Vec<Vec<usize>> = (jobs.iter())
         .map(|(case, _)| {
             (jobs.iter().zip(&scored))
-                .find(|((c, correctors), _)| c == case && correctors.contains(&Corrector::Corners))
+                .find(|((c, v), _)| c == case && v.correctors.contains(&Corrector::Corners))
                 .map(|(_, s)| corners_per_scan(&s.tally))
                 .unwrap_or_default()
         })
         .collect();
     Ok((jobs.iter().zip(scored).zip(counts))
-        .map(|(((case, correctors), s), counts)| {
+        .map(|(((case, variant), s), counts)| {
             let mut sums = [(0.0, 0usize); 3];
             for &(error, scan) in &s.errors {
                 if let Some(&n) = counts.get(scan) {
@@ -222,9 +275,16 @@ pub fn run_localization_study(
                     group.1 += 1;
                 }
             }
+            let report = s.tally.report("slam", variant.correctors.clone());
+            let loops = report.loops.map(|tallies| {
+                let sum = |f: fn(&crate::localization::LoopTally) -> usize| {
+                    tallies.values().map(f).sum::<usize>()
+                };
+                [sum(|t| t.proposed), sum(|t| t.accepted)]
+            });
             LocalizationRow {
                 case: case.name(),
-                correctors: (*correctors).clone(),
+                variant: (*variant).clone(),
                 scans: s.tally.poses().len(),
                 translation_m_mean: s.translation[0],
                 translation_m_std: s.translation[1],
@@ -233,6 +293,8 @@ pub fn run_localization_study(
                 ate_deg: s.ate[1],
                 per_scan_ms_p50: s.per_scan_ms_p50,
                 by_corners: sums.map(|(sum, n)| ((n > 0).then(|| sum / n as f64), n)),
+                loops,
+                loop_truth: s.loop_truth,
             }
         })
         .collect())
@@ -247,10 +309,14 @@ pub fn default_cases(repo: &Path, shared: &Path) -> Vec<LocalizationCase> {
         LocalizationCase::Log {
             log: shared.join("data/intel/intel.clf.gz"),
             relations: shared.join("data/intel/intel.relations"),
+            truth: Some(shared.join("data/intel/intel-corrected.poses_at_raw_timestamps.txt")),
         },
         LocalizationCase::Log {
             log: shared.join("data/fr079/fr079.clf.gz"),
             relations: shared.join("data/fr079/fr079.relations"),
+            truth: Some(
+                shared.join("data/fr079/freiburg-079-corrected.poses_at_raw_timestamps.txt"),
+            ),
         },
     ]
 }
@@ -260,7 +326,7 @@ pub fn markdown_table(rows: &[LocalizationRow]) -> String {
     let opt =
         |v: Option<f64>, digits: usize| v.map_or("–".to_owned(), |v| format!("{v:.digits$}"));
     let mut text = String::from(
-        "| case | correctors | relations: translation m (std) | rotation ° | ATE m | ATE ° | estimator ms/scan p50 | error m by corners in view: 0 / 1 / 2+ (count) |\n|---|---|---|---|---|---|---|---|\n",
+        "| case | correctors | relations: translation m (std) | rotation ° | ATE m | ATE ° | estimator ms/scan p50 | error m by corners in view: 0 / 1 / 2+ (count) | loops proposed / accepted | loops checked / false (worst m) |\n|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for r in rows {
         let by = (r.by_corners.iter())
@@ -271,10 +337,16 @@ pub fn markdown_table(rows: &[LocalizationRow]) -> String {
             (Some(m), Some(s)) => format!("{m:.3} ({s:.3})"),
             _ => "–".to_owned(),
         };
+        let loops = r
+            .loops
+            .map_or("–".to_owned(), |[p, a]| format!("{p} / {a}"));
+        let checked = r.loop_truth.map_or("–".to_owned(), |t| {
+            format!("{} / {} ({:.2})", t.checked, t.false_loops, t.worst_m)
+        });
         text.push_str(&format!(
-            "| {} | {} | {translation} | {} | {} | {} | {} | {by} |\n",
+            "| {} | {} | {translation} | {} | {} | {} | {} | {by} | {loops} | {checked} |\n",
             r.case,
-            r.correctors_name(),
+            r.variant.name(),
             opt(r.rotation_deg_mean, 2),
             opt(r.ate_m, 3),
             opt(r.ate_deg, 2),
@@ -294,28 +366,20 @@ mod tests {
     }
 
     #[test]
-    fn the_ablation_has_the_four_sets_of_the_issue() {
+    fn the_ablation_has_the_four_sets_of_the_issue_and_loop_closure_beside() {
         let study = LocalizationStudy::ablation(Vec::new());
-        let names: Vec<_> = (study.correctors.iter())
-            .map(|c| {
-                LocalizationRow {
-                    case: String::new(),
-                    correctors: c.clone(),
-                    scans: 0,
-                    translation_m_mean: None,
-                    translation_m_std: None,
-                    rotation_deg_mean: None,
-                    ate_m: None,
-                    ate_deg: None,
-                    per_scan_ms_p50: None,
-                    by_corners: [(None, 0); 3],
-                }
-                .correctors_name()
-            })
-            .collect();
+        let names: Vec<_> = study.variants.iter().map(Variant::name).collect();
         assert_eq!(
             names,
-            ["none", "corners", "scan_matching", "scan_matching+corners"]
+            [
+                "none",
+                "corners",
+                "scan_matching",
+                "scan_matching+corners",
+                "scan_matching+loops:scan_to_submap",
+                "scan_matching+loops:corners",
+                "scan_matching+loops:scan_to_submap,corners",
+            ]
         );
     }
 }

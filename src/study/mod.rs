@@ -11,7 +11,7 @@ pub use indents::{
 };
 pub use localization::{
     default_cases, markdown_table, run_localization_study, LocalizationCase, LocalizationRow,
-    LocalizationStudy, LocalizationStudyError, CORNER_GROUPS,
+    LocalizationStudy, LocalizationStudyError, Variant, CORNER_GROUPS,
 };
 pub use relocalization::{
     run_relocalization_study, RelocalizationResult, RelocalizationStudy, RELOCALIZED_DEG,
