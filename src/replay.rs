@@ -264,6 +264,9 @@ pub fn replay_log(
     let mut estimator = (poses == PoseSource::Slam)
         .then(|| PoseEstimator::new(localization.clone(), FeatureParams::default()));
     let mut tally = LocalizationTally::default();
+    // Loop closure moves the poses after their scans went in: the scans are kept to map again.
+    let remapping = (estimator.as_ref()).is_some_and(|e| e.loops().is_some());
+    let mut kept = Vec::new();
     // The features are observed as each pose is known: the corner corrector reads the
     // landmarks of the scans before.
     let frames = reader.by_ref().map(|frame| {
@@ -274,12 +277,15 @@ pub fn replay_log(
                 estimate.map_or_else(|| poses.world_from_robot(&frame), |e| e.pose);
             tally.add(frame.stamp(), &world_from_robot, estimate, frame.truth);
             features.observe(&frame, &world_from_robot, None);
+            if remapping {
+                kept.push(frame.clone());
+            }
             (frame, world_from_robot)
         })
     });
-    let map = map_frames(
+    let mut map = map_frames(
         frames,
-        mapping,
+        mapping.clone(),
         |frame, world_from_robot, mapper, full_grid| match &mut recording {
             Some(recording) => recording
                 .on_scan(frame, world_from_robot, full_grid, || mapper.graph())
@@ -289,6 +295,10 @@ pub fn replay_log(
     )?;
     if let Some(estimator) = &estimator {
         tally.finish(estimator);
+    }
+    if remapping {
+        let fresh = FeatureRun::new(&FeatureParams::default(), &LandmarkParams::default());
+        (map, features) = crate::localization::remap(&kept, &tally, mapping, fresh, None);
     }
     let hybrid = hybrid_map(&map.graph, &map.node_ids, &features.confirmed_landmarks());
     let graph_json = GraphJson::from_hybrid(&hybrid);

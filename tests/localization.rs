@@ -230,7 +230,9 @@ fn replay_with_slam_writes_the_logs_stamps_and_scores_the_relations() {
         "{scored}"
     );
     assert_eq!(report["localization"]["poses"], "slam");
-    // Loop closure is on by default: its loops are a relations file of their own.
+    // Loop closure is on by default: its loops are a relations file of their own, and the map,
+    // built again at the last solve's poses, keeps incremental = batch.
+    assert_eq!(report["incremental_vs_batch"]["cycle_rank_equal"], true);
     let loops = thinmap::localization::Relations::read(&out.join("loops.txt")).unwrap();
     let tallies = report["localization"]["loops"].as_object().unwrap();
     let accepted: u64 = tallies

@@ -211,51 +211,64 @@ fn the_verifier_refuses_the_twin_room() {
 }
 
 /// The office of scenarios/office.ron driven twice round (350 s) with the default odometry
-/// noise, with `seed`: the ATE and the loops accepted with loop closure `on`.
-fn office_twice(seed: u64, on: bool) -> (f64, usize) {
+/// noise and `seed`, placed by `pose_source` (loop closure `on` with slam): the ATE, the loops
+/// accepted and the thinning graph's cycle rank.
+fn office_twice(seed: u64, pose_source: PoseSourceSpec, on: bool) -> (f64, usize, usize) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/office.ron");
-    let mut scenario = Scenario::load(&path).unwrap();
-    scenario.spec.pose_source = PoseSourceSpec::Slam;
-    scenario.spec.duration_s = 350.0;
-    scenario.spec.seed = seed;
-    scenario.spec.checks.clear();
+    let loaded = Scenario::load(&path).unwrap();
+    let mut spec = loaded.spec.clone();
+    spec.pose_source = pose_source;
+    spec.duration_s = 350.0;
+    spec.seed = seed;
+    spec.checks.clear();
+    let mut scenario = Scenario::with_world(spec, &path, loaded.world.clone()).unwrap();
     let settings = LocalizationSettings {
         loop_closure: on,
         ..LocalizationSettings::default()
     };
-    let scenario = Scenario::with_world(scenario.spec.clone(), &path, scenario.world.clone())
-        .map(|mut s| {
-            s.localization = LocalizationParams::try_from(&settings).unwrap();
-            s
-        })
-        .unwrap();
-    let localization = run_scenario(&scenario, &RunOptions::default())
+    scenario.localization = LocalizationParams::try_from(&settings).unwrap();
+    let report = run_scenario(&scenario, &RunOptions::default())
         .unwrap()
-        .report
-        .localization;
+        .report;
+    let localization = report.localization;
     let accepted = (localization.loops.iter().flat_map(|t| t.values()))
         .map(|t| t.accepted)
         .sum();
-    (localization.ate_m.unwrap(), accepted)
+    let cycles = report.claims.unwrap().thinning.cycles;
+    (localization.ate_m.unwrap(), accepted, cycles)
 }
 
 /// The office driven twice round closes its loops: over three seeds the loops bring the ATE
 /// below the front end's on average and on at least two of them (seed 7, the office's own, is
-/// the one where they do not: docs/findings.md).
+/// the one where they do not: docs/findings.md), and the map, built again at the last solve's
+/// poses, has the cycle rank the true poses give on at least two (seed 2 keeps one cycle more).
 #[test]
 fn loops_closed_round_the_office_lower_the_ate() {
+    use PoseSourceSpec::{Slam, Truth};
     let seeds = [7, 1, 2];
-    // Per seed: (ATE, loops accepted) without loop closure, then with.
+    // Per seed: (ATE, loops accepted, cycle rank) with true poses, the front end alone, and
+    // loop closure.
     let runs: Vec<_> = (seeds.iter())
-        .map(|&seed| (office_twice(seed, false), office_twice(seed, true)))
+        .map(|&seed| {
+            let truth = office_twice(seed, Truth, false);
+            (
+                truth,
+                office_twice(seed, Slam, false),
+                office_twice(seed, Slam, true),
+            )
+        })
         .collect();
     let n = runs.len() as f64;
-    let front = runs.iter().map(|r| r.0 .0).sum::<f64>() / n;
-    let closed = runs.iter().map(|r| r.1 .0).sum::<f64>() / n;
+    let front = runs.iter().map(|r| r.1 .0).sum::<f64>() / n;
+    let closed = runs.iter().map(|r| r.2 .0).sum::<f64>() / n;
     assert!(closed < front, "{runs:?}");
     assert!(
-        runs.iter().filter(|r| r.1 .0 < r.0 .0).count() >= 2,
+        runs.iter().filter(|r| r.2 .0 < r.1 .0).count() >= 2,
         "{runs:?}"
     );
-    assert!(runs.iter().all(|r| r.1 .1 > 0 && r.0 .1 == 0), "{runs:?}");
+    assert!(runs.iter().all(|r| r.2 .1 > 0 && r.1 .1 == 0), "{runs:?}");
+    assert!(
+        runs.iter().filter(|r| r.2 .2 == r.0 .2).count() >= 2,
+        "{runs:?}"
+    );
 }

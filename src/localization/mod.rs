@@ -18,6 +18,7 @@ mod pose_graph;
 mod poses_txt;
 mod relations;
 mod relocalize;
+mod remap;
 mod report;
 mod settings;
 mod table;
@@ -35,6 +36,7 @@ pub use poses_txt::{
 };
 pub use relations::{Relation, Relations, RelationsError, RelationsScore};
 pub use relocalize::{relocalize_by_corners, relocalize_by_search, Relocalization};
+pub use remap::remap;
 pub use report::{
     LocalizationReport, LocalizationTally, LoopTruth, BRIDGE_S, FALSE_LOOP_DEG, FALSE_LOOP_M,
 };

@@ -14,7 +14,7 @@ use crate::features::{FeatureMetrics, FeatureReport, FeatureRun};
 use crate::grid::{known_on, unknown_on, LocalRaster, OccupancyGrid};
 use crate::hybrid::hybrid_map;
 use crate::io::graph_json::GraphJson;
-use crate::localization::{LocalizationReport, LocalizationTally, PoseEstimator};
+use crate::localization::{remap, LocalizationReport, LocalizationTally, PoseEstimator};
 use crate::mapping::{
     map_frames, GraphSummary, IncrementalVsBatch, MapRun, Mapper, MemoryReport, TopologyReport,
 };
@@ -265,6 +265,9 @@ fn map_simulation<'a>(
     let mut estimator = (pose_source == PoseSourceSpec::Slam)
         .then(|| PoseEstimator::new(scenario.localization.clone(), scenario.features));
     let mut localization = LocalizationTally::default();
+    // Loop closure moves the poses after their scans went in: the scans are kept to map again.
+    let remapping = (estimator.as_ref()).is_some_and(|e| e.loops().is_some());
+    let mut kept = Vec::new();
     // The features are observed as each pose is known: the corner corrector reads the
     // landmarks of the scans before.
     let frames = sim.by_ref().filter_map(|event| match event {
@@ -278,11 +281,14 @@ fn map_simulation<'a>(
             };
             localization.add(frame.stamp(), &world_from_robot, estimate, frame.truth);
             features.observe(&frame, &world_from_robot, Some(world));
+            if remapping {
+                kept.push(frame.clone());
+            }
             Some(Ok((frame, world_from_robot)))
         }
         _ => None,
     });
-    let map = map_frames(
+    let mut map = map_frames(
         frames,
         scenario.mapping.clone(),
         |frame, world_from_robot, mapper, full_grid| {
@@ -299,6 +305,12 @@ fn map_simulation<'a>(
     )?;
     if let Some(estimator) = &estimator {
         localization.finish(estimator);
+    }
+    // The mappers beside and the flicker keep what they saw online.
+    if remapping {
+        let fresh = FeatureRun::new(&scenario.features, &scenario.landmarks);
+        let mapping = scenario.mapping.clone();
+        (map, features) = remap(&kept, &localization, mapping, fresh, Some(world));
     }
     let beside = beside_runs(&beside, &map.batch);
     Ok(Mapped {

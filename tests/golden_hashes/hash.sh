@@ -30,7 +30,9 @@ PY
 
 emit() { # name dir
   printf '%s report.json %s\n' "$1" "$(strip "$2/report.json" | sha256sum | cut -c1-16)"
-  for f in graph.json map.png poses.txt; do
+  for f in graph.json map.png poses.txt loops.txt; do
+    # loops.txt only where loops were closed.
+    [ -f "$2/$f" ] || continue
     printf '%s %s %s\n' "$1" "$f" "$(sha256sum < "$2/$f" | cut -c1-16)"
   done
 }
@@ -47,7 +49,8 @@ for log in intel/intel-corrected.log.gz intel/intel.clf.gz fr079/freiburg-079-co
   "$bin" replay "$data/$log" --out "$work/$name" --no-mcap > /dev/null
   emit "$name" "$work/$name"
 done
-# The pose estimator on a raw log: its poses, and the map they make.
+# The pose estimator on a raw log, with loop closure: its poses, its loops, and the map they
+# make.
 "$bin" replay "$data/intel/intel.clf.gz" --poses slam --out "$work/intel_slam" --no-mcap > /dev/null
 emit intel.clf.slam "$work/intel_slam"
 
