@@ -298,7 +298,7 @@ pub fn replay_log(
     }
     if remapping {
         let fresh = FeatureRun::new(&FeatureParams::default(), &LandmarkParams::default());
-        (map, features) = crate::localization::remap(&kept, &tally, mapping, fresh, None);
+        (map, features) = crate::localization::remap(&kept, &mut tally, mapping, fresh, None);
     }
     let hybrid = hybrid_map(&map.graph, &map.node_ids, &features.confirmed_landmarks());
     let graph_json = GraphJson::from_hybrid(&hybrid);

@@ -233,6 +233,9 @@ fn replay_with_slam_writes_the_logs_stamps_and_scores_the_relations() {
     // Loop closure is on by default: its loops are a relations file of their own, and the map,
     // built again at the last solve's poses, keeps incremental = batch.
     assert_eq!(report["incremental_vs_batch"]["cycle_rank_equal"], true);
+    let remap = &report["localization"]["remap"];
+    assert_eq!(remap["scans"], report["localization"]["scans"], "{remap}");
+    assert!(remap["windows"].as_u64().unwrap() > 0, "{remap}");
     let loops = thinmap::localization::Relations::read(&out.join("loops.txt")).unwrap();
     let tallies = report["localization"]["loops"].as_object().unwrap();
     let accepted: u64 = tallies

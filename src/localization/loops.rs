@@ -26,8 +26,8 @@ pub struct LoopTally {
     pub proposed: usize,
     /// …that the verifier let into the pose graph.
     pub accepted: usize,
-    /// …that it refused: a poor match, a correction beyond the gate, or no second candidate
-    /// agreeing.
+    /// …that it refused: a poor match, one that slides (a corridor) or has a rival nearly as
+    /// good, a correction beyond the gate, or no second candidate agreeing.
     pub rejected: usize,
 }
 

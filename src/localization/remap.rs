@@ -4,26 +4,44 @@
 //! of moved scans after each solve is not done.
 
 use std::convert::Infallible;
+use std::time::Instant;
+
+use serde::Serialize;
 
 use super::LocalizationTally;
 use crate::features::{FeatureRun, FeatureTruth};
 use crate::frame::SensorFrame;
 use crate::mapping::{map_frames, MapRun, MappingConfig};
 
+/// `report.json`'s `localization.remap`: what building the map again cost.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct RemapReport {
+    pub scans: usize,
+    /// Windows the map built again touched: all of the map's.
+    pub windows: usize,
+    pub wall_ms: f64,
+}
+
 /// The map and its features (into `features`, fresh) again, every frame at the tally's pose
 /// (after loop closure, the last solve's): the map then follows the poses poses.txt gives.
-/// `truth` scores the features where there is one.
+/// `truth` scores the features where there is one. The tally records what it cost.
 pub fn remap(
     frames: &[SensorFrame],
-    tally: &LocalizationTally,
+    tally: &mut LocalizationTally,
     mapping: MappingConfig,
     mut features: FeatureRun,
     truth: Option<&dyn FeatureTruth>,
 ) -> (MapRun, FeatureRun) {
+    let started = Instant::now();
     let poses = (frames.iter().zip(tally.poses())).map(|(frame, (_, pose))| {
         features.observe(frame, pose, truth);
         Ok::<_, Infallible>((frame.clone(), *pose))
     });
     let Ok(map) = map_frames(poses, mapping, |_, _, _, _| Ok(()));
+    tally.remapped(RemapReport {
+        scans: frames.len(),
+        windows: map.memory.windows_total,
+        wall_ms: started.elapsed().as_secs_f64() * 1e3,
+    });
     (map, features)
 }

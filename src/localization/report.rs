@@ -6,7 +6,8 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 
 use super::{
-    Corrector, LoopDetector, LoopTally, PoseEstimator, PoseGraphReport, ScanEstimate, Stamp,
+    Corrector, LoopDetector, LoopTally, PoseEstimator, PoseGraphReport, RemapReport, ScanEstimate,
+    Stamp,
 };
 use crate::geom::{wrap_angle, Pose2};
 use crate::mapping::ScanTiming;
@@ -42,6 +43,9 @@ pub struct LocalizationReport {
     pub pose_graph: Option<PoseGraphReport>,
     /// The loops accepted against the truth, where both ends have one (null otherwise).
     pub loop_truth: Option<LoopTruth>,
+    /// The map built again at the final poses, once the last scan was in (null without loop
+    /// closure).
+    pub remap: Option<RemapReport>,
 }
 
 /// Accepted loops scored against the truth: each loop's measured pose against the true pose
@@ -131,6 +135,7 @@ pub struct LocalizationTally {
     /// The loops accepted, between the stamps of their keyframes' scans: loops.txt.
     loop_relations: Vec<(Stamp, Stamp, Pose2)>,
     loop_truth: Option<LoopTruth>,
+    remap: Option<RemapReport>,
 }
 
 impl LocalizationTally {
@@ -169,6 +174,11 @@ impl LocalizationTally {
         self.loop_relations = (loops.accepted().iter())
             .map(|&(from, to, measured)| (stamp(from), stamp(to), measured))
             .collect();
+    }
+
+    /// Records that the map was built again at the final poses.
+    pub fn remapped(&mut self, remap: RemapReport) {
+        self.remap = Some(remap);
     }
 
     /// The loops accepted, `(t1, t2, pose of t2's scan in t1's frame)`, where loop closure
@@ -238,6 +248,7 @@ impl LocalizationTally {
             loops,
             pose_graph,
             loop_truth: self.loop_truth,
+            remap: self.remap,
             correctors,
         }
     }

@@ -310,7 +310,7 @@ fn map_simulation<'a>(
     if remapping {
         let fresh = FeatureRun::new(&scenario.features, &scenario.landmarks);
         let mapping = scenario.mapping.clone();
-        (map, features) = remap(&kept, &localization, mapping, fresh, Some(world));
+        (map, features) = remap(&kept, &mut localization, mapping, fresh, Some(world));
     }
     let beside = beside_runs(&beside, &map.batch);
     Ok(Mapped {
