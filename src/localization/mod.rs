@@ -36,9 +36,10 @@ pub use poses_txt::{
 };
 pub use relations::{Relation, Relations, RelationsError, RelationsScore};
 pub use relocalize::{relocalize_by_corners, relocalize_by_search, Relocalization};
-pub use remap::{remap, RemapReport};
+pub use remap::remap;
 pub use report::{
-    LocalizationReport, LocalizationTally, LoopTruth, BRIDGE_S, FALSE_LOOP_DEG, FALSE_LOOP_M,
+    LocalizationReport, LocalizationTally, LoopTruth, RemapReport, BRIDGE_S, FALSE_LOOP_DEG,
+    FALSE_LOOP_M,
 };
 pub use settings::{
     CornerParams, CornerSettings, Corrector, LocalizationParams, LocalizationSettings,

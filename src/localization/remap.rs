@@ -6,21 +6,11 @@
 use std::convert::Infallible;
 use std::time::Instant;
 
-use serde::Serialize;
-
+use super::report::RemapReport;
 use super::LocalizationTally;
 use crate::features::{FeatureRun, FeatureTruth};
 use crate::frame::SensorFrame;
 use crate::mapping::{map_frames, MapRun, MappingConfig};
-
-/// `report.json`'s `localization.remap`: what building the map again cost.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct RemapReport {
-    pub scans: usize,
-    /// Windows the map built again touched: all of the map's.
-    pub windows: usize,
-    pub wall_ms: f64,
-}
 
 /// The map and its features (into `features`, fresh) again, every frame at the tally's pose
 /// (after loop closure, the last solve's): the map then follows the poses poses.txt gives.

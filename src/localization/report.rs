@@ -6,8 +6,7 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 
 use super::{
-    Corrector, LoopDetector, LoopTally, PoseEstimator, PoseGraphReport, RemapReport, ScanEstimate,
-    Stamp,
+    Corrector, LoopDetector, LoopTally, PoseEstimator, PoseGraphReport, ScanEstimate, Stamp,
 };
 use crate::geom::{wrap_angle, Pose2};
 use crate::mapping::ScanTiming;
@@ -46,6 +45,15 @@ pub struct LocalizationReport {
     /// The map built again at the final poses, once the last scan was in (null without loop
     /// closure).
     pub remap: Option<RemapReport>,
+}
+
+/// `report.json`'s `localization.remap`: what building the map again cost.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct RemapReport {
+    pub scans: usize,
+    /// Windows the map built again touched: all of the map's.
+    pub windows: usize,
+    pub wall_ms: f64,
 }
 
 /// Accepted loops scored against the truth: each loop's measured pose against the true pose
