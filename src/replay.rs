@@ -14,7 +14,8 @@ use crate::hybrid::{hybrid_map, HybridMap};
 use crate::io::carmen_read::{CarmenError, CarmenReader, LogOptions, LogSummary, PoseSource};
 use crate::io::graph_json::GraphJson;
 use crate::localization::{
-    LocalizationParams, LocalizationReport, LocalizationTally, PoseEstimator, RelationsScore,
+    settle, LocalizationParams, LocalizationReport, LocalizationTally, PoseEstimator,
+    RelationsScore,
 };
 use crate::mapping::{
     map_frames, GraphSummary, GrowthCounts, IncrementalVsBatch, MapRun, MappingConfig,
@@ -236,6 +237,39 @@ fn finish_recording(
     })
 }
 
+impl ReplayReport {
+    /// The report of a replay of `path` that read `summary` and mapped `map` with `features`.
+    fn of(
+        path: &Path,
+        summary: LogSummary,
+        (options, settings): (&LogOptions, MappingSettings),
+        timing: ReplayTiming,
+        map: &MapRun,
+        features: &FeatureRun,
+        estimate: LocalizationReport,
+    ) -> Self {
+        ReplayReport {
+            log: LogFacts {
+                path: path.display().to_string(),
+                read: summary,
+            },
+            replay: ReplayFacts::of(options, &settings),
+            timing,
+            memory: map.memory,
+            incremental_vs_batch: map.incremental_vs_batch,
+            growth: map.growth,
+            graph: map.summary,
+            topology: map.topology.clone(),
+            features: features.report(),
+            localization: ReplayLocalization {
+                estimate,
+                relations: None,
+            },
+            settings,
+        }
+    }
+}
+
 /// Replays the log at `path`: every scan is mapped at the pose `options.poses` picks.
 /// With `record`, also draws the final map (no true walls: real data has none) and records the
 /// run for Foxglove.
@@ -283,7 +317,7 @@ pub fn replay_log(
             (frame, world_from_robot)
         })
     });
-    let mut map = map_frames(
+    let map = map_frames(
         frames,
         mapping.clone(),
         |frame, world_from_robot, mapper, full_grid| match &mut recording {
@@ -293,13 +327,15 @@ pub fn replay_log(
             None => Ok(()),
         },
     )?;
-    if let Some(estimator) = &estimator {
-        tally.finish(estimator);
-    }
-    if remapping {
-        let fresh = FeatureRun::new(&FeatureParams::default(), &LandmarkParams::default());
-        (map, features) = crate::localization::remap(&kept, &mut tally, mapping, fresh, None);
-    }
+    let fresh = FeatureRun::new(&FeatureParams::default(), &LandmarkParams::default());
+    let (map, features) = settle(
+        estimator.as_ref(),
+        &mut tally,
+        &kept,
+        mapping,
+        (fresh, None),
+        (map, features),
+    );
     let hybrid = hybrid_map(&map.graph, &map.node_ids, &features.confirmed_landmarks());
     let graph_json = GraphJson::from_hybrid(&hybrid);
     let recorded = match recording {
@@ -308,25 +344,16 @@ pub fn replay_log(
     };
     let summary = reader.into_summary();
     let timing = ReplayTiming::of(&map, summary.duration_s(), started.elapsed().as_secs_f64());
-    let report = ReplayReport {
-        log: LogFacts {
-            path: path.display().to_string(),
-            read: summary,
-        },
-        replay: ReplayFacts::of(&options, &settings),
+    let estimate = tally.report(poses.name(), localization.correctors());
+    let report = ReplayReport::of(
+        path,
+        summary,
+        (&options, settings),
         timing,
-        memory: map.memory,
-        incremental_vs_batch: map.incremental_vs_batch,
-        growth: map.growth,
-        graph: map.summary,
-        topology: map.topology.clone(),
-        features: features.report(),
-        localization: ReplayLocalization {
-            estimate: tally.report(poses.name(), localization.correctors()),
-            relations: None,
-        },
-        settings,
-    };
+        &map,
+        &features,
+        estimate,
+    );
     Ok(ReplayOutput {
         report,
         map,

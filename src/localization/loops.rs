@@ -232,7 +232,7 @@ impl LoopCloser {
             }
         };
         let submap = self.submap(keyframes, other, older);
-        let found = match_scan_unique(&submap, &current.points, &prior, &search);
+        let (found, unique) = match_scan_unique(&submap, &current.points, &prior, &search);
         let tally = self.tallies.entry(detector).or_default();
         tally.proposed += 1;
         let correction = found.pose.compose(&current.pose.inverse());
@@ -243,10 +243,8 @@ impl LoopCloser {
         let distance2 = (correction.x.powi(2) + correction.y.powi(2)) / sigma_m.powi(2)
             + (wrap_angle(correction.theta) / sigma_rad).powi(2);
         let enough = current.points.len() >= self.matcher.min_points;
-        let held = found.constraint_ratio >= self.params.min_constraint_ratio
-            && found
-                .ambiguity
-                .is_some_and(|a| a <= self.params.max_ambiguity);
+        let held = unique.constraint_ratio >= self.params.min_constraint_ratio
+            && unique.ambiguity <= self.params.max_ambiguity;
         if found.score < self.params.min_score
             || !enough
             || !held

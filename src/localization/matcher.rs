@@ -84,13 +84,7 @@ impl LocalMap {
         params: &MatcherParams,
     ) -> Self {
         let all: Vec<_> = keyframes.flat_map(Keyframe::world_segments).collect();
-        Self {
-            keyframes: Vec::new(),
-            last_keyframe: None,
-            coarse: LikelihoodField::of_segments(&all, params.coarse_cell_m, params.coarse_sigma_m),
-            fine: LikelihoodField::of_segments(&all, params.fine_cell_m, params.fine_sigma_m),
-            drawn_since_built: 0,
-        }
+        Self::fitted_to(&all, params)
     }
 
     /// A map of every scan given, each `(world_from_robot, returns in the robot frame)`: the
@@ -100,11 +94,20 @@ impl LocalMap {
             .flat_map(|(pose, points)| points.iter().map(|&p| pose.transform_point(p)))
             .map(|p| [p, p])
             .collect();
+        Self::fitted_to(&all, params)
+    }
+
+    /// A map of no keyframes whose fields are fitted to `segments` (world).
+    fn fitted_to(segments: &[[[f64; 2]; 2]], params: &MatcherParams) -> Self {
         Self {
             keyframes: Vec::new(),
             last_keyframe: None,
-            coarse: LikelihoodField::of_segments(&all, params.coarse_cell_m, params.coarse_sigma_m),
-            fine: LikelihoodField::of_segments(&all, params.fine_cell_m, params.fine_sigma_m),
+            coarse: LikelihoodField::of_segments(
+                segments,
+                params.coarse_cell_m,
+                params.coarse_sigma_m,
+            ),
+            fine: LikelihoodField::of_segments(segments, params.fine_cell_m, params.fine_sigma_m),
             drawn_since_built: 0,
         }
     }
@@ -200,15 +203,19 @@ pub struct ScanMatch {
     pub score: f64,
     /// Whether the score reached `min_score`: only then does the match replace the prior.
     pub accepted: bool,
+}
+
+/// How firmly a match holds, which a loop needs to know and the next scan does not.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Uniqueness {
     /// How well the returns fix the position there: the smaller over the larger eigenvalue of
     /// the fine field's Gauss-Newton information in x and y, in [0, 1]. Near 0 the scan slides
     /// along one direction (a bare corridor), 1 where it is held equally every way.
     pub constraint_ratio: f64,
     /// The best fine score of a rival pose at least [`AMBIGUOUS_M`] from the match over the
-    /// match's, in [0, 1] (0 when there was none in the search), from [`match_scan_unique`]
-    /// (`None` from [`match_scan`]). Near 1 another place matches about as well: along a
-    /// corridor, or in a room like another.
-    pub ambiguity: Option<f64>,
+    /// match's, in [0, 1] (0 when there was none in the search). Near 1 another place matches
+    /// about as well: along a corridor, or in a room like another.
+    pub ambiguity: f64,
 }
 
 /// How far a rival pose must lie from the correlative search's pick to count against it:
@@ -251,8 +258,6 @@ pub fn match_scan(
         pose,
         score,
         accepted: score >= params.min_score && points_robot.len() >= params.min_points,
-        constraint_ratio: constraint_ratio(&map.fine, points_robot, &pose),
-        ambiguity: None,
     }
 }
 
@@ -261,13 +266,13 @@ const RIVALS: usize = 3;
 
 /// [`match_scan`], and how unique the match is: the search's best rival peaks away from its
 /// pick are refined as the pick is, and the best of their fine scores over the pick's is the
-/// match's [`ScanMatch::ambiguity`]. A loop, not the next scan, needs to know.
+/// match's [`Uniqueness::ambiguity`].
 pub fn match_scan_unique(
     map: &LocalMap,
     points_robot: &[[f64; 2]],
     prior: &Pose2,
     params: &MatcherParams,
-) -> ScanMatch {
+) -> (ScanMatch, Uniqueness) {
     let search = correlative_search(&map.coarse, points_robot, prior, params);
     let place = |start: &Pose2| {
         let coarse = refine(&map.coarse, points_robot, start, start, params);
@@ -278,19 +283,22 @@ pub fn match_scan_unique(
     let rival = (search.rivals(RIVALS).iter())
         .map(|start| place(start).1)
         .fold(0.0, f64::max);
-    ScanMatch {
+    let found = ScanMatch {
         pose,
         score,
         accepted: score >= params.min_score && points_robot.len() >= params.min_points,
+    };
+    let uniqueness = Uniqueness {
         constraint_ratio: constraint_ratio(&map.fine, points_robot, &pose),
-        ambiguity: Some(match score > 0.0 {
+        ambiguity: match score > 0.0 {
             true => (rival / score).min(1.0),
             false => 1.0,
-        }),
-    }
+        },
+    };
+    (found, uniqueness)
 }
 
-/// See [`ScanMatch::constraint_ratio`].
+/// See [`Uniqueness::constraint_ratio`].
 fn constraint_ratio(field: &LikelihoodField, points: &[[f64; 2]], pose: &Pose2) -> f64 {
     let (mut xx, mut xy, mut yy) = (0.0, 0.0, 0.0);
     for &p in points {

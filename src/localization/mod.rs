@@ -28,7 +28,8 @@ pub use estimator::{PoseEstimator, ScanEstimate};
 pub use field::LikelihoodField;
 pub use loops::{LoopCloser, LoopTally, PoseGraphReport};
 pub use matcher::{
-    match_scan, match_scan_unique, thinned_points, Keyframe, LocalMap, ScanMatch, AMBIGUOUS_M,
+    match_scan, match_scan_unique, thinned_points, Keyframe, LocalMap, ScanMatch, Uniqueness,
+    AMBIGUOUS_M,
 };
 pub use pose_graph::{Constraint, PoseGraph, PoseGraphError, Solve};
 pub use poses_txt::{
@@ -36,7 +37,7 @@ pub use poses_txt::{
 };
 pub use relations::{Relation, Relations, RelationsError, RelationsScore};
 pub use relocalize::{relocalize_by_corners, relocalize_by_search, Relocalization};
-pub use remap::remap;
+pub use remap::{remap, settle};
 pub use report::{
     LocalizationReport, LocalizationTally, LoopTruth, RemapReport, BRIDGE_S, FALSE_LOOP_DEG,
     FALSE_LOOP_M,

@@ -7,7 +7,7 @@ use std::convert::Infallible;
 use std::time::Instant;
 
 use super::report::RemapReport;
-use super::LocalizationTally;
+use super::{LocalizationTally, PoseEstimator};
 use crate::features::{FeatureRun, FeatureTruth};
 use crate::frame::SensorFrame;
 use crate::mapping::{map_frames, MapRun, MappingConfig};
@@ -34,4 +34,25 @@ pub fn remap(
         wall_ms: started.elapsed().as_secs_f64() * 1e3,
     });
     (map, features)
+}
+
+/// The estimator's last word once every frame is in: the tally takes the final poses
+/// ([`LocalizationTally::finish`]) and, where loop closure ran, `mapped` (the map and features
+/// of the online poses) is built again at them from the `kept` frames into `fresh`.
+pub fn settle(
+    estimator: Option<&PoseEstimator>,
+    tally: &mut LocalizationTally,
+    kept: &[SensorFrame],
+    mapping: MappingConfig,
+    (fresh, truth): (FeatureRun, Option<&dyn FeatureTruth>),
+    mapped: (MapRun, FeatureRun),
+) -> (MapRun, FeatureRun) {
+    let Some(estimator) = estimator else {
+        return mapped;
+    };
+    tally.finish(estimator);
+    match estimator.loops() {
+        Some(_) => remap(kept, tally, mapping, fresh, truth),
+        None => mapped,
+    }
 }

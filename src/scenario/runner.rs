@@ -14,7 +14,7 @@ use crate::features::{FeatureMetrics, FeatureReport, FeatureRun};
 use crate::grid::{known_on, unknown_on, LocalRaster, OccupancyGrid};
 use crate::hybrid::hybrid_map;
 use crate::io::graph_json::GraphJson;
-use crate::localization::{remap, LocalizationReport, LocalizationTally, PoseEstimator};
+use crate::localization::{settle, LocalizationReport, LocalizationTally, PoseEstimator};
 use crate::mapping::{
     map_frames, GraphSummary, IncrementalVsBatch, MapRun, Mapper, MemoryReport, TopologyReport,
 };
@@ -288,7 +288,7 @@ fn map_simulation<'a>(
         }
         _ => None,
     });
-    let mut map = map_frames(
+    let map = map_frames(
         frames,
         scenario.mapping.clone(),
         |frame, world_from_robot, mapper, full_grid| {
@@ -303,15 +303,16 @@ fn map_simulation<'a>(
             flicker.after_scan(frame.time_s, mapper, full_grid)
         },
     )?;
-    if let Some(estimator) = &estimator {
-        localization.finish(estimator);
-    }
     // The mappers beside and the flicker keep what they saw online.
-    if remapping {
-        let fresh = FeatureRun::new(&scenario.features, &scenario.landmarks);
-        let mapping = scenario.mapping.clone();
-        (map, features) = remap(&kept, &mut localization, mapping, fresh, Some(world));
-    }
+    let fresh = FeatureRun::new(&scenario.features, &scenario.landmarks);
+    let (map, features) = settle(
+        estimator.as_ref(),
+        &mut localization,
+        &kept,
+        scenario.mapping.clone(),
+        (fresh, Some(world)),
+        (map, features),
+    );
     let beside = beside_runs(&beside, &map.batch);
     Ok(Mapped {
         map,
