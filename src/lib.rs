@@ -24,6 +24,7 @@ pub mod hybrid;
 pub mod io;
 pub mod localization;
 pub mod mapping;
+pub mod navigation;
 pub mod out_of_range;
 pub mod record;
 pub mod render;

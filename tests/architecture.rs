@@ -15,7 +15,7 @@ const LAYERS: &[&[&str]] = &[
     &["hybrid"],
     &["truth"],
     &["io", "render"],
-    &["localization", "record"],
+    &["localization", "navigation", "record"],
     &["replay", "scenario"],
     &["gen", "study"],
     &["sweep"],

@@ -615,6 +615,7 @@ fn cases() -> Vec<Case> {
         args: GRAPH_YAML,
         needles: &["m.yaml", "m.png"],
     });
+    rows.extend(route_cases());
     rows.push(Case {
         name: "log truncated gzip",
         files: vec![("x.log", intel[..intel.len() / 2].to_vec())],
@@ -622,6 +623,88 @@ fn cases() -> Vec<Case> {
         needles: &["x.log:", "truncated"],
     });
     rows
+}
+
+/// A 2 m square room at 5 cm: a one-cell wall round free cells, as a map_server P2 image.
+fn room_pgm() -> Vec<u8> {
+    let side = 40;
+    let mut text = format!("P2 {side} {side} 255\n");
+    for row in 0..side {
+        let line: Vec<&str> = (0..side)
+            .map(
+                |col| match row == 0 || col == 0 || row == side - 1 || col == side - 1 {
+                    true => "0",
+                    false => "254",
+                },
+            )
+            .collect();
+        text.push_str(&line.join(" "));
+        text.push('\n');
+    }
+    text.into_bytes()
+}
+
+/// Bad starts and goals of `thinmap route` on a map.yaml.
+fn route_cases() -> Vec<Case> {
+    let yaml = b"image: m.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n".to_vec();
+    let files = || vec![("m.yaml", yaml.clone()), ("m.pgm", room_pgm())];
+    let row = |name, args, needles| Case {
+        name,
+        files: files(),
+        args,
+        needles,
+    };
+    vec![
+        row(
+            "route start inside a wall",
+            &[
+                "route", "@/m.yaml", "--from", "0.02,1", "--to", "1,1", "--out", "@/out",
+            ],
+            &["--from", "the start (0.02, 1)", "cannot stand", "m.yaml"],
+        ),
+        row(
+            "route goal outside the map",
+            &[
+                "route", "@/m.yaml", "--from", "1,1", "--to", "5,-3", "--out", "@/out",
+            ],
+            &["--to", "the goal (5, -3) lies outside the map", "m.yaml"],
+        ),
+        row(
+            "route start too near a wall for the robot",
+            &[
+                "route", "@/m.yaml", "--from", "0.2,1", "--to", "1,1", "--out", "@/out",
+            ],
+            &["--from", "radius 0.25 m", "0.20 m from it"],
+        ),
+        row(
+            "route point not X,Y",
+            &[
+                "route", "@/m.yaml", "--from", "1;1", "--to", "1,1", "--out", "@/out",
+            ],
+            &["--from", "expected X,Y in metres"],
+        ),
+        row(
+            "route folder without map.yaml",
+            &[
+                "route", "@", "--from", "1,1", "--to", "1,1", "--out", "@/out",
+            ],
+            &["the folder has no map.yaml"],
+        ),
+        row(
+            "route zero radius",
+            &[
+                "route",
+                "@/m.yaml",
+                "--from",
+                "1,1",
+                "--to",
+                "1,1",
+                "--robot-radius",
+                "0",
+            ],
+            &["--robot-radius", "expected a positive number of metres"],
+        ),
+    ]
 }
 
 fn run(dir: &Path, args: &[&str]) -> std::process::Output {

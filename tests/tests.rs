@@ -9,6 +9,7 @@ mod grid;
 mod localization;
 mod loops;
 mod mapping;
+mod navigation;
 mod relations;
 mod render;
 mod replay;

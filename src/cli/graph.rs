@@ -4,6 +4,7 @@ use std::process::ExitCode;
 use anyhow::Context;
 use thinmap::geom::{CellState, RasterFrame};
 use thinmap::grid::close_holes;
+use thinmap::io::graph_geojson::graph_geojson;
 use thinmap::io::graph_json::GraphJson;
 use thinmap::io::map_server::{is_map_server_yaml, load_map_server};
 use thinmap::io::{pgm, write_atomically};
@@ -21,6 +22,9 @@ pub struct GraphArgs {
     /// Where to write the graph (graph.json format).
     #[arg(long)]
     json: PathBuf,
+    /// Also write the graph as a nav2 Route Server graph (GeoJSON) here.
+    #[arg(long)]
+    geojson: Option<PathBuf>,
     /// Also draw the map and the graph as SVG here.
     #[arg(long)]
     svg: Option<PathBuf>,
@@ -54,6 +58,11 @@ pub fn run(args: GraphArgs) -> anyhow::Result<ExitCode> {
     let json = GraphJson::from_graph(graph).to_json_string();
     write_atomically(&args.json, json.as_bytes())
         .with_context(|| format!("cannot write {}", args.json.display()))?;
+    if let Some(path) = &args.geojson {
+        let text = graph_geojson(&GraphJson::from_graph(graph));
+        write_atomically(path, text.as_bytes())
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
     if let Some(svg_path) = &args.svg {
         let svg = graph_svg(&frame, &cells, graph)?;
         write_atomically(svg_path, svg.as_bytes())

@@ -16,9 +16,11 @@ mod gen_world;
 mod graph;
 mod out_dir;
 mod replay;
+mod route;
 mod run;
 mod sim;
 mod study;
+mod study_navigation;
 mod sweep;
 mod thin;
 
@@ -44,6 +46,8 @@ enum Command {
     GenWorld(gen_world::GenWorldArgs),
     /// Turn a map's skeleton into a topological graph (JSON, SVG).
     Graph(graph::GraphArgs),
+    /// Plan a route on a map's topological graph (route.json, route.png).
+    Route(route::RouteArgs),
     /// Run a study: a family of worlds built in code, measured side by side.
     Study(study::StudyArgs),
     /// Run a sweep: worlds × parameter values × seeds, a results row per run.
@@ -60,6 +64,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Thin(args) => thin::run(args),
         Command::Graph(args) => graph::run(args),
         Command::GenWorld(args) => gen_world::run(args),
+        Command::Route(args) => route::run(args),
         Command::Study(args) => study::run(args),
         Command::Sweep(args) => sweep::run(args),
         Command::SweepReport(args) => sweep::report(args),

@@ -4,6 +4,7 @@ use std::process::ExitCode;
 use anyhow::Context;
 use serde::Serialize;
 use thinmap::grid::LocalRaster;
+use thinmap::io::graph_geojson::graph_geojson;
 use thinmap::io::graph_json::GraphJson;
 use thinmap::io::map_server::{map_server_files, MapServerMap};
 use thinmap::localization::{loops_txt, poses_txt, LocalizationTally};
@@ -169,6 +170,7 @@ pub fn write_outputs(
     report_text.push('\n');
     // The report goes last: its presence says the run or replay finished.
     out.write("graph.json", graph_json.to_json_string().as_bytes())?;
+    out.write("graph.geojson", graph_geojson(graph_json).as_bytes())?;
     if let Some((recorded, limits)) = recorded {
         write_recorded(out, recorded, limits)?;
     }

@@ -1,5 +1,6 @@
 //! `thinmap study indents [--out DIR]`: the indent study's table, plot and finding;
-//! `thinmap study localization [--out DIR]`: the localization ablation's table.
+//! `thinmap study localization [--out DIR]`: the localization ablation's table;
+//! `thinmap study navigation`: see `study_navigation.rs`.
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -30,6 +31,10 @@ enum Study {
     /// (ATE against the truth) and raw logs (errors against the relations), and the error by
     /// the corners in view: do the paper's corners serve localization?
     Localization(LocalizationArgs),
+    /// Routes on each graph (thinning raw and pruned, exact GVG, grid GVD) of simulated,
+    /// generated and real maps, against grid A* and Theta*: is thinning "more efficient for
+    /// navigation"?
+    Navigation(super::study_navigation::NavigationArgs),
 }
 
 #[derive(Debug, clap::Args)]
@@ -84,7 +89,7 @@ struct IndentArgs {
     noise: String,
 }
 
-fn positive_m(text: &str) -> Result<f64, String> {
+pub(super) fn positive_m(text: &str) -> Result<f64, String> {
     text.trim()
         .parse::<f64>()
         .ok()
@@ -96,6 +101,7 @@ pub fn run(args: StudyArgs) -> anyhow::Result<ExitCode> {
     let args = match args.study {
         Study::Indents(args) => args,
         Study::Localization(args) => return localization(args),
+        Study::Navigation(args) => return super::study_navigation::run(args),
     };
     let mut study = IndentStudy::default();
     if !args.depths.is_empty() {

@@ -6,12 +6,15 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use anyhow::Context;
-use thinmap::geom::CellState;
+use thinmap::geom::{CellState, RasterFrame};
 use thinmap::grid::close_holes;
+use thinmap::io::graph_geojson::graph_geojson;
+use thinmap::io::graph_json::GraphJson;
 use thinmap::io::map_server::{is_map_server_yaml, load_map_server};
 use thinmap::io::{pgm, write_atomically};
 use thinmap::mapping::HoleSettings;
 use thinmap::thinning::Thinner;
+use thinmap::topology::{extract_graph, ClearanceMap};
 
 /// Cells at or above this grey level (0-255 scale) are free, the foreground that is thinned.
 const FREE_THRESHOLD: u8 = 128;
@@ -28,6 +31,10 @@ pub struct ThinArgs {
     /// batch skeleton. A PGM image is always thinned as it is.
     #[arg(long)]
     raw: bool,
+    /// Also write the skeleton's graph as a nav2 Route Server graph (GeoJSON) here, clearance
+    /// measured to the cells that are not free (a map_server map: to its occupied cells).
+    #[arg(long, value_name = "FILE")]
+    geojson: Option<PathBuf>,
     /// Also thin N times in-process and print `thinning_median_ms=X`, the median time of the
     /// thinning alone (no file I/O).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
@@ -35,16 +42,26 @@ pub struct ThinArgs {
 }
 
 pub fn run(args: ThinArgs) -> anyhow::Result<ExitCode> {
-    let free = if is_map_server_yaml(&args.input) {
+    let (free, frame, occupied) = if is_map_server_yaml(&args.input) {
         let map = load_map_server(&args.input)?;
         let mut free = map.grid_of(CellState::Free);
+        let occupied = map.grid_of(CellState::Occupied);
         if !args.raw {
             let limits = HoleSettings::default().limits(map.frame.resolution_m);
-            close_holes(&mut free, &map.grid_of(CellState::Occupied), limits);
+            close_holes(&mut free, &occupied, limits);
         }
-        free
+        (free, map.frame, occupied)
     } else {
-        pgm::read_pgm(&args.input)?.threshold(FREE_THRESHOLD)
+        let free = pgm::read_pgm(&args.input)?.threshold(FREE_THRESHOLD);
+        let mut occupied = free.clone();
+        occupied.invert();
+        let frame = RasterFrame {
+            width: free.width(),
+            height: free.height(),
+            resolution_m: 1.0,
+            origin_m: [0.0, 0.0],
+        };
+        (free, frame, occupied)
     };
     let mut thinner = Thinner::new();
     let mut skeleton = free.clone();
@@ -67,5 +84,14 @@ pub fn run(args: ThinArgs) -> anyhow::Result<ExitCode> {
 
     write_atomically(&args.output, &pgm::encode_bitgrid(&skeleton))
         .with_context(|| format!("{}: cannot write the skeleton", args.output.display()))?;
+    if let Some(path) = &args.geojson {
+        let clearance = ClearanceMap::from_obstacles(&occupied, frame.resolution_m);
+        let graph = extract_graph(&skeleton, &frame, &clearance);
+        write_atomically(
+            path,
+            graph_geojson(&GraphJson::from_graph(&graph)).as_bytes(),
+        )
+        .with_context(|| format!("{}: cannot write the graph", path.display()))?;
+    }
     Ok(ExitCode::SUCCESS)
 }

@@ -1,8 +1,9 @@
-//! Files in and out: PGM images, map_server maps, CARMEN logs, graph JSON, and writing outputs safely.
+//! Files in and out: PGM images, map_server maps, CARMEN logs, graph JSON and nav2's GeoJSON, and writing outputs safely.
 
 mod atomic;
 pub mod carmen;
 pub mod carmen_read;
+pub mod graph_geojson;
 pub mod graph_json;
 pub mod map_server;
 pub mod pgm;

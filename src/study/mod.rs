@@ -3,6 +3,7 @@
 
 mod indents;
 mod localization;
+mod navigation;
 mod relocalization;
 
 pub use indents::{
@@ -12,6 +13,11 @@ pub use indents::{
 pub use localization::{
     default_cases, markdown_table, run_localization_study, LocalizationCase, LocalizationRow,
     LocalizationStudy, LocalizationStudyError, Variant, CORNER_GROUPS,
+};
+pub use navigation::{
+    log_case, map_server_case, navigation_csv, navigation_markdown, run_navigation_study,
+    world_case, world_case_of, MapKind, NavigationCase, NavigationRow, NavigationStudy,
+    NavigationStudyError,
 };
 pub use relocalization::{
     run_relocalization_study, RelocalizationResult, RelocalizationStudy, RELOCALIZED_DEG,

@@ -1,0 +1,147 @@
+//! A finished map as routes are planned on it, from a world's truth or a map image, and the
+//! four graphs of the bench drawn on it.
+
+use std::collections::VecDeque;
+
+use crate::geom::{CellState, RasterFrame};
+use crate::grid::close_holes;
+use crate::mapping::HoleSettings;
+use crate::thinning::BitGrid;
+use crate::topology::{graph_of_free_space, Graph};
+use crate::truth::{
+    grid_gvd, prune_indent_branches, ClaimSettings, GraphKind, GvgSettings, GvgSpec, TruthError,
+};
+use crate::world::{World, WorldError};
+
+/// A map: the free space graphs are thinned from and the robot drives on, the occupied cells
+/// clearance is measured to, and the walls the exact GVG is drawn from.
+#[derive(Clone, Debug)]
+pub struct NavMap {
+    pub frame: RasterFrame,
+    pub free: BitGrid,
+    pub occupied: BitGrid,
+    /// The true walls of a world, or a map image's occupied cells as rectangles.
+    pub walls: World,
+    /// How the exact GVG of `walls` is drawn: a map image's walls need not enclose its free
+    /// space, so its unbounded face is kept (bounded by the free-space test instead).
+    pub gvg: GvgSettings,
+}
+
+impl NavMap {
+    /// The world's truth on cells of `cell_m`: occupied where a solid (a movable at its pose at
+    /// time 0 included) covers a cell's centre, free where none does inside the building (the
+    /// cells not connected to the raster's border).
+    pub fn of_world(world: &World, cell_m: f64) -> Self {
+        const MARGIN_M: f64 = 0.5;
+        let [x0, y0, x1, y1] = world.bounds();
+        let origin_m = [
+            ((x0 - MARGIN_M) / cell_m).floor() * cell_m,
+            ((y0 - MARGIN_M) / cell_m).floor() * cell_m,
+        ];
+        let frame = RasterFrame {
+            width: ((x1 + MARGIN_M - origin_m[0]) / cell_m).ceil() as usize,
+            height: ((y1 + MARGIN_M - origin_m[1]) / cell_m).ceil() as usize,
+            resolution_m: cell_m,
+            origin_m,
+        };
+        let occupied = BitGrid::from_fn(frame.width, frame.height, |col, row| {
+            world.is_inside_solid_at(frame.cell_center_in_world(col, row), 0.0)
+        });
+        let mut free = outside_of(&occupied);
+        free.invert();
+        for (col, row) in occupied.iter_ones() {
+            free.set(col, row, false);
+        }
+        Self {
+            frame,
+            free,
+            occupied,
+            walls: world.clone(),
+            gvg: GvgSettings::default(),
+        }
+    }
+
+    /// A map image's cells (image order over `frame`), its walls the occupied cells merged.
+    pub fn of_cells(frame: RasterFrame, cells: &[CellState]) -> Result<Self, WorldError> {
+        let grid = |state: CellState| {
+            BitGrid::from_fn(frame.width, frame.height, |col, row| {
+                cells.get(row * frame.width + col) == Some(&state)
+            })
+        };
+        let occupied_cells: Vec<bool> = cells.iter().map(|&c| c == CellState::Occupied).collect();
+        Ok(Self {
+            frame,
+            free: grid(CellState::Free),
+            occupied: grid(CellState::Occupied),
+            walls: World::from_occupancy(&frame, &occupied_cells)?,
+            gvg: GvgSettings::try_from(GvgSpec {
+                drop_unbounded_face: false,
+                ..GvgSpec::default()
+            })
+            .unwrap_or_default(),
+        })
+    }
+
+    /// Closes the free space's artefact holes (unknown cells only, as a run closes them) but
+    /// keeps every hole that holds an occupied cell: a run closes small obstacles too (a chair
+    /// leg, a stray return) so that its skeleton runs through them, which a robot cannot.
+    pub fn close_artefact_holes(&mut self) {
+        let holes = HoleSettings {
+            small_obstacle_max_m: None,
+            ..HoleSettings::default()
+        };
+        close_holes(
+            &mut self.free,
+            &self.occupied,
+            holes.limits(self.frame.resolution_m),
+        );
+    }
+
+    /// Cells neither free nor occupied.
+    pub fn unknown(&self) -> BitGrid {
+        BitGrid::from_fn(self.frame.width, self.frame.height, |col, row| {
+            !self.free.get(col, row) && !self.occupied.get(col, row)
+        })
+    }
+
+    /// One of the bench's graphs of this map. Thinning is of the free space as it is (a map
+    /// image's holes are the caller's to close first, as a run closes them).
+    pub fn graph(&self, kind: GraphKind, claims: &ClaimSettings) -> Result<Graph, TruthError> {
+        let thinning = || graph_of_free_space(&self.free, &self.occupied, &self.frame).graph;
+        match kind {
+            GraphKind::Thinning => Ok(thinning()),
+            GraphKind::Pruned => prune_indent_branches(&thinning(), claims, Some(&self.unknown())),
+            GraphKind::Gvg => self.walls.gvg(&self.frame, &self.gvg),
+            GraphKind::GridGvd => {
+                // The GVD sees what thinning sees: every cell that is not free is an obstacle.
+                let mut obstacles = self.free.clone();
+                obstacles.invert();
+                Ok(grid_gvd(&obstacles, &self.frame)?.graph)
+            }
+        }
+    }
+}
+
+/// The cells not in `occupied` that are 4-connected to the raster's border.
+fn outside_of(occupied: &BitGrid) -> BitGrid {
+    let (w, h) = (occupied.width(), occupied.height());
+    let mut outside = BitGrid::new(w, h);
+    let border = (0..w)
+        .flat_map(|c| [(c, 0), (c, h - 1)])
+        .chain((0..h).flat_map(|r| [(0, r), (w - 1, r)]));
+    let mut queue: VecDeque<(usize, usize)> = border.collect();
+    while let Some((col, row)) = queue.pop_front() {
+        if outside.get(col, row) || occupied.get(col, row) {
+            continue;
+        }
+        outside.set(col, row, true);
+        let around = [
+            (col.wrapping_sub(1), row),
+            (col + 1, row),
+            (col, row.wrapping_sub(1)),
+            (col, row + 1),
+        ];
+        queue.extend(around.into_iter().filter(|&(c, r)| c < w && r < h));
+    }
+    outside
+}

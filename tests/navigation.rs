@@ -1,0 +1,455 @@
+//! Routes on the graph, the navigation study's counts, and graph.geojson read by a parser that
+//! is not ours (the `geojson` crate), against the rules of nav2's GeoJSON graph loader.
+
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use geojson::{GeoJson, Value as Geometry};
+use proptest::prelude::*;
+use serde_json::Value;
+use thinmap::navigation::{GridSearch, GridSearchKind, NavMap, NavSpace, RouteGraph};
+use thinmap::ron_file::RonFile;
+use thinmap::study::{run_navigation_study, MapKind, NavigationCase, NavigationStudy};
+use thinmap::topology::Graph;
+use thinmap::truth::{boundary_edges, ClaimSettings, GraphKind};
+use thinmap::world::{World, WorldSpec};
+
+const CELL_M: f64 = 0.1;
+const RADIUS_M: f64 = 0.25;
+
+fn world(ron: &str) -> World {
+    let path = Path::new("test world");
+    let spec: WorldSpec = RonFile::from_text(path, ron)
+        .parse(&ron::Options::default())
+        .expect("the test world parses");
+    World::from_spec(&spec, path).expect("the test world is valid")
+}
+
+/// Two 5 m × 4 m rooms side by side; the wall between them has a 1 m door at y 1.5 to 2.5,
+/// or none when `closed`.
+fn two_rooms(closed: bool) -> World {
+    let middle = match closed {
+        true => "(points: [(5, 0), (5, 4)])".to_owned(),
+        false => "(points: [(5, 0), (5, 1.5)]), (points: [(5, 2.5), (5, 4)])".to_owned(),
+    };
+    world(&format!(
+        "(walls: [(points: [(0, 0), (10, 0), (10, 4), (0, 4)], thickness: 0.2, closed: true), {middle}])"
+    ))
+}
+
+fn planner(map: &NavMap, kind: GraphKind) -> (NavSpace, RouteGraph, Graph) {
+    let space = NavSpace::new(map.frame, &map.free, &map.occupied, RADIUS_M);
+    let claims = ClaimSettings::default();
+    let graph = map.graph(kind, &claims).expect("the graph is drawn");
+    let boundary = boundary_edges(&graph, &claims);
+    let routes = RouteGraph::of_graph(&graph, &boundary, &space, kind != GraphKind::Gvg);
+    (space, routes, graph)
+}
+
+#[test]
+fn a_route_down_a_corridor_is_its_centre_line_within_a_cell() {
+    // 12 m × 2 m: the centre line is y = 1.
+    let corridor = world(
+        "(walls: [(points: [(0, 0), (12, 0), (12, 2), (0, 2)], thickness: 0.2, closed: true)])",
+    );
+    let map = NavMap::of_world(&corridor, CELL_M);
+    for kind in [
+        GraphKind::Thinning,
+        GraphKind::Pruned,
+        GraphKind::Gvg,
+        GraphKind::GridGvd,
+    ] {
+        let (space, routes, _) = planner(&map, kind);
+        let route = routes
+            .plan(&space, [1.5, 1.0], [10.5, 1.0])
+            .expect("a route");
+        for pair in route.polyline_m.windows(2) {
+            for k in 0..=20 {
+                let t = k as f64 / 20.0;
+                let y = pair[0][1] + (pair[1][1] - pair[0][1]) * t;
+                assert!(
+                    (y - 1.0).abs() <= CELL_M,
+                    "{kind:?}: y = {y} off the centre line"
+                );
+            }
+        }
+        assert!(
+            (route.length_m - 9.0).abs() <= CELL_M,
+            "{kind:?}: {} m",
+            route.length_m
+        );
+        // Along the graph too: the skeleton is the centre line, and the route follows it.
+        assert!(
+            (route.graph_length_m - 9.0).abs() <= 2.0 * CELL_M,
+            "{kind:?}"
+        );
+        assert!(
+            route.min_clearance_m >= 0.9,
+            "{kind:?}: {}",
+            route.min_clearance_m
+        );
+    }
+}
+
+#[test]
+fn a_route_round_a_corner_is_shorter_than_the_graph_and_keeps_the_radius_clear() {
+    let l_corridor = world(
+        "(walls: [(points: [(0, 0), (8, 0), (8, 8), (6, 8), (6, 2), (0, 2)], thickness: 0.2, closed: true)])",
+    );
+    let map = NavMap::of_world(&l_corridor, CELL_M);
+    let (space, routes, _) = planner(&map, GraphKind::Thinning);
+    let route = routes
+        .plan(&space, [1.0, 1.0], [7.0, 7.0])
+        .expect("a route");
+    let direct = (6.0f64).hypot(6.0);
+    assert!(
+        route.length_m < route.graph_length_m,
+        "the shortcut cuts the junction"
+    );
+    assert!(
+        route.length_m > direct,
+        "the wall is in the way of the straight line"
+    );
+    assert!(route.min_clearance_m >= RADIUS_M);
+    for pair in route.polyline_m.windows(2) {
+        assert!(
+            space.sees(pair[0], pair[1]),
+            "every leg is drivable: {pair:?}"
+        );
+    }
+    let mut grid = GridSearch::new(&space);
+    let cell = |p: [f64; 2]| map.frame.cell_of_world(p).unwrap();
+    let theta = grid
+        .shortest(
+            GridSearchKind::ThetaStar,
+            cell([1.0, 1.0]),
+            cell([7.0, 7.0]),
+        )
+        .unwrap();
+    assert!(
+        route.length_m <= 1.10 * theta.length_m,
+        "{} vs {}",
+        route.length_m,
+        theta.length_m
+    );
+}
+
+#[test]
+fn grid_searches_on_an_empty_room_give_the_octile_and_the_straight_distance() {
+    let room = world(
+        "(walls: [(points: [(0, 0), (8, 0), (8, 6), (0, 6)], thickness: 0.2, closed: true)])",
+    );
+    let map = NavMap::of_world(&room, CELL_M);
+    let space = NavSpace::new(map.frame, &map.free, &map.occupied, RADIUS_M);
+    let mut grid = GridSearch::new(&space);
+    let (a, b) = ([1.05, 1.05], [6.05, 3.05]);
+    let cell = |p: [f64; 2]| map.frame.cell_of_world(p).unwrap();
+    let astar = grid
+        .shortest(GridSearchKind::AStar, cell(a), cell(b))
+        .unwrap();
+    let theta = grid
+        .shortest(GridSearchKind::ThetaStar, cell(a), cell(b))
+        .unwrap();
+    let (dx, dy) = (5.0f64, 2.0f64);
+    let octile = dx.max(dy) + (2f64.sqrt() - 1.0) * dx.min(dy);
+    assert!((astar.length_m - octile).abs() < 1e-9, "{}", astar.length_m);
+    assert!(
+        (theta.length_m - dx.hypot(dy)).abs() < 1e-9,
+        "{}",
+        theta.length_m
+    );
+}
+
+fn study_of(worlds: Vec<(&str, World)>, pairs: usize) -> NavigationStudy {
+    NavigationStudy {
+        cases: worlds
+            .into_iter()
+            .map(|(name, w)| NavigationCase {
+                name: name.to_owned(),
+                kind: MapKind::Simulated,
+                map: NavMap::of_world(&w, CELL_M),
+            })
+            .collect(),
+        pairs,
+        radius_m: RADIUS_M,
+        seed: 3,
+    }
+}
+
+#[test]
+fn a_closed_door_counts_its_pairs_unreachable_not_failed() {
+    let study = study_of(
+        vec![("open", two_rooms(false)), ("closed", two_rooms(true))],
+        120,
+    );
+    let rows = run_navigation_study(&study).unwrap();
+    let row = |map: &str, graph: GraphKind| {
+        rows.iter()
+            .find(|r| r.map == map && r.graph == graph)
+            .unwrap_or_else(|| panic!("{map} {graph:?}"))
+    };
+    for graph in GraphKind::ALL {
+        let (open, closed) = (row("open", graph), row("closed", graph));
+        assert_eq!(open.unreachable, 0, "{graph:?}: the door joins the rooms");
+        // About half the pairs have their ends in different rooms.
+        assert!(
+            closed.unreachable > 30 && closed.unreachable < 90,
+            "{graph:?}: {}",
+            closed.unreachable
+        );
+        assert_eq!(
+            closed.false_routes, 0,
+            "{graph:?}: no route through the wall"
+        );
+        assert_eq!(
+            closed.found + closed.unattached + closed.no_path,
+            closed.pairs - closed.unreachable
+        );
+        assert_eq!(
+            closed.success_rate, 1.0,
+            "{graph:?}: every reachable pair has its route"
+        );
+        assert_eq!(open.success_rate, 1.0, "{graph:?}");
+    }
+}
+
+#[test]
+fn the_study_on_simulated_worlds_meets_the_issues_bars_and_counts_boundary_edges() {
+    let office = World::load(&repo("worlds/office.ron")).unwrap();
+    let t = World::load(&repo("worlds/t_junction.ron")).unwrap();
+    let study = study_of(vec![("office", office), ("t_junction", t)], 150);
+    let rows = run_navigation_study(&study).unwrap();
+    assert_eq!(rows.len(), 8, "four graphs on each world");
+    for r in &rows {
+        assert_eq!(
+            r.below_radius, 0,
+            "{} {:?}: routes keep the radius clear",
+            r.map, r.graph
+        );
+        assert_eq!(r.false_routes, 0, "{} {:?}", r.map, r.graph);
+        assert!(
+            r.ratio_theta_mean >= 0.99,
+            "{} {:?}: Theta* is near the optimum",
+            r.map,
+            r.graph
+        );
+        if r.graph == GraphKind::Pruned {
+            assert!(r.success_rate >= 0.99, "{}: {}", r.map, r.success_rate);
+            assert!(
+                r.ratio_theta_mean <= 1.10,
+                "{}: {}",
+                r.map,
+                r.ratio_theta_mean
+            );
+        }
+        // The paper's claim, on the true geometry: thinning has no boundary edge to use, the
+        // GVG has one into every corner, and routes from rooms' corners take them.
+        match r.graph {
+            GraphKind::Thinning | GraphKind::Pruned => assert_eq!(r.boundary_share, 0.0),
+            GraphKind::Gvg => assert!(r.boundary_share > 0.2, "{}: {}", r.map, r.boundary_share),
+            GraphKind::GridGvd => {}
+        }
+    }
+}
+
+fn repo(path: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
+}
+
+fn thinmap(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_thinmap"))
+        .args(args)
+        .output()
+        .expect("the thinmap binary runs")
+}
+
+fn read_json(path: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(path).expect("output exists"))
+        .expect("output is JSON")
+}
+
+/// graph.geojson against graph.json, read with the `geojson` crate, held to what nav2's
+/// `GeoJsonGraphFileLoader` needs: Point nodes with `id` (and `frame`), LineString edges with
+/// unsigned `id`, `startid`, `endid` naming nodes, `cost`; every id unique; metadata values
+/// that are numbers or strings (it refuses null).
+fn check_geojson(geojson_path: &Path, graph: &Value) {
+    let text = std::fs::read_to_string(geojson_path).unwrap();
+    let GeoJson::FeatureCollection(collection) = text.parse::<GeoJson>().expect("GeoJSON") else {
+        panic!("not a FeatureCollection");
+    };
+    let nodes = graph["nodes"].as_array().unwrap();
+    let edges = graph["edges"].as_array().unwrap();
+    let mut ids = BTreeSet::new();
+    let mut node_at = std::collections::BTreeMap::new();
+    let (mut points, mut lines) = (0, Vec::new());
+    for feature in &collection.features {
+        let id = feature
+            .property("id")
+            .and_then(Value::as_u64)
+            .expect("an unsigned id");
+        assert!(ids.insert(id), "id {id} twice");
+        match &feature.geometry.as_ref().expect("a geometry").value {
+            Geometry::Point(xy) => {
+                points += 1;
+                assert_eq!(feature.property("frame"), Some(&Value::from("map")));
+                node_at.insert(id, [xy[0], xy[1]]);
+            }
+            Geometry::LineString(line) => lines.push((feature.clone(), line.clone())),
+            other => panic!("unexpected geometry {other:?}"),
+        }
+        if let Some(metadata) = feature.property("metadata") {
+            for (key, value) in metadata.as_object().unwrap() {
+                assert!(
+                    value.is_number() || value.is_string(),
+                    "metadata {key} = {value}"
+                );
+            }
+        }
+    }
+    assert_eq!(points, nodes.len());
+    assert_eq!(lines.len(), 2 * edges.len(), "one feature a direction");
+    for node in nodes {
+        let at = node_at[&node["id"].as_u64().unwrap()];
+        assert_eq!(
+            at,
+            [node["x"].as_f64().unwrap(), node["y"].as_f64().unwrap()]
+        );
+    }
+    for (feature, line) in &lines {
+        let start = feature.property("startid").and_then(Value::as_u64).unwrap();
+        let end = feature.property("endid").and_then(Value::as_u64).unwrap();
+        assert_eq!(
+            node_at[&start],
+            [line[0][0], line[0][1]],
+            "the line leaves its start node"
+        );
+        let last = line.last().unwrap();
+        assert_eq!(
+            node_at[&end],
+            [last[0], last[1]],
+            "and reaches its end node"
+        );
+        let cost = feature.property("cost").and_then(Value::as_f64).unwrap();
+        assert!(
+            edges.iter().any(|e| e["length_m"].as_f64() == Some(cost)
+                && [e["from"].as_u64(), e["to"].as_u64()].contains(&Some(start))),
+            "cost {cost} is an edge's length"
+        );
+    }
+}
+
+#[test]
+fn a_runs_graph_geojson_is_its_graph_for_nav2_and_route_plans_on_its_folder() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let run = thinmap(&[
+        "run",
+        repo("scenarios/occlusion.ron").to_str().unwrap(),
+        "--duration",
+        "8",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(run.status.code().is_some_and(|c| c <= 1), "{run:?}");
+    let graph = read_json(&out.join("graph.json"));
+    check_geojson(&out.join("graph.geojson"), &graph);
+
+    let route_out = dir.path().join("route");
+    let route = thinmap(&[
+        "route",
+        out.to_str().unwrap(),
+        "--from",
+        "2,2",
+        "--to",
+        "8,6",
+        "--out",
+        route_out.to_str().unwrap(),
+    ]);
+    assert!(
+        route.status.success(),
+        "{}",
+        String::from_utf8_lossy(&route.stderr)
+    );
+    let json = read_json(&route_out.join("route.json"));
+    let polyline = json["polyline"].as_array().unwrap();
+    assert_eq!(polyline.first().unwrap(), &serde_json::json!([2.0, 2.0]));
+    assert_eq!(polyline.last().unwrap(), &serde_json::json!([8.0, 6.0]));
+    for key in [
+        "length_m",
+        "graph_length_m",
+        "min_clearance_m",
+        "planning_ms",
+    ] {
+        assert!(json[key].is_f64(), "{key}");
+    }
+    assert!(json["nodes_visited"].is_u64());
+    assert!(json["min_clearance_m"].as_f64().unwrap() >= 0.25);
+    assert!(route_out.join("route.png").exists());
+}
+
+#[test]
+fn the_graph_commands_geojson_of_a_real_map_loads_as_nav2_reads_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let (json, geojson) = (dir.path().join("g.json"), dir.path().join("g.geojson"));
+    let map = crate::shared_path("data/tb3_sandbox.yaml");
+    let out = thinmap(&[
+        "graph",
+        map.to_str().unwrap(),
+        "--json",
+        json.to_str().unwrap(),
+        "--geojson",
+        geojson.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    check_geojson(&geojson, &read_json(&json));
+    // map.yaml's origin is the map frame's: the nodes lie inside the map's extent.
+    for node in read_json(&json)["nodes"].as_array().unwrap() {
+        let (x, y) = (node["x"].as_f64().unwrap(), node["y"].as_f64().unwrap());
+        assert!(
+            (-10.0..=9.2).contains(&x) && (-10.0..=9.2).contains(&y),
+            "({x}, {y})"
+        );
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    /// In a room with random boxes: a route is found only between cells grid A* connects, and
+    /// every leg of it is drivable, so it never comes nearer a wall than the radius.
+    #[test]
+    fn routes_are_drivable_and_only_where_the_grid_connects(
+        boxes in prop::collection::vec((1.0f64..9.0, 1.0f64..5.0, 0.3f64..1.5, 0.3f64..1.5), 0..6),
+        ends in prop::collection::vec((0.5f64..9.5, 0.5f64..5.5, 0.5f64..9.5, 0.5f64..5.5), 8),
+    ) {
+        let boxes: Vec<String> = boxes
+            .iter()
+            .map(|(x, y, w, h)| format!("(center: ({x}, {y}), size: ({w}, {h}))"))
+            .collect();
+        let room = world(&format!(
+            "(walls: [(points: [(0, 0), (10, 0), (10, 6), (0, 6)], thickness: 0.2, closed: true)], boxes: [{}])",
+            boxes.join(", ")
+        ));
+        let map = NavMap::of_world(&room, CELL_M);
+        let (space, routes, _) = planner(&map, GraphKind::Thinning);
+        let grid = GridSearch::new(&space);
+        for (ax, ay, bx, by) in ends {
+            let (a, b) = ([ax, ay], [bx, by]);
+            let Ok(route) = routes.plan(&space, a, b) else { continue };
+            let (ca, cb) = (map.frame.cell_of_world(a).unwrap(), map.frame.cell_of_world(b).unwrap());
+            prop_assert!(grid.connected(ca, cb), "a route between cells the grid does not connect");
+            prop_assert!(route.min_clearance_m >= RADIUS_M);
+            for pair in route.polyline_m.windows(2) {
+                prop_assert!(space.sees(pair[0], pair[1]));
+            }
+            let straight = (a[0] - b[0]).hypot(a[1] - b[1]);
+            prop_assert!(route.length_m >= straight - 1e-9);
+            prop_assert!(route.polyline_m.first() == Some(&a) && route.polyline_m.last() == Some(&b));
+        }
+    }
+}
