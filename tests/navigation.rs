@@ -8,11 +8,11 @@ use std::process::{Command, Output};
 use geojson::{GeoJson, Value as Geometry};
 use proptest::prelude::*;
 use serde_json::Value;
-use thinmap::navigation::{GridSearch, GridSearchKind, NavMap, NavSpace, RouteGraph};
+use thinmap::navigation::{GridSearch, GridSearchKind, NavGraph, NavMap, NavSpace, RouteGraph};
 use thinmap::ron_file::RonFile;
-use thinmap::study::{run_navigation_study, MapKind, NavigationCase, NavigationStudy};
+use thinmap::study::{log_case, run_navigation_study, MapKind, NavigationCase, NavigationStudy};
 use thinmap::topology::Graph;
-use thinmap::truth::{boundary_edges, ClaimSettings, GraphKind};
+use thinmap::truth::{boundary_edges, ClaimSettings};
 use thinmap::world::{World, WorldSpec};
 
 const CELL_M: f64 = 0.1;
@@ -38,12 +38,14 @@ fn two_rooms(closed: bool) -> World {
     ))
 }
 
-fn planner(map: &NavMap, kind: GraphKind) -> (NavSpace, RouteGraph, Graph) {
+fn planner(map: &NavMap, kind: NavGraph) -> (NavSpace, RouteGraph, Graph) {
     let space = NavSpace::new(map.frame, &map.free, &map.occupied, RADIUS_M);
     let claims = ClaimSettings::default();
-    let graph = map.graph(kind, &claims).expect("the graph is drawn");
+    let graph = map
+        .graph(kind, &claims, RADIUS_M)
+        .expect("the graph is drawn");
     let boundary = boundary_edges(&graph, &claims);
-    let routes = RouteGraph::of_graph(&graph, &boundary, &space, kind != GraphKind::Gvg);
+    let routes = RouteGraph::of_graph(&graph, &boundary, &space, kind.through_cells());
     (space, routes, graph)
 }
 
@@ -55,10 +57,10 @@ fn a_route_down_a_corridor_is_its_centre_line_within_a_cell() {
     );
     let map = NavMap::of_world(&corridor, CELL_M);
     for kind in [
-        GraphKind::Thinning,
-        GraphKind::Pruned,
-        GraphKind::Gvg,
-        GraphKind::GridGvd,
+        NavGraph::Thinning,
+        NavGraph::Pruned,
+        NavGraph::Gvg,
+        NavGraph::GridGvd,
     ] {
         let (space, routes, _) = planner(&map, kind);
         let route = routes
@@ -98,7 +100,7 @@ fn a_route_round_a_corner_is_shorter_than_the_graph_and_keeps_the_radius_clear()
         "(walls: [(points: [(0, 0), (8, 0), (8, 8), (6, 8), (6, 2), (0, 2)], thickness: 0.2, closed: true)])",
     );
     let map = NavMap::of_world(&l_corridor, CELL_M);
-    let (space, routes, _) = planner(&map, GraphKind::Thinning);
+    let (space, routes, _) = planner(&map, NavGraph::Thinning);
     let route = routes
         .plan(&space, [1.0, 1.0], [7.0, 7.0])
         .expect("a route");
@@ -184,12 +186,12 @@ fn a_closed_door_counts_its_pairs_unreachable_not_failed() {
         120,
     );
     let rows = run_navigation_study(&study).unwrap();
-    let row = |map: &str, graph: GraphKind| {
+    let row = |map: &str, graph: NavGraph| {
         rows.iter()
             .find(|r| r.map == map && r.graph == graph)
             .unwrap_or_else(|| panic!("{map} {graph:?}"))
     };
-    for graph in GraphKind::ALL {
+    for graph in NavGraph::ALL {
         let (open, closed) = (row("open", graph), row("closed", graph));
         assert_eq!(open.unreachable, 0, "{graph:?}: the door joins the rooms");
         // About half the pairs have their ends in different rooms.
@@ -220,7 +222,7 @@ fn the_study_on_simulated_worlds_meets_the_issues_bars_and_counts_boundary_edges
     let t = World::load(&repo("worlds/t_junction.ron")).unwrap();
     let study = study_of(vec![("office", office), ("t_junction", t)], 150);
     let rows = run_navigation_study(&study).unwrap();
-    assert_eq!(rows.len(), 8, "four graphs on each world");
+    assert_eq!(rows.len(), 10, "five graphs on each world");
     for r in &rows {
         assert_eq!(
             r.below_radius, 0,
@@ -234,7 +236,7 @@ fn the_study_on_simulated_worlds_meets_the_issues_bars_and_counts_boundary_edges
             r.map,
             r.graph
         );
-        if r.graph == GraphKind::Pruned {
+        if matches!(r.graph, NavGraph::Pruned | NavGraph::ThinningDrivable) {
             assert!(r.success_rate >= 0.99, "{}: {}", r.map, r.success_rate);
             assert!(
                 r.ratio_theta_mean <= 1.10,
@@ -246,11 +248,94 @@ fn the_study_on_simulated_worlds_meets_the_issues_bars_and_counts_boundary_edges
         // The paper's claim, on the true geometry: thinning has no boundary edge to use, the
         // GVG has one into every corner, and routes from rooms' corners take them.
         match r.graph {
-            GraphKind::Thinning | GraphKind::Pruned => assert_eq!(r.boundary_share, 0.0),
-            GraphKind::Gvg => assert!(r.boundary_share > 0.2, "{}: {}", r.map, r.boundary_share),
-            GraphKind::GridGvd => {}
+            NavGraph::Thinning | NavGraph::Pruned => assert_eq!(r.boundary_share, 0.0),
+            NavGraph::Gvg => assert!(r.boundary_share > 0.2, "{}: {}", r.map, r.boundary_share),
+            NavGraph::GridGvd | NavGraph::ThinningDrivable => {}
         }
     }
+}
+
+#[test]
+fn plain_thinning_hugs_a_one_cell_obstacle_and_the_drivable_thinning_does_not() {
+    // A 4 m room with one occupied cell: a chair leg, a stray return.
+    let mut art = String::new();
+    for row in 0..40 {
+        for col in 0..40 {
+            let wall = row == 0 || col == 0 || row == 39 || col == 39;
+            art.push(if wall || (row, col) == (20, 12) {
+                '#'
+            } else {
+                '.'
+            });
+        }
+        art.push('\n');
+    }
+    let free = thinmap::thinning::BitGrid::from_ascii(&art, ".");
+    let occupied = thinmap::thinning::BitGrid::from_ascii(&art, "#");
+    let frame = thinmap::geom::RasterFrame {
+        width: 40,
+        height: 40,
+        resolution_m: CELL_M,
+        origin_m: [0.0, 0.0],
+    };
+    let map = NavMap {
+        frame,
+        free,
+        occupied: occupied.clone(),
+        walls: World::from_occupancy(
+            &frame,
+            &(0..1600)
+                .map(|i| occupied.get(i % 40, i / 40))
+                .collect::<Vec<_>>(),
+        )
+        .unwrap(),
+        gvg: Default::default(),
+    };
+    let claims = ClaimSettings::default();
+    let plain = map.graph(NavGraph::Thinning, &claims, RADIUS_M).unwrap();
+    assert_eq!(plain.cycle_rank(), 1, "a loop round the cell");
+    // The loop is the ring of the cell's eight neighbours: a cell from it.
+    let ring = plain
+        .edges
+        .iter()
+        .find(|e| e.from == e.to)
+        .expect("the loop");
+    assert!(ring.length_m <= 8.0 * 1.5 * CELL_M, "{} m", ring.length_m);
+    assert!(ring.min_clearance_m <= 1.5 * CELL_M);
+    let drivable = map
+        .graph(NavGraph::ThinningDrivable, &claims, RADIUS_M)
+        .unwrap();
+    assert_eq!(drivable.cycle_rank(), 1, "the same hole");
+    assert!(drivable.edges.iter().all(|e| e.min_clearance_m >= RADIUS_M));
+    // Across the room past the cell: only the drivable thinning has a route.
+    let (a, b) = ([0.8, 2.0], [3.2, 2.0]);
+    let (space, routes, _) = planner(&map, NavGraph::ThinningDrivable);
+    assert!(routes.plan(&space, a, b).is_ok());
+}
+
+#[test]
+fn on_real_maps_the_drivable_thinning_routes_every_reachable_pair_and_plain_thinning_does_not() {
+    let study = NavigationStudy {
+        cases: vec![log_case(&crate::shared_path("data/intel/intel-corrected.log.gz")).unwrap()],
+        pairs: 150,
+        radius_m: RADIUS_M,
+        seed: 5,
+    };
+    let rows = run_navigation_study(&study).unwrap();
+    let row = |graph| rows.iter().find(|r| r.graph == graph).unwrap();
+    assert!(row(NavGraph::ThinningDrivable).success_rate >= 0.99);
+    // Known failure (docs/findings.md, navigation): the loops plain thinning draws round the
+    // map's small obstacles hug them, so its edges there are narrower than the robot.
+    for graph in [NavGraph::Thinning, NavGraph::Pruned] {
+        assert!(
+            row(graph).success_rate < 0.95,
+            "fixed? {:?} {}",
+            graph,
+            row(graph).success_rate
+        );
+        assert!(row(graph).no_path > row(graph).unattached);
+    }
+    assert!(row(NavGraph::Gvg).success_rate >= 0.95);
 }
 
 fn repo(path: &str) -> PathBuf {
@@ -436,7 +521,7 @@ proptest! {
             boxes.join(", ")
         ));
         let map = NavMap::of_world(&room, CELL_M);
-        let (space, routes, _) = planner(&map, GraphKind::Thinning);
+        let (space, routes, _) = planner(&map, NavGraph::Thinning);
         let grid = GridSearch::new(&space);
         for (ax, ay, bx, by) in ends {
             let (a, b) = ([ax, ay], [bx, by]);

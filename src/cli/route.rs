@@ -10,9 +10,11 @@ use serde::Serialize;
 use thinmap::geom::{round_m, CellState, Pose2};
 use thinmap::io::graph_json::read_graph_json;
 use thinmap::io::map_server::{is_map_server_yaml, load_map_server};
-use thinmap::navigation::{NavMap, NavSpace, Route, RouteError, RouteGraph, PIONEER_RADIUS_M};
+use thinmap::navigation::{
+    NavGraph, NavMap, NavSpace, Route, RouteError, RouteGraph, PIONEER_RADIUS_M,
+};
 use thinmap::render::{FigureLimits, GraphLayer, MapFigure, MapRaster};
-use thinmap::truth::{boundary_edges, ClaimSettings, GraphKind};
+use thinmap::truth::{boundary_edges, ClaimSettings};
 
 use super::out_dir::OutDir;
 
@@ -31,9 +33,9 @@ pub struct RouteArgs {
     /// Output folder for route.json and route.png (default: out/<map name>_route).
     #[arg(long)]
     out: Option<PathBuf>,
-    /// The graph to plan on: thinning (a folder's graph.json), pruned, gvg or grid_gvd (drawn
-    /// on the map).
-    #[arg(long, default_value = "thinning", value_parser = ["thinning", "pruned", "gvg", "grid_gvd"])]
+    /// The graph to plan on: thinning (a folder's graph.json), pruned, gvg, grid_gvd or
+    /// thinning_drivable (the drivable cells thinned), drawn on the map.
+    #[arg(long, default_value = "thinning", value_parser = ["thinning", "pruned", "gvg", "grid_gvd", "thinning_drivable"])]
     graph: String,
     /// The robot's radius, metres (default: 0.25, a Pioneer 2 DX).
     #[arg(long, value_name = "M", default_value_t = PIONEER_RADIUS_M, value_parser = super::study::positive_m)]
@@ -57,23 +59,25 @@ struct RouteJson {
 }
 
 pub fn run(args: RouteArgs) -> anyhow::Result<ExitCode> {
-    let kind = GraphKind::ALL
+    let kind = NavGraph::ALL
         .into_iter()
         .find(|k| k.name() == args.graph)
-        .unwrap_or(GraphKind::Thinning);
+        .unwrap_or(NavGraph::Thinning);
     let (map, yaml) = load(&args.map)?;
     let space = NavSpace::new(map.frame, &map.free, &map.occupied, args.robot_radius);
-    let folder_graph = (!is_map_server_yaml(&args.map) && kind == GraphKind::Thinning)
+    let folder_graph = (!is_map_server_yaml(&args.map) && kind == NavGraph::Thinning)
         .then(|| args.map.join("graph.json"));
     let routes = match &folder_graph {
         Some(path) => RouteGraph::of_graph_json(&read_graph_json(path)?, &space),
         None => {
             let claims = ClaimSettings::default();
-            let graph = map.graph(kind, &claims).with_context(|| {
-                format!("{}: cannot draw the {} graph", yaml.display(), kind.name())
-            })?;
+            let graph = map
+                .graph(kind, &claims, args.robot_radius)
+                .with_context(|| {
+                    format!("{}: cannot draw the {} graph", yaml.display(), kind.name())
+                })?;
             let boundary = boundary_edges(&graph, &claims);
-            RouteGraph::of_graph(&graph, &boundary, &space, kind != GraphKind::Gvg)
+            RouteGraph::of_graph(&graph, &boundary, &space, kind.through_cells())
         }
     };
     let started = Instant::now();

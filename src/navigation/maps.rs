@@ -3,6 +3,9 @@
 
 use std::collections::VecDeque;
 
+use serde::Serialize;
+
+use super::NavSpace;
 use crate::geom::{CellState, RasterFrame};
 use crate::grid::close_holes;
 use crate::mapping::HoleSettings;
@@ -104,21 +107,71 @@ impl NavMap {
         })
     }
 
-    /// One of the bench's graphs of this map. Thinning is of the free space as it is (a map
-    /// image's holes are the caller's to close first, as a run closes them).
-    pub fn graph(&self, kind: GraphKind, claims: &ClaimSettings) -> Result<Graph, TruthError> {
+    /// One graph of this map. Thinning is of the free space as it is (a map image's holes are
+    /// the caller's to close first); `ThinningDrivable` thins the cells a robot of `radius_m`
+    /// can stand on instead.
+    pub fn graph(
+        &self,
+        kind: NavGraph,
+        claims: &ClaimSettings,
+        radius_m: f64,
+    ) -> Result<Graph, TruthError> {
         let thinning = || graph_of_free_space(&self.free, &self.occupied, &self.frame).graph;
         match kind {
-            GraphKind::Thinning => Ok(thinning()),
-            GraphKind::Pruned => prune_indent_branches(&thinning(), claims, Some(&self.unknown())),
-            GraphKind::Gvg => self.walls.gvg(&self.frame, &self.gvg),
-            GraphKind::GridGvd => {
+            NavGraph::Thinning => Ok(thinning()),
+            NavGraph::Pruned => prune_indent_branches(&thinning(), claims, Some(&self.unknown())),
+            NavGraph::Gvg => self.walls.gvg(&self.frame, &self.gvg),
+            NavGraph::GridGvd => {
                 // The GVD sees what thinning sees: every cell that is not free is an obstacle.
                 let mut obstacles = self.free.clone();
                 obstacles.invert();
                 Ok(grid_gvd(&obstacles, &self.frame)?.graph)
             }
+            NavGraph::ThinningDrivable => {
+                let space = NavSpace::new(self.frame, &self.free, &self.occupied, radius_m);
+                Ok(graph_of_free_space(space.drivable(), &self.occupied, &self.frame).graph)
+            }
         }
+    }
+}
+
+/// The graphs a route is planned on: the bench's four ([`GraphKind`]) and one stage of
+/// navigation's own, reported beside them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NavGraph {
+    Thinning,
+    Pruned,
+    Gvg,
+    GridGvd,
+    /// Zhang-Suen on the drivable cells (free, and the robot's radius from every occupied
+    /// cell): the configuration space's skeleton. Plain thinning draws the loop round a
+    /// one-cell obstacle as the ring of its eight neighbours, a cell from it.
+    ThinningDrivable,
+}
+
+impl NavGraph {
+    pub const ALL: [NavGraph; 5] = [
+        Self::Thinning,
+        Self::Pruned,
+        Self::Gvg,
+        Self::GridGvd,
+        Self::ThinningDrivable,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Thinning => GraphKind::Thinning.name(),
+            Self::Pruned => GraphKind::Pruned.name(),
+            Self::Gvg => GraphKind::Gvg.name(),
+            Self::GridGvd => GraphKind::GridGvd.name(),
+            Self::ThinningDrivable => "thinning_drivable",
+        }
+    }
+
+    /// A route follows the edge's cells, but along the exact GVG's curves.
+    pub fn through_cells(self) -> bool {
+        self != Self::Gvg
     }
 }
 

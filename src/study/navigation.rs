@@ -16,10 +16,12 @@ use crate::grid::OccupancyGrid;
 use crate::io::carmen_read::{CarmenError, CarmenReader, LogOptions};
 use crate::io::map_server::{load_map_server, MapServerError};
 use crate::mapping::{full_raster, MappingConfig, MappingSettingsError};
-use crate::navigation::{GridSearch, GridSearchKind, NavMap, NavSpace, RouteError, RouteGraph};
+use crate::navigation::{
+    GridSearch, GridSearchKind, NavGraph, NavMap, NavSpace, RouteError, RouteGraph,
+};
 use crate::sim::stream;
 use crate::topology::Graph;
-use crate::truth::{boundary_edges, ClaimSettings, GraphKind, TruthError};
+use crate::truth::{boundary_edges, ClaimSettings, TruthError};
 use crate::world::{World, WorldError};
 
 /// Where a map comes from: one table each in docs/findings.md.
@@ -64,7 +66,7 @@ pub struct NavigationStudy {
 pub struct NavigationRow {
     pub map: String,
     pub map_kind: MapKind,
-    pub graph: GraphKind,
+    pub graph: NavGraph,
     pub pairs: usize,
     /// Pairs between which grid A* finds no path (a closed door, an island): not failures.
     pub unreachable: usize,
@@ -132,7 +134,8 @@ struct Optimum {
     astar_us: f64,
 }
 
-/// Every map's rows, four graphs each (three where a map's walls make no GVG), in map order.
+/// Every map's rows, a graph each of [`NavGraph::ALL`] (but the GVG where a map's walls make
+/// none), in map order.
 pub fn run_navigation_study(
     study: &NavigationStudy,
 ) -> Result<Vec<NavigationRow>, NavigationStudyError> {
@@ -157,15 +160,15 @@ fn case_rows(
     let pairs = seeded_pairs(&space, study.pairs, study.seed, &case.name);
     let claims = ClaimSettings::default();
     let mut rows = Vec::new();
-    for kind in GraphKind::ALL {
-        let graph = match map.graph(kind, &claims) {
+    for kind in NavGraph::ALL {
+        let graph = match map.graph(kind, &claims, study.radius_m) {
             Ok(graph) => graph,
             // A map image's cells can make walls the exact Voronoi builder refuses.
-            Err(_) if kind == GraphKind::Gvg => continue,
+            Err(_) if kind == NavGraph::Gvg => continue,
             Err(e) => return Err(e),
         };
         let boundary = boundary_edges(&graph, &claims);
-        let routes = RouteGraph::of_graph(&graph, &boundary, &space, kind != GraphKind::Gvg);
+        let routes = RouteGraph::of_graph(&graph, &boundary, &space, kind.through_cells());
         let mut row = score(case, kind, &routes, &space, &pairs);
         (row.edges, row.bytes) = (graph.edges.len(), graph_bytes(&graph));
         rows.push(row);
@@ -210,7 +213,7 @@ fn seeded_pairs(space: &NavSpace, count: usize, seed: u64, name: &str) -> Vec<Pa
 
 fn score(
     case: &NavigationCase,
-    kind: GraphKind,
+    kind: NavGraph,
     routes: &RouteGraph,
     space: &NavSpace,
     pairs: &[Pair],
