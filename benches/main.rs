@@ -7,6 +7,7 @@ mod carmen;
 mod features;
 mod grid;
 mod mapping;
+mod navigation;
 mod render;
 mod sim;
 mod thinning;
@@ -22,6 +23,7 @@ criterion_group!(
     features::benches,
     carmen::benches,
     mapping::benches,
+    navigation::benches,
     render::benches,
     truth::benches
 );
