@@ -30,6 +30,7 @@ pub mod record;
 pub mod render;
 pub mod replay;
 pub mod ron_file;
+pub mod rooms;
 pub mod scenario;
 pub mod sim;
 pub mod study;

@@ -15,7 +15,7 @@ const LAYERS: &[&[&str]] = &[
     &["hybrid"],
     &["truth"],
     &["io", "render"],
-    &["localization", "navigation", "record"],
+    &["localization", "navigation", "record", "rooms"],
     &["replay", "scenario"],
     &["gen", "study"],
     &["sweep"],

@@ -616,6 +616,25 @@ fn cases() -> Vec<Case> {
         needles: &["m.yaml", "m.png"],
     });
     rows.extend(route_cases());
+    let black = b"P2 3 3 255\n0 0 0\n0 0 0\n0 0 0\n".to_vec();
+    rows.push(Case {
+        name: "rooms of a map with no free cell",
+        files: vec![("m.pgm", black)],
+        args: &["rooms", "@/m.pgm", "--out", "@/out"],
+        needles: &["m.pgm", "no free pixel"],
+    });
+    rows.push(Case {
+        name: "rooms study: a plan the size of no ground truth",
+        files: vec![
+            (
+                "x.png",
+                b"P2 4 3 255\n255 255 255 255\n255 255 255 255\n255 255 255 255\n".to_vec(),
+            ),
+            ("x_gt_segmentation.png", GOOD_PGM.to_vec()),
+        ],
+        args: &["study", "rooms", "@", "--out", "@/out"],
+        needles: &["x.png", "4 × 3", "x_gt_segmentation.png", "3 × 3"],
+    });
     rows.push(Case {
         name: "log truncated gzip",
         files: vec![("x.log", intel[..intel.len() / 2].to_vec())],

@@ -13,6 +13,7 @@ mod navigation;
 mod relations;
 mod render;
 mod replay;
+mod rooms;
 mod run;
 mod sim;
 mod study;

@@ -16,6 +16,7 @@ mod gen_world;
 mod graph;
 mod out_dir;
 mod replay;
+mod rooms;
 mod route;
 mod run;
 mod sim;
@@ -48,6 +49,8 @@ enum Command {
     Graph(graph::GraphArgs),
     /// Plan a route on a map's topological graph (route.json, route.png).
     Route(route::RouteArgs),
+    /// Find a map's rooms and doors (rooms.png, rooms.json, rooms_overlay.png).
+    Rooms(rooms::RoomsArgs),
     /// Run a study: a family of worlds built in code, measured side by side.
     Study(study::StudyArgs),
     /// Run a sweep: worlds × parameter values × seeds, a results row per run.
@@ -65,6 +68,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Graph(args) => graph::run(args),
         Command::GenWorld(args) => gen_world::run(args),
         Command::Route(args) => route::run(args),
+        Command::Rooms(args) => rooms::run(args),
         Command::Study(args) => study::run(args),
         Command::Sweep(args) => sweep::run(args),
         Command::SweepReport(args) => sweep::report(args),

@@ -35,6 +35,9 @@ enum Study {
     /// generated and real maps, against grid A* and Theta*: is thinning "more efficient for
     /// navigation"?
     Navigation(super::study_navigation::NavigationArgs),
+    /// The room segmentation benchmark (Bormann et al. 2016) on a folder of floor plans with
+    /// their ground truth.
+    Rooms(super::rooms::RoomsStudyArgs),
 }
 
 #[derive(Debug, clap::Args)]
@@ -102,6 +105,7 @@ pub fn run(args: StudyArgs) -> anyhow::Result<ExitCode> {
         Study::Indents(args) => args,
         Study::Localization(args) => return localization(args),
         Study::Navigation(args) => return super::study_navigation::run(args),
+        Study::Rooms(args) => return super::rooms::study(args),
     };
     let mut study = IndentStudy::default();
     if !args.depths.is_empty() {

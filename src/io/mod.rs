@@ -5,6 +5,7 @@ pub mod carmen;
 pub mod carmen_read;
 pub mod graph_geojson;
 pub mod graph_json;
+pub mod grey;
 pub mod map_server;
 pub mod pgm;
 

@@ -5,6 +5,7 @@ mod indents;
 mod localization;
 mod navigation;
 mod relocalization;
+mod rooms;
 
 pub use indents::{
     indent_world, run_indent_study, smallest_branching_depth, IndentCase, IndentResult,
@@ -22,4 +23,8 @@ pub use navigation::{
 pub use relocalization::{
     run_relocalization_study, RelocalizationResult, RelocalizationStudy, RELOCALIZED_DEG,
     RELOCALIZED_M,
+};
+pub use rooms::{
+    plan_cells, rooms_markdown, run_rooms_study, RoomsRow, RoomsStudyError, FREE_GREY,
+    PLAN_RESOLUTION_M,
 };

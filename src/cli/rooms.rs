@@ -1,0 +1,123 @@
+//! `thinmap rooms MAP --out DIR`: a map's rooms and doors (rooms.png, rooms.json,
+//! rooms_overlay.png); `thinmap study rooms DIR`: the room segmentation benchmark.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Context;
+use thinmap::geom::CellState;
+use thinmap::io::grey::read_grey;
+use thinmap::io::map_server::{is_map_server_yaml, load_map_server};
+use thinmap::rooms::{label_png, overlay_png, segment_rooms, RoomGraph, RoomSettings, RoomsJson};
+use thinmap::study::{plan_cells, rooms_markdown, run_rooms_study, PLAN_RESOLUTION_M};
+
+use super::out_dir::{default_out, OutDir};
+
+#[derive(Debug, clap::Args)]
+pub struct RoomsArgs {
+    /// A map_server YAML (its free and occupied cells), or a bare PGM or PNG of any colour type
+    /// (read as grey; 250 or more free, the rest occupied, as the benchmark reads its plans).
+    map: PathBuf,
+    /// Output folder (default: out/<map name>).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Cell size of a bare image, metres (default: 0.05). A YAML map has its own.
+    #[arg(long, value_name = "M", value_parser = super::study::positive_m)]
+    resolution: Option<f64>,
+    /// The graph doors are found on: thinning or grid_gvd (default: thinning).
+    #[arg(long, default_value = "thinning", value_parser = ["thinning", "grid_gvd"])]
+    graph: String,
+}
+
+pub fn run(args: RoomsArgs) -> anyhow::Result<ExitCode> {
+    let (frame, free, occupied) = if is_map_server_yaml(&args.map) {
+        if args.resolution.is_some() {
+            anyhow::bail!(
+                "{}: --resolution is for bare images; a map_server YAML sets its own",
+                args.map.display()
+            );
+        }
+        let map = load_map_server(&args.map)?;
+        let (free, occupied) = (
+            map.grid_of(CellState::Free),
+            map.grid_of(CellState::Occupied),
+        );
+        if free.count_ones() == 0 {
+            anyhow::bail!("{}: the map has no free cell", args.map.display());
+        }
+        (map.frame, free, occupied)
+    } else {
+        let image = read_grey(&args.map)?;
+        plan_cells(
+            &image,
+            args.resolution.unwrap_or(PLAN_RESOLUTION_M),
+            &args.map,
+        )?
+    };
+    let graph = match args.graph.as_str() {
+        "grid_gvd" => RoomGraph::GridGvd,
+        _ => RoomGraph::Thinning,
+    };
+    let rooms = segment_rooms(&free, &occupied, &frame, graph, &RoomSettings::default())
+        .context("room segmentation")?;
+    let out = OutDir::prepare(
+        &args
+            .out
+            .clone()
+            .unwrap_or_else(|| default_out(&args.map, "map")),
+    )?;
+    out.write("rooms.png", &label_png(&rooms).context("rooms.png")?)?;
+    let mut json = serde_json::to_string_pretty(&RoomsJson::of(&rooms)).context("rooms.json")?;
+    json.push('\n');
+    out.write("rooms.json", json.as_bytes())?;
+    out.write(
+        "rooms_overlay.png",
+        &overlay_png(&rooms, &occupied).context("rooms_overlay.png")?,
+    )?;
+    say!("{} rooms, {} doors", rooms.count, rooms.doors.len());
+    say!("wrote {}", out.path().display());
+    Ok(ExitCode::SUCCESS)
+}
+
+#[derive(Debug, clap::Args)]
+pub struct RoomsStudyArgs {
+    /// The folder of floor plans: NAME.png, NAME_furnitures.png, NAME_gt_segmentation.png
+    /// (default: ../shared/data/rooms).
+    #[arg(default_value = "../shared/data/rooms")]
+    dir: PathBuf,
+    /// Output folder for rooms.md and rooms.csv (default: out/study_rooms).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+pub fn study(args: RoomsStudyArgs) -> anyhow::Result<ExitCode> {
+    let rows = run_rooms_study(&args.dir, &RoomSettings::default())?;
+    let out = OutDir::prepare(
+        &args
+            .out
+            .unwrap_or_else(|| PathBuf::from("out").join("study_rooms")),
+    )?;
+    let table = rooms_markdown(&rows);
+    let mut csv = String::from(
+        "map,furniture,graph,recall,precision,truth_rooms,found_rooms,doors,seconds\n",
+    );
+    for r in &rows {
+        csv.push_str(&format!(
+            "{},{},{},{:.4},{:.4},{},{},{},{:.4}\n",
+            r.map,
+            r.furniture,
+            r.graph.name(),
+            r.score.recall,
+            r.score.precision,
+            r.score.truth_rooms,
+            r.score.found_rooms,
+            r.doors,
+            r.seconds
+        ));
+    }
+    out.write("rooms.md", table.as_bytes())?;
+    out.write("rooms.csv", csv.as_bytes())?;
+    print!("{table}");
+    say!("wrote {}", out.path().display());
+    Ok(ExitCode::SUCCESS)
+}
