@@ -159,3 +159,104 @@ fn the_shared_plans_segment_fast_with_high_recall() {
         "worse: precision {precision:?}"
     );
 }
+
+/// The world's doorways, from its file: where an open wall's end looks, along the wall, onto
+/// another solid 0.7 to 1.6 m away, the doorway is the gap between (its middle returned).
+fn doorways(spec: &WorldSpec, world: &World) -> Vec<[f64; 2]> {
+    let mut found: Vec<[f64; 2]> = Vec::new();
+    for wall in spec
+        .walls
+        .iter()
+        .filter(|w| !w.closed && w.points.len() >= 2)
+    {
+        let p: Vec<[f64; 2]> = wall.points.iter().map(|&(x, y)| [x, y]).collect();
+        let n = p.len();
+        for (end, before) in [(p[0], p[1]), (p[n - 1], p[n - 2])] {
+            let d = [end[0] - before[0], end[1] - before[1]];
+            let len = d[0].hypot(d[1]);
+            let d = [d[0] / len, d[1] / len];
+            let hit = (world.solids.iter().flat_map(|s| &s.boundary))
+                .filter_map(|seg| ray_hit(end, d, seg.a, seg.b))
+                .filter(|&t| t > 1e-6)
+                .fold(f64::INFINITY, f64::min);
+            if (0.7..=1.6).contains(&hit) {
+                let middle = [end[0] + d[0] * hit / 2.0, end[1] + d[1] * hit / 2.0];
+                if !found
+                    .iter()
+                    .any(|m| (m[0] - middle[0]).hypot(m[1] - middle[1]) < 0.3)
+                {
+                    found.push(middle);
+                }
+            }
+        }
+    }
+    found
+}
+
+/// Where the ray `from + t·d` crosses the segment `a`–`b`, as `t`.
+fn ray_hit(from: [f64; 2], d: [f64; 2], a: [f64; 2], b: [f64; 2]) -> Option<f64> {
+    let e = [b[0] - a[0], b[1] - a[1]];
+    let denominator = d[0] * e[1] - d[1] * e[0];
+    if denominator.abs() < 1e-12 {
+        return None;
+    }
+    let w = [a[0] - from[0], a[1] - from[1]];
+    let t = (w[0] * e[1] - w[1] * e[0]) / denominator;
+    let u = (w[0] * d[1] - w[1] * d[0]) / denominator;
+    (t >= 0.0 && (-1e-9..=1.0 + 1e-9).contains(&u)).then_some(t)
+}
+
+#[test]
+fn the_offices_doors_are_its_doorways() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/office.ron");
+    let spec: WorldSpec = RonFile::read(&path)
+        .unwrap()
+        .parse(&ron::Options::default())
+        .unwrap();
+    let office = World::from_spec(&spec, &path).unwrap();
+    // The map is the world at time 0, when door_b is still shut: its doorway is no way through.
+    let (truth, shut): (Vec<[f64; 2]>, Vec<[f64; 2]>) =
+        (doorways(&spec, &office).into_iter()).partition(|&m| !office.is_inside_solid_at(m, 0.0));
+    assert!(
+        truth.len() >= 4 && shut.len() == 1,
+        "the office's doorways: {truth:?}, {shut:?}"
+    );
+    let map = NavMap::of_world(&office, 0.05);
+    let rooms = segment_rooms(
+        &map.free,
+        &map.occupied,
+        &map.frame,
+        RoomGraph::Thinning,
+        &RoomSettings::default(),
+    )
+    .unwrap();
+    let middles: Vec<[f64; 2]> = (rooms.doors.iter())
+        .map(|d| {
+            [
+                (d.ends_m[0][0] + d.ends_m[1][0]) / 2.0,
+                (d.ends_m[0][1] + d.ends_m[1][1]) / 2.0,
+            ]
+        })
+        .collect();
+    let near = |a: &[f64; 2], b: &[f64; 2]| (a[0] - b[0]).hypot(a[1] - b[1]) <= 0.2;
+    let missed: Vec<_> = truth
+        .iter()
+        .filter(|t| !middles.iter().any(|m| near(m, t)))
+        .collect();
+    let stray: Vec<_> = middles
+        .iter()
+        .filter(|m| !truth.iter().any(|t| near(m, t)))
+        .collect();
+    assert!(
+        missed.is_empty(),
+        "doorways without a door within 0.2 m: {missed:?}"
+    );
+    // The corridor runs between y = 5 and y = 7: no door in it.
+    assert!(
+        stray.iter().all(|m| !(5.2..6.8).contains(&m[1])),
+        "a door in the corridor: {stray:?}"
+    );
+    // Known (docs/findings.md, rooms): a gap between furniture and a wall is a doorway's width
+    // too, so rooms A (under the desk) and C (under the sofa) get a door each inside them.
+    assert_eq!(stray.len(), 2, "doors at no doorway: {stray:?}");
+}
