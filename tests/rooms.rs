@@ -260,3 +260,78 @@ fn the_offices_doors_are_its_doorways() {
     // too, so rooms A (under the desk) and C (under the sofa) get a door each inside them.
     assert_eq!(stray.len(), 2, "doors at no doorway: {stray:?}");
 }
+
+#[test]
+fn a_replay_with_rooms_on_writes_them_beside_its_graph_and_into_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let settings = dir.path().join("rooms.ron");
+    std::fs::write(&settings, "(rooms: true)").unwrap();
+    let log = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures/carmen/intel_first_200.log.gz");
+    let replay = |out: &std::path::Path, with: bool| {
+        let mut args = vec![
+            "replay",
+            log.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--no-mcap",
+        ];
+        if with {
+            args.extend(["--settings", settings.to_str().unwrap()]);
+        }
+        let run = std::process::Command::new(env!("CARGO_BIN_EXE_thinmap"))
+            .args(&args)
+            .output()
+            .unwrap();
+        assert!(
+            run.status.code().is_some_and(|c| c <= 1),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+    };
+    let (on, off) = (dir.path().join("on"), dir.path().join("off"));
+    replay(&on, true);
+    replay(&off, false);
+    assert!(!off.join("rooms.json").exists(), "rooms are asked for");
+    // rooms.png: 16-bit grey labels, the size of map.pgm.
+    let decoder = png::Decoder::new(std::io::BufReader::new(
+        std::fs::File::open(on.join("rooms.png")).unwrap(),
+    ));
+    let reader = decoder.read_info().unwrap();
+    let info = reader.info();
+    assert_eq!(
+        (info.color_type, info.bit_depth),
+        (png::ColorType::Grayscale, png::BitDepth::Sixteen)
+    );
+    let map = thinmap::io::map_server::load_map_server(&on.join("map.yaml")).unwrap();
+    assert_eq!(
+        (info.width as usize, info.height as usize),
+        (map.frame.width, map.frame.height)
+    );
+    assert!(on.join("rooms_overlay.png").exists());
+    let rooms: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(on.join("rooms.json")).unwrap()).unwrap();
+    let graph: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(on.join("graph.json")).unwrap()).unwrap();
+    let kind_count = |kind: &str| {
+        graph["nodes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|n| n["kind"] == kind)
+            .count()
+    };
+    assert_eq!(kind_count("room"), rooms["rooms"].as_array().unwrap().len());
+    assert_eq!(kind_count("door"), rooms["doors"].as_array().unwrap().len());
+    assert!(kind_count("room") >= 1);
+    // Without rooms the graph is the same but for them.
+    let plain: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(off.join("graph.json")).unwrap()).unwrap();
+    let skeleton = |g: &serde_json::Value| {
+        (g["nodes"].as_array().unwrap().iter())
+            .filter(|n| n["kind"] != "room" && n["kind"] != "door")
+            .cloned()
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(skeleton(&graph), skeleton(&plain));
+}

@@ -197,6 +197,7 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<ExitCode> {
     if args.bench {
         return bench(&args.log, options, mapping, &localization);
     }
+    let rooms = mapping.rooms;
     let mapping = MappingConfig::try_from(mapping)
         .context("mapping settings (--settings, --max-range, --cell-size)")?;
     let out_path = args.out.unwrap_or_else(|| default_out(&args.log));
@@ -213,9 +214,13 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<ExitCode> {
         output.report.localization.relations = Some(score);
     }
     let limits = super::run::figure_limits(args.px_per_cell);
+    let graph_json = match rooms {
+        true => super::rooms::rooms_beside(&out, &output.graph_json, output.map.raster.as_ref())?,
+        false => output.graph_json.clone(),
+    };
     super::run::write_outputs(
         &out,
-        &output.graph_json,
+        &graph_json,
         output.recorded.as_ref().map(|r| (r, &limits)),
         output.map.raster.as_ref(),
         &output.map.scan_ms,

@@ -1,13 +1,17 @@
 //! `thinmap rooms MAP --out DIR`: a map's rooms and doors (rooms.png, rooms.json,
-//! rooms_overlay.png); `thinmap study rooms DIR`: the room segmentation benchmark.
+//! rooms_overlay.png); `thinmap study rooms DIR`: the room segmentation benchmark; and the same
+//! stage after a run or replay (`mapping.rooms`).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Context;
 use thinmap::geom::CellState;
+use thinmap::grid::LocalRaster;
+use thinmap::io::graph_json::GraphJson;
 use thinmap::io::grey::read_grey;
 use thinmap::io::map_server::{is_map_server_yaml, load_map_server};
+use thinmap::navigation::NavMap;
 use thinmap::rooms::{label_png, overlay_png, segment_rooms, RoomGraph, RoomSettings, RoomsJson};
 use thinmap::study::{plan_cells, rooms_markdown, run_rooms_study, PLAN_RESOLUTION_M};
 
@@ -120,4 +124,40 @@ pub fn study(args: RoomsStudyArgs) -> anyhow::Result<ExitCode> {
     print!("{table}");
     say!("wrote {}", out.path().display());
     Ok(ExitCode::SUCCESS)
+}
+
+/// With `mapping.rooms`: the rooms of a run's or replay's final map (its artefact holes
+/// closed) written beside graph.json, and the graph with their room graph added.
+pub fn rooms_beside(
+    out: &OutDir,
+    graph: &GraphJson,
+    raster: Option<&LocalRaster>,
+) -> anyhow::Result<GraphJson> {
+    let Some(raster) = raster else {
+        return Ok(graph.clone());
+    };
+    let mut map =
+        NavMap::of_cells(raster.frame, &raster.states()).context("rooms: the map's walls")?;
+    map.close_artefact_holes();
+    let settings = RoomSettings::default();
+    let rooms = segment_rooms(
+        &map.free,
+        &map.occupied,
+        &map.frame,
+        RoomGraph::Thinning,
+        &settings,
+    )
+    .context("room segmentation")?;
+    let json = RoomsJson::of(&rooms);
+    out.write("rooms.png", &label_png(&rooms).context("rooms.png")?)?;
+    let mut text = serde_json::to_string_pretty(&json).context("rooms.json")?;
+    text.push('\n');
+    out.write("rooms.json", text.as_bytes())?;
+    out.write(
+        "rooms_overlay.png",
+        &overlay_png(&rooms, &map.occupied).context("rooms_overlay.png")?,
+    )?;
+    let mut graph = graph.clone();
+    json.add_to(&mut graph);
+    Ok(graph)
 }

@@ -110,9 +110,13 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     // graph.json carries the mapper's stable node ids, so runs can be compared node by node,
     // and the feature nodes of the confirmed landmarks.
     let limits = figure_limits(args.px_per_cell);
+    let graph_json = match scenario.mapping.rooms {
+        true => super::rooms::rooms_beside(&out, &output.graph_json, output.raster.as_ref())?,
+        false => output.graph_json.clone(),
+    };
     write_outputs(
         &out,
-        &output.graph_json,
+        &graph_json,
         output.recorded.as_ref().map(|r| (r, &limits)),
         output.raster.as_ref(),
         &output.scan_ms,

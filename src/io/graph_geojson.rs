@@ -83,5 +83,7 @@ fn kind_name(kind: NodeJsonKind) -> &'static str {
         NodeJsonKind::Isolated => "isolated",
         NodeJsonKind::Ring => "ring",
         NodeJsonKind::Feature => "feature",
+        NodeJsonKind::Room => "room",
+        NodeJsonKind::Door => "door",
     }
 }

@@ -61,6 +61,10 @@ pub enum NodeJsonKind {
     Ring,
     /// A node of the hybrid map standing for a corner landmark.
     Feature,
+    /// A room of the room graph (`mapping.rooms`), at its centroid.
+    Room,
+    /// A door of the room graph, at its middle, joined to the rooms on its two sides.
+    Door,
 }
 
 impl From<NodeKind> for NodeJsonKind {

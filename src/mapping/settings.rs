@@ -36,6 +36,10 @@ pub struct MappingSettings {
     /// Holes of the free space closed before thinning: stages, not the paper's, each one loop
     /// fewer (see `topology.stages` in the reports).
     pub holes: HoleSettings,
+    /// Find the final map's rooms and doors (rooms.png, rooms.json, rooms_overlay.png beside
+    /// graph.json, and room and door nodes in it) (default: false). Left out of reports when off.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub rooms: bool,
 }
 
 /// The hole-closing stages: a hole (a bounded 4-connected patch of cells that are not free) is
@@ -95,6 +99,7 @@ impl Default for MappingSettings {
             margin_max_m: 8.0,
             id_match_radius_m: 0.15,
             holes: HoleSettings::default(),
+            rooms: false,
         }
     }
 }
@@ -146,6 +151,7 @@ pub struct MappingConfig {
     pub holes: HoleSettings,
     /// The holes closed, in cells.
     pub hole_limits: HoleLimits,
+    pub rooms: bool,
 }
 
 impl MappingConfig {
@@ -165,6 +171,7 @@ impl MappingConfig {
             margin_max_m: self.margin_max_m,
             id_match_radius_m: self.id_match_radius_m,
             holes: self.holes.clone(),
+            rooms: self.rooms,
         }
     }
 }
@@ -281,6 +288,7 @@ impl TryFrom<MappingSettings> for MappingConfig {
         }
         Ok(Self {
             hole_limits: s.holes.limits(cell_m),
+            rooms: s.rooms,
             grid,
             influence_m: s.influence_m,
             margin_m: s.margin_m,

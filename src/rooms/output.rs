@@ -6,6 +6,7 @@ use super::doors::distance;
 use super::Rooms;
 use crate::geom::round_m;
 use crate::grid::CellRay;
+use crate::io::graph_json::{EdgeJson, GraphJson, NodeJson, NodeJsonKind};
 
 /// rooms.json.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -81,6 +82,55 @@ impl RoomsJson {
         Self {
             rooms: room_list,
             doors,
+        }
+    }
+}
+
+impl RoomsJson {
+    /// Adds the room graph to a graph file: a node a room (at its centroid) and a door (at its
+    /// middle), an edge from each door to each room beside it; ids go on above the file's.
+    pub fn add_to(&self, graph: &mut GraphJson) {
+        let node_base = graph.nodes.iter().map(|n| n.id + 1).max().unwrap_or(0);
+        let mut edge_id = graph.edges.iter().map(|e| e.id + 1).max().unwrap_or(0);
+        let room_node = |room: u32| node_base + room - 1;
+        for room in &self.rooms {
+            graph.nodes.push(NodeJson {
+                id: room_node(room.id),
+                kind: NodeJsonKind::Room,
+                x: room.centroid[0],
+                y: room.centroid[1],
+                clearance_m: None,
+                corner: None,
+            });
+        }
+        let door_base = node_base + self.rooms.len() as u32;
+        for (k, door) in self.doors.iter().enumerate() {
+            let id = door_base + k as u32;
+            let at = [
+                round_m((door.ends[0][0] + door.ends[1][0]) / 2.0),
+                round_m((door.ends[0][1] + door.ends[1][1]) / 2.0),
+            ];
+            graph.nodes.push(NodeJson {
+                id,
+                kind: NodeJsonKind::Door,
+                x: at[0],
+                y: at[1],
+                clearance_m: Some(round_m(door.width_m / 2.0)),
+                corner: None,
+            });
+            for &room in door.rooms.iter().filter(|&&r| r != 0) {
+                let centroid = self.rooms[room as usize - 1].centroid;
+                graph.edges.push(EdgeJson {
+                    id: edge_id,
+                    from: room_node(room),
+                    to: id,
+                    length_m: round_m(distance(centroid, at)),
+                    min_clearance_m: None,
+                    mean_clearance_m: None,
+                    polyline: vec![centroid, at],
+                });
+                edge_id += 1;
+            }
         }
     }
 }
