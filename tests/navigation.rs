@@ -438,6 +438,7 @@ fn a_runs_graph_geojson_is_its_graph_for_nav2_and_route_plans_on_its_folder() {
     ]);
     assert!(run.status.code().is_some_and(|c| c <= 1), "{run:?}");
     let graph = read_json(&out.join("graph.json"));
+    crate::check_graph_schema(&graph).expect("a run's graph.json meets its schema");
     check_geojson(&out.join("graph.geojson"), &graph);
 
     let route_out = dir.path().join("route");

@@ -313,6 +313,7 @@ fn a_replay_with_rooms_on_writes_them_beside_its_graph_and_into_it() {
         serde_json::from_str(&std::fs::read_to_string(on.join("rooms.json")).unwrap()).unwrap();
     let graph: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(on.join("graph.json")).unwrap()).unwrap();
+    crate::check_graph_schema(&graph).expect("graph.json with rooms meets its schema");
     let kind_count = |kind: &str| {
         graph["nodes"]
             .as_array()

@@ -46,6 +46,48 @@ pub fn shared_path(relative: &str) -> PathBuf {
     path
 }
 
+/// Checks a graph file against the published schema (docs/graph.schema.json) with `boon`, a
+/// validator that is not ours; the error names what the file breaks.
+pub fn check_graph_schema(graph: &serde_json::Value) -> Result<(), String> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/graph.schema.json");
+    let schema: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    let mut compiler = boon::Compiler::new();
+    let mut schemas = boon::Schemas::new();
+    let location = "file:///graph.schema.json";
+    compiler.add_resource(location, schema).unwrap();
+    let index = compiler.compile(location, &mut schemas).unwrap();
+    schemas.validate(graph, index).map_err(|e| format!("{e:#}"))
+}
+
+#[test]
+fn the_graph_schema_refuses_what_graph_json_never_holds() {
+    let good = serde_json::json!({
+        "resolution_m": 0.1, "origin": [0.0, 0.0],
+        "nodes": [{"id": 0, "kind": "end", "x": 1.0, "y": 1.0, "clearance_m": 0.5},
+                  {"id": 3, "kind": "junction", "x": 2.0, "y": 1.0, "clearance_m": null}],
+        "edges": [{"id": 0, "from": 0, "to": 3, "length_m": 1.0, "min_clearance_m": 0.5,
+                   "mean_clearance_m": 0.6, "polyline": [[1.0, 1.0], [2.0, 1.0]]}]
+    });
+    check_graph_schema(&good).unwrap();
+    let broken = |pointer: &str, value: serde_json::Value| {
+        let mut graph = good.clone();
+        *graph.pointer_mut(pointer).unwrap() = value;
+        check_graph_schema(&graph).is_err()
+    };
+    assert!(broken("/nodes/0/kind", "hub".into()), "an unknown kind");
+    assert!(broken("/nodes/0/id", (-1).into()), "a negative id");
+    assert!(
+        broken("/edges/0/length_m", "long".into()),
+        "a length that is no number"
+    );
+    assert!(
+        broken("/edges/0/polyline/0", serde_json::json!([1.0])),
+        "a point of one number"
+    );
+    assert!(broken("/resolution_m", 0.into()), "a cell of no size");
+}
+
 #[test]
 #[should_panic(expected = "no-such-log.gz: tests need the shared data beside the repo")]
 fn a_missing_shared_file_fails_at_once_naming_it() {
