@@ -618,6 +618,28 @@ fn cases() -> Vec<Case> {
     rows.extend(route_cases());
     let black = b"P2 3 3 255\n0 0 0\n0 0 0\n0 0 0\n".to_vec();
     rows.push(Case {
+        name: "score: a GeoJSON node without an id",
+        files: vec![(
+            "g.geojson",
+            br#"{"type": "FeatureCollection", "features": [{"type": "Feature", "properties": {"frame": "map"}, "geometry": {"type": "Point", "coordinates": [1, 2]}}]}"#.to_vec(),
+        )],
+        args: &["score", "@/g.geojson", "--scenario", "scenarios/occlusion.ron", "--out", "@/out"],
+        needles: &["g.geojson", "features[0].properties.id", "unsigned"],
+    });
+    rows.push(Case {
+        name: "score: a graph file that is not JSON",
+        files: vec![("g.json", b"{ nodes: [".to_vec())],
+        args: &[
+            "score",
+            "@/g.json",
+            "--scenario",
+            "scenarios/occlusion.ron",
+            "--out",
+            "@/out",
+        ],
+        needles: &["g.json:1:"],
+    });
+    rows.push(Case {
         name: "rooms of a map with no free cell",
         files: vec![("m.pgm", black)],
         args: &["rooms", "@/m.pgm", "--out", "@/out"],

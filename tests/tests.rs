@@ -15,6 +15,7 @@ mod render;
 mod replay;
 mod rooms;
 mod run;
+mod score;
 mod sim;
 mod study;
 mod suite;

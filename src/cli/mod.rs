@@ -19,6 +19,7 @@ mod replay;
 mod rooms;
 mod route;
 mod run;
+mod score;
 mod sim;
 mod study;
 mod study_navigation;
@@ -51,6 +52,8 @@ enum Command {
     Route(route::RouteArgs),
     /// Find a map's rooms and doors (rooms.png, rooms.json, rooms_overlay.png).
     Rooms(rooms::RoomsArgs),
+    /// Score a graph made elsewhere (graph.json or nav2 GeoJSON) against a scenario's truth.
+    Score(score::ScoreArgs),
     /// Run a study: a family of worlds built in code, measured side by side.
     Study(study::StudyArgs),
     /// Run a sweep: worlds × parameter values × seeds, a results row per run.
@@ -69,6 +72,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::GenWorld(args) => gen_world::run(args),
         Command::Route(args) => route::run(args),
         Command::Rooms(args) => rooms::run(args),
+        Command::Score(args) => score::run(args),
         Command::Study(args) => study::run(args),
         Command::Sweep(args) => sweep::run(args),
         Command::SweepReport(args) => sweep::report(args),

@@ -87,3 +87,159 @@ fn kind_name(kind: NodeJsonKind) -> &'static str {
         NodeJsonKind::Door => "door",
     }
 }
+
+/// Why a GeoJSON graph cannot be read.
+#[derive(Debug, thiserror::Error)]
+pub enum GeoJsonGraphError {
+    #[error("{}: cannot read: {source}", path.display())]
+    Io {
+        path: std::path::PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{}:{line}:{column}: not JSON: {source}", path.display())]
+    Json {
+        path: std::path::PathBuf,
+        line: usize,
+        column: usize,
+        source: serde_json::Error,
+    },
+    #[error("{}: features[{index}].{field}: {expected}", path.display())]
+    Field {
+        path: std::path::PathBuf,
+        index: usize,
+        field: &'static str,
+        expected: &'static str,
+    },
+}
+
+/// Reads a nav2 Route Server graph (ours or anyone's) as a graph file: a Point feature a node,
+/// a LineString (or MultiLineString) feature an edge, one direction of each pair kept. A node's
+/// kind is `metadata.kind` where it has one; else it is counted from its degree, and a node of
+/// degree 2 is a point on an edge (as a feature node is).
+pub fn read_graph_geojson(path: &std::path::Path) -> Result<GraphJson, GeoJsonGraphError> {
+    let text = std::fs::read_to_string(path).map_err(|source| GeoJsonGraphError::Io {
+        path: path.to_owned(),
+        source,
+    })?;
+    let value: Value = serde_json::from_str(&text).map_err(|source| GeoJsonGraphError::Json {
+        path: path.to_owned(),
+        line: source.line(),
+        column: source.column(),
+        source,
+    })?;
+    let bad =
+        |index: usize, field: &'static str, expected: &'static str| GeoJsonGraphError::Field {
+            path: path.to_owned(),
+            index,
+            field,
+            expected,
+        };
+    let features = value["features"]
+        .as_array()
+        .ok_or_else(|| bad(0, "features", "a list of features"))?;
+    let mut nodes = Vec::new();
+    let mut edges: Vec<super::graph_json::EdgeJson> = Vec::new();
+    let mut pairs = std::collections::BTreeSet::new();
+    for (index, feature) in features.iter().enumerate() {
+        let properties = &feature["properties"];
+        let id = |field: &'static str| {
+            let key = field.trim_start_matches("properties.");
+            (properties[key].as_u64())
+                .and_then(|v| u32::try_from(v).ok())
+                .ok_or_else(|| bad(index, field, "an unsigned 32-bit integer"))
+        };
+        let metadata = &properties["metadata"];
+        let geometry = &feature["geometry"];
+        let point =
+            |v: &Value| -> Option<[f64; 2]> { Some([v.get(0)?.as_f64()?, v.get(1)?.as_f64()?]) };
+        match geometry["type"].as_str() {
+            Some("Point") => nodes.push(super::graph_json::NodeJson {
+                id: id("properties.id")?,
+                kind: node_kind(metadata["kind"].as_str()).unwrap_or(NodeJsonKind::Isolated),
+                x: point(&geometry["coordinates"])
+                    .ok_or_else(|| bad(index, "geometry.coordinates", "[x, y]"))?[0],
+                y: point(&geometry["coordinates"])
+                    .ok_or_else(|| bad(index, "geometry.coordinates", "[x, y]"))?[1],
+                clearance_m: metadata["clearance_m"].as_f64(),
+                corner: None,
+            }),
+            Some(kind @ ("LineString" | "MultiLineString")) => {
+                let (start, end) = (id("properties.startid")?, id("properties.endid")?);
+                let lines = match kind {
+                    "LineString" => vec![geometry["coordinates"].clone()],
+                    _ => geometry["coordinates"]
+                        .as_array()
+                        .cloned()
+                        .unwrap_or_default(),
+                };
+                let polyline: Vec<[f64; 2]> = (lines.iter())
+                    .flat_map(|l| l.as_array().cloned().unwrap_or_default())
+                    .filter_map(|p| point(&p))
+                    .collect();
+                let key = metadata["graph_json_id"]
+                    .as_u64()
+                    .map_or((start.min(end), start.max(end), u64::MAX), |g| (0, 0, g));
+                if !pairs.insert(key) {
+                    continue;
+                }
+                let cost = properties["cost"]
+                    .as_f64()
+                    .ok_or_else(|| bad(index, "properties.cost", "a number of metres"))?;
+                edges.push(super::graph_json::EdgeJson {
+                    id: edges.len() as u32,
+                    from: start,
+                    to: end,
+                    length_m: cost,
+                    min_clearance_m: metadata["min_clearance_m"].as_f64(),
+                    mean_clearance_m: metadata["mean_clearance_m"].as_f64(),
+                    polyline,
+                });
+            }
+            _ => {
+                return Err(bad(
+                    index,
+                    "geometry.type",
+                    "Point, LineString or MultiLineString",
+                ))
+            }
+        }
+    }
+    // Kinds the file does not give, from the degrees.
+    let mut degree = std::collections::BTreeMap::new();
+    for e in &edges {
+        *degree.entry(e.from).or_insert(0usize) += 1;
+        *degree.entry(e.to).or_insert(0usize) += 1;
+    }
+    for (n, feature) in nodes
+        .iter_mut()
+        .zip(features.iter().filter(|f| f["geometry"]["type"] == "Point"))
+    {
+        if node_kind(feature["properties"]["metadata"]["kind"].as_str()).is_none() {
+            n.kind = match degree.get(&n.id).copied().unwrap_or(0) {
+                0 => NodeJsonKind::Isolated,
+                1 => NodeJsonKind::End,
+                2 => NodeJsonKind::Feature,
+                _ => NodeJsonKind::Junction,
+            };
+        }
+    }
+    Ok(GraphJson {
+        resolution_m: 0.0,
+        origin: [0.0, 0.0],
+        nodes,
+        edges,
+    })
+}
+
+fn node_kind(name: Option<&str>) -> Option<NodeJsonKind> {
+    Some(match name? {
+        "end" => NodeJsonKind::End,
+        "junction" => NodeJsonKind::Junction,
+        "isolated" => NodeJsonKind::Isolated,
+        "ring" => NodeJsonKind::Ring,
+        "feature" => NodeJsonKind::Feature,
+        "room" => NodeJsonKind::Room,
+        "door" => NodeJsonKind::Door,
+        _ => return None,
+    })
+}
