@@ -9,7 +9,7 @@ set -u
 cd "$(dirname "$0")"
 seconds=${1:-600}
 [ $# -gt 0 ] && shift
-targets=${*:-"thin_graph map_server_read carmen_parse pgm_read world_parse scenario_parse"}
+targets=${*:-"thin_graph map_server_read carmen_parse pgm_read world_parse scenario_parse graph_geojson_read grey_read"}
 mkdir -p logs
 for t in $targets; do
     mkdir -p "corpus/$t"

@@ -6,7 +6,8 @@ use std::path::Path;
 use std::sync::OnceLock;
 
 use libfuzzer_sys::fuzz_target;
-use thinmap::scenario::{ron_options, Scenario, ScenarioSpec};
+use thinmap::ron_file::implicit_some;
+use thinmap::scenario::{Scenario, ScenarioSpec};
 use thinmap::world::{World, WorldSpec};
 
 fn world() -> &'static World {
@@ -22,7 +23,7 @@ fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
     };
-    let Ok(spec) = ron_options().from_str::<ScenarioSpec>(text) else {
+    let Ok(spec) = implicit_some().from_str::<ScenarioSpec>(text) else {
         return;
     };
     let path = Path::new("fuzz.scenario.ron");

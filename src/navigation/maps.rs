@@ -36,14 +36,18 @@ impl NavMap {
     /// cells not connected to the raster's border).
     pub fn of_world(world: &World, cell_m: f64) -> Self {
         const MARGIN_M: f64 = 0.5;
-        let [x0, y0, x1, y1] = world.bounds();
+        // A world with no solid has no inside: one cell, neither free nor occupied.
+        let [x0, y0, x1, y1] = match world.bounds() {
+            b if b.iter().all(|v| v.is_finite()) => b,
+            _ => [0.0; 4],
+        };
         let origin_m = [
             ((x0 - MARGIN_M) / cell_m).floor() * cell_m,
             ((y0 - MARGIN_M) / cell_m).floor() * cell_m,
         ];
         let frame = RasterFrame {
-            width: ((x1 + MARGIN_M - origin_m[0]) / cell_m).ceil() as usize,
-            height: ((y1 + MARGIN_M - origin_m[1]) / cell_m).ceil() as usize,
+            width: (((x1 + MARGIN_M - origin_m[0]) / cell_m).ceil() as usize).max(1),
+            height: (((y1 + MARGIN_M - origin_m[1]) / cell_m).ceil() as usize).max(1),
             resolution_m: cell_m,
             origin_m,
         };
@@ -197,4 +201,17 @@ fn outside_of(occupied: &BitGrid) -> BitGrid {
         queue.extend(around.into_iter().filter(|&(c, r)| c < w && r < h));
     }
     outside
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_world_with_no_solid_has_no_free_cell() {
+        let empty = World::new(std::path::PathBuf::from("empty"), Vec::new(), Vec::new());
+        let map = NavMap::of_world(&empty, 0.1);
+        assert_eq!(map.free.count_ones(), 0);
+        assert_eq!(map.occupied.count_ones(), 0);
+    }
 }
