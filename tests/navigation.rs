@@ -9,22 +9,15 @@ use geojson::{GeoJson, Value as Geometry};
 use proptest::prelude::*;
 use serde_json::Value;
 use thinmap::navigation::{GridSearch, GridSearchKind, NavGraph, NavMap, NavSpace, RouteGraph};
-use thinmap::ron_file::RonFile;
 use thinmap::study::{log_case, run_navigation_study, MapKind, NavigationCase, NavigationStudy};
 use thinmap::topology::Graph;
 use thinmap::truth::{boundary_edges, ClaimSettings};
-use thinmap::world::{World, WorldSpec};
+use thinmap::world::World;
 
 const CELL_M: f64 = 0.1;
 const RADIUS_M: f64 = 0.25;
 
-fn world(ron: &str) -> World {
-    let path = Path::new("test world");
-    let spec: WorldSpec = RonFile::from_text(path, ron)
-        .parse(&ron::Options::default())
-        .expect("the test world parses");
-    World::from_spec(&spec, path).expect("the test world is valid")
-}
+use crate::world_of as world;
 
 /// Two 5 m × 4 m rooms side by side; the wall between them has a 1 m door at y 1.5 to 2.5,
 /// or none when `closed`.

@@ -1,7 +1,5 @@
 //! Rooms and doors from the skeleton, and the room segmentation benchmark's scores.
 
-use std::path::Path;
-
 use thinmap::navigation::NavMap;
 use thinmap::ron_file::RonFile;
 use thinmap::rooms::{
@@ -10,13 +8,7 @@ use thinmap::rooms::{
 use thinmap::study::{run_rooms_study, RoomsRow};
 use thinmap::world::{World, WorldSpec};
 
-fn world(ron: &str) -> World {
-    let path = Path::new("test world");
-    let spec: WorldSpec = RonFile::from_text(path, ron)
-        .parse(&ron::Options::default())
-        .expect("the test world parses");
-    World::from_spec(&spec, path).expect("the test world is valid")
-}
+use crate::world_of as world;
 
 #[test]
 fn two_rooms_and_one_door_of_its_width() {

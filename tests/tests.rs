@@ -47,6 +47,15 @@ pub fn shared_path(relative: &str) -> PathBuf {
     path
 }
 
+/// A world from RON text, for tests that build their own.
+pub fn world_of(ron: &str) -> thinmap::world::World {
+    let path = Path::new("test world");
+    let spec: thinmap::world::WorldSpec = thinmap::ron_file::RonFile::from_text(path, ron)
+        .parse(&ron::Options::default())
+        .expect("the test world parses");
+    thinmap::world::World::from_spec(&spec, path).expect("the test world is valid")
+}
+
 /// Checks a graph file against the published schema (docs/graph.schema.json) with `boon`, a
 /// validator that is not ours; the error names what the file breaks.
 pub fn check_graph_schema(graph: &serde_json::Value) -> Result<(), String> {

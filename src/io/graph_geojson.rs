@@ -8,7 +8,7 @@
 
 use serde_json::{json, Map, Value};
 
-use super::graph_json::{GraphJson, NodeJsonKind};
+use super::graph_json::{EdgeJson, GraphJson, NodeJson, NodeJsonKind};
 
 /// The frame nav2 expects the coordinates in.
 pub const FRAME: &str = "map";
@@ -137,56 +137,87 @@ pub fn read_graph_geojson(path: &std::path::Path) -> Result<GraphJson, GeoJsonGr
     let features = value["features"]
         .as_array()
         .ok_or_else(|| bad(0, "features", "a list of features"))?;
-    let mut nodes = Vec::new();
-    let mut edges: Vec<super::graph_json::EdgeJson> = Vec::new();
-    let mut pairs = std::collections::BTreeSet::new();
+    let mut read = Features::default();
     for (index, feature) in features.iter().enumerate() {
+        read.add(feature, |field, expected| bad(index, field, expected))?;
+    }
+    read.kinds_from_degrees();
+    Ok(GraphJson {
+        resolution_m: 0.0,
+        origin: [0.0, 0.0],
+        nodes: read.nodes,
+        edges: read.edges,
+    })
+}
+
+/// A GeoJSON graph's features as they are read.
+#[derive(Default)]
+struct Features {
+    nodes: Vec<NodeJson>,
+    /// Nodes whose kind the file does not give.
+    untyped: Vec<usize>,
+    edges: Vec<EdgeJson>,
+    /// The edges kept: a direction of each pair (by graph.json's id where the file has it).
+    pairs: std::collections::BTreeSet<(u32, u32, u64)>,
+}
+
+impl Features {
+    fn add(
+        &mut self,
+        feature: &Value,
+        bad: impl Fn(&'static str, &'static str) -> GeoJsonGraphError,
+    ) -> Result<(), GeoJsonGraphError> {
         let properties = &feature["properties"];
-        let id = |field: &'static str| {
-            let key = field.trim_start_matches("properties.");
+        let id = |key: &str, field: &'static str| {
             (properties[key].as_u64())
                 .and_then(|v| u32::try_from(v).ok())
-                .ok_or_else(|| bad(index, field, "an unsigned 32-bit integer"))
+                .ok_or_else(|| bad(field, "an unsigned 32-bit integer"))
         };
         let metadata = &properties["metadata"];
         let geometry = &feature["geometry"];
         let point =
             |v: &Value| -> Option<[f64; 2]> { Some([v.get(0)?.as_f64()?, v.get(1)?.as_f64()?]) };
         match geometry["type"].as_str() {
-            Some("Point") => nodes.push(super::graph_json::NodeJson {
-                id: id("properties.id")?,
-                kind: node_kind(metadata["kind"].as_str()).unwrap_or(NodeJsonKind::Isolated),
-                x: point(&geometry["coordinates"])
-                    .ok_or_else(|| bad(index, "geometry.coordinates", "[x, y]"))?[0],
-                y: point(&geometry["coordinates"])
-                    .ok_or_else(|| bad(index, "geometry.coordinates", "[x, y]"))?[1],
-                clearance_m: metadata["clearance_m"].as_f64(),
-                corner: None,
-            }),
+            Some("Point") => {
+                let [x, y] = point(&geometry["coordinates"])
+                    .ok_or_else(|| bad("geometry.coordinates", "[x, y]"))?;
+                let kind = node_kind(metadata["kind"].as_str());
+                if kind.is_none() {
+                    self.untyped.push(self.nodes.len());
+                }
+                self.nodes.push(NodeJson {
+                    id: id("id", "properties.id")?,
+                    kind: kind.unwrap_or(NodeJsonKind::Isolated),
+                    x,
+                    y,
+                    clearance_m: metadata["clearance_m"].as_f64(),
+                    corner: None,
+                });
+            }
             Some(kind @ ("LineString" | "MultiLineString")) => {
-                let (start, end) = (id("properties.startid")?, id("properties.endid")?);
+                let (start, end) = (
+                    id("startid", "properties.startid")?,
+                    id("endid", "properties.endid")?,
+                );
+                let key = metadata["graph_json_id"]
+                    .as_u64()
+                    .map_or((start.min(end), start.max(end), u64::MAX), |g| (0, 0, g));
+                if !self.pairs.insert(key) {
+                    return Ok(());
+                }
                 let lines = match kind {
                     "LineString" => vec![geometry["coordinates"].clone()],
-                    _ => geometry["coordinates"]
-                        .as_array()
-                        .cloned()
-                        .unwrap_or_default(),
+                    _ => (geometry["coordinates"].as_array().cloned()).unwrap_or_default(),
                 };
                 let polyline: Vec<[f64; 2]> = (lines.iter())
                     .flat_map(|l| l.as_array().cloned().unwrap_or_default())
                     .filter_map(|p| point(&p))
                     .collect();
-                let key = metadata["graph_json_id"]
-                    .as_u64()
-                    .map_or((start.min(end), start.max(end), u64::MAX), |g| (0, 0, g));
-                if !pairs.insert(key) {
-                    continue;
-                }
                 let cost = properties["cost"]
                     .as_f64()
-                    .ok_or_else(|| bad(index, "properties.cost", "a number of metres"))?;
-                edges.push(super::graph_json::EdgeJson {
-                    id: edges.len() as u32,
+                    .ok_or_else(|| bad("properties.cost", "a number of metres"))?;
+                self.edges.push(EdgeJson {
+                    id: self.edges.len() as u32,
                     from: start,
                     to: end,
                     length_m: cost,
@@ -195,27 +226,21 @@ pub fn read_graph_geojson(path: &std::path::Path) -> Result<GraphJson, GeoJsonGr
                     polyline,
                 });
             }
-            _ => {
-                return Err(bad(
-                    index,
-                    "geometry.type",
-                    "Point, LineString or MultiLineString",
-                ))
-            }
+            _ => return Err(bad("geometry.type", "Point, LineString or MultiLineString")),
         }
+        Ok(())
     }
-    // Kinds the file does not give, from the degrees.
-    let mut degree = std::collections::BTreeMap::new();
-    for e in &edges {
-        *degree.entry(e.from).or_insert(0usize) += 1;
-        *degree.entry(e.to).or_insert(0usize) += 1;
-    }
-    for (n, feature) in nodes
-        .iter_mut()
-        .zip(features.iter().filter(|f| f["geometry"]["type"] == "Point"))
-    {
-        if node_kind(feature["properties"]["metadata"]["kind"].as_str()).is_none() {
-            n.kind = match degree.get(&n.id).copied().unwrap_or(0) {
+
+    /// The kinds the file does not give, from the degrees.
+    fn kinds_from_degrees(&mut self) {
+        let mut degree = std::collections::BTreeMap::new();
+        for e in &self.edges {
+            *degree.entry(e.from).or_insert(0usize) += 1;
+            *degree.entry(e.to).or_insert(0usize) += 1;
+        }
+        for &i in &self.untyped {
+            let node = &mut self.nodes[i];
+            node.kind = match degree.get(&node.id).copied().unwrap_or(0) {
                 0 => NodeJsonKind::Isolated,
                 1 => NodeJsonKind::End,
                 2 => NodeJsonKind::Feature,
@@ -223,12 +248,6 @@ pub fn read_graph_geojson(path: &std::path::Path) -> Result<GraphJson, GeoJsonGr
             };
         }
     }
-    Ok(GraphJson {
-        resolution_m: 0.0,
-        origin: [0.0, 0.0],
-        nodes,
-        edges,
-    })
 }
 
 fn node_kind(name: Option<&str>) -> Option<NodeJsonKind> {

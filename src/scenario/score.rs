@@ -71,6 +71,18 @@ pub fn score_graph(
 /// The file's skeleton as a [`Graph`] on `frame`: a node's cell is the one holding it; an
 /// edge keeps its polyline, length and clearances (an infinite one is null in the file).
 fn skeleton_of(file: &GraphJson, frame: RasterFrame) -> Graph {
+    let (nodes, index) = skeleton_nodes(file, frame);
+    let edges = joined_edges(file, &index);
+    Graph {
+        frame,
+        nodes,
+        edges,
+    }
+}
+
+/// The file's skeleton nodes (features, rooms and doors left out), and each one's index by
+/// its id in the file.
+fn skeleton_nodes(file: &GraphJson, frame: RasterFrame) -> (Vec<Node>, BTreeMap<u32, NodeId>) {
     let skeleton = |k: NodeJsonKind| -> Option<NodeKind> {
         match k {
             NodeJsonKind::End => Some(NodeKind::End),
@@ -80,7 +92,6 @@ fn skeleton_of(file: &GraphJson, frame: RasterFrame) -> Graph {
             NodeJsonKind::Feature | NodeJsonKind::Room | NodeJsonKind::Door => None,
         }
     };
-    let kinds: BTreeMap<u32, NodeJsonKind> = file.nodes.iter().map(|n| (n.id, n.kind)).collect();
     let mut index = BTreeMap::new();
     let mut nodes = Vec::new();
     for n in file.nodes.iter() {
@@ -101,6 +112,12 @@ fn skeleton_of(file: &GraphJson, frame: RasterFrame) -> Graph {
             cells,
         });
     }
+    (nodes, index)
+}
+
+/// The file's edges between skeleton nodes, those cut by feature nodes joined again.
+fn joined_edges(file: &GraphJson, index: &BTreeMap<u32, NodeId>) -> Vec<Edge> {
+    let kinds: BTreeMap<u32, NodeJsonKind> = file.nodes.iter().map(|n| (n.id, n.kind)).collect();
     // The pieces at a feature node, joined: walk from each skeleton node through feature nodes.
     let mut at: BTreeMap<u32, Vec<usize>> = BTreeMap::new();
     for (k, e) in file.edges.iter().enumerate() {
@@ -167,9 +184,5 @@ fn skeleton_of(file: &GraphJson, frame: RasterFrame) -> Graph {
             },
         });
     }
-    Graph {
-        frame,
-        nodes,
-        edges,
-    }
+    edges
 }
