@@ -1,8 +1,9 @@
-//! Replaying a CARMEN log: its scans, as [`SensorFrame`](crate::frame::SensorFrame)s, through the
-//! same mapping loop as `thinmap run` ([`map_frames`]), and a report of what it took.
+//! Replaying a CARMEN log or a ROS 2 bag: its scans, as
+//! [`SensorFrame`](crate::frame::SensorFrame)s, through the same mapping loop as `thinmap run`
+//! ([`map_frames`]), and a report of what it took.
 //!
-//! The log is streamed: one line is read at a time and each scan is mapped as it comes, so a
-//! long log needs no more memory than its map.
+//! The log is streamed: one line (one message) is read at a time and each scan is mapped as it
+//! comes, so a long log needs no more memory than its map and, for a bag, its odometry.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -10,9 +11,11 @@ use std::time::Instant;
 use serde::{Deserialize, Serialize};
 
 use crate::features::{FeatureParams, FeatureReport, FeatureRun, LandmarkParams};
+use crate::frame::SensorFrame;
 use crate::hybrid::{hybrid_map, HybridMap};
 use crate::io::carmen_read::{CarmenError, CarmenReader, LogOptions, LogSummary, PoseSource};
 use crate::io::graph_json::GraphJson;
+use crate::io::rosbag::{is_bag, BagError, BagReader, BagSummary, BagTopics};
 use crate::localization::{
     settle, LocalizationParams, LocalizationReport, LocalizationTally, PoseEstimator,
     RelationsScore,
@@ -127,7 +130,60 @@ pub struct ReplayLocalization {
 pub struct LogFacts {
     pub path: String,
     #[serde(flatten)]
-    pub read: LogSummary,
+    pub read: LogRead,
+}
+
+/// A CARMEN log's line counts, or a bag's topics and frames.
+#[derive(Clone, Debug, Serialize)]
+#[serde(untagged)]
+pub enum LogRead {
+    Carmen(LogSummary),
+    Bag(BagSummary),
+}
+
+impl LogRead {
+    /// Seconds from the first scan to the last, where positive.
+    pub fn duration_s(&self) -> Option<f64> {
+        match self {
+            LogRead::Carmen(summary) => summary.duration_s(),
+            LogRead::Bag(summary) => summary.duration_s(),
+        }
+    }
+}
+
+/// The frames of a CARMEN log or of a bag (told apart by [`is_bag`]).
+pub enum LogReader<'a> {
+    Carmen(Box<CarmenReader<'a>>),
+    Bag(Box<BagReader>),
+}
+
+impl LogReader<'_> {
+    /// Opens `path`; `topics` picks a bag's topics (a CARMEN log has none).
+    pub fn open(path: &Path, options: LogOptions, topics: &BagTopics) -> Result<Self, ReplayError> {
+        Ok(match is_bag(path) {
+            true => LogReader::Bag(Box::new(BagReader::open(path, options, topics)?)),
+            false => LogReader::Carmen(Box::new(CarmenReader::open(path, options)?)),
+        })
+    }
+
+    /// What was read; complete once every frame has been taken.
+    pub fn into_summary(self) -> LogRead {
+        match self {
+            LogReader::Carmen(reader) => LogRead::Carmen(reader.into_summary()),
+            LogReader::Bag(reader) => LogRead::Bag(reader.into_summary()),
+        }
+    }
+}
+
+impl Iterator for LogReader<'_> {
+    type Item = Result<SensorFrame, ReplayError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        match self {
+            LogReader::Carmen(reader) => Some(reader.next()?.map_err(ReplayError::from)),
+            LogReader::Bag(reader) => Some(reader.next()?.map_err(ReplayError::from)),
+        }
+    }
 }
 
 /// How the log was read.
@@ -208,6 +264,8 @@ pub struct ReplayOutput {
 pub enum ReplayError {
     #[error(transparent)]
     Log(#[from] CarmenError),
+    #[error(transparent)]
+    Bag(#[from] BagError),
     #[error("{}: recording the replay", path.display())]
     Record { path: PathBuf, source: McapOutError },
 }
@@ -241,7 +299,7 @@ impl ReplayReport {
     /// The report of a replay of `path` that read `summary` and mapped `map` with `features`.
     fn of(
         path: &Path,
-        summary: LogSummary,
+        summary: LogRead,
         (options, settings): (&LogOptions, MappingSettings),
         timing: ReplayTiming,
         map: &MapRun,
@@ -270,9 +328,9 @@ impl ReplayReport {
     }
 }
 
-/// Replays the log at `path`: every scan is mapped at the pose `options.poses` picks.
-/// With `record`, also draws the final map (no true walls: real data has none) and records the
-/// run for Foxglove.
+/// Replays the log or bag at `path` (a bag's topics picked automatically): every scan is mapped
+/// at the pose `options.poses` picks. With `record`, also draws the final map (no true walls:
+/// real data has none) and records the run for Foxglove.
 pub fn replay_log(
     path: &Path,
     options: LogOptions,
@@ -281,6 +339,24 @@ pub fn replay_log(
     record: Option<RecordOptions>,
 ) -> Result<ReplayOutput, ReplayError> {
     let started = Instant::now();
+    let reader = LogReader::open(path, options, &BagTopics::default())?;
+    replay_reader(
+        (path, reader, started),
+        options,
+        mapping,
+        localization,
+        record,
+    )
+}
+
+/// [`replay_log`] of a reader opened at `started` (reading a bag's poses is part of its time).
+pub fn replay_reader(
+    (path, mut reader, started): (&Path, LogReader, Instant),
+    options: LogOptions,
+    mapping: MappingConfig,
+    localization: &LocalizationParams,
+    record: Option<RecordOptions>,
+) -> Result<ReplayOutput, ReplayError> {
     let settings = mapping.settings();
     let record_error = |source| ReplayError::Record {
         path: path.to_owned(),
@@ -293,7 +369,6 @@ pub fn replay_log(
     };
     // Corners need no truth: real data gets landmarks and feature nodes too, unscored.
     let mut features = FeatureRun::new(&FeatureParams::default(), &LandmarkParams::default());
-    let mut reader = CarmenReader::open(path, options)?;
     let poses = options.poses;
     let mut estimator = (poses == PoseSource::Slam)
         .then(|| PoseEstimator::new(localization.clone(), FeatureParams::default()));
@@ -304,7 +379,7 @@ pub fn replay_log(
     // The features are observed as each pose is known: the corner corrector reads the
     // landmarks of the scans before.
     let frames = reader.by_ref().map(|frame| {
-        frame.map_err(ReplayError::from).map(|frame| {
+        frame.map(|frame| {
             let estimate =
                 (estimator.as_mut()).map(|e| e.estimate(&frame, features.landmark_store()));
             let world_from_robot =

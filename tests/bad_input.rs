@@ -657,6 +657,7 @@ fn cases() -> Vec<Case> {
         args: &["study", "rooms", "@", "--out", "@/out"],
         needles: &["x.png", "4 × 3", "x_gt_segmentation.png", "3 × 3"],
     });
+    rows.extend(bag_cases());
     rows.push(Case {
         name: "log truncated gzip",
         files: vec![("x.log", intel[..intel.len() / 2].to_vec())],
@@ -664,6 +665,91 @@ fn cases() -> Vec<Case> {
         needles: &["x.log:", "truncated"],
     });
     rows
+}
+
+/// Bad ROS 2 bags, from tests/fixtures/rosbag/bags (made by make_bags.py).
+fn bag_cases() -> Vec<Case> {
+    let fixture = |name: &str| {
+        std::fs::read(
+            Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("tests/fixtures/rosbag/bags")
+                .join(name),
+        )
+        .unwrap()
+    };
+    let replay_bag: &'static [&'static str] = &["replay", "@/x.mcap", "--out", "@/out"];
+    let row = |name, file: &str, needles| Case {
+        name,
+        files: vec![("x.mcap", fixture(file))],
+        args: replay_bag,
+        needles,
+    };
+    vec![
+        row(
+            "bag with a truncated chunk",
+            "bad-truncated.mcap",
+            &[
+                "x.mcap",
+                "ended in the middle of a record",
+                "after topic /scan, message index 16",
+            ],
+        ),
+        row(
+            "bag with an unknown chunk compression",
+            "bad-compression.mcap",
+            &[
+                "x.mcap",
+                "compression format `lzo`",
+                "after topic /scan, message index 16",
+            ],
+        ),
+        row(
+            "bag scan with angle_increment 0",
+            "bad-zero-increment.mcap",
+            &[
+                "x.mcap",
+                "topic /scan, message index 3",
+                "angle_increment = 0",
+            ],
+        ),
+        row(
+            "bag with a point cloud and no laser scan",
+            "bad-no-scan.mcap",
+            &[
+                "x.mcap",
+                "no sensor_msgs/msg/LaserScan topic",
+                "/points (sensor_msgs/msg/PointCloud2)",
+            ],
+        ),
+        Case {
+            name: "bag scan topic of another type",
+            files: vec![("x.mcap", fixture("intel-lz4.mcap"))],
+            args: &[
+                "replay",
+                "@/x.mcap",
+                "--scan-topic",
+                "/tf",
+                "--out",
+                "@/out",
+            ],
+            needles: &["x.mcap", "--scan-topic /tf: of type tf2_msgs/msg/TFMessage"],
+        },
+        Case {
+            name: "bag db3 that is not a database",
+            files: vec![("x.db3", b"SQLite format 3\0 but not really".repeat(40))],
+            args: &["replay", "@/x.db3", "--out", "@/out"],
+            needles: &["x.db3", "not a database"],
+        },
+        Case {
+            name: "bag folder with broken metadata.yaml",
+            files: vec![(
+                "metadata.yaml",
+                b"rosbag2_bagfile_information:\n  storage_identifier: [mcap\n".to_vec(),
+            )],
+            args: &["replay", "@", "--out", "@/out"],
+            needles: &["metadata.yaml:"],
+        },
+    ]
 }
 
 /// A 2 m square room at 5 cm: a one-cell wall round free cells, as a map_server P2 image.

@@ -14,6 +14,7 @@ mod relations;
 mod render;
 mod replay;
 mod rooms;
+mod rosbag;
 mod run;
 mod score;
 mod sim;

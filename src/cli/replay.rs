@@ -1,9 +1,11 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::time::Instant;
 
 use anyhow::Context;
 use thinmap::grid::EvictedCells;
 use thinmap::io::carmen_read::{LogOptions, LogSettings, PoseSource};
+use thinmap::io::rosbag::BagTopics;
 use thinmap::localization::{
     Corrector, LocalizationParams, LocalizationSettings, LoopDetector, Relations,
 };
@@ -11,7 +13,8 @@ use thinmap::mapping::{MappingConfig, MappingSettings};
 use thinmap::out_of_range::{Located, OutOfRange};
 use thinmap::record::RecordOptions;
 use thinmap::replay::{
-    default_mapping_settings, load_mapping_settings, replay_log, with_overrides, ReplayReport,
+    default_mapping_settings, load_mapping_settings, replay_reader, with_overrides, LogRead,
+    LogReader, ReplayReport,
 };
 use thinmap::ron_file::{implicit_some, RonFile};
 
@@ -19,8 +22,16 @@ use super::out_dir::OutDir;
 
 #[derive(Debug, clap::Args)]
 pub struct ReplayArgs {
-    /// The CARMEN log, plain or gzip-compressed (told by its content).
+    /// The CARMEN log, plain or gzip-compressed (told by its content), or a ROS 2 bag: a
+    /// rosbag2 folder (its metadata.yaml), an `.mcap` or a `.db3` file.
     pub log: PathBuf,
+    /// A bag's `sensor_msgs/msg/LaserScan` topic, where it has more than one.
+    #[arg(long, value_name = "TOPIC")]
+    pub scan_topic: Option<String>,
+    /// A bag's `nav_msgs/msg/Odometry` topic, where it has more than one (without one, the
+    /// pose is `/tf`'s `odom → base_link`).
+    #[arg(long, value_name = "TOPIC")]
+    pub odom_topic: Option<String>,
     /// Output folder for report.json and graph.json (default: out/<log name>).
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -194,8 +205,12 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<ExitCode> {
     let localization = localization_params(&args)?;
     // Read first: a malformed file stops the replay before it starts.
     let relations = args.relations.as_deref().map(Relations::read).transpose()?;
+    let topics = BagTopics {
+        scan: args.scan_topic.clone(),
+        odom: args.odom_topic.clone(),
+    };
     if args.bench {
-        return bench(&args.log, options, mapping, &localization);
+        return bench((&args.log, &topics), options, mapping, &localization);
     }
     let rooms = mapping.rooms;
     let mapping = MappingConfig::try_from(mapping)
@@ -208,7 +223,15 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<ExitCode> {
         frames_every_scans: args.frames.map(|k| k as usize),
         ..RecordOptions::default()
     };
-    let mut output = replay_log(&args.log, options, mapping, &localization, Some(record))?;
+    let started = Instant::now();
+    let reader = LogReader::open(&args.log, options, &topics)?;
+    let mut output = replay_reader(
+        (&args.log, reader, started),
+        options,
+        mapping,
+        &localization,
+        Some(record),
+    )?;
     if let Some(relations) = &relations {
         let score = relations.score(&output.localization.timed_poses());
         output.report.localization.relations = Some(score);
@@ -257,12 +280,21 @@ fn say_summary(log: &Path, r: &ReplayReport) {
         g.edges,
         g.cycles
     );
-    if r.log.read.malformed_lines > 0 {
-        say!(
+    match &r.log.read {
+        LogRead::Carmen(read) if read.malformed_lines > 0 => say!(
             "skipped {} malformed lines (the first on line {})",
-            r.log.read.malformed_lines,
-            r.log.read.first_malformed_line.unwrap_or(0)
-        );
+            read.malformed_lines,
+            read.first_malformed_line.unwrap_or(0)
+        ),
+        LogRead::Bag(read) => say!(
+            "bag: scans from {}, poses from {}, laser frame {:?}; {} scans without a pose skipped, {} readings discarded",
+            read.scan_topic,
+            read.poses_from,
+            read.laser_frame,
+            read.scans_without_pose,
+            read.readings_discarded
+        ),
+        LogRead::Carmen(_) => {}
     }
     if let Some(score) = &r.localization.relations {
         say!(
@@ -281,7 +313,7 @@ fn say_summary(log: &Path, r: &ReplayReport) {
 
 /// `--bench`: the log mapped with each eviction mode and without eviction, one line each.
 fn bench(
-    log: &Path,
+    (log, topics): (&Path, &BagTopics),
     options: LogOptions,
     mapping: MappingSettings,
     localization: &LocalizationParams,
@@ -301,7 +333,15 @@ fn bench(
         }
         let config = MappingConfig::try_from(settings)
             .context("mapping settings (--settings, --max-range, --cell-size)")?;
-        let report = replay_log(log, options, config, localization, None)?.report;
+        let reader = LogReader::open(log, options, topics)?;
+        let replayed = replay_reader(
+            (log, reader, Instant::now()),
+            options,
+            config,
+            localization,
+            None,
+        );
+        let report = replayed?.report;
         let (t, v) = (&report.timing, &report.incremental_vs_batch);
         let stage = &t.stages;
         say!(
@@ -339,7 +379,7 @@ fn default_out(log: &Path) -> PathBuf {
         .file_name()
         .map_or_else(|| "replay".into(), |s| s.to_string_lossy().into_owned());
     let mut stem = name.as_str();
-    for ext in [".gz", ".log", ".clf"] {
+    for ext in [".gz", ".log", ".clf", ".mcap", ".db3"] {
         stem = stem.strip_suffix(ext).unwrap_or(stem);
     }
     PathBuf::from("out").join(if stem.is_empty() { "replay" } else { stem })

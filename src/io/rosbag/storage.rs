@@ -1,0 +1,425 @@
+//! A rosbag2's files and the messages in them, in the order they were recorded: MCAP (its
+//! chunks zstd, lz4 or uncompressed; read by the `mcap` crate, streamed from the file) and
+//! sqlite3 (`.db3`, read by `rusqlite`, by row id). Messages are raw CDR bytes with their topic;
+//! decoding them is `messages.rs`' job.
+
+use std::collections::{BTreeMap, VecDeque};
+use std::fs::File;
+use std::io::Read;
+use std::path::{Path, PathBuf};
+
+use mcap::sans_io::linear_reader::{LinearReadEvent, LinearReader, LinearReaderOptions};
+use serde::Deserialize;
+
+use super::BagError;
+
+/// The storage plugin a bag was written with.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StorageKind {
+    Mcap,
+    Sqlite3,
+}
+
+/// A topic as the bag declares it.
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct Topic {
+    pub name: String,
+    #[serde(rename = "type")]
+    pub type_name: String,
+    /// `cdr` for ROS 2 messages.
+    #[serde(skip)]
+    pub encoding: String,
+    /// Messages seen on it (all of them once a full pass has run).
+    pub messages: u64,
+}
+
+/// A rosbag2 to read: the files in their order.
+#[derive(Clone, Debug)]
+pub struct Bag {
+    pub path: PathBuf,
+    pub kind: StorageKind,
+    pub files: Vec<PathBuf>,
+}
+
+/// One message: its topic (an index into [`Messages::topics`]), its index among that topic's
+/// messages (from 0, for error messages) and its bytes. Its stamp is the header's, in the bytes.
+#[derive(Clone, Debug)]
+pub struct RawMessage {
+    pub topic: usize,
+    pub index: u64,
+    pub data: Vec<u8>,
+}
+
+/// Bytes: the longest MCAP record read. Real scans are kilobytes and chunks megabytes; a
+/// length beyond this is a corrupt file, refused before it is allocated.
+const RECORD_LIMIT: usize = 1 << 28;
+
+/// Rows fetched from a `.db3` at a time.
+const SQLITE_BATCH: usize = 512;
+
+/// metadata.yaml, as far as a reader needs it.
+#[derive(Deserialize)]
+struct Metadata {
+    rosbag2_bagfile_information: BagInfo,
+}
+
+#[derive(Deserialize)]
+struct BagInfo {
+    storage_identifier: String,
+    relative_file_paths: Vec<String>,
+    #[serde(default)]
+    compression_format: String,
+    #[serde(default)]
+    compression_mode: String,
+}
+
+impl Bag {
+    /// A rosbag2 folder (its metadata.yaml names the files), or one `.mcap` or `.db3` file.
+    pub fn open(path: &Path) -> Result<Bag, BagError> {
+        if !path.is_dir() {
+            let kind = match path.extension().and_then(|e| e.to_str()) {
+                Some("db3") => StorageKind::Sqlite3,
+                _ => StorageKind::Mcap,
+            };
+            return Ok(Bag {
+                path: path.to_owned(),
+                kind,
+                files: vec![path.to_owned()],
+            });
+        }
+        let yaml_path = path.join("metadata.yaml");
+        let text = std::fs::read_to_string(&yaml_path).map_err(|source| BagError::Io {
+            path: yaml_path.clone(),
+            source: std::io::Error::new(
+                source.kind(),
+                format!("{source} (a rosbag2 folder has its metadata.yaml)"),
+            ),
+        })?;
+        let metadata: Metadata = serde_norway::from_str(&text).map_err(|e| BagError::Metadata {
+            path: yaml_path.clone(),
+            line: e.location().map(|l| l.line()),
+            message: e.to_string(),
+        })?;
+        let info = metadata.rosbag2_bagfile_information;
+        let bad = |message: String| BagError::Metadata {
+            path: yaml_path.clone(),
+            line: None,
+            message,
+        };
+        if !info.compression_mode.is_empty() && info.compression_mode != "NONE" {
+            return Err(bad(format!(
+                "rosbag2_bagfile_information.compression_mode = {} ({}): rosbag2's own \
+                 compression is not read (`ros2 bag decompress` undoes it); an MCAP's zstd or \
+                 lz4 chunks are",
+                info.compression_mode, info.compression_format
+            )));
+        }
+        let kind = match info.storage_identifier.as_str() {
+            "mcap" => StorageKind::Mcap,
+            "sqlite3" => StorageKind::Sqlite3,
+            other => {
+                return Err(bad(format!(
+                    "rosbag2_bagfile_information.storage_identifier = {other}: expected mcap or \
+                     sqlite3"
+                )))
+            }
+        };
+        if info.relative_file_paths.is_empty() {
+            return Err(bad(
+                "rosbag2_bagfile_information.relative_file_paths is empty".into(),
+            ));
+        }
+        let files = (info.relative_file_paths.iter())
+            .map(|f| path.join(f))
+            .collect();
+        Ok(Bag {
+            path: path.to_owned(),
+            kind,
+            files,
+        })
+    }
+
+    /// The messages of every file in turn, of the topics `wanted` accepts (by name).
+    pub fn messages(&self, wanted: Option<&str>) -> Messages {
+        Messages {
+            kind: self.kind,
+            files: self.files.iter().cloned().collect(),
+            current: None,
+            wanted: wanted.map(str::to_owned),
+            topics: Vec::new(),
+            last: None,
+        }
+    }
+}
+
+/// The messages of a bag's files in recording order; also learns the topics as it goes.
+pub struct Messages {
+    kind: StorageKind,
+    files: VecDeque<PathBuf>,
+    current: Option<FileMessages>,
+    /// Only this topic's messages are returned; all are, without it.
+    wanted: Option<String>,
+    /// Every topic seen so far, in order of first appearance, its count of messages so far.
+    pub topics: Vec<Topic>,
+    /// The last message returned, for an error after it.
+    last: Option<(usize, u64)>,
+}
+
+enum FileMessages {
+    Mcap(McapFile),
+    Sqlite(SqliteFile),
+}
+
+impl Messages {
+    /// The topic's index, added if new.
+    fn topic_index(&mut self, name: &str, type_name: &str, encoding: &str) -> usize {
+        if let Some(i) = self.topics.iter().position(|t| t.name == name) {
+            return i;
+        }
+        self.topics.push(Topic {
+            name: name.to_owned(),
+            type_name: type_name.to_owned(),
+            encoding: encoding.to_owned(),
+            messages: 0,
+        });
+        self.topics.len() - 1
+    }
+
+    fn is_wanted(&self, topic: usize) -> bool {
+        (self.wanted.as_ref()).is_none_or(|w| *w == self.topics[topic].name)
+    }
+
+    /// A storage error at `path`, placed after the last message returned.
+    fn storage_error(&self, path: &Path, message: String) -> BagError {
+        BagError::Storage {
+            path: path.to_owned(),
+            after: (self.last).map(|(t, i)| (self.topics[t].name.clone(), i)),
+            message,
+        }
+    }
+
+    fn open_next(&mut self) -> Option<Result<(), BagError>> {
+        let path = self.files.pop_front()?;
+        let opened = match self.kind {
+            StorageKind::Mcap => McapFile::open(&path).map(FileMessages::Mcap),
+            StorageKind::Sqlite3 => SqliteFile::open(&path, self).map(FileMessages::Sqlite),
+        };
+        Some(opened.map(|file| self.current = Some(file)))
+    }
+}
+
+impl Iterator for Messages {
+    type Item = Result<RawMessage, BagError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        loop {
+            let mut current = match self.current.take() {
+                Some(current) => current,
+                None => match self.open_next()? {
+                    Ok(()) => continue,
+                    Err(e) => return Some(Err(e)),
+                },
+            };
+            let next = match &mut current {
+                FileMessages::Mcap(file) => file.next(self),
+                FileMessages::Sqlite(file) => file.next(self),
+            };
+            match next {
+                Some(Ok((topic, data))) => {
+                    self.current = Some(current);
+                    let count = &mut self.topics[topic].messages;
+                    let index = *count;
+                    *count += 1;
+                    if !self.is_wanted(topic) {
+                        continue;
+                    }
+                    self.last = Some((topic, index));
+                    return Some(Ok(RawMessage { topic, index, data }));
+                }
+                Some(Err(e)) => {
+                    self.files.clear();
+                    return Some(Err(e));
+                }
+                None => continue,
+            }
+        }
+    }
+}
+
+/// One MCAP file, streamed record by record.
+struct McapFile {
+    path: PathBuf,
+    file: File,
+    reader: LinearReader,
+    /// Schema id → its name (the message type).
+    schemas: BTreeMap<u16, String>,
+    /// Channel id → topic index.
+    channels: BTreeMap<u16, usize>,
+}
+
+impl McapFile {
+    fn open(path: &Path) -> Result<McapFile, BagError> {
+        let file = File::open(path).map_err(|source| BagError::Io {
+            path: path.to_owned(),
+            source,
+        })?;
+        let options = LinearReaderOptions::default().with_record_length_limit(RECORD_LIMIT);
+        Ok(McapFile {
+            path: path.to_owned(),
+            file,
+            reader: LinearReader::new_with_options(options),
+            schemas: BTreeMap::new(),
+            channels: BTreeMap::new(),
+        })
+    }
+
+    /// The next message of any topic: (topic index, log time, bytes).
+    fn next(&mut self, bag: &mut Messages) -> Option<Result<(usize, Vec<u8>), BagError>> {
+        let error = |bag: &Messages, path: &Path, e: String| Some(Err(bag.storage_error(path, e)));
+        while let Some(event) = self.reader.next_event() {
+            let (opcode, data) = match event {
+                Ok(LinearReadEvent::ReadRequest(need)) => {
+                    match self.file.read(self.reader.insert(need)) {
+                        Ok(read) => self.reader.notify_read(read),
+                        Err(e) => return error(bag, &self.path, e.to_string()),
+                    }
+                    continue;
+                }
+                Ok(LinearReadEvent::Record { opcode, data }) => (opcode, data),
+                Err(e) => return error(bag, &self.path, e.to_string()),
+            };
+            let record = match mcap::parse_record(opcode, data) {
+                Ok(record) => record,
+                Err(e) => return error(bag, &self.path, e.to_string()),
+            };
+            match record {
+                mcap::records::Record::Schema { header, .. } => {
+                    self.schemas.insert(header.id, header.name);
+                }
+                mcap::records::Record::Channel(channel) => {
+                    let type_name = (self.schemas.get(&channel.schema_id))
+                        .map_or("", String::as_str)
+                        .to_owned();
+                    let topic =
+                        bag.topic_index(&channel.topic, &type_name, &channel.message_encoding);
+                    self.channels.insert(channel.id, topic);
+                }
+                mcap::records::Record::Message { header, data } => {
+                    let Some(&topic) = self.channels.get(&header.channel_id) else {
+                        let e = format!("a message on channel {} before it", header.channel_id);
+                        return error(bag, &self.path, e);
+                    };
+                    return Some(Ok((topic, data.into_owned())));
+                }
+                _ => {}
+            }
+        }
+        None
+    }
+}
+
+/// One `.db3` file, read in row order a batch at a time.
+struct SqliteFile {
+    path: PathBuf,
+    connection: rusqlite::Connection,
+    /// The database's topic id → topic index.
+    topics: BTreeMap<i64, usize>,
+    /// Rows fetched and not yet returned.
+    batch: VecDeque<(usize, Vec<u8>)>,
+    last_id: i64,
+    done: bool,
+}
+
+impl SqliteFile {
+    fn open(path: &Path, bag: &mut Messages) -> Result<SqliteFile, BagError> {
+        let error = |e: rusqlite::Error| bag_error(path, e);
+        // A missing file would otherwise be created, empty, by sqlite.
+        if !path.is_file() {
+            return Err(BagError::Io {
+                path: path.to_owned(),
+                source: std::io::Error::new(std::io::ErrorKind::NotFound, "no such file"),
+            });
+        }
+        let flags = rusqlite::OpenFlags::SQLITE_OPEN_READ_ONLY;
+        let connection = rusqlite::Connection::open_with_flags(path, flags).map_err(error)?;
+        let mut topics = BTreeMap::new();
+        {
+            let mut statement = (connection)
+                .prepare("SELECT id, name, type, serialization_format FROM topics ORDER BY id")
+                .map_err(error)?;
+            let rows = statement
+                .query_map([], |row| {
+                    Ok((row.get::<_, i64>(0)?, row.get(1)?, row.get(2)?, row.get(3)?))
+                })
+                .map_err(error)?;
+            for row in rows {
+                let (id, name, type_name, encoding): (i64, String, String, String) =
+                    row.map_err(error)?;
+                topics.insert(id, bag.topic_index(&name, &type_name, &encoding));
+            }
+        }
+        Ok(SqliteFile {
+            path: path.to_owned(),
+            connection,
+            topics,
+            batch: VecDeque::new(),
+            last_id: i64::MIN,
+            done: false,
+        })
+    }
+
+    fn next(&mut self, bag: &mut Messages) -> Option<Result<(usize, Vec<u8>), BagError>> {
+        if self.batch.is_empty() && !self.done {
+            if let Err(e) = self.fetch(bag) {
+                self.done = true;
+                return Some(Err(bag.storage_error(&self.path, e.to_string())));
+            }
+        }
+        self.batch.pop_front().map(Ok)
+    }
+
+    /// The next rows after the last id, of the wanted topic only (all topics without one).
+    fn fetch(&mut self, bag: &Messages) -> Result<(), rusqlite::Error> {
+        let wanted: Vec<i64> = (self.topics.iter())
+            .filter(|(_, &topic)| bag.is_wanted(topic))
+            .map(|(&id, _)| id)
+            .collect();
+        if wanted.is_empty() {
+            self.done = true;
+            return Ok(());
+        }
+        // The ids are integers read from the file itself, so listing them is no injection.
+        let list = (wanted.iter().map(i64::to_string))
+            .collect::<Vec<_>>()
+            .join(",");
+        let sql = format!(
+            "SELECT id, topic_id, data FROM messages \
+             WHERE id > ?1 AND topic_id IN ({list}) ORDER BY id LIMIT {SQLITE_BATCH}"
+        );
+        let mut statement = self.connection.prepare_cached(&sql)?;
+        let rows = statement.query_map([self.last_id], |row| {
+            Ok((
+                row.get::<_, i64>(0)?,
+                row.get::<_, i64>(1)?,
+                row.get::<_, Vec<u8>>(2)?,
+            ))
+        })?;
+        for row in rows {
+            let (id, topic_id, data) = row?;
+            self.last_id = id;
+            let topic = self.topics[&topic_id];
+            self.batch.push_back((topic, data));
+        }
+        self.done = self.batch.len() < SQLITE_BATCH;
+        Ok(())
+    }
+}
+
+fn bag_error(path: &Path, e: rusqlite::Error) -> BagError {
+    BagError::Storage {
+        path: path.to_owned(),
+        after: None,
+        message: e.to_string(),
+    }
+}
