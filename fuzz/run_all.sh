@@ -9,12 +9,14 @@ set -u
 cd "$(dirname "$0")"
 seconds=${1:-600}
 [ $# -gt 0 ] && shift
-targets=${*:-"thin_graph map_server_read carmen_parse pgm_read world_parse scenario_parse graph_geojson_read grey_read"}
+targets=${*:-"thin_graph map_server_read carmen_parse pgm_read world_parse scenario_parse graph_geojson_read grey_read bag_mcap_read bag_db3_read relations_read settings_parse graph_json_read"}
 mkdir -p logs
 for t in $targets; do
     mkdir -p "corpus/$t"
+    # A sqlite file is pages of at least 512 bytes: its seed is 14 kB.
+    case $t in bag_db3_read) max_len=32768 ;; *) max_len=8192 ;; esac
     RUSTC_BOOTSTRAP=1 cargo fuzz run "$t" "corpus/$t" "seeds/$t" -- \
-        -jobs=1 -workers=1 -max_total_time="$seconds" -timeout=20 -max_len=8192 \
+        -jobs=1 -workers=1 -max_total_time="$seconds" -timeout=1 -max_len="$max_len" \
         -print_final_stats=1 >"logs/$t.log" 2>&1
     status=$?
     cat fuzz-0.log >>"logs/$t.log" 2>/dev/null && rm -f fuzz-0.log
