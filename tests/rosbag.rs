@@ -164,6 +164,16 @@ fn read_all(path: &Path) -> Result<usize, String> {
     Ok(frames)
 }
 
+/// Inputs the fuzzers found (fuzz/README.md), kept as fixtures: each reads as an error naming
+/// the file. fuzz-oom-string-length.mcap made the `mcap` crate's record parser allocate 3.5 GB
+/// for a Metadata record's string.
+#[test]
+fn inputs_the_fuzzers_found_are_errors() {
+    let name = "fuzz-oom-string-length.mcap";
+    let message = read_all(&bag(name)).err().unwrap_or_default();
+    assert!(message.contains(name), "{name}: {message}");
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(48))]
 

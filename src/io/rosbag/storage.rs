@@ -289,33 +289,120 @@ impl McapFile {
                 Ok(LinearReadEvent::Record { opcode, data }) => (opcode, data),
                 Err(e) => return error(bag, &self.path, e.to_string()),
             };
-            let record = match mcap::parse_record(opcode, data) {
+            let record = match McapRecord::parse(opcode, data) {
                 Ok(record) => record,
-                Err(e) => return error(bag, &self.path, e.to_string()),
+                Err(e) => return error(bag, &self.path, e),
             };
             match record {
-                mcap::records::Record::Schema { header, .. } => {
-                    self.schemas.insert(header.id, header.name);
+                Some(McapRecord::Schema { id, name }) => {
+                    self.schemas.insert(id, name.to_owned());
                 }
-                mcap::records::Record::Channel(channel) => {
-                    let type_name = (self.schemas.get(&channel.schema_id))
+                Some(McapRecord::Channel {
+                    id,
+                    schema_id,
+                    topic,
+                    encoding,
+                }) => {
+                    let type_name = (self.schemas.get(&schema_id))
                         .map_or("", String::as_str)
                         .to_owned();
-                    let topic =
-                        bag.topic_index(&channel.topic, &type_name, &channel.message_encoding);
-                    self.channels.insert(channel.id, topic);
+                    let topic = bag.topic_index(topic, &type_name, encoding);
+                    self.channels.insert(id, topic);
                 }
-                mcap::records::Record::Message { header, data } => {
-                    let Some(&topic) = self.channels.get(&header.channel_id) else {
-                        let e = format!("a message on channel {} before it", header.channel_id);
+                Some(McapRecord::Message { channel_id, data }) => {
+                    let Some(&topic) = self.channels.get(&channel_id) else {
+                        let e = format!("a message on channel {channel_id} before it");
                         return error(bag, &self.path, e);
                     };
-                    return Some(Ok((topic, data.into_owned())));
+                    return Some(Ok((topic, data.to_vec())));
                 }
-                _ => {}
+                None => {}
             }
         }
         None
+    }
+}
+
+/// The three MCAP records a replay needs, read by hand from the record's bytes: the `mcap`
+/// crate's `parse_record` allocates the length a string claims before checking it against the
+/// record (a fuzzed file asked it for 3.5 GB). Chunks, compression and CRCs stay the crate's.
+enum McapRecord<'a> {
+    Schema {
+        id: u16,
+        name: &'a str,
+    },
+    Channel {
+        id: u16,
+        schema_id: u16,
+        topic: &'a str,
+        encoding: &'a str,
+    },
+    Message {
+        channel_id: u16,
+        data: &'a [u8],
+    },
+}
+
+/// Little-endian fields taken from the front of a record.
+struct Fields<'a>(&'a [u8]);
+
+impl<'a> Fields<'a> {
+    fn take(&mut self, n: usize) -> Result<&'a [u8], String> {
+        if n > self.0.len() {
+            return Err(format!(
+                "a record field of {n} bytes in {} left",
+                self.0.len()
+            ));
+        }
+        let (head, rest) = self.0.split_at(n);
+        self.0 = rest;
+        Ok(head)
+    }
+
+    fn u16(&mut self) -> Result<u16, String> {
+        Ok(u16::from_le_bytes(
+            self.take(2)?.try_into().unwrap_or_default(),
+        ))
+    }
+
+    fn u32(&mut self) -> Result<u32, String> {
+        Ok(u32::from_le_bytes(
+            self.take(4)?.try_into().unwrap_or_default(),
+        ))
+    }
+
+    fn string(&mut self) -> Result<&'a str, String> {
+        let len = self.u32()? as usize;
+        std::str::from_utf8(self.take(len)?).map_err(|_| "a record string that is not UTF-8".into())
+    }
+}
+
+impl<'a> McapRecord<'a> {
+    /// MCAP's opcodes for Schema, Channel and Message; other records are none of ours.
+    fn parse(opcode: u8, body: &'a [u8]) -> Result<Option<Self>, String> {
+        let mut f = Fields(body);
+        Ok(Some(match opcode {
+            0x03 => McapRecord::Schema {
+                id: f.u16()?,
+                name: f.string()?,
+            },
+            0x04 => McapRecord::Channel {
+                id: f.u16()?,
+                schema_id: f.u16()?,
+                topic: f.string()?,
+                encoding: f.string()?,
+            },
+            0x05 => {
+                let channel_id = f.u16()?;
+                // sequence (u32), log_time and publish_time (u64 each), then the data.
+                f.take(4 + 8 + 8)?;
+                McapRecord::Message {
+                    channel_id,
+                    data: f.0,
+                }
+            }
+            _ => return Ok(None),
+        }))
     }
 }
 
@@ -421,5 +508,31 @@ fn bag_error(path: &Path, e: rusqlite::Error) -> BagError {
         path: path.to_owned(),
         after: None,
         message: e.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_record_string_longer_than_its_record_is_refused_unallocated() {
+        // A Channel record whose topic claims 3.5 GB in a 12-byte body.
+        let mut body = vec![1, 0, 2, 0];
+        body.extend_from_slice(&3_503_345_872u32.to_le_bytes());
+        body.extend_from_slice(b"/sca");
+        let error = McapRecord::parse(0x04, &body).err().unwrap();
+        assert!(error.contains("3503345872 bytes in 4 left"), "{error}");
+        // A message's data is the rest of its record.
+        let mut message = vec![7, 0];
+        message.extend_from_slice(&[0; 20]);
+        message.extend_from_slice(b"cdr");
+        match McapRecord::parse(0x05, &message) {
+            Ok(Some(McapRecord::Message { channel_id, data })) => {
+                assert_eq!((channel_id, data), (7, &b"cdr"[..]));
+            }
+            _ => panic!("not a message"),
+        }
+        assert!(McapRecord::parse(0x0C, &body).unwrap().is_none());
     }
 }
