@@ -1,5 +1,5 @@
 //! Replaying a CARMEN log or a ROS 2 bag: its scans, as
-//! [`SensorFrame`](crate::frame::SensorFrame)s, through the same mapping loop as `thinmap run`
+//! [`SensorFrame`]s, through the same mapping loop as `thinmap run`
 //! ([`map_frames`]), and a report of what it took.
 //!
 //! The log is streamed: one line (one message) is read at a time and each scan is mapped as it
