@@ -2,8 +2,8 @@
 # Runs every target in turn, one process at a time (the machine is shared):
 #   fuzz/run_all.sh [SECONDS_EACH] [TARGET...]
 # The nightly flags cargo-fuzz passes (-Zsanitizer) need RUSTC_BOOTSTRAP=1 on a stable toolchain.
-# With -jobs=1 libFuzzer runs one worker that logs to fuzz-0.log; it is kept as
-# fuzz/logs/<target>.log (its `#N DONE` line is the execution count). Crashes land in
+# libFuzzer runs in this process and logs to fuzz/logs/<target>.log (its `#N DONE` line is the
+# execution count), so two of these may run at once on different targets. Crashes land in
 # fuzz/artifacts/<target>/.
 set -u
 cd "$(dirname "$0")"
@@ -16,9 +16,8 @@ for t in $targets; do
     # A sqlite file is pages of at least 512 bytes: its seed is 14 kB.
     case $t in bag_db3_read) max_len=32768 ;; *) max_len=8192 ;; esac
     RUSTC_BOOTSTRAP=1 cargo fuzz run "$t" "corpus/$t" "seeds/$t" -- \
-        -jobs=1 -workers=1 -max_total_time="$seconds" -timeout=1 -max_len="$max_len" \
+        -max_total_time="$seconds" -timeout=1 -max_len="$max_len" \
         -print_final_stats=1 >"logs/$t.log" 2>&1
     status=$?
-    cat fuzz-0.log >>"logs/$t.log" 2>/dev/null && rm -f fuzz-0.log
     echo "$t exit $status $(grep -E '^#[0-9]+[[:space:]]+DONE' "logs/$t.log" | tail -1)"
 done

@@ -208,6 +208,42 @@ fn pick_topic(
     }
 }
 
+/// The robot's poses, its frame and where they came from: the odometry topic, else `/tf`'s
+/// `odom → base_link` (or `odom →` its one child).
+fn robot_motion(
+    path: &Path,
+    pass: &mut FirstPass,
+    odom_topic: Option<String>,
+) -> Result<(PoseTrack, String, String), BagError> {
+    Ok(match odom_topic {
+        Some(name) => {
+            let (track, child) = pass.odometry.remove(&name).unwrap_or_default();
+            let base = if child.is_empty() {
+                BASE_FRAME.to_owned()
+            } else {
+                child
+            };
+            (track, base, name)
+        }
+        None => {
+            let base = match pass.tf_motion.keys().collect::<Vec<_>>().as_slice() {
+                [one] => (*one).clone(),
+                _ => BASE_FRAME.to_owned(),
+            };
+            let track = pass
+                .tf_motion
+                .remove(&base)
+                .ok_or_else(|| BagError::Topic {
+                    path: path.to_owned(),
+                    message: format!(
+                        "no robot motion: no {ODOMETRY} topic and no {ODOM_FRAME} → {base} on /tf"
+                    ),
+                })?;
+            (track, base.clone(), format!("/tf {ODOM_FRAME} → {base}"))
+        }
+    })
+}
+
 impl BagReader {
     /// Opens the bag at `path` (a rosbag2 folder, an `.mcap` or a `.db3`) and reads its
     /// motion and transforms; the scans are read as the frames are taken.
@@ -239,33 +275,7 @@ impl BagReader {
             topics.odom.as_deref(),
             "--odom-topic",
         )?;
-        let (mut track, base_frame, poses_from) = match odom_topic {
-            Some(name) => {
-                let (track, child) = pass.odometry.remove(&name).unwrap_or_default();
-                let base = if child.is_empty() {
-                    BASE_FRAME.to_owned()
-                } else {
-                    child
-                };
-                (track, base, name)
-            }
-            None => {
-                let base = match pass.tf_motion.keys().collect::<Vec<_>>().as_slice() {
-                    [one] => (*one).clone(),
-                    _ => BASE_FRAME.to_owned(),
-                };
-                let track = pass
-                    .tf_motion
-                    .remove(&base)
-                    .ok_or_else(|| BagError::Topic {
-                        path: path.to_owned(),
-                        message: format!(
-                        "no robot motion: no {ODOMETRY} topic and no {ODOM_FRAME} → {base} on /tf"
-                    ),
-                    })?;
-                (track, base.clone(), format!("/tf {ODOM_FRAME} → {base}"))
-            }
-        };
+        let (mut track, base_frame, poses_from) = robot_motion(path, &mut pass, odom_topic)?;
         track.finish();
         let summary = BagSummary {
             format: "rosbag2",
