@@ -55,7 +55,7 @@ fn graph_text(output: &ReplayOutput) -> String {
 /// The law: a bag of the Intel log's first 300 scans (pose on /odom and /tf at each
 /// scan's stamp) replayed with `--poses odometry` gives the graph the CARMEN replay of the same
 /// scans gives, cell for cell, from MCAP with zstd chunks, MCAP with lz4 chunks, and sqlite3,
-/// as a rosbag2 folder or a single file.
+/// as a rosbag2 folder, its metadata.yaml or a single file.
 #[test]
 fn a_bag_of_a_logs_scans_gives_the_logs_graph_in_every_storage() {
     let dir = tempfile::tempdir().unwrap();
@@ -66,6 +66,7 @@ fn a_bag_of_a_logs_scans_gives_the_logs_graph_in_every_storage() {
         ("intel-mcap/intel-mcap.mcap", "mcap", Some(b"zstd")),
         ("intel-lz4.mcap", "mcap", Some(b"lz4")),
         ("intel-db3", "sqlite3", None),
+        ("intel-db3/metadata.yaml", "sqlite3", None),
         ("intel-db3/intel-db3.db3", "sqlite3", None),
     ] {
         let path = bag(name);

@@ -23,7 +23,7 @@ use super::out_dir::OutDir;
 #[derive(Debug, clap::Args)]
 pub struct ReplayArgs {
     /// The CARMEN log, plain or gzip-compressed (told by its content), or a ROS 2 bag: a
-    /// rosbag2 folder (its metadata.yaml), an `.mcap` or a `.db3` file.
+    /// rosbag2 folder or its metadata.yaml, an `.mcap` or a `.db3` file.
     pub log: PathBuf,
     /// A bag's `sensor_msgs/msg/LaserScan` topic, where it has more than one.
     #[arg(long, value_name = "TOPIC")]
@@ -373,9 +373,13 @@ fn bench(
     Ok(ExitCode::SUCCESS)
 }
 
-/// `out/<log name without .gz, .log, .clf>`.
+/// `out/<log name without .gz, .log, .clf, .mcap, .db3>` (a bag's metadata.yaml: its folder's).
 fn default_out(log: &Path) -> PathBuf {
-    let name = log
+    let named = match log.parent() {
+        Some(folder) if log.file_name().is_some_and(|n| n == "metadata.yaml") => folder,
+        _ => log,
+    };
+    let name = named
         .file_name()
         .map_or_else(|| "replay".into(), |s| s.to_string_lossy().into_owned());
     let mut stem = name.as_str();

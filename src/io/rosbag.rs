@@ -27,9 +27,11 @@ use std::path::PathBuf;
 pub use frames::{BagReader, BagSummary, BagTopics, MountFacts};
 pub use storage::{StorageKind, Topic};
 
-/// Whether `path` is a bag rather than a CARMEN log: a folder, or an `.mcap` or `.db3` file.
+/// Whether `path` is a bag rather than a CARMEN log: a folder or its `metadata.yaml`, or an
+/// `.mcap` or `.db3` file.
 pub fn is_bag(path: &std::path::Path) -> bool {
     path.is_dir()
+        || path.file_name().is_some_and(|n| n == "metadata.yaml")
         || matches!(
             path.extension().and_then(|e| e.to_str()),
             Some("mcap" | "db3")

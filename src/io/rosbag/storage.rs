@@ -75,9 +75,14 @@ struct BagInfo {
 }
 
 impl Bag {
-    /// A rosbag2 folder (its metadata.yaml names the files), or one `.mcap` or `.db3` file.
+    /// A rosbag2 folder or its metadata.yaml (which names the files), or one `.mcap` or `.db3`
+    /// file.
     pub fn open(path: &Path) -> Result<Bag, BagError> {
-        if !path.is_dir() {
+        let folder = match path.parent() {
+            Some(parent) if path.file_name().is_some_and(|n| n == "metadata.yaml") => parent,
+            _ => path,
+        };
+        if !folder.is_dir() {
             let kind = match path.extension().and_then(|e| e.to_str()) {
                 Some("db3") => StorageKind::Sqlite3,
                 _ => StorageKind::Mcap,
@@ -88,7 +93,7 @@ impl Bag {
                 files: vec![path.to_owned()],
             });
         }
-        let yaml_path = path.join("metadata.yaml");
+        let yaml_path = folder.join("metadata.yaml");
         let text = std::fs::read_to_string(&yaml_path).map_err(|source| BagError::Io {
             path: yaml_path.clone(),
             source: std::io::Error::new(
@@ -131,7 +136,7 @@ impl Bag {
             ));
         }
         let files = (info.relative_file_paths.iter())
-            .map(|f| path.join(f))
+            .map(|f| folder.join(f))
             .collect();
         Ok(Bag {
             path: path.to_owned(),
