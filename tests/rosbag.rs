@@ -167,12 +167,14 @@ fn read_all(path: &Path) -> Result<usize, String> {
 
 /// Inputs the fuzzers found (fuzz/README.md), kept as fixtures: each reads as an error naming
 /// the file. fuzz-oom-string-length.mcap made the `mcap` crate's record parser allocate 3.5 GB
-/// for a Metadata record's string.
+/// for a Metadata record's string; fuzz-chunk-record-overrun.mcap made its chunk reader
+/// subtract past zero (a record longer than its uncompressed chunk).
 #[test]
 fn inputs_the_fuzzers_found_are_errors() {
-    let name = "fuzz-oom-string-length.mcap";
-    let message = read_all(&bag(name)).err().unwrap_or_default();
-    assert!(message.contains(name), "{name}: {message}");
+    for name in ["fuzz-oom-string-length.mcap", "fuzz-chunk-record-overrun.mcap"] {
+        let message = read_all(&bag(name)).err().unwrap_or_default();
+        assert!(message.contains(name), "{name}: {message}");
+    }
 }
 
 proptest! {

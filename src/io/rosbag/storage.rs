@@ -252,7 +252,10 @@ impl Iterator for Messages {
     }
 }
 
-/// One MCAP file, streamed record by record.
+/// One MCAP file, streamed record by record: the `mcap` crate frames the file's records and
+/// hands over each chunk whole, whose records are read here. The crate's own chunk reader
+/// underflows (a panic in debug builds, a runaway count in release) on a record longer than
+/// its chunk, which fuzzing found.
 struct McapFile {
     path: PathBuf,
     file: File,
@@ -261,6 +264,9 @@ struct McapFile {
     schemas: BTreeMap<u16, String>,
     /// Channel id → topic index.
     channels: BTreeMap<u16, usize>,
+    /// The records of the chunk being read, and where the next one starts.
+    chunk: Vec<u8>,
+    at: usize,
 }
 
 impl McapFile {
@@ -269,32 +275,72 @@ impl McapFile {
             path: path.to_owned(),
             source,
         })?;
-        let options = LinearReaderOptions::default().with_record_length_limit(RECORD_LIMIT);
+        let options = LinearReaderOptions::default()
+            .with_record_length_limit(RECORD_LIMIT)
+            .with_emit_chunks(true);
         Ok(McapFile {
             path: path.to_owned(),
             file,
             reader: LinearReader::new_with_options(options),
             schemas: BTreeMap::new(),
             channels: BTreeMap::new(),
+            chunk: Vec::new(),
+            at: 0,
         })
     }
 
-    /// The next message of any topic: (topic index, log time, bytes).
-    fn next(&mut self, bag: &mut Messages) -> Option<Result<(usize, Vec<u8>), BagError>> {
-        let error = |bag: &Messages, path: &Path, e: String| Some(Err(bag.storage_error(path, e)));
-        while let Some(event) = self.reader.next_event() {
-            let (opcode, data) = match event {
+    /// The next record's opcode and body: from the chunk being read, else from the file (a
+    /// chunk is decompressed and its first record taken). None at the end of the file.
+    fn next_record(&mut self) -> Option<Result<(u8, Vec<u8>), String>> {
+        loop {
+            if self.at < self.chunk.len() {
+                let mut f = Fields(&self.chunk[self.at..]);
+                let record = (f.take(1).map(|op| op[0]))
+                    .and_then(|op| Ok((op, f.u64()?)))
+                    .and_then(|(op, len)| {
+                        Ok((op, f.take(usize::try_from(len).unwrap_or(usize::MAX))?))
+                    });
+                return Some(match record {
+                    Ok((op, body)) => {
+                        self.at += 9 + body.len();
+                        Ok((op, body.to_vec()))
+                    }
+                    Err(e) => {
+                        self.at = self.chunk.len();
+                        Err(format!("a chunk's record: {e}"))
+                    }
+                });
+            }
+            let (opcode, data) = match self.reader.next_event()? {
                 Ok(LinearReadEvent::ReadRequest(need)) => {
                     match self.file.read(self.reader.insert(need)) {
                         Ok(read) => self.reader.notify_read(read),
-                        Err(e) => return error(bag, &self.path, e.to_string()),
+                        Err(e) => return Some(Err(e.to_string())),
                     }
                     continue;
                 }
                 Ok(LinearReadEvent::Record { opcode, data }) => (opcode, data),
-                Err(e) => return error(bag, &self.path, e.to_string()),
+                Err(e) => return Some(Err(e.to_string())),
             };
-            let record = match McapRecord::parse(opcode, data) {
+            if opcode != CHUNK {
+                return Some(Ok((opcode, data.to_vec())));
+            }
+            match chunk_records(data) {
+                Ok(records) => (self.chunk, self.at) = (records, 0),
+                Err(e) => return Some(Err(e)),
+            }
+        }
+    }
+
+    /// The next message of any topic: (topic index, bytes).
+    fn next(&mut self, bag: &mut Messages) -> Option<Result<(usize, Vec<u8>), BagError>> {
+        let error = |bag: &Messages, path: &Path, e: String| Some(Err(bag.storage_error(path, e)));
+        while let Some(next) = self.next_record() {
+            let (opcode, body) = match next {
+                Ok(record) => record,
+                Err(e) => return error(bag, &self.path, e),
+            };
+            let record = match McapRecord::parse(opcode, &body) {
                 Ok(record) => record,
                 Err(e) => return error(bag, &self.path, e),
             };
@@ -328,9 +374,56 @@ impl McapFile {
     }
 }
 
+/// MCAP's Chunk opcode.
+const CHUNK: u8 = 0x06;
+
+/// A chunk record's records, decompressed and checked against its size and CRC.
+fn chunk_records(body: &[u8]) -> Result<Vec<u8>, String> {
+    let mut f = Fields(body);
+    f.take(16)?; // message_start_time, message_end_time
+    let size = f.u64()?;
+    let crc = f.u32()?;
+    let compression = f.string()?;
+    let records_len = f.u64()?;
+    let records = f.take(usize::try_from(records_len).unwrap_or(usize::MAX))?;
+    let size = match usize::try_from(size) {
+        Ok(size) if size <= RECORD_LIMIT => size,
+        _ => {
+            return Err(format!(
+                "a chunk of {size} bytes uncompressed, over the limit"
+            ))
+        }
+    };
+    let records = match compression {
+        "" => records.to_vec(),
+        "zstd" => zstd::bulk::decompress(records, size).map_err(|e| format!("zstd: {e}"))?,
+        "lz4" => {
+            let mut out = Vec::new();
+            let decoder = lz4::Decoder::new(records).map_err(|e| format!("lz4: {e}"))?;
+            decoder
+                .take(size as u64 + 1)
+                .read_to_end(&mut out)
+                .map_err(|e| format!("lz4: {e}"))?;
+            out
+        }
+        other => return Err(format!("Unsupported compression format `{other}`")),
+    };
+    if records.len() != size {
+        return Err(format!(
+            "a chunk of {} bytes uncompressed, its header says {size}",
+            records.len()
+        ));
+    }
+    // A CRC of 0 means none was written.
+    if crc != 0 && crc32fast::hash(&records) != crc {
+        return Err("a chunk whose CRC does not match its records".into());
+    }
+    Ok(records)
+}
+
 /// The three MCAP records a replay needs, read by hand from the record's bytes: the `mcap`
 /// crate's `parse_record` allocates the length a string claims before checking it against the
-/// record (a fuzzed file asked it for 3.5 GB). Chunks, compression and CRCs stay the crate's.
+/// record (a fuzzed file asked it for 3.5 GB).
 enum McapRecord<'a> {
     Schema {
         id: u16,
@@ -373,6 +466,12 @@ impl<'a> Fields<'a> {
     fn u32(&mut self) -> Result<u32, String> {
         Ok(u32::from_le_bytes(
             self.take(4)?.try_into().unwrap_or_default(),
+        ))
+    }
+
+    fn u64(&mut self) -> Result<u64, String> {
+        Ok(u64::from_le_bytes(
+            self.take(8)?.try_into().unwrap_or_default(),
         ))
     }
 
