@@ -171,7 +171,10 @@ fn read_all(path: &Path) -> Result<usize, String> {
 /// subtract past zero (a record longer than its uncompressed chunk).
 #[test]
 fn inputs_the_fuzzers_found_are_errors() {
-    for name in ["fuzz-oom-string-length.mcap", "fuzz-chunk-record-overrun.mcap"] {
+    for name in [
+        "fuzz-oom-string-length.mcap",
+        "fuzz-chunk-record-overrun.mcap",
+    ] {
         let message = read_all(&bag(name)).err().unwrap_or_default();
         assert!(message.contains(name), "{name}: {message}");
     }
