@@ -230,20 +230,22 @@ fn line_column(text: &str, offset: usize) -> (usize, usize) {
 /// The offset of the first character at or after `from` that is neither white space nor in a
 /// comment (nested block comments as RON has them).
 fn skip_blank(text: &str, from: usize) -> usize {
+    // Bytes, not str slices: a comment is walked a byte at a time, and a byte inside a
+    // multi-byte character is no place to slice text (`/` and `*` never occur inside one).
     let bytes = text.as_bytes();
     let mut i = from;
     while i < bytes.len() {
         if bytes[i].is_ascii_whitespace() {
             i += 1;
-        } else if text[i..].starts_with("//") {
-            i = text[i..].find('\n').map_or(text.len(), |n| i + n + 1);
-        } else if text[i..].starts_with("/*") {
+        } else if bytes[i..].starts_with(b"//") {
+            i = (bytes[i..].iter().position(|&b| b == b'\n')).map_or(bytes.len(), |n| i + n + 1);
+        } else if bytes[i..].starts_with(b"/*") {
             let mut depth = 0;
             while i < bytes.len() {
-                if text[i..].starts_with("/*") {
+                if bytes[i..].starts_with(b"/*") {
                     depth += 1;
                     i += 2;
-                } else if text[i..].starts_with("*/") {
+                } else if bytes[i..].starts_with(b"*/") {
                     depth -= 1;
                     i += 2;
                     if depth == 0 {
@@ -453,6 +455,16 @@ mod tests {
             .parse::<File>(&implicit_some())
             .unwrap_err()
             .to_string()
+    }
+
+    /// settings_parse found it: an unclosed comment with a two-byte character in it made the
+    /// blank skipper slice the text inside the character.
+    #[test]
+    fn an_unclosed_comment_with_a_multibyte_character_is_an_error() {
+        let e = error("(grid: /*(cell_mrid: (cEl\u{250}\u{1}\0\0\0\0/c(: d_Jcel");
+        assert!(e.starts_with("f.ron:1:"), "{e}");
+        let e = error("(name: /* é */ 5)");
+        assert!(e.starts_with("f.ron:1:"), "{e}");
     }
 
     #[test]

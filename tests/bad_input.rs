@@ -658,6 +658,16 @@ fn cases() -> Vec<Case> {
         needles: &["x.png", "4 × 3", "x_gt_segmentation.png", "3 × 3"],
     });
     rows.extend(bag_cases());
+    // settings_parse found it: the comment walk sliced text inside the 'ɐ'.
+    rows.push(Case {
+        name: "settings with an unclosed comment round a two-byte character",
+        files: vec![
+            ("x.log", b"FLASER 1 1.0 0 0 0 0 0 0 0.0 h 0.0\n".to_vec()),
+            ("m.ron", "(grid: /*(cell_m: (cE\u{250}l".as_bytes().to_vec()),
+        ],
+        args: REPLAY_SETTINGS,
+        needles: &["m.ron:1:", "Unclosed block comment"],
+    });
     rows.push(Case {
         name: "log truncated gzip",
         files: vec![("x.log", intel[..intel.len() / 2].to_vec())],
