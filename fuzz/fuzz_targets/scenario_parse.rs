@@ -1,12 +1,13 @@
-//! Any text as a scenario file, run in a fixed world (rect_room): parsing, validation and
-//! starting the simulation return an error or a value, never panic.
+//! Any text as a scenario file, read as the command line reads it (`RonFile`), run in a fixed
+//! world (rect_room): parsing (an error naming the file), validation and starting the
+//! simulation return an error or a value, never panic.
 #![no_main]
 
 use std::path::Path;
 use std::sync::OnceLock;
 
 use libfuzzer_sys::fuzz_target;
-use thinmap::ron_file::implicit_some;
+use thinmap::ron_file::{implicit_some, RonFile};
 use thinmap::scenario::{Scenario, ScenarioSpec};
 use thinmap::world::{World, WorldSpec};
 
@@ -23,10 +24,11 @@ fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
     };
-    let Ok(spec) = implicit_some().from_str::<ScenarioSpec>(text) else {
-        return;
-    };
     let path = Path::new("fuzz.scenario.ron");
+    let spec = match RonFile::from_text(path, text).parse::<ScenarioSpec>(&implicit_some()) {
+        Ok(spec) => spec,
+        Err(e) => return assert!(e.to_string().contains("fuzz.scenario.ron"), "{e}"),
+    };
     if let Ok(scenario) = Scenario::with_world(spec, path, world().clone()) {
         let _ = scenario.simulation();
     }
