@@ -2,21 +2,8 @@
 //! panics, and nothing after its error.
 #![no_main]
 
-use std::sync::OnceLock;
-
 use libfuzzer_sys::fuzz_target;
-use thinmap::io::carmen_read::LogOptions;
-use thinmap::io::rosbag::{BagReader, BagTopics};
 
-fn dir() -> &'static tempfile::TempDir {
-    static DIR: OnceLock<tempfile::TempDir> = OnceLock::new();
-    DIR.get_or_init(|| tempfile::tempdir().expect("a temporary folder"))
-}
-
-fuzz_target!(|data: &[u8]| {
-    let path = dir().path().join("x.mcap");
-    std::fs::write(&path, data).unwrap();
-    read(&path);
-});
+fuzz_target!(|data: &[u8]| read_bytes("x.mcap", data));
 
 include!("bag_read.rs");

@@ -98,12 +98,24 @@ pub struct BagReader {
 }
 
 /// A message error at `raw`.
-fn message_error(path: &Path, topic: &Topic, raw: &RawMessage, message: String) -> BagError {
+fn message_error(path: &Path, topic: &str, raw: &RawMessage, message: String) -> BagError {
     BagError::Message {
         path: path.to_owned(),
-        topic: topic.name.clone(),
+        topic: topic.to_owned(),
         index: raw.index,
         message,
+    }
+}
+
+/// The bag's topics and their types, for an error that must say what there is.
+fn listed(topics: &[Topic]) -> String {
+    let all: Vec<String> = (topics.iter())
+        .map(|t| format!("{} ({})", t.name, t.type_name))
+        .collect();
+    if all.is_empty() {
+        "none".to_owned()
+    } else {
+        all.join(", ")
     }
 }
 
@@ -118,7 +130,7 @@ fn first_pass(bag: &Bag) -> Result<FirstPass, BagError> {
     while let Some(raw) = messages.next() {
         let raw = raw?;
         let topic = &messages.topics[raw.topic];
-        let bad = |m: String| message_error(&bag.path, topic, &raw, m);
+        let bad = |m: String| message_error(&bag.path, &topic.name, &raw, m);
         let read = [LASER_SCAN, ODOMETRY, TF_MESSAGE].contains(&topic.type_name.as_str());
         if read && topic.encoding != "cdr" {
             return Err(bad(format!(
@@ -165,16 +177,6 @@ fn pick_topic(
     flag: &'static str,
 ) -> Result<Option<String>, BagError> {
     let of_type: Vec<&Topic> = topics.iter().filter(|t| t.type_name == type_name).collect();
-    let listed = || {
-        let all: Vec<String> = (topics.iter())
-            .map(|t| format!("{} ({})", t.name, t.type_name))
-            .collect();
-        if all.is_empty() {
-            "none".to_owned()
-        } else {
-            all.join(", ")
-        }
-    };
     match chosen {
         Some(name) => match topics.iter().find(|t| t.name == name) {
             Some(t) if t.type_name == type_name => Ok(Some(name.to_owned())),
@@ -186,7 +188,7 @@ fn pick_topic(
                         "of type {}",
                         t.type_name
                     )),
-                    listed()
+                    listed(topics)
                 ),
             }),
         },
@@ -250,10 +252,10 @@ impl BagReader {
     pub fn open(path: &Path, options: LogOptions, topics: &BagTopics) -> Result<Self, BagError> {
         let bag = Bag::open(path)?;
         let mut pass = first_pass(&bag)?;
-        let listed = pass.topics.clone();
+        let bag_topics = std::mem::take(&mut pass.topics);
         let scan_topic = pick_topic(
             path,
-            &listed,
+            &bag_topics,
             LASER_SCAN,
             topics.scan.as_deref(),
             "--scan-topic",
@@ -262,15 +264,12 @@ impl BagReader {
             path: path.to_owned(),
             message: format!(
                 "no {LASER_SCAN} topic; the bag has: {}",
-                (listed.iter())
-                    .map(|t| format!("{} ({})", t.name, t.type_name))
-                    .collect::<Vec<_>>()
-                    .join(", ")
+                listed(&bag_topics)
             ),
         })?;
         let odom_topic = pick_topic(
             path,
-            &listed,
+            &bag_topics,
             ODOMETRY,
             topics.odom.as_deref(),
             "--odom-topic",
@@ -281,7 +280,7 @@ impl BagReader {
             format: "rosbag2",
             storage: bag.kind,
             files: bag.files.len(),
-            topics: listed,
+            topics: bag_topics,
             scan_topic: scan_topic.clone(),
             poses_from,
             base_frame,
@@ -340,22 +339,18 @@ impl BagReader {
 
     /// The frame of one scan message; none for a scan outside the poses' span.
     fn frame(&mut self, raw: &RawMessage) -> Result<Option<SensorFrame>, BagError> {
-        let (path, topic) = (self.path.clone(), self.scan_topic.clone());
-        let bad = move |message: String| BagError::Message {
-            path: path.clone(),
-            topic: topic.clone(),
-            index: raw.index,
-            message,
-        };
-        let msg: LaserScanMsg = decode(&raw.data).map_err(&bad)?;
+        let bad =
+            |reader: &Self, message| message_error(&reader.path, &reader.scan_topic, raw, message);
+        let msg: LaserScanMsg = decode(&raw.data).map_err(|m| bad(self, m))?;
         let frame_id = msg.header.frame_id.0.clone();
         let mount = self.mount(&frame_id).ok_or_else(|| {
-            bad(format!(
+            bad(self, format!(
                 "no transform joins the scan's frame {frame_id:?} to the robot's {:?} on /tf_static or /tf",
                 self.summary.base_frame
             ))
         })?;
-        let (scan, discarded) = laser_scan(&msg, &mount, self.options.max_range_m).map_err(&bad)?;
+        let (scan, discarded) =
+            laser_scan(&msg, &mount, self.options.max_range_m).map_err(|m| bad(self, m))?;
         self.summary.readings_discarded += discarded;
         let Some(odom) = self.track.at(msg.header.stamp.ns()) else {
             self.summary.scans_without_pose += 1;
