@@ -173,6 +173,28 @@ fn slam_gives_the_noisy_scenario_the_worlds_cycle_rank() {
     );
 }
 
+/// The office's tour with odometry equal to the truth, exact ranges and nothing moving: what
+/// error is left is the scan matcher's own. Measured 0.074 m (12-24); the 5 cm for the
+/// noisy office is not met, and this bound only keeps the matcher from getting worse where
+/// its input is perfect (docs/findings.md, "Why the office misses 5 cm").
+#[test]
+fn given_perfect_inputs_the_matcher_stays_within_10_cm_where_nothing_moves() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures/localization/office_static_perfect_inputs.ron");
+    let mut scenario = Scenario::load(&path).unwrap();
+    scenario.spec.pose_source = PoseSourceSpec::Slam;
+    let settings = LocalizationSettings {
+        loop_closure: false,
+        ..LocalizationSettings::default()
+    };
+    scenario.localization = LocalizationParams::try_from(&settings).unwrap();
+    let report = run_scenario(&scenario, &RunOptions::default())
+        .unwrap()
+        .report;
+    let ate_m = report.localization.ate_m.unwrap();
+    assert!(ate_m <= 0.10, "ATE {ate_m} m");
+}
+
 /// `replay --poses slam --relations` on the first scans of the raw Intel log: poses.txt gives
 /// every scan's stamp as the log wrote it, and the relations within those scans score the poses.
 #[test]

@@ -5,9 +5,9 @@
 /// The field of a set of segments (a point is a segment from itself to itself): each cell
 /// holds exp(−d² / 2σ²), d the distance from the cell's centre to the nearest segment, and 0
 /// beyond 3σ. Read between cell centres by bilinear interpolation, so the value is continuous
-/// and has a gradient everywhere. A wall drawn as segments between neighbouring returns is as
-/// likely all along; drawn as its returns alone, the field would ripple between them and the
-/// ripples pull a scan along the wall.
+/// and has a gradient everywhere. The matcher's keyframes are drawn as their returns alone:
+/// joining neighbouring returns smooths a wall's ripples but also bridges gaps, and the
+/// office did worse with it (docs/findings.md, "Why the office misses 5 cm").
 #[derive(Clone, Debug, PartialEq)]
 pub struct LikelihoodField {
     /// The corner of cell (0, 0) with the smallest coordinates, metres.
