@@ -11,6 +11,8 @@ seconds=${1:-600}
 [ $# -gt 0 ] && shift
 targets=${*:-"thin_graph map_server_read carmen_parse pgm_read world_parse scenario_parse graph_geojson_read grey_read bag_mcap_read bag_db3_read relations_read settings_parse graph_json_read"}
 mkdir -p logs
+# The bag and map_server targets write each input to a file: on tmpfs that costs no disk.
+[ -d /dev/shm ] && export TMPDIR="${TMPDIR:-/dev/shm}"
 for t in $targets; do
     mkdir -p "corpus/$t"
     # A sqlite file is pages of at least 512 bytes: its seed is 14 kB.
