@@ -759,6 +759,40 @@ fn bag_cases() -> Vec<Case> {
             args: &["replay", "@", "--out", "@/out"],
             needles: &["metadata.yaml:"],
         },
+        Case {
+            name: "bag with a message whose zstd is cut short",
+            files: vec![
+                ("metadata.yaml", fixture("bad-message-zstd/metadata.yaml")),
+                (
+                    "bad-message-zstd.db3",
+                    fixture("bad-message-zstd/bad-message-zstd.db3"),
+                ),
+            ],
+            args: &["replay", "@", "--out", "@/out"],
+            needles: &[
+                "bad-message-zstd.db3",
+                "topic /scan, message index 3",
+                "zstd",
+            ],
+        },
+        Case {
+            name: "bag folder compressed other than with zstd",
+            files: vec![(
+                "metadata.yaml",
+                b"rosbag2_bagfile_information:\n  storage_identifier: sqlite3\n  \
+                  relative_file_paths: [x.db3]\n  compression_mode: MESSAGE\n  \
+                  compression_format: lz4\n"
+                    .to_vec(),
+            )],
+            args: &["replay", "@", "--out", "@/out"],
+            needles: &["metadata.yaml", "compression_format = \"lz4\"", "zstd only"],
+        },
+        Case {
+            name: "bag file named .zstd that is not zstd",
+            files: vec![("x.db3.zstd", b"SQLite format 3\0".repeat(40))],
+            args: &["replay", "@/x.db3.zstd", "--out", "@/out"],
+            needles: &["x.db3.zstd", "zstd"],
+        },
     ]
 }
 

@@ -55,22 +55,31 @@ fn graph_text(output: &ReplayOutput) -> String {
 /// The law: a bag of the Intel log's first 300 scans (pose on /odom and /tf at each
 /// scan's stamp) replayed with `--poses odometry` gives the graph the CARMEN replay of the same
 /// scans gives, cell for cell, from MCAP with zstd chunks, MCAP with lz4 chunks, and sqlite3,
-/// as a rosbag2 folder, its metadata.yaml or a single file.
+/// as a rosbag2 folder, its metadata.yaml or a single file, and under rosbag2's own zstd
+/// compression of whole files (sqlite3) and of each message (MCAP).
 #[test]
 fn a_bag_of_a_logs_scans_gives_the_logs_graph_in_every_storage() {
     let dir = tempfile::tempdir().unwrap();
     let carmen = replay(&intel_head(300, dir.path()), PoseSource::Logged);
     let expected = graph_text(&carmen);
-    for (name, storage, compression) in [
-        ("intel-mcap", "mcap", Some(&b"zstd"[..])),
-        ("intel-mcap/intel-mcap.mcap", "mcap", Some(b"zstd")),
-        ("intel-lz4.mcap", "mcap", Some(b"lz4")),
-        ("intel-db3", "sqlite3", None),
-        ("intel-db3/metadata.yaml", "sqlite3", None),
-        ("intel-db3/intel-db3.db3", "sqlite3", None),
+    for (name, storage, chunks, compression) in [
+        ("intel-mcap", "mcap", Some(&b"zstd"[..]), "none"),
+        ("intel-mcap/intel-mcap.mcap", "mcap", Some(b"zstd"), "none"),
+        ("intel-lz4.mcap", "mcap", Some(b"lz4"), "none"),
+        ("intel-db3", "sqlite3", None, "none"),
+        ("intel-db3/metadata.yaml", "sqlite3", None, "none"),
+        ("intel-db3/intel-db3.db3", "sqlite3", None, "none"),
+        ("intel-db3-zstd-file", "sqlite3", None, "file"),
+        (
+            "intel-db3-zstd-file/intel-db3-zstd-file.db3.zstd",
+            "sqlite3",
+            None,
+            "file",
+        ),
+        ("intel-mcap-zstd-message", "mcap", None, "message"),
     ] {
         let path = bag(name);
-        if let (Some(codec), false) = (compression, path.is_dir()) {
+        if let (Some(codec), false) = (chunks, path.is_dir()) {
             let bytes = std::fs::read(&path).unwrap();
             assert!(
                 bytes.windows(codec.len()).any(|w| w == codec),
@@ -88,6 +97,8 @@ fn a_bag_of_a_logs_scans_gives_the_logs_graph_in_every_storage() {
         };
         let storage_json = serde_json::to_value(read.storage).unwrap();
         assert_eq!(storage_json, storage, "{name}");
+        let compression_json = serde_json::to_value(read.compression).unwrap();
+        assert_eq!(compression_json, compression, "{name}");
         assert_eq!(
             (read.scan_topic.as_str(), read.poses_from.as_str()),
             ("/scan", "/odom")
@@ -184,14 +195,21 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(48))]
 
     /// No corruption of a bag's bytes (overwritten bytes anywhere, or the file cut short)
-    /// makes the reader panic: it reads frames or stops with an error naming the file.
+    /// makes the reader panic: it reads frames or stops with an error naming the bag. The
+    /// bags: sqlite3, MCAP, sqlite3 compressed whole, MCAP of compressed messages (in its
+    /// folder, whose metadata.yaml says so).
     #[test]
     fn a_corrupt_bag_is_an_error_not_a_panic(
         cut in proptest::option::of(0.0..1.0f64),
         flips in proptest::collection::vec((0.0..1.0f64, any::<u8>()), 0..6),
-        db3 in any::<bool>(),
+        which in 0..4usize,
     ) {
-        let name = if db3 { "intel-db3/intel-db3.db3" } else { "intel-tf-only.mcap" };
+        let (name, written) = [
+            ("intel-db3/intel-db3.db3", "x.db3"),
+            ("intel-tf-only.mcap", "x.mcap"),
+            ("intel-db3-zstd-file/intel-db3-zstd-file.db3.zstd", "x.db3.zstd"),
+            ("intel-mcap-zstd-message/intel-mcap-zstd-message.mcap", "intel-mcap-zstd-message.mcap"),
+        ][which];
         let mut bytes = std::fs::read(bag(name)).unwrap();
         for (at, byte) in flips {
             let i = (at * bytes.len() as f64) as usize % bytes.len();
@@ -201,10 +219,16 @@ proptest! {
             bytes.truncate((cut * bytes.len() as f64) as usize);
         }
         let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join(if db3 { "x.db3" } else { "x.mcap" });
+        let mut path = dir.path().join(written);
         std::fs::write(&path, &bytes).unwrap();
+        if which == 3 {
+            let metadata = bag("intel-mcap-zstd-message/metadata.yaml");
+            std::fs::copy(metadata, dir.path().join("metadata.yaml")).unwrap();
+            path = dir.path().to_owned();
+        }
         if let Err(message) = read_all(&path) {
-            prop_assert!(message.contains("x."), "{}", message);
+            let named = path.to_string_lossy();
+            prop_assert!(message.contains(&*named), "{}", message);
         }
     }
 }

@@ -9,7 +9,7 @@ use serde::Serialize;
 use super::messages::{
     decode, LaserScanMsg, OdometryMsg, TfMessage, Time, LASER_SCAN, ODOMETRY, TF_MESSAGE,
 };
-use super::storage::{Bag, Messages, RawMessage, StorageKind, Topic};
+use super::storage::{Bag, Compression, Messages, RawMessage, StorageKind, Topic};
 use super::tf::{Mount, PoseTrack, TfTree};
 use super::BagError;
 use crate::frame::{LaserScan, SensorFrame};
@@ -33,6 +33,8 @@ pub struct BagTopics {
 pub struct BagSummary {
     pub format: &'static str,
     pub storage: StorageKind,
+    /// rosbag2's own compression: none, of each file whole, or of each message.
+    pub compression: Compression,
     pub files: usize,
     pub topics: Vec<Topic>,
     pub scan_topic: String,
@@ -279,6 +281,7 @@ impl BagReader {
         let summary = BagSummary {
             format: "rosbag2",
             storage: bag.kind,
+            compression: bag.compression,
             files: bag.files.len(),
             topics: bag_topics,
             scan_topic: scan_topic.clone(),

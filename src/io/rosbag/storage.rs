@@ -1,6 +1,7 @@
 //! A rosbag2's files and the messages in them, in the order they were recorded: MCAP (its
 //! chunks zstd, lz4 or uncompressed; read by the `mcap` crate, streamed from the file) and
-//! sqlite3 (`.db3`, read by `rusqlite`, by row id). Messages are raw CDR bytes with their topic;
+//! sqlite3 (`.db3`, read by `rusqlite`, by row id). rosbag2's own zstd compression, of whole
+//! files or of each message, is undone here. Messages are raw CDR bytes with their topic;
 //! decoding them is `messages.rs`' job.
 
 use std::collections::{BTreeMap, VecDeque};
@@ -34,11 +35,24 @@ pub struct Topic {
     pub messages: u64,
 }
 
+/// rosbag2's own compression (`ros2 bag record --compression-mode`), zstd its only format.
+/// It is separate from an MCAP's chunk compression, which any MCAP file may have.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Compression {
+    None,
+    /// Each file compressed whole once it was closed (`bag_0.db3.zstd`).
+    File,
+    /// Each message's bytes compressed on their own.
+    Message,
+}
+
 /// A rosbag2 to read: the files in their order.
 #[derive(Clone, Debug)]
 pub struct Bag {
     pub path: PathBuf,
     pub kind: StorageKind,
+    pub compression: Compression,
     pub files: Vec<PathBuf>,
 }
 
@@ -83,13 +97,20 @@ impl Bag {
             _ => path,
         };
         if !folder.is_dir() {
-            let kind = match path.extension().and_then(|e| e.to_str()) {
+            // A file alone says how it is stored by its name: `.db3`, `.mcap`, each maybe
+            // compressed whole as `.zstd`.
+            let (compression, stored) = match path.extension() {
+                Some(e) if e == "zstd" => (Compression::File, path.with_extension("")),
+                _ => (Compression::None, path.to_owned()),
+            };
+            let kind = match stored.extension().and_then(|e| e.to_str()) {
                 Some("db3") => StorageKind::Sqlite3,
                 _ => StorageKind::Mcap,
             };
             return Ok(Bag {
                 path: path.to_owned(),
                 kind,
+                compression,
                 files: vec![path.to_owned()],
             });
         }
@@ -112,12 +133,24 @@ impl Bag {
             line: None,
             message,
         };
-        if !info.compression_mode.is_empty() && info.compression_mode != "NONE" {
+        // rosbag2 writes the mode in capitals and reads it in any case; `rosbags` writes it
+        // in lower case.
+        let compression = match info.compression_mode.to_ascii_uppercase().as_str() {
+            "" | "NONE" => Compression::None,
+            "FILE" => Compression::File,
+            "MESSAGE" => Compression::Message,
+            other => {
+                return Err(bad(format!(
+                    "rosbag2_bagfile_information.compression_mode = {other}: expected none, \
+                     file or message"
+                )))
+            }
+        };
+        if compression != Compression::None && info.compression_format != "zstd" {
             return Err(bad(format!(
-                "rosbag2_bagfile_information.compression_mode = {} ({}): rosbag2's own \
-                 compression is not read (`ros2 bag decompress` undoes it); an MCAP's zstd or \
-                 lz4 chunks are",
-                info.compression_mode, info.compression_format
+                "rosbag2_bagfile_information.compression_format = {:?}: rosbag2 compresses \
+                 with zstd only",
+                info.compression_format
             )));
         }
         let kind = match info.storage_identifier.as_str() {
@@ -141,6 +174,7 @@ impl Bag {
         Ok(Bag {
             path: path.to_owned(),
             kind,
+            compression,
             files,
         })
     }
@@ -149,8 +183,11 @@ impl Bag {
     pub fn messages(&self, wanted: Option<&str>) -> Messages {
         Messages {
             kind: self.kind,
+            compression: self.compression,
             files: self.files.iter().cloned().collect(),
             current: None,
+            current_path: PathBuf::new(),
+            unpacked: None,
             wanted: wanted.map(str::to_owned),
             topics: Vec::new(),
             last: None,
@@ -161,8 +198,13 @@ impl Bag {
 /// The messages of a bag's files in recording order; also learns the topics as it goes.
 pub struct Messages {
     kind: StorageKind,
+    compression: Compression,
     files: VecDeque<PathBuf>,
     current: Option<FileMessages>,
+    /// The file being read, as the bag names it.
+    current_path: PathBuf,
+    /// A file compressed whole, unpacked: it lives while it is read.
+    unpacked: Option<tempfile::TempPath>,
     /// Only this topic's messages are returned; all are, without it.
     wanted: Option<String>,
     /// Every topic seen so far, in order of first appearance, its count of messages so far.
@@ -206,12 +248,49 @@ impl Messages {
 
     fn open_next(&mut self) -> Option<Result<(), BagError>> {
         let path = self.files.pop_front()?;
+        self.unpacked = None;
+        if self.compression == Compression::File {
+            match unpack(&path) {
+                Ok(unpacked) => self.unpacked = Some(unpacked),
+                Err(e) => return Some(Err(self.storage_error(&path, e))),
+            }
+        }
+        let read_from = self.unpacked.as_deref().unwrap_or(&path).to_owned();
         let opened = match self.kind {
-            StorageKind::Mcap => McapFile::open(&path).map(FileMessages::Mcap),
-            StorageKind::Sqlite3 => SqliteFile::open(&path, self).map(FileMessages::Sqlite),
+            StorageKind::Mcap => McapFile::open(&path, &read_from).map(FileMessages::Mcap),
+            StorageKind::Sqlite3 => {
+                SqliteFile::open(&path, &read_from, self).map(FileMessages::Sqlite)
+            }
         };
+        self.current_path = path;
         Some(opened.map(|file| self.current = Some(file)))
     }
+}
+
+/// A file compressed whole with zstd, unpacked to a temporary file (sqlite reads files only).
+fn unpack(path: &Path) -> Result<tempfile::TempPath, String> {
+    let input = File::open(path).map_err(|e| e.to_string())?;
+    let mut decoder = zstd::stream::read::Decoder::new(input).map_err(|e| format!("zstd: {e}"))?;
+    let mut unpacked = tempfile::NamedTempFile::new()
+        .map_err(|e| format!("a temporary file to unpack it into: {e}"))?;
+    std::io::copy(&mut decoder, &mut unpacked).map_err(|e| format!("unpacking its zstd: {e}"))?;
+    Ok(unpacked.into_temp_path())
+}
+
+/// One message's bytes compressed with zstd, unpacked; no longer than the longest record.
+fn unpack_message(data: &[u8]) -> Result<Vec<u8>, String> {
+    let decoder = zstd::stream::read::Decoder::with_buffer(data)
+        .map_err(|e| format!("its zstd compression: {e}"))?;
+    let mut unpacked = Vec::new();
+    (decoder.take(RECORD_LIMIT as u64 + 1))
+        .read_to_end(&mut unpacked)
+        .map_err(|e| format!("its zstd compression: {e}"))?;
+    if unpacked.len() > RECORD_LIMIT {
+        return Err(format!(
+            "its zstd compression unpacks to more than {RECORD_LIMIT} bytes"
+        ));
+    }
+    Ok(unpacked)
 }
 
 impl Iterator for Messages {
@@ -240,6 +319,22 @@ impl Iterator for Messages {
                         continue;
                     }
                     self.last = Some((topic, index));
+                    let data = match self.compression {
+                        Compression::Message => match unpack_message(&data) {
+                            Ok(data) => data,
+                            Err(message) => {
+                                self.files.clear();
+                                self.current = None;
+                                return Some(Err(BagError::Message {
+                                    path: self.current_path.clone(),
+                                    topic: self.topics[topic].name.clone(),
+                                    index,
+                                    message,
+                                }));
+                            }
+                        },
+                        Compression::None | Compression::File => data,
+                    };
                     return Some(Ok(RawMessage { topic, index, data }));
                 }
                 Some(Err(e)) => {
@@ -270,8 +365,9 @@ struct McapFile {
 }
 
 impl McapFile {
-    fn open(path: &Path) -> Result<McapFile, BagError> {
-        let file = File::open(path).map_err(|source| BagError::Io {
+    /// The file the bag names `path`, read from `read_from` (itself, or its unpacked copy).
+    fn open(path: &Path, read_from: &Path) -> Result<McapFile, BagError> {
+        let file = File::open(read_from).map_err(|source| BagError::Io {
             path: path.to_owned(),
             source,
         })?;
@@ -523,17 +619,18 @@ struct SqliteFile {
 }
 
 impl SqliteFile {
-    fn open(path: &Path, bag: &mut Messages) -> Result<SqliteFile, BagError> {
+    /// The file the bag names `path`, read from `read_from` (itself, or its unpacked copy).
+    fn open(path: &Path, read_from: &Path, bag: &mut Messages) -> Result<SqliteFile, BagError> {
         let error = |e: rusqlite::Error| bag_error(path, e);
         // A missing file would otherwise be created, empty, by sqlite.
-        if !path.is_file() {
+        if !read_from.is_file() {
             return Err(BagError::Io {
                 path: path.to_owned(),
                 source: std::io::Error::new(std::io::ErrorKind::NotFound, "no such file"),
             });
         }
         let flags = rusqlite::OpenFlags::SQLITE_OPEN_READ_ONLY;
-        let connection = rusqlite::Connection::open_with_flags(path, flags).map_err(error)?;
+        let connection = rusqlite::Connection::open_with_flags(read_from, flags).map_err(error)?;
         let mut topics = BTreeMap::new();
         {
             let mut statement = (connection)
