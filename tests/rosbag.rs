@@ -141,6 +141,43 @@ fn without_odometry_the_pose_comes_from_tf_and_the_mount_from_the_chain() {
     );
 }
 
+/// A robot that ran SLAM publishes `/tf map → odom`: `--poses logged` places each scan at
+/// that composed with its odometry, the map-frame pose, as a corrected CARMEN log's. In the
+/// fixture the odometry drifts from the Intel corrected log's pose by a growing offset and
+/// map → odom undoes it for 98 of 100 scans: the two after the last correction are skipped and
+/// the rest give the CARMEN replay's graph; `--poses odometry` gives the drifted one.
+#[test]
+fn with_map_to_odom_on_tf_logged_poses_are_in_the_map_frame() {
+    let dir = tempfile::tempdir().unwrap();
+    let carmen = replay(&intel_head(98, dir.path()), PoseSource::Logged);
+    let logged = replay(&bag("intel-map-odom.mcap"), PoseSource::Logged);
+    let LogRead::Bag(read) = &logged.report.log.read else {
+        panic!("not read as a bag");
+    };
+    assert_eq!(read.poses_from, "/tf map → odom ∘ /odom");
+    assert_eq!((read.scans, read.scans_without_pose), (98, 2));
+    let (ours, theirs) = (
+        logged.localization.timed_poses(),
+        carmen.localization.timed_poses(),
+    );
+    assert_eq!(ours.len(), theirs.len());
+    for ((t, p), (u, q)) in ours.iter().zip(&theirs) {
+        assert_eq!(t, u);
+        let off = (p.x - q.x).hypot(p.y - q.y);
+        assert!(
+            off < 1e-9 && (p.theta - q.theta).abs() < 1e-9,
+            "at {t}: {off} m"
+        );
+    }
+    assert!(graph_text(&logged) == graph_text(&carmen));
+    let odometry = replay(&bag("intel-map-odom.mcap"), PoseSource::Odometry);
+    let LogRead::Bag(read) = &odometry.report.log.read else {
+        panic!("not read as a bag");
+    };
+    assert_eq!((read.poses_from.as_str(), read.scans), ("/odom", 100));
+    assert!(graph_text(&odometry) != graph_text(&carmen));
+}
+
 /// A topic picked by name must exist and be of the type; one that is not names what it is.
 #[test]
 fn topics_picked_by_name_are_checked() {

@@ -14,10 +14,12 @@ use super::tf::{Mount, PoseTrack, TfTree};
 use super::BagError;
 use crate::frame::{LaserScan, SensorFrame};
 use crate::geom::Pose2;
-use crate::io::carmen_read::LogOptions;
+use crate::io::carmen_read::{LogOptions, PoseSource};
 
 /// REP 105's frame names: the odometry frame, and the robot's where no odometry names it.
 const ODOM_FRAME: &str = "odom";
+/// REP 105's world-fixed frame, which a SLAM or localization node publishes as `map → odom`.
+const MAP_FRAME: &str = "map";
 const BASE_FRAME: &str = "base_link";
 
 /// Which topics to read, where the bag has more than one of a type (`--scan-topic`,
@@ -38,7 +40,8 @@ pub struct BagSummary {
     pub files: usize,
     pub topics: Vec<Topic>,
     pub scan_topic: String,
-    /// Where the robot's pose came from: an odometry topic, or `/tf` (`odom → base_link`).
+    /// Where the robot's pose came from: an odometry topic, or `/tf` (`odom → base_link`);
+    /// for `--poses logged` in a bag with `/tf`'s `map → odom`, that transform composed with it.
     pub poses_from: String,
     pub base_frame: String,
     /// The scans' frame and how it sits on the robot (`/tf_static`, else `/tf`).
@@ -80,18 +83,21 @@ struct FirstPass {
     odometry: BTreeMap<String, (PoseTrack, String)>,
     /// `odom → child` on `/tf`, by child.
     tf_motion: BTreeMap<String, PoseTrack>,
+    /// `map → odom` on `/tf`: the correction a SLAM node running on the robot published.
+    map_from_odom: PoseTrack,
     tree: TfTree,
 }
 
 /// Streams a rosbag2's scans as frames. Every frame's `odom` is the robot's pose at the scan's
-/// stamp (its header's), which every [`PoseSource`](crate::io::carmen_read::PoseSource) but
-/// `slam` places it at: a bag carries no corrected pose.
+/// stamp (its header's). Where `/tf` has `map → odom`, that composed with it is the frame's
+/// `corrected` pose, which [`PoseSource::Logged`] places it at, as a corrected CARMEN log's.
 pub struct BagReader {
     path: PathBuf,
     options: LogOptions,
     scans: Messages,
     scan_topic: String,
     track: PoseTrack,
+    map_from_odom: PoseTrack,
     tree: TfTree,
     /// Laser frame → its mounting, as first looked up.
     mounts: BTreeMap<String, Mount>,
@@ -126,6 +132,7 @@ fn first_pass(bag: &Bag) -> Result<FirstPass, BagError> {
         topics: Vec::new(),
         odometry: BTreeMap::new(),
         tf_motion: BTreeMap::new(),
+        map_from_odom: PoseTrack::default(),
         tree: TfTree::default(),
     };
     let mut messages = bag.messages(None);
@@ -153,9 +160,12 @@ fn first_pass(bag: &Bag) -> Result<FirstPass, BagError> {
                 let tf: TfMessage = decode(&raw.data).map_err(bad)?;
                 for t in &tf.transforms {
                     let (parent, child) = (&t.header.frame_id.0, &t.child_frame_id.0);
-                    if parent == ODOM_FRAME && topic.name != "/tf_static" {
+                    let moving = topic.name != "/tf_static";
+                    if parent == ODOM_FRAME && moving {
                         let track = pass.tf_motion.entry(child.clone()).or_default();
                         track.push(t.header.stamp.ns(), t.transform.planar());
+                    } else if parent == MAP_FRAME && child == ODOM_FRAME && moving {
+                        (pass.map_from_odom).push(t.header.stamp.ns(), t.transform.planar());
                     } else if !pass.tree.add(parent, child, &t.transform) {
                         return Err(bad(format!(
                             "the transform {parent} → {child} is not finite or not a rotation"
@@ -276,8 +286,12 @@ impl BagReader {
             topics.odom.as_deref(),
             "--odom-topic",
         )?;
-        let (mut track, base_frame, poses_from) = robot_motion(path, &mut pass, odom_topic)?;
+        let (mut track, base_frame, mut poses_from) = robot_motion(path, &mut pass, odom_topic)?;
         track.finish();
+        pass.map_from_odom.finish();
+        if options.poses == PoseSource::Logged && !pass.map_from_odom.is_empty() {
+            poses_from = format!("/tf {MAP_FRAME} → {ODOM_FRAME} ∘ {poses_from}");
+        }
         let summary = BagSummary {
             format: "rosbag2",
             storage: bag.kind,
@@ -300,6 +314,7 @@ impl BagReader {
             scans: bag.messages(Some(&scan_topic)),
             scan_topic,
             track,
+            map_from_odom: pass.map_from_odom,
             tree: pass.tree,
             mounts: BTreeMap::new(),
             summary,
@@ -355,10 +370,19 @@ impl BagReader {
         let (scan, discarded) =
             laser_scan(&msg, &mount, self.options.max_range_m).map_err(|m| bad(self, m))?;
         self.summary.readings_discarded += discarded;
-        let Some(odom) = self.track.at(msg.header.stamp.ns()) else {
+        let stamp = msg.header.stamp.ns();
+        let Some(odom) = self.track.at(stamp) else {
             self.summary.scans_without_pose += 1;
             return Ok(None);
         };
+        let corrected = self.map_from_odom.at(stamp).map(|m| m.compose(&odom));
+        // A scan before the first correction (or after the last) has no pose in the map frame:
+        // placed at its odometry it would sit in another frame.
+        let logged = self.options.poses == PoseSource::Logged;
+        if logged && corrected.is_none() && !self.map_from_odom.is_empty() {
+            self.summary.scans_without_pose += 1;
+            return Ok(None);
+        }
         let (time_s, time_decimals) = seconds(msg.header.stamp);
         self.summary.scans += 1;
         self.summary.scan_time_span_s = Some(match self.summary.scan_time_span_s {
@@ -372,7 +396,7 @@ impl BagReader {
             odom,
             scan_odom: None,
             truth: None,
-            corrected: None,
+            corrected,
         }))
     }
 }

@@ -99,6 +99,10 @@ impl PoseTrack {
         }
     }
 
+    pub fn is_empty(&self) -> bool {
+        self.poses.is_empty()
+    }
+
     /// Orders the poses by stamp (stable: of equal stamps the first recorded is used).
     pub fn finish(&mut self) {
         self.poses.sort_by_key(|(t, _)| *t);
