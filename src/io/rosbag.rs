@@ -30,16 +30,9 @@ pub use storage::{Compression, StorageKind, Topic};
 /// Whether `path` is a bag rather than a CARMEN log: a folder or its `metadata.yaml`, or an
 /// `.mcap` or `.db3` file, maybe compressed whole (`.db3.zstd`).
 pub fn is_bag(path: &std::path::Path) -> bool {
-    let stored = match path.extension() {
-        Some(e) if e == "zstd" => path.with_extension(""),
-        _ => path.to_owned(),
-    };
     path.is_dir()
         || path.file_name().is_some_and(|n| n == "metadata.yaml")
-        || matches!(
-            stored.extension().and_then(|e| e.to_str()),
-            Some("mcap" | "db3")
-        )
+        || storage::file_storage(path).is_some()
 }
 
 /// Everything that can go wrong reading a bag.

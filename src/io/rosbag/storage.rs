@@ -88,6 +88,21 @@ struct BagInfo {
     compression_mode: String,
 }
 
+/// How a bag file alone is stored, by its name: `.db3` or `.mcap`, either maybe compressed
+/// whole (`.db3.zstd`); none for another name.
+pub fn file_storage(path: &Path) -> Option<(StorageKind, Compression)> {
+    let (stored, compression) = match path.extension() {
+        Some(e) if e == "zstd" => (path.with_extension(""), Compression::File),
+        _ => (path.to_owned(), Compression::None),
+    };
+    let kind = match stored.extension()?.to_str()? {
+        "db3" => StorageKind::Sqlite3,
+        "mcap" => StorageKind::Mcap,
+        _ => return None,
+    };
+    Some((kind, compression))
+}
+
 impl Bag {
     /// A rosbag2 folder or its metadata.yaml (which names the files), or one `.mcap` or `.db3`
     /// file.
@@ -97,16 +112,8 @@ impl Bag {
             _ => path,
         };
         if !folder.is_dir() {
-            // A file alone says how it is stored by its name: `.db3`, `.mcap`, each maybe
-            // compressed whole as `.zstd`.
-            let (compression, stored) = match path.extension() {
-                Some(e) if e == "zstd" => (Compression::File, path.with_extension("")),
-                _ => (Compression::None, path.to_owned()),
-            };
-            let kind = match stored.extension().and_then(|e| e.to_str()) {
-                Some("db3") => StorageKind::Sqlite3,
-                _ => StorageKind::Mcap,
-            };
+            let (kind, compression) =
+                file_storage(path).unwrap_or((StorageKind::Mcap, Compression::None));
             return Ok(Bag {
                 path: path.to_owned(),
                 kind,
