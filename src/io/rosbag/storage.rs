@@ -378,8 +378,12 @@ impl McapFile {
             path: path.to_owned(),
             source,
         })?;
+        // No record is longer than its file: a corrupt length is refused before the reader
+        // grows its buffer to it.
+        let file_len = (file.metadata()).map_or(u64::MAX, |m| m.len());
+        let limit = usize::try_from(file_len).map_or(RECORD_LIMIT, |len| len.min(RECORD_LIMIT));
         let options = LinearReaderOptions::default()
-            .with_record_length_limit(RECORD_LIMIT)
+            .with_record_length_limit(limit)
             .with_emit_chunks(true);
         Ok(McapFile {
             path: path.to_owned(),
@@ -742,5 +746,24 @@ mod tests {
             _ => panic!("not a message"),
         }
         assert!(McapRecord::parse(0x0C, &body).unwrap().is_none());
+    }
+
+    #[test]
+    fn a_record_longer_than_its_file_is_refused_before_it_is_buffered() {
+        // The magic, then a Header record claiming 100 MB in a 40-byte file: the reader would
+        // otherwise grow its buffer to the claim before finding the file short.
+        let mut bytes = b"\x89MCAP0\r\n".to_vec();
+        bytes.push(0x01);
+        bytes.extend_from_slice(&100_000_000u64.to_le_bytes());
+        bytes.extend_from_slice(&[0; 23]);
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("x.mcap");
+        std::fs::write(&path, &bytes).unwrap();
+        let mut file = McapFile::open(&path, &path).unwrap();
+        let error = file.next_record().unwrap().unwrap_err();
+        assert!(
+            error.contains("length exceeds limit: `100000000`"),
+            "{error}"
+        );
     }
 }
