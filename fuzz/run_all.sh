@@ -7,7 +7,7 @@
 # fuzz/artifacts/<target>/.
 # SANITIZER (default none) is cargo-fuzz's `-s`. The parsers are safe Rust, whose bounds checks
 # and (cargo-fuzz's default) debug assertions already panic, and cargo-fuzz does not instrument
-# the C libraries (sqlite, zstd, lz4) with ASan anyway; ASan made these targets 4 to 10 times
+# the C libraries (sqlite, zstd, lz4) with ASan anyway; ASan made these targets 2 to 14 times
 # slower. thin_graph reaches the thinning's unsafe SIMD kernels: run it with SANITIZER=address.
 set -u
 cd "$(dirname "$0")"
