@@ -193,7 +193,6 @@ impl Bag {
             compression: self.compression,
             files: self.files.iter().cloned().collect(),
             current: None,
-            current_path: PathBuf::new(),
             unpacked: None,
             wanted: wanted.map(str::to_owned),
             topics: Vec::new(),
@@ -208,8 +207,6 @@ pub struct Messages {
     compression: Compression,
     files: VecDeque<PathBuf>,
     current: Option<FileMessages>,
-    /// The file being read, as the bag names it.
-    current_path: PathBuf,
     /// A file compressed whole, unpacked: it lives while it is read.
     unpacked: Option<tempfile::TempPath>,
     /// Only this topic's messages are returned; all are, without it.
@@ -223,6 +220,16 @@ pub struct Messages {
 enum FileMessages {
     Mcap(McapFile),
     Sqlite(SqliteFile),
+}
+
+impl FileMessages {
+    /// The file, as the bag names it.
+    fn path(&self) -> &Path {
+        match self {
+            FileMessages::Mcap(file) => &file.path,
+            FileMessages::Sqlite(file) => &file.path,
+        }
+    }
 }
 
 impl Messages {
@@ -269,7 +276,6 @@ impl Messages {
                 SqliteFile::open(&path, &read_from, self).map(FileMessages::Sqlite)
             }
         };
-        self.current_path = path;
         Some(opened.map(|file| self.current = Some(file)))
     }
 }
@@ -318,11 +324,11 @@ impl Iterator for Messages {
             };
             match next {
                 Some(Ok((topic, data))) => {
-                    self.current = Some(current);
                     let count = &mut self.topics[topic].messages;
                     let index = *count;
                     *count += 1;
                     if !self.is_wanted(topic) {
+                        self.current = Some(current);
                         continue;
                     }
                     self.last = Some((topic, index));
@@ -331,9 +337,8 @@ impl Iterator for Messages {
                             Ok(data) => data,
                             Err(message) => {
                                 self.files.clear();
-                                self.current = None;
                                 return Some(Err(BagError::Message {
-                                    path: self.current_path.clone(),
+                                    path: current.path().to_owned(),
                                     topic: self.topics[topic].name.clone(),
                                     index,
                                     message,
@@ -342,6 +347,7 @@ impl Iterator for Messages {
                         },
                         Compression::None | Compression::File => data,
                     };
+                    self.current = Some(current);
                     return Some(Ok(RawMessage { topic, index, data }));
                 }
                 Some(Err(e)) => {
