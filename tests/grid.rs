@@ -26,6 +26,14 @@ fn grid_with(
     OccupancyGrid::new(GridConfig::try_from(settings).expect("valid test settings"))
 }
 
+/// A grid whose far windows drop their cells and keep nothing, as the paper's do.
+fn forgetting_grid() -> OccupancyGrid {
+    grid_with(0.1, 100, |s| {
+        s.evict_far_windows = true;
+        s.evicted_cells = thinmap::grid::EvictedCells::Forget;
+    })
+}
+
 fn scan(start_angle_rad: f64, angle_step_rad: f64, ranges_m: Vec<f64>) -> LaserScan {
     LaserScan {
         start_angle_rad,
@@ -352,7 +360,7 @@ fn eviction_bounds_memory_on_a_long_drive() {
         [[0.0, -1.0], [300.0, -1.0]],
         [[0.0, 1.0], [300.0, 1.0]],
     ]);
-    let mut grid = grid_with(0.1, 100, |s| s.evict_far_windows = true);
+    let mut grid = forgetting_grid();
     let mut with_grid_max = 0;
     let mut dropped = 0;
     for step in 0..800 {
@@ -398,7 +406,7 @@ fn eviction_bounds_memory_on_a_long_drive() {
 
 #[test]
 fn a_revived_window_is_seeded_free_at_the_clamp_and_a_stray_hit_does_not_flip_it() {
-    let mut grid = grid_with(0.1, 100, |s| s.evict_far_windows = true);
+    let mut grid = forgetting_grid();
     let here = Pose2::new(0.05, 0.05, 0.0);
     grid.insert_scan(&here, &scan(0.0, 0.0, vec![2.0]));
     grid.insert_scan(&Pose2::new(40.05, 0.05, 0.0), &scan(0.0, 0.0, vec![1.0]));
@@ -691,7 +699,7 @@ proptest! {
 
 #[test]
 fn windows_about_to_drop_are_named_and_forgotten_ones_revive_empty() {
-    let mut grid = grid_with(0.1, 100, |s| s.evict_far_windows = true);
+    let mut grid = forgetting_grid();
     let here = Pose2::new(0.05, 0.05, 0.0);
     let away = Pose2::new(40.05, 0.05, 0.0);
     grid.insert_scan(&here, &scan(0.0, 0.0, vec![2.0]));

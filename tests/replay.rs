@@ -463,6 +463,8 @@ fn incremental_equals_batch_on(log: &str, expected: Law, artefacts: Law) {
     )
     .unwrap();
     let versus = output.report.incremental_vs_batch;
+    // The default eviction changes memory only, so a difference is the mapper's own.
+    assert_eq!(versus.why_not_exact, None, "{log}");
     let holds = versus.cycle_rank_equal && versus.hausdorff_m <= 0.2;
     match expected {
         Law::Holds => assert!(holds, "{log}: {versus:?}"),
@@ -509,12 +511,39 @@ mod incremental_equals_batch {
         fr079_corrected: "data/fr079/freiburg-079-corrected.log.gz", Holds, Holds;
         intel_raw: "data/intel/intel.clf.gz", Holds, FailsYet;
         fr079_raw: "data/fr079/fr079.clf.gz", Holds, Holds;
-        // Both hold with run_length or keep_all since the adaptive zone and margin; the
-        // default, forget, revisits forgotten windows from seeds (2.2 and 2.4 m).
-        belgioioso_corrected: "data/belgioioso/belgioioso-corrected.log.gz", FailsYet, Holds;
+        // Both fail under forget, which revisits forgotten windows from seeds (2.2 and 2.4 m):
+        // the default keeps evicted cells run-length coded.
+        belgioioso_corrected: "data/belgioioso/belgioioso-corrected.log.gz", Holds, Holds;
         edmonton_corrected: "data/edmonton/edmonton-corrected.log.gz", Holds, Holds;
-        fhw_corrected: "data/fhw-museum/fhw-corrected.log.gz", FailsYet, Holds;
+        fhw_corrected: "data/fhw-museum/fhw-corrected.log.gz", Holds, Holds;
     }
+}
+
+/// The default eviction keeps what it drops, so the report names no reason for the law to
+/// break; a settings file asking for the paper's way gets one in report.json.
+#[test]
+fn a_mode_that_cannot_hold_the_law_says_why_in_its_report() {
+    let dir = tempfile::tempdir().unwrap();
+    let settings = dir.path().join("forget.ron");
+    std::fs::write(&settings, "(grid: (evicted_cells: forget))").unwrap();
+    let (plain, forgetting) = (dir.path().join("plain"), dir.path().join("forget"));
+    let settings_arg = settings.to_str().unwrap();
+    for (out, extra) in [
+        (&plain, vec![]),
+        (&forgetting, vec!["--settings", settings_arg]),
+    ] {
+        let run = replay(&intel_200(), out, &extra);
+        assert_eq!(run.status.code(), Some(0), "{}", text(&run));
+    }
+    let why = |out: &Path| {
+        read_json(&out.join("report.json"))["incremental_vs_batch"]["why_not_exact"].clone()
+    };
+    assert_eq!(why(&plain), Value::Null);
+    let reason = why(&forgetting);
+    assert!(
+        reason.as_str().is_some_and(|r| r.starts_with("forget: ")),
+        "{reason}"
+    );
 }
 
 /// `--bench` maps the log once per eviction mode and once keeping every window, prints each

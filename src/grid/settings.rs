@@ -52,7 +52,9 @@ pub struct GridSettings {
     /// Windows farther than this from the robot drop their cells, metres; must cover the laser's
     /// reach and the local region the caller thins (default: 20.0).
     pub keep_radius_m: f64,
-    /// What a window keeps of its cells when it drops them (default: `forget`, the paper's way).
+    /// What a window keeps of its cells when it drops them (default: `run_length`, so that
+    /// eviction changes memory and nothing else and incremental = batch holds on a revisit;
+    /// `forget` is the paper's way).
     pub evicted_cells: EvictedCells,
 }
 
@@ -90,7 +92,29 @@ impl Default for GridSettings {
             max_range_m: 8.0,
             evict_far_windows: true,
             keep_radius_m: 20.0,
-            evicted_cells: EvictedCells::Forget,
+            evicted_cells: EvictedCells::RunLength,
+        }
+    }
+}
+
+impl GridConfig {
+    /// Why the incremental map may differ from the batch map by design, `None` where eviction
+    /// changes memory only: a revisited window that forgot its cells, or kept only their states,
+    /// is mapped again from other cells than the full grid holds.
+    pub fn why_not_exact(&self) -> Option<&'static str> {
+        if !self.evict_far_windows {
+            return None;
+        }
+        match self.evicted_cells {
+            EvictedCells::RunLength => None,
+            EvictedCells::Forget => Some(
+                "forget: a revisited window is mapped again from its stored skeleton's free \
+                 radii and the revisit's scans, not from the cells it dropped",
+            ),
+            EvictedCells::States => Some(
+                "states: a revisited window's cells come back at their state's clamp, so later \
+                 scans move them differently from the full grid's",
+            ),
         }
     }
 }

@@ -5,7 +5,7 @@ use std::time::Duration;
 
 use serde::Serialize;
 
-use crate::grid::{close_holes, CellIndex, CellRect, HoleLimits, Holes, LocalRaster};
+use crate::grid::{close_holes, CellIndex, CellRect, GridConfig, HoleLimits, Holes, LocalRaster};
 use crate::thinning::BitGrid;
 use crate::topology::{ClearanceMap, Graph, NodeKind};
 
@@ -160,15 +160,28 @@ pub struct IncrementalVsBatch {
     /// Hausdorff distance between the two graphs' cells (every node and edge cell), metres;
     /// 0 when both are empty, infinite (null in JSON) when only one is.
     pub hausdorff_m: f64,
+    /// Why the eviction mode can break the law by design (`GridConfig::why_not_exact`); null
+    /// where eviction changes memory only, so any difference is the mapper's.
+    pub why_not_exact: Option<&'static str>,
 }
 
 impl IncrementalVsBatch {
+    /// The two graphs compared, as if eviction changed memory only.
     pub fn compare(incremental: &Graph, batch: &Graph) -> Self {
         Self {
             cycle_rank_equal: incremental.cycle_rank() == batch.cycle_rank(),
             junctions_incremental: incremental.count_kind(NodeKind::Junction),
             junctions_batch: batch.count_kind(NodeKind::Junction),
             hausdorff_m: hausdorff_m(incremental, batch),
+            why_not_exact: None,
+        }
+    }
+
+    /// The comparison of an incremental map built under `grid`'s eviction.
+    pub fn under(self, grid: &GridConfig) -> Self {
+        Self {
+            why_not_exact: grid.why_not_exact(),
+            ..self
         }
     }
 }

@@ -83,7 +83,8 @@ pub fn map_frames<E>(
             .map(|t| t.as_secs_f64() * 1e3)
             .collect(),
         memory: mapper.memory(),
-        incremental_vs_batch: IncrementalVsBatch::compare(&graph, &batch),
+        incremental_vs_batch: IncrementalVsBatch::compare(&graph, &batch)
+            .under(&mapper.config().grid),
         growth,
         summary: GraphSummary::of(&graph),
         topology: TopologyReport::of(

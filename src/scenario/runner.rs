@@ -404,7 +404,8 @@ fn beside_runs(beside: &[Mapper], batch: &Graph) -> Vec<BesideRun> {
             BesideRun {
                 evicted_cells: other.config().grid.evicted_cells,
                 memory: other.memory(),
-                incremental_vs_batch: IncrementalVsBatch::compare(&graph, batch),
+                incremental_vs_batch: IncrementalVsBatch::compare(&graph, batch)
+                    .under(&other.config().grid),
                 graph: GraphSummary::of(&graph),
             }
         })

@@ -115,10 +115,11 @@ pub fn frame(world: &World, pose: Pose2, time_s: f64) -> SensorFrame {
     }
 }
 
-/// Mapping settings with eviction on or off.
+/// Mapping settings with eviction on, forgetting as the paper does, or off.
 pub fn config(evict: bool) -> MappingConfig {
     let mut settings = MappingSettings::default();
     settings.grid.evict_far_windows = evict;
+    settings.grid.evicted_cells = thinmap::grid::EvictedCells::Forget;
     MappingConfig::try_from(settings).expect("valid settings")
 }
 
