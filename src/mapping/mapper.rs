@@ -9,7 +9,7 @@ use crate::grid::{
     WindowKey,
 };
 use crate::thinning::{BitGrid, Thinner};
-use crate::topology::{ClearanceMap, Graph};
+use crate::topology::{ColumnClearance, Graph};
 
 use super::export::export;
 use super::fast_hash::{FastMap, FastSet};
@@ -85,7 +85,8 @@ pub struct LocalPatch {
     dirty: CellRect,
     skeleton: BitGrid,
     dense: BitGrid,
-    clearance: ClearanceMap,
+    /// Read at the zone's skeleton cells only.
+    clearance: ColumnClearance,
 }
 
 /// The incremental mapping pipeline of the paper: each scan updates the grid, the free space of
@@ -190,7 +191,7 @@ impl Mapper {
                 });
             }
         }
-        let distance = ClearanceMap::from_obstacles(&not_free, geometry.cell_m());
+        let distance = ColumnClearance::from_obstacles(&not_free);
         self.store
             .measure_free_radii(key, SEED_REACH_CELLS as u8, |cell| {
                 let (col, row) = reach.col_row(cell);
@@ -406,7 +407,7 @@ impl Mapper {
                 continue;
             }
             let started = Instant::now();
-            let clearance = ClearanceMap::from_obstacles(&raster.occupied, cell_m);
+            let clearance = ColumnClearance::from_obstacles(&raster.occupied);
             let mut in_zone = BitGrid::new(width, height);
             fill_rect(&mut in_zone, region, zone);
             overwrite(&mut dense, &skeleton, &in_zone);
@@ -561,6 +562,8 @@ fn grown(
 ) -> Option<(i64, [i64; 4])> {
     let mut not_free = thinned_from.clone();
     not_free.invert();
+    // Read at the ring's skeleton cells only.
+    let to_not_free = ColumnClearance::from_obstacles(&not_free);
     let ring = grow(zone, CHECK_RING_CELLS);
     let (width, height) = (skeleton.width() as i64, skeleton.height() as i64);
     // The deficit of each side's margin: how much farther its border must be, cells.
@@ -576,9 +579,9 @@ fn grown(
         let borders = [c + 1, width - c, height - r, r + 1];
         let border = borders.into_iter().fold(i64::MAX, i64::min);
         let within = border - BORDER_SLACK_CELLS - 1;
-        if !not_free_within(&not_free, [c, r], within) {
-            let reach = nearest_set_cell(&not_free, [c, r], within)
-                .map_or(i64::MAX, |d| d + BORDER_SLACK_CELLS);
+        let nearest = ceil_distance(to_not_free.distance_sq_cells(col, row));
+        if nearest.is_none_or(|d| d > within) {
+            let reach = nearest.map_or(i64::MAX, |d| d + BORDER_SLACK_CELLS);
             for (deficit, side) in deficits.iter_mut().zip(borders) {
                 if reach >= side {
                     *deficit = (*deficit).max(reach.saturating_sub(side).max(1));
@@ -617,65 +620,18 @@ fn grown(
         .then_some((influence_next, margins_next))
 }
 
-/// Whether a set cell of `grid` lies within `radius` cells of `[col, row]`, searched in discs
-/// that double from 4 cells: most cells are near a wall, and the cost follows their distance to
-/// it, not the radius.
-fn not_free_within(grid: &BitGrid, cell: [i64; 2], radius: i64) -> bool {
-    let mut r = 4.min(radius);
-    while r >= 0 {
-        if disc_hits(grid, cell, r) {
-            return true;
-        }
-        if r == radius {
-            return false;
-        }
-        r = (2 * r).min(radius);
+/// The distance from a cell to the nearest set cell, rounded up, cells, from its squared
+/// distance in cells² (`None`: the raster has none).
+fn ceil_distance(distance_sq_cells: Option<u64>) -> Option<i64> {
+    let d2 = distance_sq_cells?;
+    let mut d = (d2 as f64).sqrt() as u64;
+    while d * d < d2 {
+        d += 1;
     }
-    false
-}
-
-/// The distance from `cell` to the nearest set cell of `grid`, rounded up, cells, knowing that
-/// none lies within `none_within`: doubling discs, then halving between the last two; `None`
-/// when the raster has none.
-fn nearest_set_cell(grid: &BitGrid, cell: [i64; 2], none_within: i64) -> Option<i64> {
-    let extent = (grid.width() + grid.height()) as i64;
-    let (mut miss, mut hit) = (none_within.max(0), none_within.max(0) + 1);
-    while !disc_hits(grid, cell, hit) {
-        if hit > extent {
-            return None;
-        }
-        (miss, hit) = (hit, 2 * hit);
+    while d > 0 && (d - 1) * (d - 1) >= d2 {
+        d -= 1;
     }
-    while hit - miss > 1 {
-        let mid = (miss + hit) / 2;
-        if disc_hits(grid, cell, mid) {
-            hit = mid;
-        } else {
-            miss = mid;
-        }
-    }
-    Some(hit)
-}
-
-/// Whether `grid` has a set cell at most `r` cells from `[col, row]` (the disc clipped to it).
-fn disc_hits(grid: &BitGrid, [col, row]: [i64; 2], r: i64) -> bool {
-    let (width, height) = (grid.width() as i64, grid.height() as i64);
-    ((row - r).max(0)..=(row + r).min(height - 1)).any(|y| {
-        let dy = y - row;
-        let half = ((r * r - dy * dy) as f64).sqrt() as i64;
-        let (c0, c1) = ((col - half).max(0), (col + half).min(width - 1));
-        c0 <= c1 && any_in_span(grid, y as usize, c0 as usize, c1 as usize)
-    })
-}
-
-/// Whether `grid` has a set cell in `row` from column `c0` to `c1` (inclusive).
-fn any_in_span(grid: &BitGrid, row: usize, c0: usize, c1: usize) -> bool {
-    let words = grid.row_words(row);
-    (c0 / 64..=c1 / 64).any(|w| {
-        let lo = (c0.max(64 * w) - 64 * w) as u32;
-        let hi = (c1.min(64 * w + 63) - 64 * w) as u32;
-        words[w] & (u64::MAX >> (63 - hi)) & (u64::MAX << lo) != 0
-    })
+    Some(d as i64)
 }
 
 /// The caps of the zone's and the margin's growth and of both together, cells.

@@ -29,34 +29,10 @@ impl ClearanceMap {
     /// The distance transform of `obstacles` on cells of `resolution_m` metres.
     pub fn from_obstacles(obstacles: &BitGrid, resolution_m: f64) -> Self {
         let (width, height) = (obstacles.width(), obstacles.height());
-        // Pass 1, per column but swept row by row (contiguous, so it vectorises): the distance
-        // to the nearest obstacle in the same column, from above and then from below.
-        let mut vertical = vec![NO_OBSTACLE_ROWS; width * height];
-        for row in 0..height {
-            for col in 0..width {
-                let i = row * width + col;
-                vertical[i] = if obstacles.get(col, row) {
-                    0
-                } else if row > 0 {
-                    vertical[i - width].saturating_add(1)
-                } else {
-                    NO_OBSTACLE_ROWS
-                };
-            }
-        }
-        for row in (0..height.saturating_sub(1)).rev() {
-            let (upper, lower) = vertical.split_at_mut((row + 1) * width);
-            for (above, &below) in upper[row * width..].iter_mut().zip(&lower[..width]) {
-                *above = (*above).min(below.saturating_add(1));
-            }
-        }
         // Pass 2, per row: the lower envelope of the parabolas rooted at each column.
-        let mut distance_sq_cells: Vec<u64> = vertical
+        let mut distance_sq_cells: Vec<u64> = column_distances(obstacles)
             .iter()
-            .map(|&d| match d {
-                NO_OBSTACLE_ROWS => NO_OBSTACLE,
-                d => u64::from(d) * u64::from(d),
-            })
+            .map(|&d| squared(d))
             .collect();
         let mut envelope = Envelope::with_capacity(width);
         for row in distance_sq_cells.chunks_exact_mut(width.max(1)) {
@@ -100,6 +76,87 @@ impl ClearanceMap {
         }
         self.distance_sq_cells(col, row)
             .map_or(f64::INFINITY, |d| (d as f64).sqrt() * self.resolution_m)
+    }
+}
+
+/// Pass 1, per column but swept row by row (contiguous, so it vectorises): each cell's distance
+/// to the nearest obstacle in its own column, from above and then from below, in image order.
+fn column_distances(obstacles: &BitGrid) -> Vec<u32> {
+    let (width, height) = (obstacles.width(), obstacles.height());
+    let mut vertical = vec![NO_OBSTACLE_ROWS; width * height];
+    for row in 0..height {
+        for col in 0..width {
+            let i = row * width + col;
+            vertical[i] = if obstacles.get(col, row) {
+                0
+            } else if row > 0 {
+                vertical[i - width].saturating_add(1)
+            } else {
+                NO_OBSTACLE_ROWS
+            };
+        }
+    }
+    for row in (0..height.saturating_sub(1)).rev() {
+        let (upper, lower) = vertical.split_at_mut((row + 1) * width);
+        for (above, &below) in upper[row * width..].iter_mut().zip(&lower[..width]) {
+            *above = (*above).min(below.saturating_add(1));
+        }
+    }
+    vertical
+}
+
+/// A column distance squared, `NO_OBSTACLE` where its column has none.
+fn squared(d: u32) -> u64 {
+    match d {
+        NO_OBSTACLE_ROWS => NO_OBSTACLE,
+        d => u64::from(d) * u64::from(d),
+    }
+}
+
+/// [`ClearanceMap`]'s first pass alone, its second done for each cell read: a row scanned
+/// outward from the cell until the columns left cannot be nearer. Where only a few cells are
+/// read (the skeleton's, a small share of the region a scan thins), that costs far less than
+/// the envelope of every row. It reads the same squared distances as [`ClearanceMap`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct ColumnClearance {
+    width: usize,
+    height: usize,
+    vertical: Vec<u32>,
+}
+
+impl ColumnClearance {
+    pub fn from_obstacles(obstacles: &BitGrid) -> Self {
+        Self {
+            width: obstacles.width(),
+            height: obstacles.height(),
+            vertical: column_distances(obstacles),
+        }
+    }
+
+    /// As [`ClearanceMap::distance_sq_cells`].
+    pub fn distance_sq_cells(&self, col: usize, row: usize) -> Option<u64> {
+        if col >= self.width || row >= self.height {
+            return None;
+        }
+        let line = &self.vertical[row * self.width..(row + 1) * self.width];
+        let mut best = NO_OBSTACLE;
+        for d in 0..self.width {
+            let dd = (d as u64) * (d as u64);
+            if dd >= best {
+                break;
+            }
+            let left = col.checked_sub(d).map(|c| line[c]);
+            let right = line.get(col + d).copied();
+            if left.is_none() && right.is_none() {
+                break;
+            }
+            for v in left.into_iter().chain(right).map(squared) {
+                if v != NO_OBSTACLE {
+                    best = best.min(dd + v);
+                }
+            }
+        }
+        (best != NO_OBSTACLE).then_some(best)
     }
 }
 

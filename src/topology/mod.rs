@@ -12,7 +12,7 @@ mod simplify;
 
 pub use assemble::POLYLINE_TOLERANCE_CELLS;
 pub(crate) use assemble::{chain_edge, listed_backwards};
-pub use clearance::ClearanceMap;
+pub use clearance::{ClearanceMap, ColumnClearance};
 pub use extract::extract_graph;
 pub(crate) use extract::links_beyond_spanning_tree;
 pub use graph::{component_count, Cell, Edge, EdgeId, Graph, Node, NodeId, NodeKind};

@@ -2,7 +2,7 @@
 
 use proptest::prelude::*;
 use thinmap::thinning::BitGrid;
-use thinmap::topology::ClearanceMap;
+use thinmap::topology::{ClearanceMap, ColumnClearance};
 
 fn brute_force(obstacles: &BitGrid, col: usize, row: usize) -> Option<u64> {
     obstacles
@@ -54,5 +54,23 @@ proptest! {
                 prop_assert_eq!(map.distance_sq_cells(col, row), brute_force(&obstacles, col, row));
             }
         }
+    }
+
+    /// The per-cell second pass reads what the whole transform does, out of the raster too.
+    #[test]
+    fn column_clearance_equals_brute_force(
+        (w, h, bits) in (1usize..40, 1usize..40, 0.0f64..0.3).prop_flat_map(|(w, h, p)| {
+            (Just(w), Just(h), proptest::collection::vec(proptest::bool::weighted(p), w * h))
+        })
+    ) {
+        let obstacles = BitGrid::from_fn(w, h, |c, r| bits[r * w + c]);
+        let lazy = ColumnClearance::from_obstacles(&obstacles);
+        for row in 0..h {
+            for col in 0..w {
+                prop_assert_eq!(lazy.distance_sq_cells(col, row), brute_force(&obstacles, col, row));
+            }
+        }
+        prop_assert_eq!(lazy.distance_sq_cells(w, 0), None);
+        prop_assert_eq!(lazy.distance_sq_cells(0, h), None);
     }
 }
