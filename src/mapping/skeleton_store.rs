@@ -292,15 +292,15 @@ impl SkeletonStore {
             );
             let part = CellRect { min: lo, max: hi };
             let mut fresh: Vec<(u16, u8, u8)> = Vec::new();
+            let (c0, _) = raster.col_row(lo);
+            let (c1, _) = raster.col_row(hi);
             for y in lo.y..=hi.y {
-                for x in lo.x..=hi.x {
-                    let (col, row) = raster.col_row(CellIndex::new(x, y));
-                    if skeleton.get(col, row) {
-                        let clearance =
-                            half_cells(clearance_sq_cells(col, row), CLEARANCE_SATURATED);
-                        let offset = ((y - first.y) * n + (x - first.x)) as u16;
-                        fresh.push((offset, clearance, FREE_RADIUS_UNMEASURED));
-                    }
+                let row = raster.row_of(y);
+                for col in skeleton.ones_in_span(row, c0, c1) {
+                    let x = raster.min.x + col as i64;
+                    let clearance = half_cells(clearance_sq_cells(col, row), CLEARANCE_SATURATED);
+                    let offset = ((y - first.y) * n + (x - first.x)) as u16;
+                    fresh.push((offset, clearance, FREE_RADIUS_UNMEASURED));
                 }
             }
             let old = self.read(key, <[CodedCell]>::to_vec).unwrap_or_default();

@@ -152,6 +152,34 @@ impl BitGrid {
         self.words.iter().map(|w| w.count_ones() as usize).sum()
     }
 
+    /// The set columns of `row` from `c0` to `c1` (inclusive, clipped to the width), in order.
+    pub fn ones_in_span(
+        &self,
+        row: usize,
+        c0: usize,
+        c1: usize,
+    ) -> impl Iterator<Item = usize> + '_ {
+        let c1 = c1.min(self.width.saturating_sub(1));
+        let words = self.row_words(row);
+        let span = if c0 <= c1 && c0 < self.width {
+            c0 / 64..c1 / 64 + 1
+        } else {
+            0..0
+        };
+        span.flat_map(move |w| {
+            let lo = (c0.max(64 * w) - 64 * w) as u32;
+            let hi = (c1.min(64 * w + 63) - 64 * w) as u32;
+            let mut bits = words[w] & (u64::MAX >> (63 - hi)) & (u64::MAX << lo);
+            std::iter::from_fn(move || {
+                (bits != 0).then(|| {
+                    let b = bits.trailing_zeros() as usize;
+                    bits &= bits - 1;
+                    64 * w + b
+                })
+            })
+        })
+    }
+
     /// The set cells in row-major order.
     pub fn iter_ones(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
         (0..self.height).flat_map(move |row| {
@@ -216,5 +244,19 @@ mod tests {
         assert_eq!(g.count_ones(), 130 * 2 - 1);
         assert!(!g.get(5, 1) && g.get(129, 0));
         assert_eq!(g.row_words(0)[2], 0b11, "bits past the width stay zero");
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn a_span_lists_the_set_cells_between_its_ends(
+            width in 1usize..200,
+            seed in proptest::collection::vec(proptest::bool::ANY, 200),
+            c0 in 0usize..220,
+            c1 in 0usize..220,
+        ) {
+            let g = BitGrid::from_fn(width, 1, |c, _| seed[c]);
+            let expected: Vec<usize> = (c0..=c1).filter(|&c| g.get(c, 0)).collect();
+            proptest::prop_assert_eq!(g.ones_in_span(0, c0, c1).collect::<Vec<_>>(), expected);
+        }
     }
 }

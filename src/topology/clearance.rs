@@ -85,15 +85,19 @@ fn column_distances(obstacles: &BitGrid) -> Vec<u32> {
     let (width, height) = (obstacles.width(), obstacles.height());
     let mut vertical = vec![NO_OBSTACLE_ROWS; width * height];
     for row in 0..height {
-        for col in 0..width {
-            let i = row * width + col;
-            vertical[i] = if obstacles.get(col, row) {
-                0
-            } else if row > 0 {
-                vertical[i - width].saturating_add(1)
-            } else {
-                NO_OBSTACLE_ROWS
-            };
+        if row > 0 {
+            let (upper, lower) = vertical.split_at_mut(row * width);
+            for (below, &above) in lower[..width].iter_mut().zip(&upper[(row - 1) * width..]) {
+                *below = above.saturating_add(1);
+            }
+        }
+        // Obstacles are few: visit their set bits rather than test every cell.
+        for (w, &word) in obstacles.row_words(row).iter().enumerate() {
+            let mut bits = word;
+            while bits != 0 {
+                vertical[row * width + 64 * w + bits.trailing_zeros() as usize] = 0;
+                bits &= bits - 1;
+            }
         }
     }
     for row in (0..height.saturating_sub(1)).rev() {
