@@ -228,11 +228,13 @@ fn intel_frames() -> Vec<(SensorFrame, Pose2)> {
 }
 
 /// The per-scan step at the replay's default 20 m range, on a map of the log's first 100 scans,
-/// cycling over the next 100, with far windows forgotten (the default) or kept as states.
+/// cycling over the next 100, with far windows' cells kept run-length coded (the default),
+/// forgotten (the paper's way) or kept as states.
 fn intel_scan_steps(group: &mut criterion::BenchmarkGroup<criterion::measurement::WallTime>) {
     let frames = intel_frames();
     let (built, timed) = frames.split_at(frames.len() / 2);
     for (name, evicted) in [
+        ("run_length", EvictedCells::RunLength),
         ("forget", EvictedCells::Forget),
         ("states", EvictedCells::States),
     ] {
