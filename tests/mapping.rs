@@ -53,6 +53,25 @@ fn a_loop_round_a_block_is_one_cycle_like_batch() {
     assert!(comparison.hausdorff_m <= 0.2, "{comparison:?}");
 }
 
+/// A scan that leaves the skeleton as it was re-traces nothing: the merge re-derives the nodes
+/// around the cells that changed, not the whole zone the scan thinned.
+#[test]
+fn a_scan_that_changes_no_skeleton_cell_retraces_nothing() {
+    let world = ring_world();
+    let poses = drive(&RING_TOUR, 0.1);
+    let mut mapper = map_drive(&world, &poses, config(false), |_, _| {});
+    let last = *poses.last().unwrap();
+    let before = snapshot(&mapper);
+    // The same view again: the zone is thinned anew each time, and nothing in it changes.
+    for i in 0..3 {
+        let stats = mapper.process(&world::frame(&world, last, 1e4 + f64::from(i)), last);
+        assert!(stats.zone.is_some());
+        assert_eq!(stats.dirty, None, "scan {i} again");
+    }
+    assert_eq!(snapshot(&mapper), before, "no node moved or changed its id");
+    assert_merge_laws(&mapper);
+}
+
 #[test]
 fn merge_laws_hold_after_every_scan() {
     for (world, tour) in [

@@ -50,7 +50,8 @@ pub struct ScanStats {
     pub insert: InsertStats,
     /// The cells whose skeleton was replaced; `None` when the scan touched nothing.
     pub zone: Option<CellRect>,
-    /// The cells re-traced around the zone: nodes and edges wholly outside it are unchanged.
+    /// The cells re-traced around those of the zone whose skeleton changed: nodes and edges
+    /// wholly outside it are unchanged. `None` when no skeleton cell changed.
     pub dirty: Option<CellRect>,
     /// The cells thinned.
     pub region: Option<CellRect>,
@@ -82,9 +83,11 @@ impl ScanStats {
 pub struct LocalPatch {
     zone: CellRect,
     region: CellRect,
-    dirty: CellRect,
     skeleton: BitGrid,
     dense: BitGrid,
+    /// The cells re-traced: those whose skeleton changed, grown by the ring; `None` when none
+    /// did.
+    changed: Option<CellRect>,
     /// Read at the zone's skeleton cells only.
     clearance: ColumnClearance,
 }
@@ -410,14 +413,16 @@ impl Mapper {
             let clearance = ColumnClearance::from_obstacles(&raster.occupied);
             let mut in_zone = BitGrid::new(width, height);
             fill_rect(&mut in_zone, region, zone);
+            let changed = changed_cells(&dense, &skeleton, &in_zone, region)
+                .map(|cells| grow(cells, DIRTY_RING_CELLS));
             overwrite(&mut dense, &skeleton, &in_zone);
             stats.graph_time += started.elapsed();
             return Ok(LocalPatch {
                 zone,
                 region,
-                dirty: grow(zone, DIRTY_RING_CELLS),
                 skeleton,
                 dense,
+                changed,
                 clearance,
             });
         }
@@ -465,16 +470,20 @@ impl Mapper {
             rect: patch.region,
             store: &self.store,
         };
-        stats.merge = retrace(
-            &mut self.graph,
-            patch.dirty,
-            &view,
-            &self.store,
-            self.config.id_match_radius_m,
-        );
+        // Where the skeleton did not change, neither did its nodes: only the changed cells'
+        // neighbourhood is re-traced (links read 3 × 3, clusters follow links).
+        if let Some(dirty) = patch.changed {
+            stats.merge = retrace(
+                &mut self.graph,
+                dirty,
+                &view,
+                &self.store,
+                self.config.id_match_radius_m,
+            );
+        }
         stats.merge_time = started.elapsed();
         stats.zone = Some(patch.zone);
-        stats.dirty = Some(patch.dirty);
+        stats.dirty = patch.changed;
         stats.region = Some(patch.region);
     }
 
@@ -647,6 +656,32 @@ fn grow_sides(rect: CellRect, [left, right, bottom, top]: [i64; 4]) -> CellRect 
         min: CellIndex::new(rect.min.x - left, rect.min.y - bottom),
         max: CellIndex::new(rect.max.x + right, rect.max.y + top),
     }
+}
+
+/// The bounding rectangle of the cells of `raster` where `old` and `new` differ within `mask`
+/// (all three cover `raster` in image order); `None` where they agree.
+fn changed_cells(
+    old: &BitGrid,
+    new: &BitGrid,
+    mask: &BitGrid,
+    raster: CellRect,
+) -> Option<CellRect> {
+    let mut bounds: Option<CellRect> = None;
+    for row in 0..old.height() {
+        let words = (old.row_words(row).iter().zip(new.row_words(row))).zip(mask.row_words(row));
+        for (w, ((&a, &b), &m)) in words.enumerate() {
+            let differ = (a ^ b) & m;
+            if differ == 0 {
+                continue;
+            }
+            let first = raster.cell_at(64 * w + differ.trailing_zeros() as usize, row);
+            let last = raster.cell_at(64 * w + 63 - differ.leading_zeros() as usize, row);
+            let rect = bounds.get_or_insert(CellRect::of_cell(first));
+            rect.include(first);
+            rect.include(last);
+        }
+    }
+    bounds
 }
 
 /// Copies into `target` the cells of `source` set in `replace`; all three cover one raster.
