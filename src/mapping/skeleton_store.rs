@@ -43,42 +43,100 @@ struct PackedWindow {
 const DECODED_WINDOWS: usize = 16;
 
 /// Recently used windows, decoded: (offset, clearance, free radius) by offset, the free radius
-/// [`FREE_RADIUS_UNMEASURED`] where none is kept.
+/// [`FREE_RADIUS_UNMEASURED`] where none is kept. A window written is kept here newer than its
+/// packed code (written back): the windows near the robot change scan after scan, and are
+/// encoded once when they leave the cache rather than at every write.
 #[derive(Clone, Debug, Default)]
 struct DecodedWindows {
-    entries: Vec<(WindowKey, u64, Vec<CodedCell>)>,
+    entries: Vec<Decoded>,
     clock: u64,
     bytes_peak: usize,
 }
 
+#[derive(Clone, Debug)]
+struct Decoded {
+    key: WindowKey,
+    used: u64,
+    cells: Vec<CodedCell>,
+    /// Newer than the window's packed code, which must be written from it before it goes.
+    written: bool,
+}
+
 impl DecodedWindows {
-    /// The entry of `key`, made the most recent; decoded by `decode` when absent.
+    /// The entry of `key`, made the most recent; decoded by `decode` when absent, in place of
+    /// the least recent entry that is not newer than its code when full (one always is).
     fn get(&mut self, key: WindowKey, decode: impl FnOnce() -> Vec<CodedCell>) -> &[CodedCell] {
         self.clock += 1;
-        let i = match self.entries.iter().position(|e| e.0 == key) {
+        let i = match self.entries.iter().position(|e| e.key == key) {
             Some(i) => i,
-            None => self.put(key, decode()),
+            None => {
+                let victim = (self.entries.len() >= DECODED_WINDOWS).then(|| {
+                    (self.entries.iter().enumerate())
+                        .filter(|(_, e)| !e.written)
+                        .min_by_key(|(_, e)| e.used)
+                        .map(|(i, _)| i)
+                        .expect("put_written leaves an entry that is not newer than its code")
+                });
+                self.insert(victim, key, decode(), false)
+            }
         };
-        self.entries[i].1 = self.clock;
-        &self.entries[i].2
+        self.entries[i].used = self.clock;
+        &self.entries[i].cells
     }
 
-    /// Puts `cells` as `key`'s entry, in place of the least recent when full; its index.
-    fn put(&mut self, key: WindowKey, mut cells: Vec<CodedCell>) -> usize {
-        cells.shrink_to_fit();
+    /// Puts `cells`, just written, as `key`'s entry, first dropping the least recent entries
+    /// until there is room and fewer than the limit less one are newer than their code (so a
+    /// read always finds an entry to replace); returns those dropped that were newer.
+    fn put_written(&mut self, key: WindowKey, cells: Vec<CodedCell>) -> Vec<Decoded> {
         self.clock += 1;
-        let i = if let Some(i) = self.entries.iter().position(|e| e.0 == key) {
-            self.entries[i] = (key, self.clock, cells);
-            i
-        } else if self.entries.len() < DECODED_WINDOWS {
-            self.entries.push((key, self.clock, cells));
-            self.entries.len() - 1
-        } else {
+        // Superseded by `cells`, whatever it held.
+        if let Some(i) = self.entries.iter().position(|e| e.key == key) {
+            self.entries.swap_remove(i);
+        }
+        let mut dropped = Vec::new();
+        loop {
+            let written = self.entries.iter().filter(|e| e.written).count();
+            let full = self.entries.len() >= DECODED_WINDOWS;
+            if !full && written + 1 < DECODED_WINDOWS {
+                break;
+            }
             let (i, _) = (self.entries.iter().enumerate())
-                .min_by_key(|(_, e)| e.1)
+                .filter(|(_, e)| full || e.written)
+                .min_by_key(|(_, e)| e.used)
                 .expect("a full cache has entries");
-            self.entries[i] = (key, self.clock, cells);
-            i
+            let old = self.entries.swap_remove(i);
+            if old.written {
+                dropped.push(old);
+            }
+        }
+        self.insert(None, key, cells, true);
+        dropped
+    }
+
+    /// Puts an entry at `at`, or at the end; its index.
+    fn insert(
+        &mut self,
+        at: Option<usize>,
+        key: WindowKey,
+        mut cells: Vec<CodedCell>,
+        written: bool,
+    ) -> usize {
+        cells.shrink_to_fit();
+        let entry = Decoded {
+            key,
+            used: self.clock,
+            cells,
+            written,
+        };
+        let i = match at {
+            Some(i) => {
+                self.entries[i] = entry;
+                i
+            }
+            None => {
+                self.entries.push(entry);
+                self.entries.len() - 1
+            }
         };
         let bytes = self.bytes();
         self.bytes_peak = self.bytes_peak.max(bytes);
@@ -86,12 +144,19 @@ impl DecodedWindows {
     }
 
     fn forget(&mut self, key: WindowKey) {
-        self.entries.retain(|e| e.0 != key);
+        self.entries.retain(|e| e.key != key);
+    }
+
+    /// The entry of `key` when it is newer than the window's code.
+    fn written(&self, key: WindowKey) -> Option<&[CodedCell]> {
+        (self.entries.iter())
+            .find(|e| e.key == key && e.written)
+            .map(|e| e.cells.as_slice())
     }
 
     fn bytes(&self) -> usize {
         let cell = std::mem::size_of::<CodedCell>();
-        self.entries.iter().map(|e| cell * e.2.capacity()).sum()
+        self.entries.iter().map(|e| cell * e.cells.capacity()).sum()
     }
 }
 
@@ -154,12 +219,27 @@ impl SkeletonStore {
             cache.forget(key);
             return;
         }
-        let n = self.geometry.window_cells();
-        let code = chain_code::encode(&cells, n, self.keeps_free_radii);
         let count = cells.len() as u32;
-        self.windows
-            .insert(key, PackedWindow { code, cells: count });
-        cache.put(key, cells);
+        let window = self.windows.entry(key).or_insert(PackedWindow {
+            code: Box::default(),
+            cells: count,
+        });
+        window.cells = count;
+        for evicted in cache.put_written(key, cells) {
+            let n = self.geometry.window_cells();
+            let code = chain_code::encode(&evicted.cells, n, self.keeps_free_radii);
+            if let Some(window) = self.windows.get_mut(&evicted.key) {
+                window.code = code;
+            }
+        }
+    }
+
+    /// The chain code window `key` is kept as, from its decoded cells where those are newer.
+    fn code_len(&self, key: WindowKey, window: &PackedWindow) -> usize {
+        let cache = self.cache.borrow();
+        cache.written(key).map_or(window.code.len(), |cells| {
+            chain_code::encode(cells, self.geometry.window_cells(), self.keeps_free_radii).len()
+        })
     }
 
     /// The value of skeleton cell `cell` that `pick` takes, `None` off the skeleton.
@@ -245,10 +325,13 @@ impl SkeletonStore {
     pub fn all_cells(&self) -> Vec<CellIndex> {
         let mut windows: Vec<(&WindowKey, &PackedWindow)> = self.windows.iter().collect();
         windows.sort_unstable_by_key(|(key, _)| **key);
-        windows
-            .into_iter()
-            .flat_map(|(&key, w)| (self.decode(w).into_iter()).map(move |c| self.cell_of(key, c.0)))
-            .collect()
+        let mut cells = Vec::with_capacity(self.cell_count());
+        for (&key, _) in windows {
+            self.read(key, |coded| {
+                cells.extend(coded.iter().map(|c| self.cell_of(key, c.0)));
+            });
+        }
+        cells
     }
 
     pub fn cell_count(&self) -> usize {
@@ -260,7 +343,9 @@ impl SkeletonStore {
     pub fn bytes(&self) -> usize {
         let per_bucket = std::mem::size_of::<WindowKey>() + std::mem::size_of::<PackedWindow>() + 1;
         self.windows.capacity() * per_bucket
-            + self.windows.values().map(|w| w.code.len()).sum::<usize>()
+            + (self.windows.iter())
+                .map(|(&key, w)| self.code_len(key, w))
+                .sum::<usize>()
     }
 
     /// The most bytes the decoded windows took at once (scratch, not in [`bytes`](Self::bytes)).
@@ -329,6 +414,37 @@ impl SkeletonStore {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    proptest::proptest! {
+        /// Writes and reads in any order: a read gives the last cells written, whether they
+        /// are still decoded or were written back to the code when they left; the cache stays
+        /// within its limit, with room for a read.
+        #[test]
+        fn a_written_window_reads_back_its_last_cells(
+            ops in proptest::collection::vec((proptest::bool::ANY, 0i64..40), 1..300),
+        ) {
+            let mut cache = DecodedWindows::default();
+            let mut packed: std::collections::HashMap<WindowKey, Vec<CodedCell>> =
+                std::collections::HashMap::new();
+            let mut latest = packed.clone();
+            for (step, (write, x)) in ops.into_iter().enumerate() {
+                let key = WindowKey { x, y: 0 };
+                let cells = vec![(step as u16, 1, 2)];
+                if write {
+                    latest.insert(key, cells.clone());
+                    for dropped in cache.put_written(key, cells) {
+                        packed.insert(dropped.key, dropped.cells);
+                    }
+                } else if let Some(expected) = latest.get(&key) {
+                    let read = cache.get(key, || packed[&key].clone()).to_vec();
+                    proptest::prop_assert_eq!(&read, expected);
+                }
+                let written = cache.entries.iter().filter(|e| e.written).count();
+                proptest::prop_assert!(cache.entries.len() <= DECODED_WINDOWS);
+                proptest::prop_assert!(written < DECODED_WINDOWS);
+            }
+        }
+    }
 
     /// A store of 10-cell windows holding the row y = 5 from x = 0 to 249 (25 windows, more
     /// than are kept decoded), each cell's clearance x cells, saturated past x = 100.
