@@ -633,14 +633,8 @@ fn grown(
 /// distance in cells² (`None`: the raster has none).
 fn ceil_distance(distance_sq_cells: Option<u64>) -> Option<i64> {
     let d2 = distance_sq_cells?;
-    let mut d = (d2 as f64).sqrt() as u64;
-    while d * d < d2 {
-        d += 1;
-    }
-    while d > 0 && (d - 1) * (d - 1) >= d2 {
-        d -= 1;
-    }
-    Some(d as i64)
+    let d = d2.isqrt();
+    Some((d + u64::from(d * d < d2)) as i64)
 }
 
 /// The caps of the zone's and the margin's growth and of both together, cells.

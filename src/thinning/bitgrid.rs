@@ -183,19 +183,8 @@ impl BitGrid {
     /// The set cells in row-major order.
     pub fn iter_ones(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
         (0..self.height).flat_map(move |row| {
-            self.row_words(row)
-                .iter()
-                .enumerate()
-                .flat_map(move |(w, &word)| {
-                    let mut bits = word;
-                    std::iter::from_fn(move || {
-                        (bits != 0).then(|| {
-                            let b = bits.trailing_zeros() as usize;
-                            bits &= bits - 1;
-                            (w * 64 + b, row)
-                        })
-                    })
-                })
+            self.ones_in_span(row, 0, usize::MAX)
+                .map(move |col| (col, row))
         })
     }
 }

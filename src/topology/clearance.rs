@@ -92,12 +92,8 @@ fn column_distances(obstacles: &BitGrid) -> Vec<u32> {
             }
         }
         // Obstacles are few: visit their set bits rather than test every cell.
-        for (w, &word) in obstacles.row_words(row).iter().enumerate() {
-            let mut bits = word;
-            while bits != 0 {
-                vertical[row * width + 64 * w + bits.trailing_zeros() as usize] = 0;
-                bits &= bits - 1;
-            }
+        for col in obstacles.ones_in_span(row, 0, width) {
+            vertical[row * width + col] = 0;
         }
     }
     for row in (0..height.saturating_sub(1)).rev() {
