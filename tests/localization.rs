@@ -48,7 +48,7 @@ fn rendered_map(world: &World, known: Pose2, params: &MatcherParams) -> LocalMap
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(48))]
+    #![proptest_config(ProptestConfig::with_cases(256))]
 
     /// A scan matched to a map rendered from its known pose (and from others around the room),
     /// from a prior off by up to 0.3 m and 5°, finds the pose within a cell (0.1 m) and 0.5°.
@@ -72,6 +72,31 @@ proptest! {
         prop_assert!(found.accepted, "score {}", found.score);
         prop_assert!(error_m < 0.1 && error_deg < 0.5, "off by {error_m:.3} m, {error_deg:.2}°");
     }
+}
+
+/// The case of the basin law that CI drew on 12-24: the fine stage's pull to a prior 4.1° off
+/// left the match 0.57° away while its cost was (1 − M)², flat at the peak.
+#[test]
+fn a_prior_four_degrees_off_does_not_hold_the_match_back() {
+    let params = MatcherParams::try_from(&MatcherSettings::default()).unwrap();
+    let world = room();
+    let truth = Pose2::new(3.828, 3.251, 0.0271);
+    let map = rendered_map(&world, truth, &params);
+    let (offset_m, offset_angle) = (0.198f64, 1.110f64);
+    let prior = Pose2::new(
+        truth.x + offset_m * offset_angle.cos(),
+        truth.y + offset_m * offset_angle.sin(),
+        truth.theta - 4.11f64.to_radians(),
+    );
+    let found = match_scan(&map, &robot_points(&world, truth, &params), &prior, &params);
+    let error_m = (found.pose.x - truth.x).hypot(found.pose.y - truth.y);
+    let error_deg = wrap_angle(found.pose.theta - truth.theta)
+        .to_degrees()
+        .abs();
+    assert!(
+        error_m < 0.1 && error_deg < 0.5,
+        "off by {error_m:.3} m, {error_deg:.2}°"
+    );
 }
 
 /// The landmarks a run would have built from scans at the true poses, confirmed.

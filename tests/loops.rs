@@ -139,8 +139,9 @@ fn twin_rooms() -> World {
 
 /// The twin rooms toured, the first, the corridor, then the second, with loop detection
 /// reaching 8 m (the other room) and the gate at `gate_chi2`: each loop detector's tally and
-/// the loops accepted, against the truth.
-fn twin_room_tour(gate_chi2: f64) -> (LoopTally, LoopTruth) {
+/// the loops accepted, against the truth. `max_ambiguity` at 1 lets a match through however well
+/// a rival place scores.
+fn twin_room_tour(gate_chi2: f64, max_ambiguity: f64) -> (LoopTally, LoopTruth) {
     let world = twin_rooms();
     let poses = drive(
         &[
@@ -165,6 +166,7 @@ fn twin_room_tour(gate_chi2: f64) -> (LoopTally, LoopTruth) {
             min_search_deg: 2.0,
             max_search_deg: 2.0,
             gate_chi2,
+            max_ambiguity,
             ..LoopSettings::default()
         },
         ..LocalizationSettings::default()
@@ -195,14 +197,17 @@ fn twin_room_tour(gate_chi2: f64) -> (LoopTally, LoopTruth) {
 
 /// The false-loop trap: seen from the second of two identical rooms, the first matches
 /// perfectly 7 m away. The detector proposes it; the verifier refuses it, since the pose
-/// cannot be that far off after 20 m of matched scans. Without the gate it is accepted: the
-/// trap is real.
+/// cannot be that far off after 20 m of matched scans, even with the ambiguity check off.
+/// Without the gate and that check it is accepted: the trap is real.
 #[test]
 fn the_verifier_refuses_the_twin_room() {
-    let (tally, truth) = twin_room_tour(LoopSettings::default().gate_chi2);
-    assert!(tally.proposed > 0, "{tally:?}");
-    assert_eq!(truth.false_loops, 0, "{tally:?} {truth:?}");
-    let (ungated, wrong) = twin_room_tour(1e6);
+    let defaults = LoopSettings::default();
+    for max_ambiguity in [defaults.max_ambiguity, 1.0] {
+        let (tally, truth) = twin_room_tour(defaults.gate_chi2, max_ambiguity);
+        assert!(tally.proposed > 0, "{tally:?}");
+        assert_eq!(truth.false_loops, 0, "{max_ambiguity}: {tally:?} {truth:?}");
+    }
+    let (ungated, wrong) = twin_room_tour(1e6, 1.0);
     assert!(
         ungated.accepted > 0 && wrong.false_loops > 0,
         "{ungated:?} {wrong:?}"

@@ -411,7 +411,21 @@ impl Search {
     }
 }
 
-/// Gauss-Newton on mean (1 − M(T·p))² + the pull back to `anchor`, from `start`. On the fine
+/// A point's residual √(1 − M) and its gradient, from the field's value M and slope there:
+/// squared and summed, the cost is the mean likelihood that the correlative search ranks by and
+/// the score reports. (1 − M)², the usual form, is flat to fourth order at a peak (M ≈ 1 −
+/// d²/2σ²), so any pull to the prior, however weak, moved the match a fixed share of the
+/// prior's error: 0.57° of a prior 4.1° off in the basin test.
+fn residual_of((m, [gx, gy]): (f64, [f64; 2])) -> (f64, [f64; 2]) {
+    let r = (1.0 - m).max(0.0).sqrt();
+    // On a return (M → 1) the slope of √(1 − M) is unbounded: capped where d ≈ σ/14.
+    let k = -0.5 / r.max(MIN_RESIDUAL);
+    (r, [k * gx, k * gy])
+}
+
+const MIN_RESIDUAL: f64 = 0.05;
+
+/// Gauss-Newton on mean (1 − M(T·p)) + the pull back to `anchor`, from `start`. On the fine
 /// field the anchor is the prior, as Cartographer's Ceres matcher pulls to its pose
 /// prediction: where the scan says nothing (along a bare corridor) the odometry's increment
 /// stands, instead of the search's pick among cells that match about as well, a step of a
@@ -438,7 +452,11 @@ fn refine(
     };
     let cost = |pose: &Pose2| {
         let residual: f64 = (points.iter())
-            .map(|&p| (1.0 - field.value_and_gradient(pose.transform_point(p)).0).powi(2))
+            .map(|&p| {
+                residual_of(field.value_and_gradient(pose.transform_point(p)))
+                    .0
+                    .powi(2)
+            })
             .sum();
         let o = offset(pose);
         residual / n + o.component_mul(&o).dot(&weights)
@@ -451,12 +469,12 @@ fn refine(
         let mut g = Vector3::zeros();
         for &[px, py] in points {
             let world = pose.transform_point([px, py]);
-            let (value, [gx, gy]) = field.value_and_gradient(world);
+            let (r, [gx, gy]) = residual_of(field.value_and_gradient(world));
             // d(world)/dθ.
             let (wx, wy) = (-sin * px - cos * py, cos * px - sin * py);
             let j = Vector3::new(gx, gy, gx * wx + gy * wy);
             h += j * j.transpose() / n;
-            g += j * (1.0 - value) / n;
+            g -= j * r / n;
         }
         h += Matrix3::from_diagonal(&weights);
         g += offset(&pose).component_mul(&weights);
