@@ -243,10 +243,9 @@ fn office_twice(seed: u64, pose_source: PoseSourceSpec, on: bool) -> (f64, usize
     (localization.ate_m.unwrap(), accepted, cycles)
 }
 
-/// The office driven twice round closes its loops: over three seeds the loops bring the ATE
-/// below the front end's on average and on at least two of them (seed 7, the office's own, is
-/// the one where they do not: docs/findings.md), and the map, built again at the last solve's
-/// poses, has the cycle rank the true poses give on at least two (seed 2 keeps one cycle more).
+/// The office driven twice round closes its loops: on each of three seeds the loops bring the
+/// ATE below the front end's, and the map, built again at the last solve's poses, has the
+/// cycle rank the true poses give (docs/findings.md, "Loop closure").
 #[test]
 fn loops_closed_round_the_office_lower_the_ate() {
     use PoseSourceSpec::{Slam, Truth};
@@ -263,17 +262,7 @@ fn loops_closed_round_the_office_lower_the_ate() {
             )
         })
         .collect();
-    let n = runs.len() as f64;
-    let front = runs.iter().map(|r| r.1 .0).sum::<f64>() / n;
-    let closed = runs.iter().map(|r| r.2 .0).sum::<f64>() / n;
-    assert!(closed < front, "{runs:?}");
-    assert!(
-        runs.iter().filter(|r| r.2 .0 < r.1 .0).count() >= 2,
-        "{runs:?}"
-    );
+    assert!(runs.iter().all(|r| r.2 .0 < r.1 .0), "{runs:?}");
     assert!(runs.iter().all(|r| r.2 .1 > 0 && r.1 .1 == 0), "{runs:?}");
-    assert!(
-        runs.iter().filter(|r| r.2 .2 == r.0 .2).count() >= 2,
-        "{runs:?}"
-    );
+    assert!(runs.iter().all(|r| r.2 .2 == r.0 .2), "{runs:?}");
 }
