@@ -320,9 +320,7 @@ fn flag_occupied(
                     .iter_mut()
                     .zip(&cells[offset..offset + span])
                 {
-                    if config.model.state(value) == crate::geom::CellState::Occupied {
-                        *flag |= BLOCKS;
-                    }
+                    *flag |= BLOCKS * u8::from(config.model.is_occupied(value));
                 }
             }
         }

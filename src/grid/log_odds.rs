@@ -65,6 +65,13 @@ impl LogOddsModel {
         }
     }
 
+    /// Whether [`state`](Self::state) is occupied, in one comparison: [`UNOBSERVED`] lies below
+    /// every threshold a probability quantizes to.
+    #[inline]
+    pub fn is_occupied(&self, value: i16) -> bool {
+        value > self.occupied_above
+    }
+
     /// The occupancy probability, or `None` where never observed.
     pub fn probability(&self, value: i16) -> Option<f64> {
         (value != UNOBSERVED).then(|| probability_of(value))

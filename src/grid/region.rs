@@ -88,7 +88,7 @@ fn classify_span(model: &LogOddsModel, values: &[i16], col: usize, rows: [&mut [
         for (i, &value) in chunk.iter().enumerate() {
             let is_free = (value.wrapping_sub(UNOBSERVED + 1) as u16) < free_span;
             free |= u64::from(is_free) << i;
-            occupied |= u64::from(value > model.occupied_above) << i;
+            occupied |= u64::from(model.is_occupied(value)) << i;
         }
         let span_mask = u64::MAX >> (64 - chunk.len());
         if let (Some(f), Some(o), Some(u)) = (
