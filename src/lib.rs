@@ -15,6 +15,7 @@
 //! need no physics: they are tested from ASCII grids and plain scans.
 
 mod bits;
+mod fast_hash;
 pub mod features;
 pub mod frame;
 pub mod gen;

@@ -1,6 +1,6 @@
 //! Scan insertion: mark every beam's cells in a scratch raster, then apply each cell once.
 
-use std::collections::HashMap;
+use crate::fast_hash::FastMap;
 use std::f64::consts::FRAC_PI_2;
 
 use crate::frame::LaserScan;
@@ -301,7 +301,7 @@ fn fill_triangle(
 /// Flags the cells of `local` that the map holds occupied before this scan.
 fn flag_occupied(
     config: &GridConfig,
-    windows: &HashMap<WindowKey, Window>,
+    windows: &FastMap<WindowKey, Window>,
     flags: &mut [u8],
     base: CellIndex,
     local: CellRect,
@@ -331,7 +331,7 @@ fn flag_occupied(
 /// up once per row rather than once per cell. Returns the counts of cells hit and missed.
 fn apply(
     config: &GridConfig,
-    windows: &mut HashMap<WindowKey, Window>,
+    windows: &mut FastMap<WindowKey, Window>,
     flags: &[u8],
     base: CellIndex,
     local: CellRect,

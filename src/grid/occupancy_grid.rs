@@ -1,4 +1,4 @@
-use std::collections::HashMap;
+use crate::fast_hash::FastMap;
 
 use crate::geom::CellState;
 
@@ -14,7 +14,7 @@ use super::{
 #[derive(Clone)]
 pub struct OccupancyGrid {
     pub(super) config: GridConfig,
-    pub(super) windows: HashMap<WindowKey, Window>,
+    pub(super) windows: FastMap<WindowKey, Window>,
     /// Reused by every insertion so that steady-state insertion does not allocate.
     pub(super) scratch: ScanScratch,
 }
@@ -38,7 +38,7 @@ impl OccupancyGrid {
     pub fn new(config: GridConfig) -> Self {
         Self {
             config,
-            windows: HashMap::new(),
+            windows: FastMap::default(),
             scratch: ScanScratch::default(),
         }
     }

@@ -12,8 +12,8 @@ use std::collections::BTreeMap;
 use crate::grid::{CellIndex, WindowGeometry, WindowKey};
 use crate::topology::NodeKind;
 
-use super::fast_hash::FastMap;
 use super::skeleton_store::SkeletonStore;
+use crate::fast_hash::FastMap;
 use crate::geom::{row_major_key, NEIGHBOURS};
 
 /// A node of the global map, as read from the graph (its cells are not stored with it). Its id

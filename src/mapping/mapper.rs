@@ -12,7 +12,6 @@ use crate::thinning::{BitGrid, Thinner};
 use crate::topology::{ColumnClearance, Graph};
 
 use super::export::export;
-use super::fast_hash::{FastMap, FastSet};
 use super::global_graph::{GlobalGraph, GlobalNode};
 use super::report::{MemoryReport, TopologyParts};
 use super::retrace::retrace;
@@ -20,6 +19,7 @@ use super::skeleton_store::SkeletonStore;
 use super::tracer::MergeStats;
 use super::view::SkeletonView;
 use super::MappingConfig;
+use crate::fast_hash::{FastMap, FastSet};
 
 /// Grows a rectangle by `cells` on every side.
 fn grow(rect: CellRect, cells: i64) -> CellRect {

@@ -51,7 +51,6 @@
 mod batch;
 mod chain_code;
 mod export;
-mod fast_hash;
 mod global_graph;
 mod mapper;
 mod report;

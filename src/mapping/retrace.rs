@@ -6,11 +6,11 @@ use std::collections::BTreeMap;
 use crate::grid::{CellIndex, CellRect};
 use crate::topology::NodeKind;
 
-use super::fast_hash::FastSet;
 use super::global_graph::GlobalGraph;
 use super::skeleton_store::SkeletonStore;
 use super::tracer::{retire, MergeStats, Tracer};
 use super::view::SkeletonView;
+use crate::fast_hash::FastSet;
 use crate::geom::row_major_key;
 
 /// Re-derives the nodes around `dirty`, whose skeleton was just patched. `dirty` must contain the

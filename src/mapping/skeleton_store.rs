@@ -6,7 +6,7 @@ use crate::grid::{CellIndex, CellRect, WindowGeometry, WindowKey};
 use crate::thinning::BitGrid;
 
 use super::chain_code::{self, CodedCell};
-use super::fast_hash::FastMap;
+use crate::fast_hash::FastMap;
 
 /// Clearance is kept per skeleton cell in half cells, up to 254; this value means "at least
 /// this far, or no obstacle in reach".

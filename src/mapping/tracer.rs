@@ -6,9 +6,9 @@ use std::collections::{BTreeMap, VecDeque};
 use crate::grid::CellIndex;
 use crate::topology::NodeKind;
 
-use super::fast_hash::FastSet;
 use super::global_graph::{GlobalGraph, GlobalNode};
 use super::view::SkeletonView;
+use crate::fast_hash::FastSet;
 use crate::geom::row_major_key;
 
 pub(super) struct Tracer<'g, 'v> {

@@ -1,6 +1,6 @@
-//! A fast hasher for the mapper's cell and window keys (integers it controls, so no flooding
-//! defence is needed): the multiply-rotate hash of rustc's FxHasher. No output iterates a map
-//! built with it without sorting first.
+//! A fast hasher for the grid's and the mapper's cell and window keys (integers the crate
+//! controls, so no flooding defence is needed): the multiply-rotate hash of rustc's FxHasher.
+//! No output iterates a map built with it without sorting first.
 
 use std::collections::{HashMap, HashSet};
 use std::hash::{BuildHasherDefault, Hasher};
