@@ -546,8 +546,9 @@ fn a_mode_that_cannot_hold_the_law_says_why_in_its_report() {
     );
 }
 
-/// `--bench` maps the log once per eviction mode and once keeping every window, prints each
-/// one's per-scan figures and law, and writes nothing.
+/// `--bench` maps the log with each eviction mode and keeping every window, twice each (in
+/// order, then in reverse), prints each one's per-scan figures and law from its faster round
+/// with both rounds' p50, and writes nothing.
 #[test]
 fn replay_bench_times_every_eviction_mode_and_writes_nothing() {
     let dir = tempfile::tempdir().unwrap();
@@ -563,6 +564,13 @@ fn replay_bench_times_every_eviction_mode_and_writes_nothing() {
         assert!(line.contains("scans=200 "), "{line}");
         assert!(line.contains("per_scan_ms_p50="), "{line}");
         assert!(line.contains("cycle_rank_equal="), "{line}");
+        let p50 = |field: &str| -> Vec<f64> {
+            let value = (line.split(' ').find_map(|kv| kv.strip_prefix(field))).unwrap();
+            value.split('/').map(|v| v.parse().unwrap()).collect()
+        };
+        let (best, rounds) = (p50("per_scan_ms_p50=")[0], p50("rounds_p50="));
+        assert_eq!(rounds.len(), 2, "{line}");
+        assert!(rounds.iter().all(|&r| best <= r), "{line}");
     }
     assert!(
         printed.contains("replay_bench p50_over_states evicted_cells=states ratio=1.00"),

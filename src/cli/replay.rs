@@ -311,7 +311,10 @@ fn say_summary(log: &Path, r: &ReplayReport) {
     }
 }
 
-/// `--bench`: the log mapped with each eviction mode and without eviction, one line each.
+/// `--bench`: the log mapped with each eviction mode and without eviction, one line each. The
+/// modes run twice, in order and then in reverse, and each line gives its mode's faster round:
+/// the first mapping of a sitting runs cold (clock ramping up, pages faulted in) and the
+/// machine drifts, and neither should fall on one mode alone.
 fn bench(
     (log, topics): (&Path, &BagTopics),
     options: LogOptions,
@@ -324,8 +327,7 @@ fn bench(
         ("states", Some(EvictedCells::States)),
         ("keep_all", None),
     ];
-    let mut p50_ms = Vec::new();
-    for (name, evicted) in modes {
+    let map_with = |evicted: Option<EvictedCells>| -> anyhow::Result<_> {
         let mut settings = mapping.clone();
         match evicted {
             Some(evicted) => settings.grid.evicted_cells = evicted,
@@ -341,11 +343,29 @@ fn bench(
             localization,
             None,
         );
-        let report = replayed?.report;
+        Ok(replayed?.report)
+    };
+    let mut rounds: Vec<Vec<_>> = vec![Vec::new(); modes.len()];
+    let order = (0..modes.len()).chain((0..modes.len()).rev());
+    for i in order {
+        rounds[i].push(map_with(modes[i].1)?);
+    }
+    let mut p50_ms = Vec::new();
+    for ((name, _), reports) in modes.iter().zip(&rounds) {
+        let report = (reports.iter())
+            .min_by(|a, b| {
+                a.timing
+                    .per_scan_ms_p50
+                    .total_cmp(&b.timing.per_scan_ms_p50)
+            })
+            .expect("two rounds");
         let (t, v) = (&report.timing, &report.incremental_vs_batch);
         let stage = &t.stages;
+        let round_p50s: Vec<_> = (reports.iter())
+            .map(|r| format!("{:.3}", r.timing.per_scan_ms_p50))
+            .collect();
         say!(
-            "replay_bench evicted_cells={name} scans={} per_scan_ms_p50={:.3} per_scan_ms_p99={:.3} insert_ms={:.3} thin_ms={:.3} graph_ms={:.3} merge_ms={:.3} cycle_rank_equal={} hausdorff_to_batch_m={:.2} zone_grown={} margin_grown={} extra_thinnings={}",
+            "replay_bench evicted_cells={name} scans={} per_scan_ms_p50={:.3} per_scan_ms_p99={:.3} insert_ms={:.3} thin_ms={:.3} graph_ms={:.3} merge_ms={:.3} cycle_rank_equal={} hausdorff_to_batch_m={:.2} zone_grown={} margin_grown={} extra_thinnings={} rounds_p50={}",
             t.scans,
             t.per_scan_ms_p50,
             t.per_scan_ms_p99,
@@ -357,12 +377,13 @@ fn bench(
             v.hausdorff_m,
             report.growth.scans_zone_grown,
             report.growth.scans_margin_grown,
-            report.growth.extra_thinnings
+            report.growth.extra_thinnings,
+            round_p50s.join("/")
         );
         p50_ms.push((name, t.per_scan_ms_p50));
     }
     let states_ms = (p50_ms.iter())
-        .find(|(name, _)| *name == "states")
+        .find(|(name, _)| **name == "states")
         .map_or(f64::NAN, |(_, ms)| *ms);
     for (name, ms) in &p50_ms {
         say!(
