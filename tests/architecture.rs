@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 /// The library's layers, lowest first. A module may import modules of lower layers only, never
 /// a peer of its own layer nor anything above it.
 const LAYERS: &[&[&str]] = &[
-    &["bits", "geom", "out_of_range", "ron_file"],
+    &["bits", "fast_hash", "geom", "out_of_range", "ron_file"],
     &["frame", "thinning", "world"],
     &["grid", "sim", "topology"],
     &["features", "mapping"],
