@@ -95,10 +95,11 @@ pub struct ReplayArgs {
     /// Skips run.mcap.
     #[arg(long)]
     pub no_mcap: bool,
-    /// Writes nothing: maps the log once per way of evicting far windows (`forget`, the
-    /// default, `run_length`, `states`) and once keeping every window, and prints each one's
-    /// per-scan p50 and p99 (insert + thin + graph + merge) and incremental = batch, then each
-    /// mode's p50 over `states`' from the same sitting.
+    /// Writes nothing: maps the log with each way of evicting far windows (`forget`,
+    /// `run_length`, the default, `states`) and keeping every window, twice each (in order,
+    /// then in reverse), and prints for each its faster round's per-scan p50 and p99 (insert +
+    /// thin + graph + merge) and incremental = batch with both rounds' p50, then each mode's
+    /// p50 over `states`' from the same sitting.
     #[arg(long)]
     pub bench: bool,
     /// Draws map.png and map.svg at PX pixels a grid cell (default: at least one pixel a cell
