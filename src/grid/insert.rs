@@ -1,8 +1,8 @@
 //! Scan insertion: mark every beam's cells in a scratch raster, then apply each cell once.
 
-use crate::fast_hash::FastMap;
 use std::f64::consts::FRAC_PI_2;
 
+use crate::fast_hash::FastMap;
 use crate::frame::LaserScan;
 use crate::geom::Pose2;
 

@@ -1,5 +1,4 @@
 use crate::fast_hash::FastMap;
-
 use crate::geom::CellState;
 
 use super::window::{Keep, Window};
