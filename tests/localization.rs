@@ -6,7 +6,7 @@ use thinmap::features::{Extractor, FeatureParams, LandmarkParams, LandmarkStore}
 use thinmap::geom::{wrap_angle, Pose2};
 use thinmap::localization::{
     correct_with_corners, match_scan, thinned_points, CornerParams, CornerSettings, LocalMap,
-    MatcherParams, MatcherSettings,
+    MatcherParams, MatcherSettings, ScanMatch,
 };
 
 use std::path::Path;
@@ -47,6 +47,29 @@ fn rendered_map(world: &World, known: Pose2, params: &MatcherParams) -> LocalMap
     map
 }
 
+/// The scan at `truth` matched to a map rendered from it (and from others around the room)
+/// from a prior `offset_m` away at `offset_angle` and `offset_deg` off in heading: the match
+/// and how far it is off, metres and degrees.
+fn match_from_offset(
+    truth: Pose2,
+    (offset_m, offset_angle, offset_deg): (f64, f64, f64),
+) -> (ScanMatch, f64, f64) {
+    let params = MatcherParams::try_from(&MatcherSettings::default()).unwrap();
+    let world = room();
+    let map = rendered_map(&world, truth, &params);
+    let prior = Pose2::new(
+        truth.x + offset_m * offset_angle.cos(),
+        truth.y + offset_m * offset_angle.sin(),
+        truth.theta + offset_deg.to_radians(),
+    );
+    let found = match_scan(&map, &robot_points(&world, truth, &params), &prior, &params);
+    let error_m = (found.pose.x - truth.x).hypot(found.pose.y - truth.y);
+    let error_deg = wrap_angle(found.pose.theta - truth.theta)
+        .to_degrees()
+        .abs();
+    (found, error_m, error_deg)
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(256))]
 
@@ -57,18 +80,8 @@ proptest! {
         x in 2.5..4.8f64, y in 1.8..3.3f64, theta in -3.1..3.1f64,
         offset_angle in -std::f64::consts::PI..std::f64::consts::PI, offset_m in 0.0..0.3f64, offset_deg in -5.0..5.0f64,
     ) {
-        let params = MatcherParams::try_from(&MatcherSettings::default()).unwrap();
-        let world = room();
-        let truth = Pose2::new(x, y, theta);
-        let map = rendered_map(&world, truth, &params);
-        let prior = Pose2::new(
-            x + offset_m * offset_angle.cos(),
-            y + offset_m * offset_angle.sin(),
-            theta + offset_deg.to_radians(),
-        );
-        let found = match_scan(&map, &robot_points(&world, truth, &params), &prior, &params);
-        let error_m = (found.pose.x - x).hypot(found.pose.y - y);
-        let error_deg = wrap_angle(found.pose.theta - theta).to_degrees().abs();
+        let (found, error_m, error_deg) =
+            match_from_offset(Pose2::new(x, y, theta), (offset_m, offset_angle, offset_deg));
         prop_assert!(found.accepted, "score {}", found.score);
         prop_assert!(error_m < 0.1 && error_deg < 0.5, "off by {error_m:.3} m, {error_deg:.2}°");
     }
@@ -78,21 +91,8 @@ proptest! {
 /// left the match 0.57° away while its cost was (1 − M)², flat at the peak.
 #[test]
 fn a_prior_four_degrees_off_does_not_hold_the_match_back() {
-    let params = MatcherParams::try_from(&MatcherSettings::default()).unwrap();
-    let world = room();
     let truth = Pose2::new(3.828, 3.251, 0.0271);
-    let map = rendered_map(&world, truth, &params);
-    let (offset_m, offset_angle) = (0.198f64, 1.110f64);
-    let prior = Pose2::new(
-        truth.x + offset_m * offset_angle.cos(),
-        truth.y + offset_m * offset_angle.sin(),
-        truth.theta - 4.11f64.to_radians(),
-    );
-    let found = match_scan(&map, &robot_points(&world, truth, &params), &prior, &params);
-    let error_m = (found.pose.x - truth.x).hypot(found.pose.y - truth.y);
-    let error_deg = wrap_angle(found.pose.theta - truth.theta)
-        .to_degrees()
-        .abs();
+    let (_, error_m, error_deg) = match_from_offset(truth, (0.198, 1.110, -4.11));
     assert!(
         error_m < 0.1 && error_deg < 0.5,
         "off by {error_m:.3} m, {error_deg:.2}°"

@@ -530,7 +530,9 @@ impl Mapper {
     pub fn memory(&self) -> MemoryReport {
         let grid = self.grid.memory();
         let [nodes, index] = self.graph.bytes_by_part();
-        let topology_bytes = self.store.bytes() + self.graph.bytes();
+        // The store encodes its written-back windows to count them: once.
+        let skeleton_bytes = self.store.bytes();
+        let topology_bytes = skeleton_bytes + self.graph.bytes();
         MemoryReport {
             windows_total: grid.windows_total,
             windows_with_grid_max: self.windows_with_grid_max,
@@ -539,7 +541,7 @@ impl Mapper {
             topology_bytes,
             topology_parts: TopologyParts {
                 skeleton_cells: self.store.cell_count(),
-                skeleton_bytes: self.store.bytes(),
+                skeleton_bytes,
                 nodes: self.graph.node_count(),
                 node_bytes: nodes,
                 window_index_bytes: index,

@@ -71,10 +71,7 @@ impl DecodedWindows {
             Some(i) => i,
             None => {
                 let victim = (self.entries.len() >= DECODED_WINDOWS).then(|| {
-                    (self.entries.iter().enumerate())
-                        .filter(|(_, e)| !e.written)
-                        .min_by_key(|(_, e)| e.used)
-                        .map(|(i, _)| i)
+                    self.least_recent(|e| !e.written)
                         .expect("put_written leaves an entry that is not newer than its code")
                 });
                 self.insert(victim, key, decode(), false)
@@ -100,10 +97,7 @@ impl DecodedWindows {
             if !full && written + 1 < DECODED_WINDOWS {
                 break;
             }
-            let (i, _) = (self.entries.iter().enumerate())
-                .filter(|(_, e)| full || e.written)
-                .min_by_key(|(_, e)| e.used)
-                .expect("a full cache has entries");
+            let i = (self.least_recent(|e| full || e.written)).expect("a full cache has entries");
             let old = self.entries.swap_remove(i);
             if old.written {
                 dropped.push(old);
@@ -111,6 +105,14 @@ impl DecodedWindows {
         }
         self.insert(None, key, cells, true);
         dropped
+    }
+
+    /// The index of the least recently used entry that is `eligible`.
+    fn least_recent(&self, eligible: impl Fn(&Decoded) -> bool) -> Option<usize> {
+        (self.entries.iter().enumerate())
+            .filter(|(_, e)| eligible(e))
+            .min_by_key(|(_, e)| e.used)
+            .map(|(i, _)| i)
     }
 
     /// Puts an entry at `at`, or at the end; its index.
