@@ -4,8 +4,9 @@ mod laws;
 pub mod world;
 
 use laws::{assert_ids_stable, assert_merge_laws, snapshot};
+use thinmap::geom::Pose2;
 use thinmap::grid::EvictedCells;
-use thinmap::mapping::{GraphSummary, IncrementalVsBatch};
+use thinmap::mapping::{GraphSummary, IncrementalVsBatch, Mapper};
 use world::{config, drive, map_drive, World};
 
 /// A 2 m corridor round a 10 m × 6 m block.
@@ -55,6 +56,37 @@ fn a_loop_round_a_block_is_one_cycle_like_batch() {
 
 /// A scan that leaves the skeleton as it was re-traces nothing: the merge re-derives the nodes
 /// around the cells that changed, not the whole zone the scan thinned.
+/// Drifted poses: the heading off by `deg_per_m` for every metre driven, the position
+/// carried along with it, as odometry drifts.
+pub fn drifted(truth: &[Pose2], deg_per_m: f64) -> Vec<Pose2> {
+    let mut poses = vec![truth[0]];
+    let mut theta_off = 0.0;
+    for pair in truth.windows(2) {
+        let step = pair[0].inverse().compose(&pair[1]);
+        theta_off += deg_per_m.to_radians() * step.x.hypot(step.y);
+        let last = *poses.last().unwrap();
+        let mut next = last.compose(&step);
+        next.theta = pair[1].theta + theta_off;
+        poses.push(next);
+    }
+    poses
+}
+
+/// A drifted loop's two ends meet beside each other: the ring the first lap closed gets a
+/// junction and a spur far from its node, which must then go (it once stayed: three nodes where
+/// the skeleton has two).
+#[test]
+fn a_ring_whose_chain_gets_a_junction_loses_its_ring_node() {
+    let world = ring_world();
+    let truth = drive(&RING_TOUR, 0.1);
+    let placed = drifted(&truth, 0.01);
+    let mut mapper = Mapper::new(evicting(EvictedCells::RunLength));
+    for (i, (&true_pose, &pose)) in truth.iter().zip(&placed).enumerate() {
+        mapper.process(&world::frame(&world, true_pose, i as f64 * 0.1), pose);
+        assert_merge_laws(&mapper);
+    }
+}
+
 #[test]
 fn a_scan_that_changes_no_skeleton_cell_retraces_nothing() {
     let world = ring_world();

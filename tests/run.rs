@@ -464,7 +464,7 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 /// scenario and seed: HashMap order, an unseeded random stream, a float formatted by locale.
 #[test]
 fn a_fixed_scenario_and_seed_hash_to_recorded_values() {
-    const GRAPH_JSON: u64 = 0x2c0a_edc5_79fc_8431;
+    const GRAPH_JSON: u64 = 0xc347_82b5_673b_36f9;
     const SIM_LOG: u64 = 0xc9ef_cef9_431b_8814;
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("o");

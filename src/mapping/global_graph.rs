@@ -124,6 +124,10 @@ impl GlobalGraph {
             })
     }
 
+    pub fn kind(&self, id: u32) -> Option<NodeKind> {
+        self.kinds.get(&id).copied()
+    }
+
     /// Node `id` read through one of its cells, `cell`: its cells are those of its id
     /// 8-connected to it, in row-major order. `None` when `cell` is not the node's.
     pub fn node(&self, id: u32, cell: CellIndex) -> Option<GlobalNode> {

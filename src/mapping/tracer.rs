@@ -111,9 +111,14 @@ impl Tracer<'_, '_> {
     /// at nodes: an edge, nothing to do. Closed on itself: a ring, which gets a node at its
     /// anchor (first cell in row-major order). An end on a cell that is no node although its
     /// degree is not 2 becomes a node (a repair: the dirty zone missed a change).
+    ///
+    /// A ring's node outside the dirty zone stays when the zone puts a node on its chain or
+    /// cuts it: a chain that ends at a ring's node one way and at another node the other way
+    /// is no ring, and that node goes (the chain then runs through its cell to a node beyond).
     pub(super) fn walk_chain(&mut self, start: CellIndex) {
         self.visited.insert(start);
         let mut anchor = start;
+        let mut ends = Vec::new();
         let firsts: Vec<CellIndex> = self.view.linked(start).collect();
         for first in firsts {
             let (mut previous, mut current) = (start, first);
@@ -122,7 +127,8 @@ impl Tracer<'_, '_> {
                     self.add_node(vec![anchor], NodeKind::Ring);
                     return;
                 }
-                if self.graph.node_at(current).is_some() {
+                if let Some(id) = self.graph.node_at(current) {
+                    ends.push((id, current));
                     break;
                 }
                 let links: Vec<CellIndex> = self.view.linked(current).collect();
@@ -146,6 +152,17 @@ impl Tracer<'_, '_> {
                     links[0]
                 };
                 (previous, current) = (current, following);
+            }
+        }
+        if let [(a, at_a), (b, at_b)] = ends[..] {
+            if a != b {
+                for (id, cell) in [(a, at_a), (b, at_b)] {
+                    if self.graph.kind(id) == Some(NodeKind::Ring)
+                        && self.graph.remove_node(id, cell).is_some()
+                    {
+                        self.stats.nodes_removed += 1;
+                    }
+                }
             }
         }
     }
