@@ -22,7 +22,7 @@ use crate::localization::{
 };
 use crate::mapping::{
     map_frames, GraphSummary, GrowthCounts, IncrementalVsBatch, MapRun, MappingConfig,
-    MappingSettings, MemoryReport, StageTimes, TopologyReport,
+    MappingSettings, MemoryReport, Placed, StageTimes, TopologyReport,
 };
 use crate::record::mcap_out::McapOutError;
 use crate::record::{hybrid_marks, RecordOptions, Recorded, Recording};
@@ -373,9 +373,8 @@ pub fn replay_reader(
     let mut estimator = (poses == PoseSource::Slam)
         .then(|| PoseEstimator::new(localization.clone(), FeatureParams::default()));
     let mut tally = LocalizationTally::default();
-    // Loop closure moves the poses after their scans went in: the scans are kept to map again.
-    let remapping = (estimator.as_ref()).is_some_and(|e| e.loops().is_some());
-    let mut kept = Vec::new();
+    // Loop closure moves the poses after their scans went in: the map follows them.
+    let following = (estimator.as_ref()).is_some_and(|e| e.loops().is_some());
     // The features are observed as each pose is known: the corner corrector reads the
     // landmarks of the scans before.
     let frames = reader.by_ref().map(|frame| {
@@ -386,15 +385,20 @@ pub fn replay_reader(
                 estimate.map_or_else(|| poses.world_from_robot(&frame), |e| e.pose);
             tally.add(frame.stamp(), &world_from_robot, estimate, frame.truth);
             features.observe(&frame, &world_from_robot, None);
-            if remapping {
-                kept.push(frame.clone());
+            let moved = (estimator.as_ref())
+                .zip(estimate)
+                .and_then(|(e, s)| e.moved(&s));
+            Placed {
+                frame,
+                pose: world_from_robot,
+                moved,
             }
-            (frame, world_from_robot)
         })
     });
     let map = map_frames(
         frames,
         mapping.clone(),
+        following,
         |frame, world_from_robot, mapper, full_grid| match &mut recording {
             Some(recording) => recording
                 .on_scan(frame, world_from_robot, full_grid, || mapper.graph())
@@ -406,8 +410,6 @@ pub fn replay_reader(
     let (map, features) = settle(
         estimator.as_ref(),
         &mut tally,
-        &kept,
-        mapping,
         (fresh, None),
         (map, features),
     );

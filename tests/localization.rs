@@ -278,11 +278,16 @@ fn replay_with_slam_writes_the_logs_stamps_and_scores_the_relations() {
     );
     assert_eq!(report["localization"]["poses"], "slam");
     // Loop closure is on by default: its loops are a relations file of their own, and the map,
-    // built again at the last solve's poses, keeps incremental = batch.
+    // following each solve's poses, keeps incremental = batch of the final poses.
     assert_eq!(report["incremental_vs_batch"]["cycle_rank_equal"], true);
-    let remap = &report["localization"]["remap"];
-    assert_eq!(remap["scans"], report["localization"]["scans"], "{remap}");
-    assert!(remap["windows"].as_u64().unwrap() > 0, "{remap}");
+    let rebuild = &report["localization"]["rebuild"];
+    assert_eq!(rebuild["tolerance_m"], 0.1, "{rebuild}");
+    let each = rebuild["each"].as_array().unwrap();
+    assert_eq!(rebuild["rebuilds"].as_u64().unwrap(), each.len() as u64);
+    assert!(
+        each.iter().all(|r| r["windows"].as_u64().unwrap() > 0),
+        "{rebuild}"
+    );
     let loops = thinmap::localization::Relations::read(&out.join("loops.txt")).unwrap();
     let tallies = report["localization"]["loops"].as_object().unwrap();
     let accepted: u64 = tallies

@@ -777,3 +777,186 @@ fn a_wide_hall_needs_the_adaptive_zone_and_margin() {
     assert!(adaptive.hausdorff_m <= 0.2, "{adaptive:?}");
     assert_eq!(adaptive.junctions_incremental, adaptive.junctions_batch);
 }
+
+mod following {
+    //! The map following moved poses (loop closure): the windows of the scans that moved are
+    //! rebuilt from every scan reaching them at its pose now, and the skeleton redone there.
+
+    use proptest::prelude::*;
+
+    use super::drifted;
+    use super::laws::assert_merge_laws;
+    use super::world::{drive, frame, World};
+    use thinmap::geom::Pose2;
+    use thinmap::grid::{CellIndex, EvictedCells, OccupancyGrid};
+    use thinmap::mapping::{map_frames, MapRun, MappingConfig, MappingSettings, Moved, Placed};
+
+    fn settings(evicted_cells: EvictedCells) -> MappingConfig {
+        let mut settings = MappingSettings::default();
+        settings.grid.evict_far_windows = true;
+        settings.grid.evicted_cells = evicted_cells;
+        MappingConfig::try_from(settings).expect("valid settings")
+    }
+
+    /// Maps the scans taken at `truth` at the poses `placed` and, after the scans of `moves`
+    /// (index, tolerance, poses; the last given for an index counts), gives those poses so far
+    /// as the poses now. Returns the run and, after the last scan, the log-odds of every cell of
+    /// the mapper's grid and of a grid of every scan inserted at its true pose, side by side.
+    fn follow(
+        world: &World,
+        truth: &[Pose2],
+        placed: &[Pose2],
+        moves: &[(usize, f64, &[Pose2])],
+        config: MappingConfig,
+    ) -> (MapRun, Vec<(CellIndex, i16, i16)>) {
+        let frames = (truth.iter().zip(placed).enumerate()).map(|(i, (&true_pose, &pose))| {
+            let moved = (moves.iter().rfind(|m| m.0 == i)).map(|&(_, tolerance_m, poses)| Moved {
+                poses: poses[..=i].to_vec(),
+                tolerance_m,
+            });
+            Ok::<_, std::convert::Infallible>(Placed {
+                frame: frame(world, true_pose, i as f64 * 0.1),
+                pose,
+                moved,
+            })
+        });
+        let mut batch = config.grid.clone();
+        batch.evict_far_windows = false;
+        let mut expected = OccupancyGrid::new(batch);
+        let mut cells = Vec::new();
+        let last = truth.len() - 1;
+        let Ok(run) = map_frames(frames, config, true, |frame, _, mapper, _| {
+            assert_merge_laws(mapper);
+            if frame.time_s == last as f64 * 0.1 {
+                for (i, &pose) in truth.iter().enumerate() {
+                    expected.insert_scan(&pose, &super::world::frame(world, pose, i as f64).scan);
+                }
+                let geometry = *expected.geometry();
+                for info in expected.windows() {
+                    let rect = geometry.cells_of(info.key);
+                    for y in rect.min.y..=rect.max.y {
+                        for x in rect.min.x..=rect.max.x {
+                            let cell = CellIndex::new(x, y);
+                            let (got, want) =
+                                (mapper.grid().log_odds(cell), expected.log_odds(cell));
+                            cells.push((cell, got, want));
+                        }
+                    }
+                }
+            }
+            Ok(())
+        });
+        (run, cells)
+    }
+
+    fn ring() -> (World, Vec<Pose2>) {
+        (super::ring_world(), drive(&super::RING_TOUR, 0.1))
+    }
+
+    #[test]
+    fn a_loop_closed_at_the_end_moves_the_map_onto_the_true_poses() {
+        let (world, truth) = ring();
+        let placed = drifted(&truth, 0.5);
+        let config = settings(EvictedCells::RunLength);
+        // Drifted, the loop does not close where it began: the map has more than one cycle.
+        let (drifting, _) = follow(&world, &truth, &placed, &[], config.clone());
+        assert_ne!(drifting.summary.cycles, 1, "{:?}", drifting.summary);
+        assert!(drifting.rebuilds.is_empty());
+        let last = truth.len() - 1;
+        let (run, cells) = follow(&world, &truth, &placed, &[(last, 0.05, &truth)], config);
+        assert_eq!(run.summary.cycles, 1, "{:?}", run.summary);
+        let law = run.incremental_vs_batch;
+        assert!(law.cycle_rank_equal && law.hausdorff_m <= 0.2, "{law:?}");
+        // The move at the last scan, then the exact one of the end.
+        let rebuilt: Vec<f64> = run.rebuilds.iter().map(|r| r.tolerance_m).collect();
+        assert_eq!(rebuilt.first(), Some(&0.05), "{:?}", run.rebuilds);
+        assert!(run
+            .rebuilds
+            .iter()
+            .all(|r| r.windows > 0 && r.scans_reinserted >= r.moved_scans));
+        let off: Vec<_> = cells.iter().filter(|(_, got, want)| got != want).collect();
+        assert!(
+            off.is_empty(),
+            "{} cells off, e.g. {:?}",
+            off.len(),
+            &off[..off.len().min(5)]
+        );
+    }
+
+    #[test]
+    fn poses_moved_less_than_the_tolerance_rebuild_nothing_until_the_end() {
+        let (world, truth) = ring();
+        let placed = drifted(&truth, 0.01);
+        let halfway = truth.len() / 2;
+        let (run, _) = follow(
+            &world,
+            &truth,
+            &placed,
+            &[(halfway, 1.0, &truth)],
+            settings(EvictedCells::RunLength),
+        );
+        // At most 0.01°/m over half the loop moves no cell a metre: only the end's exact
+        // rebuild runs.
+        let rebuilt: Vec<(usize, f64)> = run
+            .rebuilds
+            .iter()
+            .map(|r| (r.scan, r.tolerance_m))
+            .collect();
+        assert_eq!(rebuilt, vec![(truth.len() - 1, 0.0)]);
+    }
+
+    fn world_and_moves() -> impl Strategy<Value = (World, Vec<Pose2>, Vec<Pose2>)> {
+        let boxes =
+            prop::collection::vec((1.0..18.0f64, 1.0..12.0f64, 0.3..3.0f64, 0.3..3.0f64), 0..6);
+        let poses = prop::collection::vec(
+            (
+                (0.5..19.5f64, 0.5..13.5f64, -3.1..3.1f64),
+                // Every scan moves at the end (the moves before take it halfway), so every
+                // window is rebuilt then, whatever its eviction kept (a window evicted and
+                // never rebuilt keeps that).
+                (0.01..0.5f64, -0.5..0.5f64, -0.1..0.1f64, any::<bool>()),
+            ),
+            5..20,
+        );
+        (boxes, poses).prop_map(|(boxes, poses)| {
+            let mut world = World::default().rect([0.0, 0.0], [20.0, 14.0]);
+            for (x, y, w, h) in boxes {
+                world = world.rect([x, y], [x + w, y + h]);
+            }
+            let (truth, placed) = poses
+                .into_iter()
+                .map(|((x, y, t), (dx, dy, dt, left))| {
+                    let dx = if left { -dx } else { dx };
+                    (Pose2::new(x, y, t), Pose2::new(x + dx, y + dy, t + dt))
+                })
+                .unzip();
+            (world, truth, placed)
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+
+        /// Whatever moved, by however much, and whatever the tolerance online: at the end every
+        /// cell is what inserting every scan at its final pose gives, and the merge laws hold
+        /// after every rebuild (and every scan).
+        #[test]
+        fn after_the_end_every_cell_is_the_final_poses_one(
+            (world, truth, placed) in world_and_moves(),
+            moves in prop::collection::vec((0usize..20, 0.0..0.5f64), 0..4),
+            evicted in prop::sample::select(vec![EvictedCells::RunLength, EvictedCells::States, EvictedCells::Forget]),
+        ) {
+            let halfway: Vec<Pose2> = (truth.iter().zip(&placed))
+                .map(|(t, p)| Pose2::new((t.x + p.x) / 2.0, (t.y + p.y) / 2.0, (t.theta + p.theta) / 2.0))
+                .collect();
+            let mut all: Vec<(usize, f64, &[Pose2])> = (moves.into_iter())
+                .map(|(i, t)| (i % truth.len(), t, halfway.as_slice()))
+                .collect();
+            all.push((truth.len() - 1, 0.0, &truth));
+            let (run, cells) = follow(&world, &truth, &placed, &all, settings(evicted));
+            let off: Vec<_> = cells.iter().filter(|(_, got, want)| got != want).collect();
+            prop_assert!(off.is_empty(), "{} cells off, e.g. {:?}", off.len(), &off[..off.len().min(5)]);
+            prop_assert!(run.rebuilds.last().is_some_and(|r| r.tolerance_m == 0.0));
+        }
+    }
+}

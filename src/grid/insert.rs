@@ -2,7 +2,7 @@
 
 use std::f64::consts::FRAC_PI_2;
 
-use crate::fast_hash::FastMap;
+use crate::fast_hash::{FastMap, FastSet};
 use crate::frame::LaserScan;
 use crate::geom::Pose2;
 
@@ -53,6 +53,47 @@ impl OccupancyGrid {
     /// with the world, wherever the robot is. With `evict_far_windows` the windows beyond
     /// `keep_radius_m` of the robot drop their cells afterwards.
     pub fn insert_scan(&mut self, world_from_robot: &Pose2, scan: &LaserScan) -> InsertStats {
+        let mut stats = self.insert_within(world_from_robot, scan, None);
+        if self.config.evict_far_windows {
+            let keep_radius_m = self.config.keep_radius_m;
+            stats.windows_dropped =
+                self.evict_far_from(world_from_robot.translation(), keep_radius_m);
+        }
+        stats
+    }
+
+    /// Rebuilds the cells of `windows` from `scans` (every scan that reaches them, in the
+    /// order they were first inserted, each at its pose now): the windows start unobserved and
+    /// each scan writes only its cells within them, as if inserted there alone, so that a pose
+    /// moved after its scan went in (loop closure) moves its cells. Nothing is evicted: no
+    /// robot moved. Returns each scan's touched rectangle, all of it, not only the windows'.
+    pub(crate) fn rebuild_windows<'a>(
+        &mut self,
+        windows: &FastSet<WindowKey>,
+        scans: impl IntoIterator<Item = (&'a Pose2, &'a LaserScan)>,
+    ) -> Vec<Option<CellRect>> {
+        let cells_per_window = self.config.geometry.cells_per_window();
+        let mut keys: Vec<WindowKey> = windows.iter().copied().collect();
+        keys.sort_unstable();
+        for key in keys {
+            self.windows
+                .entry(key)
+                .or_insert_with(Window::new)
+                .clear(cells_per_window);
+        }
+        (scans.into_iter())
+            .map(|(pose, scan)| self.insert_within(pose, scan, Some(windows)).touched)
+            .collect()
+    }
+
+    /// [`insert_scan`](Self::insert_scan) without the eviction, writing only the cells of
+    /// `within` where given.
+    fn insert_within(
+        &mut self,
+        world_from_robot: &Pose2,
+        scan: &LaserScan,
+        within: Option<&FastSet<WindowKey>>,
+    ) -> InsertStats {
         let mut stats = InsertStats::default();
         let world_from_laser = world_from_robot.compose(&scan.robot_from_laser);
         let cell_m = self.config.geometry.cell_m();
@@ -90,17 +131,55 @@ impl OccupancyGrid {
                 stops_at_occupied: config.no_return_stops_at_occupied,
                 wedges,
             };
-            mark(&mut self.scratch, marking, start, local, |flags| {
-                if marking.stops_at_occupied || marking.wedges {
-                    flag_occupied(config, &self.windows, flags, base, local);
+            let geometry = &config.geometry;
+            // Cells of `within` only: a walk or a wedge wholly outside it marks nothing kept.
+            let needed = |r: CellRect| {
+                within.is_none_or(|w| {
+                    let (lo, hi) = (
+                        geometry.window_of(CellIndex::new(base.x + r.min.x, base.y + r.min.y)),
+                        geometry.window_of(CellIndex::new(base.x + r.max.x, base.y + r.max.y)),
+                    );
+                    (lo.y..=hi.y).any(|y| (lo.x..=hi.x).any(|x| w.contains(&WindowKey { x, y })))
+                })
+            };
+            // A wedge is filled within the rectangle of `within` only.
+            let clip = within.map_or(local, |w| {
+                let mut keys = w.iter();
+                let mut rect = keys.next().map_or(local, |&k| geometry.cells_of(k));
+                for &key in keys {
+                    let cells = geometry.cells_of(key);
+                    rect.include(cells.min);
+                    rect.include(cells.max);
+                }
+                CellRect {
+                    min: CellIndex::new(
+                        (rect.min.x - base.x).max(local.min.x),
+                        (rect.min.y - base.y).max(local.min.y),
+                    ),
+                    max: CellIndex::new(
+                        (rect.max.x - base.x).min(local.max.x),
+                        (rect.max.y - base.y).min(local.max.y),
+                    ),
                 }
             });
+            let rects = [local, clip];
+            mark(
+                &mut self.scratch,
+                marking,
+                rects,
+                (start, needed),
+                |flags| {
+                    if marking.stops_at_occupied || marking.wedges {
+                        flag_occupied(config, &self.windows, flags, base, local);
+                    }
+                },
+            );
             let (hits, misses) = apply(
                 &self.config,
                 &mut self.windows,
                 &self.scratch.flags,
-                base,
-                local,
+                (base, local),
+                within,
             );
             stats.cells_hit = hits;
             stats.cells_missed = misses;
@@ -108,11 +187,6 @@ impl OccupancyGrid {
                 min: CellIndex::new(base.x + local.min.x, base.y + local.min.y),
                 max: CellIndex::new(base.x + local.max.x, base.y + local.max.y),
             });
-        }
-        if self.config.evict_far_windows {
-            let keep_radius_m = self.config.keep_radius_m;
-            stats.windows_dropped =
-                self.evict_far_from(world_from_robot.translation(), keep_radius_m);
         }
         stats
     }
@@ -182,11 +256,15 @@ struct Marking {
 /// or, with `no_return_stops_at_occupied`, flagged `BLOCKS` (by `flag_blocking`, from the map
 /// before this scan): a beam that met nothing cannot have passed a wall it would have returned
 /// from, so a dropout in front of a known wall does not clear the unknown space behind it.
+///
+/// A walk or a wedge whose cells all lie outside the rectangles `needed` takes (in `local`'s
+/// frame) is skipped, but for a return's hit, which may stop a no-return that is needed; a
+/// wedge is filled within `clip` (in `local`) only.
 fn mark(
     scratch: &mut ScanScratch,
     marking: Marking,
-    start: [f64; 2],
-    local: CellRect,
+    [local, clip]: [CellRect; 2],
+    (start, needed): ([f64; 2], impl Fn(CellRect) -> bool),
     flag_blocking: impl FnOnce(&mut [u8]),
 ) {
     let width = local.width() as usize;
@@ -198,13 +276,26 @@ fn mark(
     let first = (-local.min.y) as usize * width + (-local.min.x) as usize;
     let strides = [1, width as isize];
     let flags = &mut scratch.flags;
+    // A walk's cells lie in the rectangle of its first and last cells.
+    let cells_of = |points: &[[f64; 2]]| {
+        let mut rect = CellRect::of_cell(CellIndex::new(0, 0));
+        for p in points {
+            rect.include(CellIndex::new(p[0].floor() as i64, p[1].floor() as i64));
+        }
+        rect
+    };
     for beam in scratch.ends.iter().filter(|b| b.hit) {
         // In bounds: a beam's cells lie between its first and last cell, both in `local`.
-        let last = CellRay::new(start, beam.end).walk_offsets(first, strides, |offset| {
-            if let Some(flag) = flags.get_mut(offset) {
-                *flag |= MISS;
-            }
-        });
+        let last = if needed(cells_of(&[beam.end])) {
+            CellRay::new(start, beam.end).walk_offsets(first, strides, |offset| {
+                if let Some(flag) = flags.get_mut(offset) {
+                    *flag |= MISS;
+                }
+            })
+        } else {
+            let (x, y) = (beam.end[0].floor() as isize, beam.end[1].floor() as isize);
+            first.wrapping_add_signed(y * strides[1] + x)
+        };
         if let Some(flag) = flags.get_mut(last) {
             *flag |= HIT;
         }
@@ -214,7 +305,7 @@ fn mark(
     } else {
         HIT
     };
-    for beam in scratch.ends.iter().filter(|b| !b.hit) {
+    for beam in (scratch.ends.iter()).filter(|b| !b.hit && needed(cells_of(&[b.end]))) {
         let mut blocked = false;
         CellRay::new(start, beam.end).walk_offsets(first, strides, |offset| {
             if let Some(flag) = flags.get_mut(offset) {
@@ -227,8 +318,9 @@ fn mark(
     }
     if marking.wedges {
         for pair in scratch.ends.windows(2) {
-            if let Some(triangle) = wedge(start, &pair[0], &pair[1]) {
-                fill_triangle(flags, local, triangle, |flag| {
+            let triangle = wedge(start, &pair[0], &pair[1]).filter(|t| needed(cells_of(t)));
+            if let Some(triangle) = triangle {
+                fill_triangle(flags, [local, clip], triangle, |flag| {
                     if *flag & (HIT | BLOCKS) == 0 {
                         *flag |= MISS;
                     }
@@ -260,11 +352,12 @@ fn wedge(start: [f64; 2], a: &BeamEnd, b: &BeamEnd) -> Option<[[f64; 2]; 3]> {
     Some([start, along(a), along(b)])
 }
 
-/// Calls `mark` on the flag of every cell of `local` whose centre lies in `triangle` (corners in
-/// `local`'s frame, the laser's cell at the origin), row by row.
+/// Calls `mark` on the flag of every cell of `clip` (within `local`, which `flags` covers) whose
+/// centre lies in `triangle` (corners in `local`'s frame, the laser's cell at the origin), row
+/// by row.
 fn fill_triangle(
     flags: &mut [u8],
-    local: CellRect,
+    [local, clip]: [CellRect; 2],
     triangle: [[f64; 2]; 3],
     mut mark: impl FnMut(&mut u8),
 ) {
@@ -274,7 +367,8 @@ fn fill_triangle(
         ys.iter().copied().fold(f64::INFINITY, f64::min),
         ys.iter().copied().fold(f64::NEG_INFINITY, f64::max),
     );
-    let rows = (y_lo - 0.5).ceil() as i64..=(y_hi - 0.5).floor() as i64;
+    let rows = ((y_lo - 0.5).ceil() as i64).max(clip.min.y)
+        ..=((y_hi - 0.5).floor() as i64).min(clip.max.y);
     for y in rows {
         let centre_y = y as f64 + 0.5;
         let (mut x_lo, mut x_hi) = (f64::INFINITY, f64::NEG_INFINITY);
@@ -286,12 +380,12 @@ fn fill_triangle(
                 x_hi = x_hi.max(x);
             }
         }
-        if x_lo > x_hi || !(local.min.y..=local.max.y).contains(&y) {
+        if x_lo > x_hi {
             continue;
         }
         let row = (y - local.min.y) as usize * width as usize;
-        let cols = ((x_lo - 0.5).ceil() as i64).max(local.min.x)
-            ..=((x_hi - 0.5).floor() as i64).min(local.max.x);
+        let cols = ((x_lo - 0.5).ceil() as i64).max(clip.min.x)
+            ..=((x_hi - 0.5).floor() as i64).min(clip.max.x);
         for x in cols {
             mark(&mut flags[row + (x - local.min.x) as usize]);
         }
@@ -328,13 +422,14 @@ fn flag_occupied(
 }
 
 /// Applies the flags to the windows, one window span of a row at a time, so each window is looked
-/// up once per row rather than once per cell. Returns the counts of cells hit and missed.
+/// up once per row rather than once per cell; only the windows of `within`, where given.
+/// Returns the counts of cells hit and missed.
 fn apply(
     config: &GridConfig,
     windows: &mut FastMap<WindowKey, Window>,
     flags: &[u8],
-    base: CellIndex,
-    local: CellRect,
+    (base, local): (CellIndex, CellRect),
+    within: Option<&FastSet<WindowKey>>,
 ) -> (usize, usize) {
     let geometry = &config.geometry;
     let model = &config.model;
@@ -344,8 +439,8 @@ fn apply(
         let row_first = CellIndex::new(base.x + local.min.x, base.y + local.min.y + row as i64);
         for (col, span, first) in geometry.row_spans(row_first, width) {
             let span_flags = &row_flags[col..col + span];
-            if span_flags.iter().any(|&f| f != 0) {
-                let key = geometry.window_of(first);
+            let key = geometry.window_of(first);
+            if within.is_none_or(|w| w.contains(&key)) && span_flags.iter().any(|&f| f != 0) {
                 let offset = geometry.offset_in_window(first);
                 let cells = windows
                     .entry(key)

@@ -145,6 +145,12 @@ impl Window {
             .get_or_insert_with(|| vec![UNOBSERVED; cells_per_window].into_boxed_slice())
     }
 
+    /// Forgets every value: the cells, all unobserved, and no packed copy.
+    pub(crate) fn clear(&mut self, cells_per_window: usize) {
+        self.packed = None;
+        self.cells = Some(vec![UNOBSERVED; cells_per_window].into_boxed_slice());
+    }
+
     /// Unpacks the cells kept packed (log-odds or states), if any; returns whether it did.
     pub(crate) fn restore(&mut self) -> bool {
         let Some(packed) = self.packed.take() else {

@@ -12,6 +12,7 @@ use super::settings::LocalizationParams;
 use crate::features::{Extractor, FeatureParams, LandmarkStore, ScanPoints};
 use crate::frame::SensorFrame;
 use crate::geom::Pose2;
+use crate::mapping::Moved;
 
 /// What the estimator did for one scan.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -21,6 +22,9 @@ pub struct ScanEstimate {
     /// The scan matcher's verdict: `None` when it did not run (off, or nothing mapped yet).
     pub matched: Option<bool>,
     pub corners: CornerUpdate,
+    /// A loop closed and the solve moved the poses of the scans before
+    /// ([`PoseEstimator::final_poses`] has them).
+    pub moved_poses: bool,
     /// Wall-clock time of the whole estimate.
     pub time: Duration,
 }
@@ -74,8 +78,8 @@ impl PoseEstimator {
         &self.keyframe_scans
     }
 
-    /// Every scan's pose after the last loop closed, in order: the poses moved with their
-    /// keyframes. `None` without loop closure (the poses are those estimated).
+    /// Every scan's pose so far after the last loop closed, in order: the poses moved with
+    /// their keyframes. `None` without loop closure (the poses are those estimated).
     pub fn final_poses(&self) -> Option<Vec<Pose2>> {
         self.loops.as_ref()?;
         let keyframes = self.local_map.as_ref()?.keyframes();
@@ -88,6 +92,16 @@ impl PoseEstimator {
         Some(poses)
     }
 
+    /// Where `estimate` (this estimator's last) moved the poses of the scans before: every
+    /// scan's pose now and how far a scan may move before the map rebuilds its windows.
+    pub fn moved(&self, estimate: &ScanEstimate) -> Option<Moved> {
+        let tolerance_m = self.loops.as_ref()?.params().rebuild_tolerance_m;
+        estimate.moved_poses.then(|| Moved {
+            poses: self.final_poses().unwrap_or_default(),
+            tolerance_m,
+        })
+    }
+
     pub fn params(&self) -> &LocalizationParams {
         &self.params
     }
@@ -98,7 +112,7 @@ impl PoseEstimator {
         let started = Instant::now();
         self.predict(&frame.scan_odom.unwrap_or(frame.odom));
         let laser = frame.scan.robot_from_laser;
-        let mut matched = None;
+        let (mut matched, mut moved_poses) = (None, false);
         if let (Some(matcher), Some(map)) = (&self.params.scan_matching, &mut self.local_map) {
             let returns = ScanPoints::from_scan(&frame.scan).transformed(&laser);
             let points = thinned_points(&returns.points_m, matcher.point_spacing_m);
@@ -125,6 +139,7 @@ impl PoseEstimator {
                     };
                     if let Some(poses) = loops.on_keyframe(map, corners) {
                         map.repose(poses, matcher);
+                        moved_poses = true;
                         self.pose = map.keyframes().last().map_or(self.pose, |k| k.pose);
                     }
                 }
@@ -157,6 +172,7 @@ impl PoseEstimator {
             pose: self.pose,
             matched,
             corners,
+            moved_poses,
             time: started.elapsed(),
         }
     }

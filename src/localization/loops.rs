@@ -174,6 +174,10 @@ impl LoopCloser {
     }
 
     /// Each detector's candidates, those still waiting for agreement counted as rejected.
+    pub fn params(&self) -> &LoopParams {
+        &self.params
+    }
+
     pub fn tallies(&self) -> BTreeMap<LoopDetector, LoopTally> {
         let mut tallies = self.tallies.clone();
         for candidate in &self.pending {

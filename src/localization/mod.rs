@@ -18,9 +18,9 @@ mod pose_graph;
 mod poses_txt;
 mod relations;
 mod relocalize;
-mod remap;
 mod report;
 mod settings;
+mod settle;
 mod table;
 
 pub use corners::{correct_with_corners, CornerUpdate};
@@ -37,9 +37,8 @@ pub use poses_txt::{
 };
 pub use relations::{Relation, Relations, RelationsError, RelationsScore};
 pub use relocalize::{relocalize_by_corners, relocalize_by_search, Relocalization};
-pub use remap::{remap, settle};
 pub use report::{
-    LocalizationReport, LocalizationTally, LoopTruth, RemapReport, BRIDGE_S, FALSE_LOOP_DEG,
+    LocalizationReport, LocalizationTally, LoopTruth, RebuildReport, BRIDGE_S, FALSE_LOOP_DEG,
     FALSE_LOOP_M,
 };
 pub use settings::{
@@ -47,4 +46,5 @@ pub use settings::{
     LoopDetector, LoopParams, LoopSettings, MatcherParams, MatcherSettings, MotionParams,
     MotionSettings,
 };
+pub use settle::settle;
 pub use table::TableError;

@@ -9,7 +9,7 @@ use super::{
     Corrector, LoopDetector, LoopTally, PoseEstimator, PoseGraphReport, ScanEstimate, Stamp,
 };
 use crate::geom::{wrap_angle, Pose2};
-use crate::mapping::ScanTiming;
+use crate::mapping::{Rebuild, ScanTiming};
 
 /// The poses a run or replay inserted its scans at, and how good they were.
 #[derive(Clone, Debug, Serialize)]
@@ -42,18 +42,47 @@ pub struct LocalizationReport {
     pub pose_graph: Option<PoseGraphReport>,
     /// The loops accepted against the truth, where both ends have one (null otherwise).
     pub loop_truth: Option<LoopTruth>,
-    /// The map built again at the final poses, once the last scan was in (null without loop
-    /// closure).
-    pub remap: Option<RemapReport>,
+    /// How the map followed the poses each solve moved (null without loop closure).
+    pub rebuild: Option<RebuildReport>,
 }
 
-/// `report.json`'s `localization.remap`: what building the map again cost.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct RemapReport {
-    pub scans: usize,
-    /// Windows the map built again touched: all of the map's.
-    pub windows: usize,
-    pub wall_ms: f64,
+/// `report.json`'s `localization.rebuild`: each time a solve moved the poses of scans mapped
+/// before, the windows their cells lay in and go to were rebuilt from every scan reaching them
+/// at its pose now, and the skeleton and graph redone there.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RebuildReport {
+    /// A scan's windows are rebuilt once one of its cells lies farther than this from where
+    /// its pose now puts it, metres (`loops.rebuild_tolerance_m`).
+    pub tolerance_m: f64,
+    /// Rebuilds: one after each solve that moved a scan beyond the tolerance, and a last one at
+    /// the end with none, so that the final map is the final poses' (`each`'s last).
+    pub rebuilds: usize,
+    pub windows_total: usize,
+    pub windows_max: usize,
+    pub scans_reinserted_total: usize,
+    /// Grid, skeleton and graph of every rebuild together, and of the longest, wall-clock.
+    pub wall_ms_total: f64,
+    pub wall_ms_max: f64,
+    /// The hybrid map's landmarks observed again at the final poses, at the end, wall-clock.
+    pub landmarks_ms: f64,
+    /// Each rebuild, in order.
+    pub each: Vec<Rebuild>,
+}
+
+impl RebuildReport {
+    pub fn of(rebuilds: &[Rebuild], tolerance_m: f64, landmarks_ms: f64) -> Self {
+        Self {
+            tolerance_m,
+            rebuilds: rebuilds.len(),
+            windows_total: rebuilds.iter().map(|r| r.windows).sum(),
+            windows_max: rebuilds.iter().map(|r| r.windows).max().unwrap_or(0),
+            scans_reinserted_total: rebuilds.iter().map(|r| r.scans_reinserted).sum(),
+            wall_ms_total: rebuilds.iter().map(|r| r.wall_ms).sum(),
+            wall_ms_max: rebuilds.iter().map(|r| r.wall_ms).fold(0.0, f64::max),
+            landmarks_ms,
+            each: rebuilds.to_vec(),
+        }
+    }
 }
 
 /// Accepted loops scored against the truth: each loop's measured pose against the true pose
@@ -143,7 +172,7 @@ pub struct LocalizationTally {
     /// The loops accepted, between the stamps of their keyframes' scans: loops.txt.
     loop_relations: Vec<(Stamp, Stamp, Pose2)>,
     loop_truth: Option<LoopTruth>,
-    remap: Option<RemapReport>,
+    rebuild: Option<RebuildReport>,
 }
 
 impl LocalizationTally {
@@ -184,9 +213,9 @@ impl LocalizationTally {
             .collect();
     }
 
-    /// Records that the map was built again at the final poses.
-    pub fn remapped(&mut self, remap: RemapReport) {
-        self.remap = Some(remap);
+    /// Records how the map followed the poses.
+    pub fn rebuilt(&mut self, rebuild: RebuildReport) {
+        self.rebuild = Some(rebuild);
     }
 
     /// The loops accepted, `(t1, t2, pose of t2's scan in t1's frame)`, where loop closure
@@ -256,7 +285,7 @@ impl LocalizationTally {
             loops,
             pose_graph,
             loop_truth: self.loop_truth,
-            remap: self.remap,
+            rebuild: self.rebuild.clone(),
             correctors,
         }
     }

@@ -130,6 +130,11 @@ pub struct LoopSettings {
     pub step_sigma_deg: f64,
     /// Gauss-Newton iterations per solve; in [1, 1000] (default: 20).
     pub iterations: usize,
+    /// The map follows the poses a solve moves: the windows of a scan are rebuilt once one of
+    /// its cells lies farther than this from where its pose now puts it; metres, in [0, 10]
+    /// (default: 0.1, a cell of the default grid: at 0.05 the Intel log's rebuilds took its
+    /// replay below 20× real time). After the last scan the map is rebuilt exactly.
+    pub rebuild_tolerance_m: f64,
 }
 
 impl Default for LoopSettings {
@@ -157,6 +162,7 @@ impl Default for LoopSettings {
             step_sigma_xy_m: 0.03,
             step_sigma_deg: 1.0,
             iterations: 20,
+            rebuild_tolerance_m: 0.1,
         }
     }
 }
@@ -364,6 +370,7 @@ pub struct LoopParams {
     pub step_sigma_xy_m: f64,
     pub step_sigma_rad: f64,
     pub iterations: usize,
+    pub rebuild_tolerance_m: f64,
 }
 
 impl TryFrom<&LoopSettings> for LoopParams {
@@ -404,6 +411,7 @@ impl TryFrom<&LoopSettings> for LoopParams {
             step_sigma_xy_m: in_range("step_sigma_xy_m", s.step_sigma_xy_m, 1e-6, 10.0)?,
             step_sigma_rad: in_range("step_sigma_deg", s.step_sigma_deg, 1e-6, 180.0)?.to_radians(),
             iterations: count("iterations", s.iterations, 1, 1000)?,
+            rebuild_tolerance_m: in_range("rebuild_tolerance_m", s.rebuild_tolerance_m, 0.0, 10.0)?,
         };
         in_range("max_search_deg", s.max_search_deg, s.min_search_deg, 180.0)?;
         Ok(params)

@@ -2,7 +2,7 @@
 
 use std::time::{Duration, Instant};
 
-use crate::frame::SensorFrame;
+use crate::frame::{LaserScan, SensorFrame};
 use crate::geom::Pose2;
 use crate::grid::{
     close_holes, CellIndex, CellRect, EvictedCells, GridError, InsertStats, OccupancyGrid,
@@ -13,6 +13,7 @@ use crate::topology::{ColumnClearance, Graph};
 
 use super::export::export;
 use super::global_graph::{GlobalGraph, GlobalNode};
+use super::rebuild::window_groups;
 use super::report::{MemoryReport, TopologyParts};
 use super::retrace::retrace;
 use super::skeleton_store::SkeletonStore;
@@ -362,6 +363,18 @@ impl Mapper {
         touched: CellRect,
         stats: &mut ScanStats,
     ) -> Result<LocalPatch, GridError> {
+        self.patch_of(touched, stats, PatchOf::Scan)
+    }
+
+    /// [`local_patch`](Self::local_patch) of cells a scan touched, or of rebuilt windows: those
+    /// may lie anywhere, so their region is not held to the keep radius, and any window of it
+    /// that forgot its cells gets them back first.
+    fn patch_of(
+        &mut self,
+        touched: CellRect,
+        stats: &mut ScanStats,
+        of: PatchOf,
+    ) -> Result<LocalPatch, GridError> {
         let cell_m = self.config.grid.geometry.cell_m();
         let cells = |m: f64| (m / cell_m).ceil() as i64;
         let [mut influence, margin] = self.default_growth();
@@ -370,12 +383,15 @@ impl Mapper {
         let caps = Growth {
             influence: cells(self.config.influence_max_m).max(influence),
             margin: cells(self.config.margin_max_m).max(margin),
-            total: self.growth_limit_cells(touched),
+            total: match of {
+                PatchOf::Scan => self.growth_limit_cells(touched),
+                PatchOf::Rebuild => i64::MAX,
+            },
         };
         loop {
             let zone = grow(touched, influence);
             let region = grow_sides(zone, margins);
-            if stats.rethinnings > 0 {
+            if stats.rethinnings > 0 || of == PatchOf::Rebuild {
                 self.revive_for(region);
             }
             let started = Instant::now();
@@ -454,6 +470,37 @@ impl Mapper {
         {
             self.seed_revisited();
         }
+    }
+
+    /// Rebuilds the cells of `windows` from `scans`, every scan reaching them at its pose now
+    /// (see [`OccupancyGrid::rebuild_windows`]), and redoes the skeleton and the graph over
+    /// them, a patch per group of adjacent windows. Returns each scan's touched rectangle.
+    /// Windows beyond the keep radius drop their cells again at the next scan.
+    pub(crate) fn rebuild<'a>(
+        &mut self,
+        windows: &FastSet<WindowKey>,
+        scans: impl IntoIterator<Item = (&'a Pose2, &'a LaserScan)>,
+    ) -> Vec<Option<CellRect>> {
+        let touched = self.grid.rebuild_windows(windows, scans);
+        // A rebuilt window holds every scan that reaches it: seeding it from the skeleton of
+        // the old poses would add free space where they had it.
+        for &key in windows {
+            if let Some(info) = self
+                .grid
+                .window_info(key)
+                .filter(|_| self.dropped.contains(&key))
+            {
+                self.seeded.insert(key, info.drops);
+            }
+        }
+        for rect in window_groups(windows, &self.config.grid.geometry) {
+            let mut stats = ScanStats::default();
+            // Only a region beyond MAX_RASTER_CELLS fails, which the settings' bounds exclude.
+            if let Ok(patch) = self.patch_of(rect, &mut stats, PatchOf::Rebuild) {
+                self.merge_patch(&patch, &mut stats);
+            }
+        }
+        touched
     }
 
     /// Stage 4 (merge): writes a [`LocalPatch`] into the skeleton store and re-traces the global
@@ -637,6 +684,15 @@ fn ceil_distance(distance_sq_cells: Option<u64>) -> Option<i64> {
     let d2 = distance_sq_cells?;
     let d = d2.isqrt();
     Some((d + u64::from(d * d < d2)) as i64)
+}
+
+/// What a patch of the skeleton is redone for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum PatchOf {
+    /// The cells a scan just inserted touched, around the robot.
+    Scan,
+    /// Windows rebuilt after their scans' poses moved, anywhere.
+    Rebuild,
 }
 
 /// The caps of the zone's and the margin's growth and of both together, cells.

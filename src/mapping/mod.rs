@@ -53,6 +53,7 @@ mod chain_code;
 mod export;
 mod global_graph;
 mod mapper;
+mod rebuild;
 mod report;
 mod retrace;
 mod run;
@@ -64,11 +65,12 @@ mod view;
 pub use batch::{batch_graph, batch_graph_of, full_raster};
 pub use global_graph::GlobalNode;
 pub use mapper::{LocalPatch, Mapper, ScanStats};
+pub use rebuild::Rebuild;
 pub use report::{
     hausdorff_m, GraphSummary, GrowthCounts, IncrementalVsBatch, MemoryReport, ScanTiming,
     StageTimes, TopologyParts, TopologyReport,
 };
-pub use run::{map_frames, MapRun};
+pub use run::{map_frames, MapRun, Moved, Placed};
 pub use settings::{HoleSettings, MappingConfig, MappingSettings, MappingSettingsError};
 pub use skeleton_store::MAX_STORE_WINDOW_CELLS;
 pub use tracer::MergeStats;

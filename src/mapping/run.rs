@@ -2,7 +2,10 @@
 //! (frames read from a log): map every frame, keep a full grid for the batch comparison, and
 //! measure what the reports give.
 
+use std::time::Instant;
+
 use super::batch::{batch_graph, batch_graph_of, full_raster};
+use super::rebuild::{Rebuild, ScanLog};
 use super::{
     GraphSummary, GrowthCounts, IncrementalVsBatch, Mapper, MappingConfig, MemoryReport,
     ScanTiming, StageTimes, TopologyReport,
@@ -34,14 +37,76 @@ pub struct MapRun {
     pub full_grid: OccupancyGrid,
     pub raster: Option<LocalRaster>,
     pub topology: TopologyReport,
+    /// Each time the poses moved and the map followed them, what it rebuilt.
+    pub rebuilds: Vec<Rebuild>,
+    /// Every frame, where the map follows the poses (else none).
+    pub frames: Vec<SensorFrame>,
+}
+
+/// A frame to map at `pose`, and, where the pose source has just moved the poses of frames
+/// mapped before (a loop closed), where they are now.
+#[derive(Clone, Debug)]
+pub struct Placed {
+    pub frame: SensorFrame,
+    pub pose: Pose2,
+    pub moved: Option<Moved>,
+}
+
+/// Every frame's pose now, this one's last, and how far a scan's cells may lie from where its
+/// pose now puts them before their windows are rebuilt, metres.
+#[derive(Clone, Debug)]
+pub struct Moved {
+    pub poses: Vec<Pose2>,
+    pub tolerance_m: f64,
+}
+
+impl From<(SensorFrame, Pose2)> for Placed {
+    fn from((frame, pose): (SensorFrame, Pose2)) -> Self {
+        Self {
+            frame,
+            pose,
+            moved: None,
+        }
+    }
+}
+
+/// Rebuilds what moving the first scans of `log` to `poses` moves more than `tolerance_m`
+/// ([`ScanLog::plan`]), if anything.
+fn follow(
+    mapper: &mut Mapper,
+    log: &mut ScanLog,
+    poses: &[Pose2],
+    tolerance_m: f64,
+) -> Option<Rebuild> {
+    let started = Instant::now();
+    let plan = log.plan(poses, tolerance_m, &mapper.config().grid.geometry);
+    if plan.moved == 0 {
+        return None;
+    }
+    let touched = mapper.rebuild(&plan.windows, log.scans_of(&plan));
+    log.rebuilt(&plan, &touched);
+    Some(Rebuild {
+        scan: log.len() - 1,
+        tolerance_m,
+        moved_scans: plan.moved,
+        windows: plan.windows.len(),
+        scans_reinserted: plan.scans.len(),
+        wall_ms: started.elapsed().as_secs_f64() * 1e3,
+    })
 }
 
 /// Maps every frame at its `world_from_robot` pose, in order, and calls `after_scan` after each
 /// (to record, score or snapshot: it sees the mapper and the full grid). The stream or the hook
 /// may fail (a log's malformed line): the first error ends the run and is returned.
-pub fn map_frames<E>(
-    frames: impl IntoIterator<Item = Result<(SensorFrame, Pose2), E>>,
+///
+/// With `follow_poses`, every frame is kept, and where a frame comes with poses moved (see
+/// [`Placed`]) the map follows them: the windows of the scans that moved are rebuilt
+/// ([`Mapper::rebuild`]), each time reported in [`MapRun::rebuilds`], and at the end the batch
+/// comparison's grid is built again from every frame at its final pose.
+pub fn map_frames<E, P: Into<Placed>>(
+    frames: impl IntoIterator<Item = Result<P, E>>,
     config: MappingConfig,
+    follow_poses: bool,
     mut after_scan: impl FnMut(&SensorFrame, &Pose2, &Mapper, &OccupancyGrid) -> Result<(), E>,
 ) -> Result<MapRun, E> {
     // The batch comparison needs every cell of the final map, which the mapper may have dropped.
@@ -58,8 +123,14 @@ pub fn map_frames<E>(
     let mut mapper = Mapper::new(config);
     let mut stage_times = Vec::new();
     let mut growth = GrowthCounts::default();
+    let mut log = follow_poses.then(ScanLog::default);
+    let mut rebuilds = Vec::new();
     for item in frames {
-        let (frame, world_from_robot) = item?;
+        let Placed {
+            frame,
+            pose: world_from_robot,
+            moved,
+        } = item?.into();
         let s = mapper.process(&frame, world_from_robot);
         stage_times.push([s.insert_time, s.thin_time, s.graph_time, s.merge_time]);
         growth.add([s.zone_growths, s.margin_growths, s.rethinnings]);
@@ -67,7 +138,29 @@ pub fn map_frames<E>(
         if let Some(raw) = raw_grid.as_mut() {
             raw.insert_scan(&world_from_robot, &frame.scan);
         }
+        if let Some(log) = log.as_mut() {
+            log.push(frame.clone(), world_from_robot, s.insert.touched);
+            if let Some(moved) = moved {
+                rebuilds.extend(follow(&mut mapper, log, &moved.poses, moved.tolerance_m));
+            }
+        }
         after_scan(&frame, &world_from_robot, &mapper, &full_grid)?;
+    }
+    // Online the cells follow their scans within the tolerance; at the end, exactly, and the
+    // batch to compare with is that of the final poses, every scan in.
+    if let Some(log) = log.as_mut() {
+        let now: Vec<Pose2> = log.frames_now().map(|(_, pose)| *pose).collect();
+        rebuilds.extend(follow(&mut mapper, log, &now, 0.0));
+    }
+    if let Some(log) = log.as_ref().filter(|_| !rebuilds.is_empty()) {
+        full_grid = OccupancyGrid::new(full_grid.config().clone());
+        raw_grid = raw_grid.map(|raw| OccupancyGrid::new(raw.config().clone()));
+        for (frame, pose) in log.frames_now() {
+            full_grid.insert_scan(pose, &frame.scan);
+            if let Some(raw) = raw_grid.as_mut() {
+                raw.insert_scan(pose, &frame.scan);
+            }
+        }
     }
     let (graph, node_ids) = mapper.graph_with_ids();
     let raster = full_raster(&full_grid);
@@ -98,5 +191,7 @@ pub fn map_frames<E>(
         batch,
         full_grid,
         raster,
+        rebuilds,
+        frames: log.map_or_else(Vec::new, ScanLog::into_frames),
     })
 }

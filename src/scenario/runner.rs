@@ -16,7 +16,8 @@ use crate::hybrid::hybrid_map;
 use crate::io::graph_json::GraphJson;
 use crate::localization::{settle, LocalizationReport, LocalizationTally, PoseEstimator};
 use crate::mapping::{
-    map_frames, GraphSummary, IncrementalVsBatch, MapRun, Mapper, MemoryReport, TopologyReport,
+    map_frames, GraphSummary, IncrementalVsBatch, MapRun, Mapper, MemoryReport, Placed,
+    TopologyReport,
 };
 use crate::record::mcap_out::McapOutError;
 use crate::record::{hybrid_marks, RecordOptions, Recorded, Recording};
@@ -265,9 +266,8 @@ fn map_simulation<'a>(
     let mut estimator = (pose_source == PoseSourceSpec::Slam)
         .then(|| PoseEstimator::new(scenario.localization.clone(), scenario.features));
     let mut localization = LocalizationTally::default();
-    // Loop closure moves the poses after their scans went in: the scans are kept to map again.
-    let remapping = (estimator.as_ref()).is_some_and(|e| e.loops().is_some());
-    let mut kept = Vec::new();
+    // Loop closure moves the poses after their scans went in: the map follows them.
+    let following = (estimator.as_ref()).is_some_and(|e| e.loops().is_some());
     // The features are observed as each pose is known: the corner corrector reads the
     // landmarks of the scans before.
     let frames = sim.by_ref().filter_map(|event| match event {
@@ -281,16 +281,21 @@ fn map_simulation<'a>(
             };
             localization.add(frame.stamp(), &world_from_robot, estimate, frame.truth);
             features.observe(&frame, &world_from_robot, Some(world));
-            if remapping {
-                kept.push(frame.clone());
-            }
-            Some(Ok((frame, world_from_robot)))
+            let moved = (estimator.as_ref())
+                .zip(estimate)
+                .and_then(|(e, s)| e.moved(&s));
+            Some(Ok(Placed {
+                frame,
+                pose: world_from_robot,
+                moved,
+            }))
         }
         _ => None,
     });
     let map = map_frames(
         frames,
         scenario.mapping.clone(),
+        following,
         |frame, world_from_robot, mapper, full_grid| {
             for other in &mut beside {
                 other.process(frame, *world_from_robot);
@@ -308,8 +313,6 @@ fn map_simulation<'a>(
     let (map, features) = settle(
         estimator.as_ref(),
         &mut localization,
-        &kept,
-        scenario.mapping.clone(),
         (fresh, Some(world)),
         (map, features),
     );
