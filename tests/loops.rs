@@ -244,8 +244,8 @@ fn office_twice(seed: u64, pose_source: PoseSourceSpec, on: bool) -> (f64, usize
 }
 
 /// The office driven twice round closes its loops: on each of three seeds the loops bring the
-/// ATE below the front end's, and the map, built again at the last solve's poses, has the
-/// cycle rank the true poses give (docs/findings.md, "Loop closure").
+/// ATE below the front end's, and the map, following every solve to the last one's poses, has
+/// the cycle rank the true poses give (docs/findings.md, "Loop closure").
 #[test]
 fn loops_closed_round_the_office_lower_the_ate() {
     use PoseSourceSpec::{Slam, Truth};

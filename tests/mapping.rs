@@ -54,8 +54,6 @@ fn a_loop_round_a_block_is_one_cycle_like_batch() {
     assert!(comparison.hausdorff_m <= 0.2, "{comparison:?}");
 }
 
-/// A scan that leaves the skeleton as it was re-traces nothing: the merge re-derives the nodes
-/// around the cells that changed, not the whole zone the scan thinned.
 /// Drifted poses: the heading off by `deg_per_m` for every metre driven, the position
 /// carried along with it, as odometry drifts.
 pub fn drifted(truth: &[Pose2], deg_per_m: f64) -> Vec<Pose2> {
@@ -87,6 +85,8 @@ fn a_ring_whose_chain_gets_a_junction_loses_its_ring_node() {
     }
 }
 
+/// A scan that leaves the skeleton as it was re-traces nothing: the merge re-derives the nodes
+/// around the cells that changed, not the whole zone the scan thinned.
 #[test]
 fn a_scan_that_changes_no_skeleton_cell_retraces_nothing() {
     let world = ring_world();
@@ -800,8 +800,9 @@ mod following {
 
     /// Maps the scans taken at `truth` at the poses `placed` and, after the scans of `moves`
     /// (index, tolerance, poses; the last given for an index counts), gives those poses so far
-    /// as the poses now. Returns the run and, after the last scan, the log-odds of every cell of
-    /// the mapper's grid and of a grid of every scan inserted at its true pose, side by side.
+    /// as the poses now; the merge laws are checked after every scan. Returns the run and the
+    /// log-odds of every cell of the mapper's grid at the end and of a grid of every scan
+    /// inserted at its true pose, side by side.
     fn follow(
         world: &World,
         truth: &[Pose2],
@@ -823,29 +824,24 @@ mod following {
         let mut batch = config.grid.clone();
         batch.evict_far_windows = false;
         let mut expected = OccupancyGrid::new(batch);
-        let mut cells = Vec::new();
-        let last = truth.len() - 1;
-        let Ok(run) = map_frames(frames, config, true, |frame, _, mapper, _| {
+        for (i, &pose) in truth.iter().enumerate() {
+            expected.insert_scan(&pose, &frame(world, pose, i as f64).scan);
+        }
+        let Ok(run) = map_frames(frames, config, true, |_, _, mapper, _| {
             assert_merge_laws(mapper);
-            if frame.time_s == last as f64 * 0.1 {
-                for (i, &pose) in truth.iter().enumerate() {
-                    expected.insert_scan(&pose, &super::world::frame(world, pose, i as f64).scan);
-                }
-                let geometry = *expected.geometry();
-                for info in expected.windows() {
-                    let rect = geometry.cells_of(info.key);
-                    for y in rect.min.y..=rect.max.y {
-                        for x in rect.min.x..=rect.max.x {
-                            let cell = CellIndex::new(x, y);
-                            let (got, want) =
-                                (mapper.grid().log_odds(cell), expected.log_odds(cell));
-                            cells.push((cell, got, want));
-                        }
-                    }
-                }
-            }
             Ok(())
         });
+        let geometry = *expected.geometry();
+        let mut cells = Vec::new();
+        for info in expected.windows() {
+            let rect = geometry.cells_of(info.key);
+            for y in rect.min.y..=rect.max.y {
+                for x in rect.min.x..=rect.max.x {
+                    let cell = CellIndex::new(x, y);
+                    cells.push((cell, run.grid.log_odds(cell), expected.log_odds(cell)));
+                }
+            }
+        }
         (run, cells)
     }
 
@@ -911,10 +907,15 @@ mod following {
         let poses = prop::collection::vec(
             (
                 (0.5..19.5f64, 0.5..13.5f64, -3.1..3.1f64),
-                // Every scan moves at the end (the moves before take it halfway), so every
-                // window is rebuilt then, whatever its eviction kept (a window evicted and
-                // never rebuilt keeps that).
-                (0.01..0.5f64, -0.5..0.5f64, -0.1..0.1f64, any::<bool>()),
+                // Some scans are off their true pose, some not: the cells of those that are not
+                // are rebuilt too, in the windows of those that are.
+                (
+                    0.01..0.5f64,
+                    -0.5..0.5f64,
+                    -0.1..0.1f64,
+                    any::<bool>(),
+                    any::<bool>(),
+                ),
             ),
             5..20,
         );
@@ -925,9 +926,13 @@ mod following {
             }
             let (truth, placed) = poses
                 .into_iter()
-                .map(|((x, y, t), (dx, dy, dt, left))| {
+                .map(|((x, y, t), (dx, dy, dt, left, off))| {
                     let dx = if left { -dx } else { dx };
-                    (Pose2::new(x, y, t), Pose2::new(x + dx, y + dy, t + dt))
+                    let placed = match off {
+                        true => Pose2::new(x + dx, y + dy, t + dt),
+                        false => Pose2::new(x, y, t),
+                    };
+                    (Pose2::new(x, y, t), placed)
                 })
                 .unzip();
             (world, truth, placed)
@@ -937,25 +942,30 @@ mod following {
     proptest! {
         #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
 
-        /// Whatever moved, by however much, and whatever the tolerance online: at the end every
-        /// cell is what inserting every scan at its final pose gives, and the merge laws hold
-        /// after every rebuild (and every scan).
+        /// Whatever moved, by however much, and whatever the tolerances: at the end every cell
+        /// is what inserting every scan at its final pose gives, whatever the eviction kept,
+        /// and the merge laws hold after every scan and its rebuild.
         #[test]
         fn after_the_end_every_cell_is_the_final_poses_one(
             (world, truth, placed) in world_and_moves(),
             moves in prop::collection::vec((0usize..20, 0.0..0.5f64), 0..4),
+            last_tolerance_m in 0.0..0.5f64,
             evicted in prop::sample::select(vec![EvictedCells::RunLength, EvictedCells::States, EvictedCells::Forget]),
         ) {
+            // Nothing off, nothing rebuilt: what eviction dropped stays dropped.
+            prop_assume!(truth != placed);
             let halfway: Vec<Pose2> = (truth.iter().zip(&placed))
                 .map(|(t, p)| Pose2::new((t.x + p.x) / 2.0, (t.y + p.y) / 2.0, (t.theta + p.theta) / 2.0))
                 .collect();
             let mut all: Vec<(usize, f64, &[Pose2])> = (moves.into_iter())
                 .map(|(i, t)| (i % truth.len(), t, halfway.as_slice()))
                 .collect();
-            all.push((truth.len() - 1, 0.0, &truth));
+            // The last solve gives the true poses, within its tolerance: the end makes it exact.
+            all.push((truth.len() - 1, last_tolerance_m, &truth));
             let (run, cells) = follow(&world, &truth, &placed, &all, settings(evicted));
             let off: Vec<_> = cells.iter().filter(|(_, got, want)| got != want).collect();
             prop_assert!(off.is_empty(), "{} cells off, e.g. {:?}", off.len(), &off[..off.len().min(5)]);
+            // Something was off: the end rebuilt every window.
             prop_assert!(run.rebuilds.last().is_some_and(|r| r.tolerance_m == 0.0));
         }
     }

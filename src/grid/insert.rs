@@ -64,9 +64,10 @@ impl OccupancyGrid {
 
     /// Rebuilds the cells of `windows` from `scans` (every scan that reaches them, in the
     /// order they were first inserted, each at its pose now): the windows start unobserved and
-    /// each scan writes only its cells within them, as if inserted there alone, so that a pose
-    /// moved after its scan went in (loop closure) moves its cells. Nothing is evicted: no
-    /// robot moved. Returns each scan's touched rectangle, all of it, not only the windows'.
+    /// each scan writes only its cells within them, so that a pose moved after its scan went in
+    /// (loop closure) moves its cells. What a no-return beam stops at outside the windows is
+    /// read as it stands now: rebuilt all together, the windows are the batch's. Nothing is
+    /// evicted: no robot moved. Returns each scan's touched rectangle, all of it.
     pub(crate) fn rebuild_windows<'a>(
         &mut self,
         windows: &FastSet<WindowKey>,
@@ -75,11 +76,11 @@ impl OccupancyGrid {
         let cells_per_window = self.config.geometry.cells_per_window();
         let mut keys: Vec<WindowKey> = windows.iter().copied().collect();
         keys.sort_unstable();
+        // A window never written gets its cells as a scan writes it.
         for key in keys {
-            self.windows
-                .entry(key)
-                .or_insert_with(Window::new)
-                .clear(cells_per_window);
+            if let Some(window) = self.windows.get_mut(&key) {
+                window.clear(cells_per_window);
+            }
         }
         (scans.into_iter())
             .map(|(pose, scan)| self.insert_within(pose, scan, Some(windows)).touched)

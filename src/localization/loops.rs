@@ -173,11 +173,11 @@ impl LoopCloser {
         &self.accepted
     }
 
-    /// Each detector's candidates, those still waiting for agreement counted as rejected.
     pub fn params(&self) -> &LoopParams {
         &self.params
     }
 
+    /// Each detector's candidates, those still waiting for agreement counted as rejected.
     pub fn tallies(&self) -> BTreeMap<LoopDetector, LoopTally> {
         let mut tallies = self.tallies.clone();
         for candidate in &self.pending {

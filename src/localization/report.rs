@@ -54,8 +54,9 @@ pub struct RebuildReport {
     /// A scan's windows are rebuilt once one of its cells lies farther than this from where
     /// its pose now puts it, metres (`loops.rebuild_tolerance_m`).
     pub tolerance_m: f64,
-    /// Rebuilds: one after each solve that moved a scan beyond the tolerance, and a last one at
-    /// the end with none, so that the final map is the final poses' (`each`'s last).
+    /// Rebuilds: one after each solve that moved a scan beyond the tolerance, and, if any
+    /// did, a last one at the end with tolerance 0 over every window, so that the final map is
+    /// the final poses' (`each`'s last).
     pub rebuilds: usize,
     pub windows_total: usize,
     pub windows_max: usize,

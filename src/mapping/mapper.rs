@@ -153,6 +153,10 @@ impl Mapper {
         &self.grid
     }
 
+    pub fn into_grid(self) -> OccupancyGrid {
+        self.grid
+    }
+
     /// Maps one scan taken at `world_from_robot` (the caller's pose source: truth, odometry or
     /// a logged corrected pose).
     pub fn process(&mut self, frame: &SensorFrame, world_from_robot: Pose2) -> ScanStats {
@@ -495,7 +499,8 @@ impl Mapper {
         }
         for rect in window_groups(windows, &self.config.grid.geometry) {
             let mut stats = ScanStats::default();
-            // Only a region beyond MAX_RASTER_CELLS fails, which the settings' bounds exclude.
+            // Only a region beyond MAX_RASTER_CELLS fails: the windows of a map within the
+            // world's extent limit, grown by the capped zone and margin, stay below it.
             if let Ok(patch) = self.patch_of(rect, &mut stats, PatchOf::Rebuild) {
                 self.merge_patch(&patch, &mut stats);
             }

@@ -18,6 +18,8 @@ pub(crate) struct ScanLog {
     placed: Vec<Pose2>,
     touched: Vec<Option<CellRect>>,
     now: Vec<Pose2>,
+    /// Whether any scan was moved beyond a tolerance yet.
+    moved_before: bool,
 }
 
 /// What one move of the poses rebuilt, and what it cost.
@@ -77,6 +79,27 @@ impl ScanLog {
         tolerance_m: f64,
         geometry: &WindowGeometry,
     ) -> RebuildPlan {
+        self.plan_windows(poses, tolerance_m, geometry, false)
+    }
+
+    /// The last plan, once every scan is in: where any cell lies off where its scan's pose now
+    /// puts it, or any was moved before, every window and every scan. A rebuild of some windows
+    /// reads the others as they stand (a no-return beam stops at a wall a later scan saw, or
+    /// one a scan put where it was not), so only one of all of them, reading the scans before
+    /// alone, as the batch does, is exact.
+    pub fn plan_exact(&mut self, geometry: &WindowGeometry) -> RebuildPlan {
+        let now = self.now.clone();
+        let moved_before = self.moved_before;
+        self.plan_windows(&now, 0.0, geometry, moved_before)
+    }
+
+    fn plan_windows(
+        &mut self,
+        poses: &[Pose2],
+        tolerance_m: f64,
+        geometry: &WindowGeometry,
+        every_window: bool,
+    ) -> RebuildPlan {
         let mut plan = RebuildPlan::default();
         let mut moved = vec![false; self.len()];
         for (i, pose) in poses.iter().enumerate().take(self.len()) {
@@ -102,8 +125,16 @@ impl ScanLog {
                 }
             }
         }
-        if plan.moved == 0 {
+        if plan.moved == 0 && !every_window {
             return plan;
+        }
+        self.moved_before = true;
+        if every_window {
+            for &rect in self.touched.iter().flatten() {
+                for_each_window(rect, geometry, |key| {
+                    plan.windows.insert(key);
+                });
+            }
         }
         for (j, touched) in self.touched.iter().enumerate() {
             let meets = touched.is_some_and(|r| {
@@ -128,12 +159,16 @@ impl ScanLog {
 
     /// Records that the scans of `plan` were written at their poses now, touching `touched`
     /// (one per scan of the plan): a scan that moved has all its cells there now, its windows
-    /// all rebuilt; one that did not keeps the pose it is measured from.
+    /// all rebuilt; one that did not keeps the pose it is measured from, and its cells lie
+    /// where either pose put them.
     pub fn rebuilt(&mut self, plan: &RebuildPlan, touched: &[Option<CellRect>]) {
-        for (&(j, moved), rect) in plan.scans.iter().zip(touched) {
+        for (&(j, moved), &rect) in plan.scans.iter().zip(touched) {
             if moved {
                 self.placed[j] = self.now[j];
-                self.touched[j] = *rect;
+                self.touched[j] = rect;
+            } else if let (Some(old), Some(new)) = (&mut self.touched[j], rect) {
+                old.include(new.min);
+                old.include(new.max);
             }
         }
     }

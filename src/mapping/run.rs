@@ -41,6 +41,8 @@ pub struct MapRun {
     pub rebuilds: Vec<Rebuild>,
     /// Every frame, where the map follows the poses (else none).
     pub frames: Vec<SensorFrame>,
+    /// The mapper's own grid at the end, far windows as their eviction kept them.
+    pub grid: OccupancyGrid,
 }
 
 /// A frame to map at `pose`, and, where the pose source has just moved the poses of frames
@@ -71,16 +73,21 @@ impl From<(SensorFrame, Pose2)> for Placed {
 }
 
 /// Rebuilds what moving the first scans of `log` to `poses` moves more than `tolerance_m`
-/// ([`ScanLog::plan`]), if anything.
+/// ([`ScanLog::plan`]), or, without poses, everything if anything is or was off the poses now
+/// ([`ScanLog::plan_exact`], tolerance 0).
 fn follow(
     mapper: &mut Mapper,
     log: &mut ScanLog,
-    poses: &[Pose2],
+    poses: Option<&[Pose2]>,
     tolerance_m: f64,
 ) -> Option<Rebuild> {
     let started = Instant::now();
-    let plan = log.plan(poses, tolerance_m, &mapper.config().grid.geometry);
-    if plan.moved == 0 {
+    let geometry = mapper.config().grid.geometry;
+    let plan = match poses {
+        Some(poses) => log.plan(poses, tolerance_m, &geometry),
+        None => log.plan_exact(&geometry),
+    };
+    if plan.windows.is_empty() {
         return None;
     }
     let touched = mapper.rebuild(&plan.windows, log.scans_of(&plan));
@@ -89,7 +96,10 @@ fn follow(
         scan: log.len() - 1,
         tolerance_m,
         moved_scans: plan.moved,
-        windows: plan.windows.len(),
+        // The plan's windows that hold cells: some it reaches no scan wrote.
+        windows: (plan.windows.iter())
+            .filter(|&&key| mapper.grid().window_info(key).is_some())
+            .count(),
         scans_reinserted: plan.scans.len(),
         wall_ms: started.elapsed().as_secs_f64() * 1e3,
     })
@@ -100,9 +110,10 @@ fn follow(
 /// may fail (a log's malformed line): the first error ends the run and is returned.
 ///
 /// With `follow_poses`, every frame is kept, and where a frame comes with poses moved (see
-/// [`Placed`]) the map follows them: the windows of the scans that moved are rebuilt
-/// ([`Mapper::rebuild`]), each time reported in [`MapRun::rebuilds`], and at the end the batch
-/// comparison's grid is built again from every frame at its final pose.
+/// [`Placed`]) the map follows them: the windows of the scans that moved are rebuilt, each time
+/// reported in [`MapRun::rebuilds`]. After the last frame, if any cell is or was off where its
+/// scan's pose put it, every window is rebuilt (tolerance 0), so the map is that of the final
+/// poses, and the batch comparison's grid is built again from every frame at its final pose.
 pub fn map_frames<E, P: Into<Placed>>(
     frames: impl IntoIterator<Item = Result<P, E>>,
     config: MappingConfig,
@@ -141,7 +152,8 @@ pub fn map_frames<E, P: Into<Placed>>(
         if let Some(log) = log.as_mut() {
             log.push(frame.clone(), world_from_robot, s.insert.touched);
             if let Some(moved) = moved {
-                rebuilds.extend(follow(&mut mapper, log, &moved.poses, moved.tolerance_m));
+                let poses = Some(moved.poses.as_slice());
+                rebuilds.extend(follow(&mut mapper, log, poses, moved.tolerance_m));
             }
         }
         after_scan(&frame, &world_from_robot, &mapper, &full_grid)?;
@@ -149,8 +161,7 @@ pub fn map_frames<E, P: Into<Placed>>(
     // Online the cells follow their scans within the tolerance; at the end, exactly, and the
     // batch to compare with is that of the final poses, every scan in.
     if let Some(log) = log.as_mut() {
-        let now: Vec<Pose2> = log.frames_now().map(|(_, pose)| *pose).collect();
-        rebuilds.extend(follow(&mut mapper, log, &now, 0.0));
+        rebuilds.extend(follow(&mut mapper, log, None, 0.0));
     }
     if let Some(log) = log.as_ref().filter(|_| !rebuilds.is_empty()) {
         full_grid = OccupancyGrid::new(full_grid.config().clone());
@@ -193,5 +204,6 @@ pub fn map_frames<E, P: Into<Placed>>(
         raster,
         rebuilds,
         frames: log.map_or_else(Vec::new, ScanLog::into_frames),
+        grid: mapper.into_grid(),
     })
 }

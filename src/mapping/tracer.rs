@@ -112,9 +112,10 @@ impl Tracer<'_, '_> {
     /// anchor (first cell in row-major order). An end on a cell that is no node although its
     /// degree is not 2 becomes a node (a repair: the dirty zone missed a change).
     ///
-    /// A ring's node outside the dirty zone stays when the zone puts a node on its chain or
-    /// cuts it: a chain that ends at a ring's node one way and at another node the other way
-    /// is no ring, and that node goes (the chain then runs through its cell to a node beyond).
+    /// A ring's node outside the dirty zone is not re-derived when the zone puts a node on its
+    /// chain or cuts it: a chain that ends at a ring's node one way and at another node the
+    /// other way is no ring, and that node goes; the chain is then walked again through its
+    /// cell (two rings joined into one loop get one node again).
     pub(super) fn walk_chain(&mut self, start: CellIndex) {
         self.visited.insert(start);
         let mut anchor = start;
@@ -140,6 +141,7 @@ impl Tracer<'_, '_> {
                         _ => NodeKind::Junction,
                     };
                     self.add_node(vec![current], kind);
+                    ends.extend(self.graph.node_at(current).map(|id| (id, current)));
                     break;
                 }
                 self.visited.insert(current);
@@ -154,16 +156,21 @@ impl Tracer<'_, '_> {
                 (previous, current) = (current, following);
             }
         }
-        if let [(a, at_a), (b, at_b)] = ends[..] {
-            if a != b {
-                for (id, cell) in [(a, at_a), (b, at_b)] {
-                    if self.graph.kind(id) == Some(NodeKind::Ring)
-                        && self.graph.remove_node(id, cell).is_some()
-                    {
-                        self.stats.nodes_removed += 1;
-                    }
-                }
+        let [(a, at_a), (b, at_b)] = ends[..] else {
+            return;
+        };
+        let mut removed = false;
+        for (id, cell) in [(a, at_a), (b, at_b)] {
+            if a != b
+                && self.graph.kind(id) == Some(NodeKind::Ring)
+                && self.graph.remove_node(id, cell).is_some()
+            {
+                self.stats.nodes_removed += 1;
+                removed = true;
             }
+        }
+        if removed {
+            self.walk_chain(start);
         }
     }
 }
