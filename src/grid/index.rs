@@ -98,6 +98,12 @@ impl WindowGeometry {
         CellIndex::new(key.x * self.window_cells, key.y * self.window_cells)
     }
 
+    /// The keys of the windows `rect` meets, row by row from its lower-left one.
+    pub fn windows_over(&self, rect: CellRect) -> impl Iterator<Item = WindowKey> {
+        let (lo, hi) = (self.window_of(rect.min), self.window_of(rect.max));
+        (lo.y..=hi.y).flat_map(move |y| (lo.x..=hi.x).map(move |x| WindowKey { x, y }))
+    }
+
     /// A window's cells.
     pub fn cells_of(&self, key: WindowKey) -> CellRect {
         let first = self.first_cell(key);

@@ -67,23 +67,32 @@ impl OccupancyGrid {
     /// each scan writes only its cells within them, so that a pose moved after its scan went in
     /// (loop closure) moves its cells. What a no-return beam stops at outside the windows is
     /// read as it stands now: rebuilt all together, the windows are the batch's. Nothing is
-    /// evicted: no robot moved. Returns each scan's touched rectangle, all of it.
+    /// evicted: no robot moved. Returns each scan's touched rectangle, all of it (none without
+    /// windows: nothing is written).
     pub(crate) fn rebuild_windows<'a>(
         &mut self,
         windows: &FastSet<WindowKey>,
         scans: impl IntoIterator<Item = (&'a Pose2, &'a LaserScan)>,
     ) -> Vec<Option<CellRect>> {
-        let cells_per_window = self.config.geometry.cells_per_window();
+        let geometry = self.config.geometry;
         let mut keys: Vec<WindowKey> = windows.iter().copied().collect();
         keys.sort_unstable();
+        let Some(&first) = keys.first() else {
+            return Vec::new();
+        };
+        let mut cells = geometry.cells_of(first);
         // A window never written gets its cells as a scan writes it.
         for key in keys {
+            let rect = geometry.cells_of(key);
+            cells.include(rect.min);
+            cells.include(rect.max);
             if let Some(window) = self.windows.get_mut(&key) {
-                window.clear(cells_per_window);
+                window.clear(geometry.cells_per_window());
             }
         }
+        let within = Within { windows, cells };
         (scans.into_iter())
-            .map(|(pose, scan)| self.insert_within(pose, scan, Some(windows)).touched)
+            .map(|(pose, scan)| self.insert_within(pose, scan, Some(&within)).touched)
             .collect()
     }
 
@@ -93,24 +102,14 @@ impl OccupancyGrid {
         &mut self,
         world_from_robot: &Pose2,
         scan: &LaserScan,
-        within: Option<&FastSet<WindowKey>>,
+        within: Option<&Within>,
     ) -> InsertStats {
         let mut stats = InsertStats::default();
         let world_from_laser = world_from_robot.compose(&scan.robot_from_laser);
-        let cell_m = self.config.geometry.cell_m();
-        let laser_in_cells = [world_from_laser.x / cell_m, world_from_laser.y / cell_m];
-        if !world_from_laser.is_finite()
-            || laser_in_cells
-                .iter()
-                .any(|c| c.abs() > MAX_COORDINATE_CELLS)
-        {
+        let Some((base, start)) = self.laser_cell(&world_from_laser) else {
             stats.beams_ignored = scan.ranges_m.len();
             return stats;
-        }
-        let base_f = [laser_in_cells[0].floor(), laser_in_cells[1].floor()];
-        let start = [laser_in_cells[0] - base_f[0], laser_in_cells[1] - base_f[1]];
-        let base = CellIndex::new(base_f[0] as i64, base_f[1] as i64);
-
+        };
         let bounds = collect_ends(
             &self.config,
             &world_from_laser,
@@ -120,77 +119,99 @@ impl OccupancyGrid {
             &mut stats,
         );
         if let Some(local) = bounds {
+            let touched = CellRect {
+                min: CellIndex::new(base.x + local.min.x, base.y + local.min.y),
+                max: CellIndex::new(base.x + local.max.x, base.y + local.max.y),
+            };
             // The blocking test below reads the cells before they are written.
-            self.restore_over(CellRect {
-                min: CellIndex::new(base.x + local.min.x, base.y + local.min.y),
-                max: CellIndex::new(base.x + local.max.x, base.y + local.max.y),
-            });
-            let config = &self.config;
-            // A wedge is the triangle between two rays, which wider steps do not bound.
-            let wedges = config.free_wedge && scan.angle_step_rad.abs() < FRAC_PI_2;
-            let marking = Marking {
-                stops_at_occupied: config.no_return_stops_at_occupied,
-                wedges,
-            };
-            let geometry = &config.geometry;
-            // Cells of `within` only: a walk or a wedge wholly outside it marks nothing kept.
-            let needed = |r: CellRect| {
-                within.is_none_or(|w| {
-                    let (lo, hi) = (
-                        geometry.window_of(CellIndex::new(base.x + r.min.x, base.y + r.min.y)),
-                        geometry.window_of(CellIndex::new(base.x + r.max.x, base.y + r.max.y)),
-                    );
-                    (lo.y..=hi.y).any(|y| (lo.x..=hi.x).any(|x| w.contains(&WindowKey { x, y })))
-                })
-            };
-            // A wedge is filled within the rectangle of `within` only.
-            let clip = within.map_or(local, |w| {
-                let mut keys = w.iter();
-                let mut rect = keys.next().map_or(local, |&k| geometry.cells_of(k));
-                for &key in keys {
-                    let cells = geometry.cells_of(key);
-                    rect.include(cells.min);
-                    rect.include(cells.max);
-                }
-                CellRect {
-                    min: CellIndex::new(
-                        (rect.min.x - base.x).max(local.min.x),
-                        (rect.min.y - base.y).max(local.min.y),
-                    ),
-                    max: CellIndex::new(
-                        (rect.max.x - base.x).min(local.max.x),
-                        (rect.max.y - base.y).min(local.max.y),
-                    ),
-                }
-            });
-            let rects = [local, clip];
-            mark(
-                &mut self.scratch,
-                marking,
-                rects,
-                (start, needed),
-                |flags| {
-                    if marking.stops_at_occupied || marking.wedges {
-                        flag_occupied(config, &self.windows, flags, base, local);
-                    }
-                },
-            );
-            let (hits, misses) = apply(
-                &self.config,
-                &mut self.windows,
-                &self.scratch.flags,
-                (base, local),
-                within,
-            );
-            stats.cells_hit = hits;
-            stats.cells_missed = misses;
-            stats.touched = Some(CellRect {
-                min: CellIndex::new(base.x + local.min.x, base.y + local.min.y),
-                max: CellIndex::new(base.x + local.max.x, base.y + local.max.y),
-            });
+            self.restore_over(touched);
+            (stats.cells_hit, stats.cells_missed) =
+                self.mark_and_apply(scan, (base, start, local), within);
+            stats.touched = Some(touched);
         }
         stats
     }
+
+    /// The laser's cell and its position in that cell, cells; `None` for a pose not finite or
+    /// beyond [`MAX_COORDINATE_CELLS`].
+    fn laser_cell(&self, world_from_laser: &Pose2) -> Option<(CellIndex, [f64; 2])> {
+        let cell_m = self.config.geometry.cell_m();
+        let laser_in_cells = [world_from_laser.x / cell_m, world_from_laser.y / cell_m];
+        let far = (laser_in_cells.iter()).any(|c| c.abs() > MAX_COORDINATE_CELLS);
+        if !world_from_laser.is_finite() || far {
+            return None;
+        }
+        let base_f = [laser_in_cells[0].floor(), laser_in_cells[1].floor()];
+        let start = [laser_in_cells[0] - base_f[0], laser_in_cells[1] - base_f[1]];
+        Some((CellIndex::new(base_f[0] as i64, base_f[1] as i64), start))
+    }
+
+    /// Marks the beams collected in the scratch (the laser's cell `base`, its position `start`
+    /// in it, the rectangle `local` of their cells relative to it) and applies the marks to the
+    /// cells, those of `within` only where given; the counts of cells hit and missed.
+    fn mark_and_apply(
+        &mut self,
+        scan: &LaserScan,
+        (base, start, local): (CellIndex, [f64; 2], CellRect),
+        within: Option<&Within>,
+    ) -> (usize, usize) {
+        let config = &self.config;
+        // A wedge is the triangle between two rays, which wider steps do not bound.
+        let wedges = config.free_wedge && scan.angle_step_rad.abs() < FRAC_PI_2;
+        let marking = Marking {
+            stops_at_occupied: config.no_return_stops_at_occupied,
+            wedges,
+        };
+        let geometry = &config.geometry;
+        // Cells of `within` only: a walk or a wedge wholly outside it marks nothing kept. A
+        // walk's cells lie in the rectangle of its first and last cells (the laser's at the
+        // origin), a wedge's in that of its corners.
+        let needed = |points: &[[f64; 2]]| {
+            within.is_none_or(|w| {
+                let mut rect = CellRect::of_cell(base);
+                for p in points {
+                    let cell = [p[0].floor() as i64, p[1].floor() as i64];
+                    rect.include(CellIndex::new(base.x + cell[0], base.y + cell[1]));
+                }
+                (geometry.windows_over(rect)).any(|key| w.windows.contains(&key))
+            })
+        };
+        // A wedge is filled within the rectangle of `within` only.
+        let clip = within.map_or(local, |w| CellRect {
+            min: CellIndex::new(
+                (w.cells.min.x - base.x).max(local.min.x),
+                (w.cells.min.y - base.y).max(local.min.y),
+            ),
+            max: CellIndex::new(
+                (w.cells.max.x - base.x).min(local.max.x),
+                (w.cells.max.y - base.y).min(local.max.y),
+            ),
+        });
+        mark(
+            &mut self.scratch,
+            marking,
+            [local, clip],
+            (start, needed),
+            |flags| {
+                if marking.stops_at_occupied || marking.wedges {
+                    flag_occupied(config, &self.windows, flags, base, local);
+                }
+            },
+        );
+        apply(
+            &self.config,
+            &mut self.windows,
+            &self.scratch.flags,
+            (base, local),
+            within.map(|w| w.windows),
+        )
+    }
+}
+
+/// The windows a rebuild writes, and the rectangle of their cells.
+struct Within<'a> {
+    windows: &'a FastSet<WindowKey>,
+    cells: CellRect,
 }
 
 /// Fills `scratch.ends` and counts beams; returns the rectangle of end cells and the laser's
@@ -258,14 +279,14 @@ struct Marking {
 /// before this scan): a beam that met nothing cannot have passed a wall it would have returned
 /// from, so a dropout in front of a known wall does not clear the unknown space behind it.
 ///
-/// A walk or a wedge whose cells all lie outside the rectangles `needed` takes (in `local`'s
-/// frame) is skipped, but for a return's hit, which may stop a no-return that is needed; a
-/// wedge is filled within `clip` (in `local`) only.
+/// A walk or a wedge that `needed` refuses (given its end, or its corners, in `local`'s frame)
+/// is skipped, but for a return's hit, which may stop a no-return that is needed; a wedge is
+/// filled within `clip` (in `local`) only.
 fn mark(
     scratch: &mut ScanScratch,
     marking: Marking,
     [local, clip]: [CellRect; 2],
-    (start, needed): ([f64; 2], impl Fn(CellRect) -> bool),
+    (start, needed): ([f64; 2], impl Fn(&[[f64; 2]]) -> bool),
     flag_blocking: impl FnOnce(&mut [u8]),
 ) {
     let width = local.width() as usize;
@@ -277,17 +298,9 @@ fn mark(
     let first = (-local.min.y) as usize * width + (-local.min.x) as usize;
     let strides = [1, width as isize];
     let flags = &mut scratch.flags;
-    // A walk's cells lie in the rectangle of its first and last cells.
-    let cells_of = |points: &[[f64; 2]]| {
-        let mut rect = CellRect::of_cell(CellIndex::new(0, 0));
-        for p in points {
-            rect.include(CellIndex::new(p[0].floor() as i64, p[1].floor() as i64));
-        }
-        rect
-    };
     for beam in scratch.ends.iter().filter(|b| b.hit) {
         // In bounds: a beam's cells lie between its first and last cell, both in `local`.
-        let last = if needed(cells_of(&[beam.end])) {
+        let last = if needed(&[beam.end]) {
             CellRay::new(start, beam.end).walk_offsets(first, strides, |offset| {
                 if let Some(flag) = flags.get_mut(offset) {
                     *flag |= MISS;
@@ -306,7 +319,7 @@ fn mark(
     } else {
         HIT
     };
-    for beam in (scratch.ends.iter()).filter(|b| !b.hit && needed(cells_of(&[b.end]))) {
+    for beam in (scratch.ends.iter()).filter(|b| !b.hit && needed(&[b.end])) {
         let mut blocked = false;
         CellRay::new(start, beam.end).walk_offsets(first, strides, |offset| {
             if let Some(flag) = flags.get_mut(offset) {
@@ -319,7 +332,7 @@ fn mark(
     }
     if marking.wedges {
         for pair in scratch.ends.windows(2) {
-            let triangle = wedge(start, &pair[0], &pair[1]).filter(|t| needed(cells_of(t)));
+            let triangle = wedge(start, &pair[0], &pair[1]).filter(|t| needed(t));
             if let Some(triangle) = triangle {
                 fill_triangle(flags, [local, clip], triangle, |flag| {
                     if *flag & (HIT | BLOCKS) == 0 {

@@ -119,9 +119,7 @@ impl ScanLog {
                 // chord is shorter than its arc), and a cell more for the rounding.
                 let grown_m = turn * reach + geometry.cell_m();
                 for r in [rect, shifted(rect, by_m, grown_m, geometry)] {
-                    for_each_window(r, geometry, |key| {
-                        plan.windows.insert(key);
-                    });
+                    plan.windows.extend(geometry.windows_over(r));
                 }
             }
         }
@@ -131,17 +129,12 @@ impl ScanLog {
         self.moved_before = true;
         if every_window {
             for &rect in self.touched.iter().flatten() {
-                for_each_window(rect, geometry, |key| {
-                    plan.windows.insert(key);
-                });
+                plan.windows.extend(geometry.windows_over(rect));
             }
         }
         for (j, touched) in self.touched.iter().enumerate() {
-            let meets = touched.is_some_and(|r| {
-                let mut meets = false;
-                for_each_window(r, geometry, |key| meets |= plan.windows.contains(&key));
-                meets
-            });
+            let meets = touched
+                .is_some_and(|r| (geometry.windows_over(r)).any(|key| plan.windows.contains(&key)));
             if meets {
                 plan.scans.push((j, moved[j]));
             }
@@ -194,16 +187,6 @@ fn shifted(rect: CellRect, by_m: [f64; 2], grown_m: f64, geometry: &WindowGeomet
     CellRect {
         min: CellIndex::new(lo(rect.min.x, by_m[0]), lo(rect.min.y, by_m[1])),
         max: CellIndex::new(hi(rect.max.x, by_m[0]), hi(rect.max.y, by_m[1])),
-    }
-}
-
-/// Calls `f` on the key of every window `rect` meets.
-fn for_each_window(rect: CellRect, geometry: &WindowGeometry, mut f: impl FnMut(WindowKey)) {
-    let (lo, hi) = (geometry.window_of(rect.min), geometry.window_of(rect.max));
-    for y in lo.y..=hi.y {
-        for x in lo.x..=hi.x {
-            f(WindowKey { x, y });
-        }
     }
 }
 

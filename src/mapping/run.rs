@@ -72,6 +72,49 @@ impl From<(SensorFrame, Pose2)> for Placed {
     }
 }
 
+/// The grids of every scan, nothing evicted, for the batch comparison: the full grid, and,
+/// with the free wedge on, one of rays alone, to show what the wedge did (without it the full
+/// grid is the raw one).
+struct BatchGrids {
+    full: OccupancyGrid,
+    raw: Option<OccupancyGrid>,
+}
+
+impl BatchGrids {
+    fn new(config: &MappingConfig) -> Self {
+        let mut full = config.grid.clone();
+        full.evict_far_windows = false;
+        let raw = full.free_wedge.then(|| {
+            let mut raw = full.clone();
+            raw.free_wedge = false;
+            OccupancyGrid::new(raw)
+        });
+        Self {
+            full: OccupancyGrid::new(full),
+            raw,
+        }
+    }
+
+    fn insert(&mut self, world_from_robot: &Pose2, frame: &SensorFrame) {
+        self.full.insert_scan(world_from_robot, &frame.scan);
+        if let Some(raw) = self.raw.as_mut() {
+            raw.insert_scan(world_from_robot, &frame.scan);
+        }
+    }
+
+    /// Empty grids of the same settings with `frames` inserted, each at its pose.
+    fn again<'a>(&self, frames: impl Iterator<Item = (&'a SensorFrame, &'a Pose2)>) -> Self {
+        let mut grids = Self {
+            full: OccupancyGrid::new(self.full.config().clone()),
+            raw: (self.raw.as_ref()).map(|raw| OccupancyGrid::new(raw.config().clone())),
+        };
+        for (frame, pose) in frames {
+            grids.insert(pose, frame);
+        }
+        grids
+    }
+}
+
 /// Rebuilds what moving the first scans of `log` to `poses` moves more than `tolerance_m`
 /// ([`ScanLog::plan`]), or, without poses, everything if anything is or was off the poses now
 /// ([`ScanLog::plan_exact`], tolerance 0).
@@ -120,16 +163,7 @@ pub fn map_frames<E, P: Into<Placed>>(
     follow_poses: bool,
     mut after_scan: impl FnMut(&SensorFrame, &Pose2, &Mapper, &OccupancyGrid) -> Result<(), E>,
 ) -> Result<MapRun, E> {
-    // The batch comparison needs every cell of the final map, which the mapper may have dropped.
-    let mut full_config = config.grid.clone();
-    full_config.evict_far_windows = false;
-    // The raw grid, rays alone, shows what the free wedge did; without it the full grid is raw.
-    let mut raw_grid = full_config.free_wedge.then(|| {
-        let mut raw_config = full_config.clone();
-        raw_config.free_wedge = false;
-        OccupancyGrid::new(raw_config)
-    });
-    let mut full_grid = OccupancyGrid::new(full_config);
+    let mut grids = BatchGrids::new(&config);
     let (free_wedge, limits) = (config.grid.free_wedge, config.hole_limits);
     let mut mapper = Mapper::new(config);
     let mut stage_times = Vec::new();
@@ -145,10 +179,7 @@ pub fn map_frames<E, P: Into<Placed>>(
         let s = mapper.process(&frame, world_from_robot);
         stage_times.push([s.insert_time, s.thin_time, s.graph_time, s.merge_time]);
         growth.add([s.zone_growths, s.margin_growths, s.rethinnings]);
-        full_grid.insert_scan(&world_from_robot, &frame.scan);
-        if let Some(raw) = raw_grid.as_mut() {
-            raw.insert_scan(&world_from_robot, &frame.scan);
-        }
+        grids.insert(&world_from_robot, &frame);
         if let Some(log) = log.as_mut() {
             log.push(frame.clone(), world_from_robot, s.insert.touched);
             if let Some(moved) = moved {
@@ -156,23 +187,20 @@ pub fn map_frames<E, P: Into<Placed>>(
                 rebuilds.extend(follow(&mut mapper, log, poses, moved.tolerance_m));
             }
         }
-        after_scan(&frame, &world_from_robot, &mapper, &full_grid)?;
+        after_scan(&frame, &world_from_robot, &mapper, &grids.full)?;
     }
     // Online the cells follow their scans within the tolerance; at the end, exactly, and the
     // batch to compare with is that of the final poses, every scan in.
     if let Some(log) = log.as_mut() {
         rebuilds.extend(follow(&mut mapper, log, None, 0.0));
-    }
-    if let Some(log) = log.as_ref().filter(|_| !rebuilds.is_empty()) {
-        full_grid = OccupancyGrid::new(full_grid.config().clone());
-        raw_grid = raw_grid.map(|raw| OccupancyGrid::new(raw.config().clone()));
-        for (frame, pose) in log.frames_now() {
-            full_grid.insert_scan(pose, &frame.scan);
-            if let Some(raw) = raw_grid.as_mut() {
-                raw.insert_scan(pose, &frame.scan);
-            }
+        if !rebuilds.is_empty() {
+            grids = grids.again(log.frames_now());
         }
     }
+    let BatchGrids {
+        full: full_grid,
+        raw: raw_grid,
+    } = grids;
     let (graph, node_ids) = mapper.graph_with_ids();
     let raster = full_raster(&full_grid);
     let batch = raster.as_ref().map_or_else(

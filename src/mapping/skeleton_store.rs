@@ -302,13 +302,7 @@ impl SkeletonStore {
 
     /// Windows whose square meets `rect`, in key order.
     pub fn window_keys_over(&self, rect: CellRect) -> Vec<WindowKey> {
-        let (lo, hi) = (
-            self.geometry.window_of(rect.min),
-            self.geometry.window_of(rect.max),
-        );
-        (lo.y..=hi.y)
-            .flat_map(|y| (lo.x..=hi.x).map(move |x| WindowKey { x, y }))
-            .collect()
+        self.geometry.windows_over(rect).collect()
     }
 
     /// Every skeleton cell in `rect`, in no particular order.
