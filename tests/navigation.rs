@@ -10,6 +10,7 @@ use proptest::prelude::*;
 use serde_json::Value;
 use thinmap::navigation::{GridSearch, GridSearchKind, NavGraph, NavMap, NavSpace, RouteGraph};
 use thinmap::study::{log_case, run_navigation_study, MapKind, NavigationCase, NavigationStudy};
+use thinmap::thinning::BitGrid;
 use thinmap::topology::Graph;
 use thinmap::truth::{boundary_edges, ClaimSettings};
 use thinmap::world::World;
@@ -215,7 +216,7 @@ fn the_study_on_simulated_worlds_meets_the_issues_bars_and_counts_boundary_edges
     let t = World::load(&repo("worlds/t_junction.ron")).unwrap();
     let study = study_of(vec![("office", office), ("t_junction", t)], 150);
     let rows = run_navigation_study(&study).unwrap();
-    assert_eq!(rows.len(), 10, "five graphs on each world");
+    assert_eq!(rows.len(), 12, "six graphs on each world");
     for r in &rows {
         assert_eq!(
             r.below_radius, 0,
@@ -229,7 +230,10 @@ fn the_study_on_simulated_worlds_meets_the_issues_bars_and_counts_boundary_edges
             r.map,
             r.graph
         );
-        if matches!(r.graph, NavGraph::Pruned | NavGraph::ThinningDrivable) {
+        if matches!(
+            r.graph,
+            NavGraph::Pruned | NavGraph::PrunedGrown | NavGraph::ThinningDrivable
+        ) {
             assert!(r.success_rate >= 0.99, "{}: {}", r.map, r.success_rate);
             assert!(
                 r.ratio_theta_mean <= 1.10,
@@ -241,7 +245,9 @@ fn the_study_on_simulated_worlds_meets_the_issues_bars_and_counts_boundary_edges
         // The paper's claim, on the true geometry: thinning has no boundary edge to use, the
         // GVG has one into every corner, and routes from rooms' corners take them.
         match r.graph {
-            NavGraph::Thinning | NavGraph::Pruned => assert_eq!(r.boundary_share, 0.0),
+            NavGraph::Thinning | NavGraph::Pruned | NavGraph::PrunedGrown => {
+                assert_eq!(r.boundary_share, 0.0)
+            }
             NavGraph::Gvg => assert!(r.boundary_share > 0.2, "{}: {}", r.map, r.boundary_share),
             NavGraph::GridGvd | NavGraph::ThinningDrivable => {}
         }
@@ -249,7 +255,7 @@ fn the_study_on_simulated_worlds_meets_the_issues_bars_and_counts_boundary_edges
 }
 
 #[test]
-fn plain_thinning_hugs_a_one_cell_obstacle_and_the_drivable_thinning_does_not() {
+fn plain_thinning_hugs_a_one_cell_obstacle_and_the_grown_and_drivable_thinnings_do_not() {
     // A 4 m room with one occupied cell: a chair leg, a stray return.
     let mut art = String::new();
     for row in 0..40 {
@@ -263,8 +269,8 @@ fn plain_thinning_hugs_a_one_cell_obstacle_and_the_drivable_thinning_does_not() 
         }
         art.push('\n');
     }
-    let free = thinmap::thinning::BitGrid::from_ascii(&art, ".");
-    let occupied = thinmap::thinning::BitGrid::from_ascii(&art, "#");
+    let free = BitGrid::from_ascii(&art, ".");
+    let occupied = BitGrid::from_ascii(&art, "#");
     let frame = thinmap::geom::RasterFrame {
         width: 40,
         height: 40,
@@ -295,40 +301,89 @@ fn plain_thinning_hugs_a_one_cell_obstacle_and_the_drivable_thinning_does_not() 
         .expect("the loop");
     assert!(ring.length_m <= 8.0 * 1.5 * CELL_M, "{} m", ring.length_m);
     assert!(ring.min_clearance_m <= 1.5 * CELL_M);
-    let drivable = map
-        .graph(NavGraph::ThinningDrivable, &claims, RADIUS_M)
-        .unwrap();
-    assert_eq!(drivable.cycle_rank(), 1, "the same hole");
-    assert!(drivable.edges.iter().all(|e| e.min_clearance_m >= RADIUS_M));
-    // Across the room past the cell: only the drivable thinning has a route.
+    // Across the room past the cell: plain thinning has no route the robot fits.
     let (a, b) = ([0.8, 2.0], [3.2, 2.0]);
-    let (space, routes, _) = planner(&map, NavGraph::ThinningDrivable);
-    assert!(routes.plan(&space, a, b).is_ok());
+    let (space, routes, _) = planner(&map, NavGraph::Thinning);
+    assert!(routes.plan(&space, a, b).is_err());
+    for kind in [NavGraph::PrunedGrown, NavGraph::ThinningDrivable] {
+        let graph = map.graph(kind, &claims, RADIUS_M).unwrap();
+        assert_eq!(graph.cycle_rank(), 1, "{kind:?}: the same hole");
+        // The cell stands 1.1 m from the wall beside it: the loop passes it about midway.
+        let nearest = (graph.edges.iter().map(|e| e.min_clearance_m)).fold(f64::MAX, f64::min);
+        assert!(nearest >= RADIUS_M, "{kind:?}: {nearest} m");
+        let (space, routes, _) = planner(&map, kind);
+        assert!(routes.plan(&space, a, b).is_ok(), "{kind:?}");
+    }
 }
 
 #[test]
-fn on_real_maps_the_drivable_thinning_routes_every_reachable_pair_and_plain_thinning_does_not() {
-    let study = NavigationStudy {
-        cases: vec![log_case(&crate::shared_path("data/intel/intel-corrected.log.gz")).unwrap()],
-        pairs: 150,
-        radius_m: RADIUS_M,
-        seed: 5,
-    };
-    let rows = run_navigation_study(&study).unwrap();
-    let row = |graph| rows.iter().find(|r| r.graph == graph).unwrap();
-    assert!(row(NavGraph::ThinningDrivable).success_rate >= 0.99);
-    // Known failure (docs/findings.md, navigation): the loops plain thinning draws round the
-    // map's small obstacles hug them, so its edges there are narrower than the robot.
-    for graph in [NavGraph::Thinning, NavGraph::Pruned] {
-        assert!(
-            row(graph).success_rate < 0.95,
-            "fixed? {:?} {}",
-            graph,
-            row(graph).success_rate
-        );
-        assert!(row(graph).no_path > row(graph).unattached);
+fn a_lone_cell_takes_its_four_neighbours_and_nothing_else_grows() {
+    // Lone: (2, 2) by the wall, and (5, 3) and (6, 4), which touch only at a corner. Not lone:
+    // the domino (3..=4, 6), the bar (9, 5..=6).
+    let free = BitGrid::from_ascii(
+        "
+        ############
+        #..........#
+        #.#........#
+        #....#.....#
+        #.....#....#
+        #........#.#
+        #..##....#.#
+        #..........#
+        ############",
+        ".",
+    );
+    let grown = thinmap::navigation::grow_point_obstacles(&free);
+    let expected = BitGrid::from_ascii(
+        "
+        ############
+        #.#........#
+        ####.#.....#
+        #.#.###....#
+        #....###...#
+        #.....#..#.#
+        #..##....#.#
+        #..........#
+        ############",
+        ".",
+    );
+    assert_eq!(grown.to_ascii('.', '#'), expected.to_ascii('.', '#'));
+}
+
+#[test]
+fn on_real_maps_grown_and_drivable_thinning_route_every_reachable_pair_and_plain_thinning_does_not()
+{
+    for (log, plain_below) in [
+        ("data/intel/intel-corrected.log.gz", 0.95),
+        ("data/fr079/freiburg-079-corrected.log.gz", 0.97),
+    ] {
+        let study = NavigationStudy {
+            cases: vec![log_case(&crate::shared_path(log)).unwrap()],
+            pairs: 150,
+            radius_m: RADIUS_M,
+            seed: 5,
+        };
+        let rows = run_navigation_study(&study).unwrap();
+        let row = |graph| rows.iter().find(|r| r.graph == graph).unwrap();
+        for graph in [NavGraph::PrunedGrown, NavGraph::ThinningDrivable] {
+            assert!(
+                row(graph).success_rate >= 0.99,
+                "{log} {graph:?}: {}",
+                row(graph).success_rate
+            );
+        }
+        // Known failure (docs/findings.md, navigation): the loops plain thinning draws round the
+        // map's lone cells hug them, so its edges there are narrower than the robot.
+        for graph in [NavGraph::Thinning, NavGraph::Pruned] {
+            assert!(
+                row(graph).success_rate < plain_below,
+                "fixed? {log} {graph:?} {}",
+                row(graph).success_rate
+            );
+            assert!(row(graph).no_path > row(graph).unattached);
+        }
+        assert!(row(NavGraph::Gvg).success_rate >= 0.95);
     }
-    assert!(row(NavGraph::Gvg).success_rate >= 0.95);
 }
 
 fn repo(path: &str) -> PathBuf {
@@ -529,6 +584,53 @@ proptest! {
             let straight = (a[0] - b[0]).hypot(a[1] - b[1]);
             prop_assert!(route.length_m >= straight - 1e-9);
             prop_assert!(route.polyline_m.first() == Some(&a) && route.polyline_m.last() == Some(&b));
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// Growing lone cells changes only their four neighbours, leaves no lone cell, and never
+    /// adds a loop: it keeps each hole, or joins those under two cells apart.
+    #[test]
+    fn growing_lone_cells_keeps_every_hole_apart_from_joining_near_ones(
+        cells in prop::collection::vec((1usize..29, 1usize..19), 0..25),
+    ) {
+        let frame = thinmap::geom::RasterFrame {
+            width: 30,
+            height: 20,
+            resolution_m: CELL_M,
+            origin_m: [0.0, 0.0],
+        };
+        let free = BitGrid::from_fn(30, 20, |c, r| {
+            c > 0 && r > 0 && c < 29 && r < 19 && !cells.contains(&(c, r))
+        });
+        let grown = thinmap::navigation::grow_point_obstacles(&free);
+        let non_free = |g: &BitGrid, c: usize, r: usize| !g.get_signed(c as isize, r as isize);
+        let lone = |g: &BitGrid, c: usize, r: usize| {
+            non_free(g, c, r)
+                && ![(c.wrapping_sub(1), r), (c + 1, r), (c, r.wrapping_sub(1)), (c, r + 1)]
+                    .iter()
+                    .any(|&(x, y)| non_free(g, x, y))
+        };
+        for (c, r) in (0..20).flat_map(|r| (0..30).map(move |c| (c, r))) {
+            prop_assert!(!lone(&grown, c, r), "({c}, {r}) is still lone");
+            let next_to_lone = [(c.wrapping_sub(1), r), (c + 1, r), (c, r.wrapping_sub(1)), (c, r + 1)]
+                .iter()
+                .any(|&(x, y)| x < 30 && y < 20 && lone(&free, x, y));
+            prop_assert_eq!(grown.get(c, r), free.get(c, r) && !next_to_lone, "({}, {})", c, r);
+        }
+        let rank = |g: &BitGrid| thinmap::topology::graph_of_free_space(g, &BitGrid::new(30, 20), &frame).graph.cycle_rank();
+        let (before, after) = (rank(&free), rank(&grown));
+        prop_assert!(after <= before, "{before} loops became {after}");
+        let far_apart = cells.iter().all(|&(c, r)| {
+            cells.iter().all(|&(x, y)| (x, y) == (c, r) || x.abs_diff(c) > 2 || y.abs_diff(r) > 2)
+                && (3..27).contains(&c)
+                && (3..17).contains(&r)
+        });
+        if far_apart {
+            prop_assert_eq!(after, before, "lone cells far apart keep their loops");
         }
     }
 }

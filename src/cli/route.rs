@@ -33,9 +33,10 @@ pub struct RouteArgs {
     /// Output folder for route.json and route.png (default: out/<map name>_route).
     #[arg(long)]
     out: Option<PathBuf>,
-    /// The graph to plan on: thinning (a folder's graph.json), pruned, gvg, grid_gvd or
-    /// thinning_drivable (the drivable cells thinned), drawn on the map.
-    #[arg(long, default_value = "thinning", value_parser = ["thinning", "pruned", "gvg", "grid_gvd", "thinning_drivable"])]
+    /// The graph to plan on: thinning (a folder's graph.json), pruned, pruned_grown (lone
+    /// obstacle cells grown first), gvg, grid_gvd or thinning_drivable (the drivable cells
+    /// thinned), drawn on the map.
+    #[arg(long, default_value = "thinning", value_parser = ["thinning", "pruned", "pruned_grown", "gvg", "grid_gvd", "thinning_drivable"])]
     graph: String,
     /// The robot's radius, metres (default: 0.25, a Pioneer 2 DX).
     #[arg(long, value_name = "M", default_value_t = PIONEER_RADIUS_M, value_parser = super::study::positive_m)]

@@ -124,6 +124,11 @@ impl NavMap {
         match kind {
             NavGraph::Thinning => Ok(thinning()),
             NavGraph::Pruned => prune_indent_branches(&thinning(), claims, Some(&self.unknown())),
+            NavGraph::PrunedGrown => {
+                let free = grow_point_obstacles(&self.free);
+                let grown = graph_of_free_space(&free, &self.occupied, &self.frame).graph;
+                prune_indent_branches(&grown, claims, Some(&self.unknown()))
+            }
             NavGraph::Gvg => self.walls.gvg(&self.frame, &self.gvg),
             NavGraph::GridGvd => {
                 // The GVD sees what thinning sees: every cell that is not free is an obstacle.
@@ -148,6 +153,9 @@ pub enum NavGraph {
     Pruned,
     Gvg,
     GridGvd,
+    /// The pruned graph thinned from the free space after [`grow_point_obstacles`]: the
+    /// loop round a lone non-free cell runs midway to what is beside it, not a cell from it.
+    PrunedGrown,
     /// Zhang-Suen on the drivable cells (free, and the robot's radius from every occupied
     /// cell): the configuration space's skeleton. Plain thinning draws the loop round a
     /// one-cell obstacle as the ring of its eight neighbours, a cell from it.
@@ -155,9 +163,10 @@ pub enum NavGraph {
 }
 
 impl NavGraph {
-    pub const ALL: [NavGraph; 5] = [
+    pub const ALL: [NavGraph; 6] = [
         Self::Thinning,
         Self::Pruned,
+        Self::PrunedGrown,
         Self::Gvg,
         Self::GridGvd,
         Self::ThinningDrivable,
@@ -169,6 +178,7 @@ impl NavGraph {
             Self::Pruned => GraphKind::Pruned.name(),
             Self::Gvg => GraphKind::Gvg.name(),
             Self::GridGvd => GraphKind::GridGvd.name(),
+            Self::PrunedGrown => "pruned_grown",
             Self::ThinningDrivable => "thinning_drivable",
         }
     }
@@ -177,6 +187,38 @@ impl NavGraph {
     pub fn through_cells(self) -> bool {
         self != Self::Gvg
     }
+}
+
+/// The named stage `grow_point_obstacles`: every non-free cell with no non-free 4-neighbour
+/// (a lone cell: a chair leg, a stray return) takes its four 4-neighbours with it.
+///
+/// Zhang-Suen never deletes a cell with seven free neighbours, so round a lone cell the eight
+/// cells beside it stay while everything else is peeled, and the loop round it runs a cell from
+/// it, narrower than any robot. From a plus of five cells it peels as from any wall. Where an
+/// arm reaches another obstacle the gap between them, under two cells, closes.
+pub fn grow_point_obstacles(free: &BitGrid) -> BitGrid {
+    let (width, height) = (free.width() as isize, free.height() as isize);
+    // Beyond the raster is not free, so a cell on its border is never lone.
+    let non_free = |col: isize, row: isize| !free.get_signed(col, row);
+    let arms = |col: isize, row: isize| {
+        [
+            (col - 1, row),
+            (col + 1, row),
+            (col, row - 1),
+            (col, row + 1),
+        ]
+    };
+    let mut grown = free.clone();
+    for row in 0..height {
+        for col in 0..width {
+            if non_free(col, row) && !arms(col, row).iter().any(|&(c, r)| non_free(c, r)) {
+                for (c, r) in arms(col, row) {
+                    grown.set(c as usize, r as usize, false);
+                }
+            }
+        }
+    }
+    grown
 }
 
 /// The cells not in `occupied` that are 4-connected to the raster's border.

@@ -12,7 +12,7 @@ mod route_graph;
 mod space;
 
 pub use grid_search::{GridPath, GridSearch, GridSearchKind};
-pub use maps::{NavGraph, NavMap};
+pub use maps::{grow_point_obstacles, NavGraph, NavMap};
 pub use plan::{Route, RouteError};
 pub use route_graph::{EdgeLine, RouteGraph, ATTACH_LIMIT_M};
 pub use space::{NavSpace, PIONEER_RADIUS_M};
