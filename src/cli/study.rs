@@ -240,7 +240,7 @@ fn localization(args: LocalizationArgs) -> anyhow::Result<ExitCode> {
 fn localization_csv(rows: &[LocalizationRow]) -> String {
     let opt = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
     let mut text = String::from(
-        "case,correctors,scans,translation_m_mean,translation_m_std,rotation_deg_mean,ate_m,ate_deg,per_scan_ms_p50,loops_proposed,loops_accepted,loops_checked,false_loops",
+        "case,correctors,scans,translation_m_mean,translation_m_std,rotation_deg_mean,ate_m,ate_deg,per_scan_ms_p50,loops_proposed,loops_accepted,loops_checked,false_loops,loops_checked_by_relations,false_loops_by_relations,loops_checked_by_both,false_loops_by_both",
     );
     for group in CORNER_GROUPS {
         let _ = write!(text, ",error_m_corners_{group},count_corners_{group}");
@@ -263,11 +263,15 @@ fn localization_csv(rows: &[LocalizationRow]) -> String {
         let count = |v: Option<usize>| v.map_or(String::new(), |v| v.to_string());
         let _ = write!(
             text,
-            ",{},{},{},{}",
+            ",{},{},{},{},{},{},{},{}",
             count(r.loops.map(|l| l[0])),
             count(r.loops.map(|l| l[1])),
             count(r.loop_truth.map(|t| t.checked)),
             count(r.loop_truth.map(|t| t.false_loops)),
+            count(r.loop_truth_relations.map(|t| t.checked)),
+            count(r.loop_truth_relations.map(|t| t.false_loops)),
+            count(r.loops_false_by_both.map(|b| b[0])),
+            count(r.loops_false_by_both.map(|b| b[1])),
         );
         for (error, n) in r.by_corners {
             let _ = write!(text, ",{},{n}", opt(error));

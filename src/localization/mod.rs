@@ -38,8 +38,8 @@ pub use poses_txt::{
 pub use relations::{Relation, Relations, RelationsError, RelationsScore};
 pub use relocalize::{relocalize_by_corners, relocalize_by_search, Relocalization};
 pub use report::{
-    LocalizationReport, LocalizationTally, LoopTruth, RebuildReport, BRIDGE_S, FALSE_LOOP_DEG,
-    FALSE_LOOP_M,
+    bridged_loop_errors, is_false_loop, relation_loop_errors, LocalizationReport,
+    LocalizationTally, LoopTruth, RebuildReport, BRIDGE_S, FALSE_LOOP_DEG, FALSE_LOOP_M,
 };
 pub use settings::{
     CornerParams, CornerSettings, Corrector, LocalizationParams, LocalizationSettings,

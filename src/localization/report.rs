@@ -103,63 +103,117 @@ pub const FALSE_LOOP_M: f64 = 0.3;
 pub const FALSE_LOOP_DEG: f64 = 3.0;
 
 /// How far a loop's scan may lie from the nearest scan of a sparse truth for
-/// [`LoopTruth::bridged`]: the estimate's own drift over that long is a few millimetres.
+/// [`bridged_loop_errors`] and [`relation_loop_errors`]: the estimate's own drift over that
+/// long is a few millimetres.
 pub const BRIDGE_S: f64 = 3.0;
 
 impl LoopTruth {
-    /// Scores `loops` against a sparse truth (`truth`, e.g. the corrected poses of a few scans
-    /// of a log), each loop end's true pose taken from the nearest scan the truth has, within
-    /// [`BRIDGE_S`], and carried to the loop's scan by the estimate's own motion in between
-    /// (`estimate`, every scan's pose by time).
-    pub fn bridged(
-        loops: &[(Stamp, Stamp, Pose2)],
-        truth: &[(f64, Pose2)],
-        estimate: &[(f64, Pose2)],
-    ) -> Option<Self> {
-        let mut truth = truth.to_vec();
-        truth.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let mut estimated = estimate.to_vec();
-        estimated.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let at = |poses: &[(f64, Pose2)], t: f64| {
-            let i = poses.partition_point(|p| p.0 < t);
-            (poses.get(i)).filter(|p| p.0 == t).map(|p| p.1)
-        };
-        let true_at = |t: f64| {
-            let i = truth.partition_point(|p| p.0 < t);
-            let near = (i.checked_sub(1).into_iter().chain([i]))
-                .filter_map(|j| truth.get(j))
-                .min_by(|a, b| (a.0 - t).abs().total_cmp(&(b.0 - t).abs()))
-                .filter(|p| (p.0 - t).abs() <= BRIDGE_S)?;
-            let (from, to) = (at(&estimated, near.0)?, at(&estimated, t)?);
-            Some(near.1.compose(&from.inverse().compose(&to)))
-        };
-        Self::of(
-            (loops.iter())
-                .map(|(from, to, measured)| (true_at(from.time_s), true_at(to.time_s), *measured)),
+    /// Scores loops `(from, to, measured)` given each end's true pose (`None` unknown).
+    pub fn of(loops: impl Iterator<Item = (Option<Pose2>, Option<Pose2>, Pose2)>) -> Option<Self> {
+        Self::of_errors(
+            loops.map(|(from, to, measured)| loop_error(from?.inverse().compose(&to?), measured)),
         )
     }
 
-    /// Scores loops `(from, to, measured)` given each end's true pose (`None` unknown).
-    pub fn of(loops: impl Iterator<Item = (Option<Pose2>, Option<Pose2>, Pose2)>) -> Option<Self> {
-        let errors: Vec<[f64; 2]> = loops
-            .filter_map(|(from, to, measured)| {
-                let truth = from?.inverse().compose(&to?);
-                let m = (truth.x - measured.x).hypot(truth.y - measured.y);
-                Some([
-                    m,
-                    wrap_angle(truth.theta - measured.theta).to_degrees().abs(),
-                ])
-            })
-            .collect();
+    /// Scores loops by their errors (metres, degrees; `None`: not checked).
+    pub fn of_errors(errors: impl Iterator<Item = Option<[f64; 2]>>) -> Option<Self> {
+        let errors: Vec<[f64; 2]> = errors.flatten().collect();
         (!errors.is_empty()).then(|| LoopTruth {
             checked: errors.len(),
-            false_loops: (errors.iter())
-                .filter(|e| e[0] > FALSE_LOOP_M || e[1] > FALSE_LOOP_DEG)
-                .count(),
+            false_loops: errors.iter().filter(|e| is_false_loop(e)).count(),
             worst_m: errors.iter().map(|e| e[0]).fold(0.0, f64::max),
             worst_deg: errors.iter().map(|e| e[1]).fold(0.0, f64::max),
         })
     }
+}
+
+/// Whether a loop off by `error` (metres, degrees) is false.
+pub fn is_false_loop(error: &[f64; 2]) -> bool {
+    error[0] > FALSE_LOOP_M || error[1] > FALSE_LOOP_DEG
+}
+
+/// A loop's error (metres, degrees) against `truth`, the true pose of its second scan in its
+/// first's frame.
+fn loop_error(truth: Pose2, measured: Pose2) -> Option<[f64; 2]> {
+    let m = (truth.x - measured.x).hypot(truth.y - measured.y);
+    Some([
+        m,
+        wrap_angle(truth.theta - measured.theta).to_degrees().abs(),
+    ])
+}
+
+/// Each loop's error against a sparse truth (`truth`, e.g. the corrected poses of a few scans
+/// of a log), each loop end's true pose taken from the nearest scan the truth has, within
+/// [`BRIDGE_S`], and carried to the loop's scan by the estimate's own motion in between
+/// (`estimate`, every scan's pose by time); `None` where an end has no truth that near.
+pub fn bridged_loop_errors(
+    loops: &[(Stamp, Stamp, Pose2)],
+    truth: &[(f64, Pose2)],
+    estimate: &[(f64, Pose2)],
+) -> Vec<Option<[f64; 2]>> {
+    let truth = by_time(truth);
+    let estimated = by_time(estimate);
+    let true_at = |t: f64| {
+        let i = truth.partition_point(|p| p.0 < t);
+        let near = (i.checked_sub(1).into_iter().chain([i]))
+            .filter_map(|j| truth.get(j))
+            .min_by(|a, b| (a.0 - t).abs().total_cmp(&(b.0 - t).abs()))
+            .filter(|p| (p.0 - t).abs() <= BRIDGE_S)?;
+        Some(near.1.compose(&motion(&estimated, near.0, t)?))
+    };
+    (loops.iter())
+        .map(|(from, to, measured)| {
+            let truth = true_at(from.time_s)?
+                .inverse()
+                .compose(&true_at(to.time_s)?);
+            loop_error(truth, *measured)
+        })
+        .collect()
+}
+
+/// Each loop's error against the relations (the benchmark's own truth, Kümmerle et al.): the
+/// relation whose ends lie nearest the loop's, each within [`BRIDGE_S`] (either way round),
+/// carried to the loop's scans by the estimate's own motion; `None` where no relation joins
+/// the loop's two ends.
+pub fn relation_loop_errors(
+    loops: &[(Stamp, Stamp, Pose2)],
+    relations: &[super::Relation],
+    estimate: &[(f64, Pose2)],
+) -> Vec<Option<[f64; 2]>> {
+    let estimated = by_time(estimate);
+    let both_ways = |r: &super::Relation| {
+        let x = r.first_from_second;
+        [(r.t1_s, r.t2_s, x), (r.t2_s, r.t1_s, x.inverse())]
+    };
+    (loops.iter())
+        .map(|(from, to, measured)| {
+            let (from, to) = (from.time_s, to.time_s);
+            let (_, a, b, a_to_b) = (relations.iter().flat_map(both_ways))
+                .map(|(a, b, x)| ((a - from).abs().max((b - to).abs()), a, b, x))
+                .filter(|r| r.0 <= BRIDGE_S)
+                .min_by(|p, q| p.0.total_cmp(&q.0))?;
+            let truth = motion(&estimated, from, a)?
+                .compose(&a_to_b)
+                .compose(&motion(&estimated, b, to)?);
+            loop_error(truth, *measured)
+        })
+        .collect()
+}
+
+/// `poses` sorted by time.
+fn by_time(poses: &[(f64, Pose2)]) -> Vec<(f64, Pose2)> {
+    let mut sorted = poses.to_vec();
+    sorted.sort_by(|a, b| a.0.total_cmp(&b.0));
+    sorted
+}
+
+/// The estimate's motion from its scan at `from` to its scan at `to` (in the first's frame).
+fn motion(estimated: &[(f64, Pose2)], from: f64, to: f64) -> Option<Pose2> {
+    let at = |t: f64| {
+        let i = estimated.partition_point(|p| p.0 < t);
+        (estimated.get(i)).filter(|p| p.0 == t).map(|p| p.1)
+    };
+    Some(at(from)?.inverse().compose(&at(to)?))
 }
 
 /// What a run's localization saw, scan by scan.
@@ -289,5 +343,92 @@ impl LocalizationTally {
             rebuild: self.rebuild.clone(),
             correctors,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::localization::Relation;
+
+    fn stamp(time_s: f64) -> Stamp {
+        Stamp {
+            time_s,
+            decimals: 1,
+        }
+    }
+
+    /// A robot driving along x at 1 m/s, turning 0.01 rad/s, one scan every 0.5 s.
+    fn estimate() -> Vec<(f64, Pose2)> {
+        (0..40)
+            .map(|i| {
+                let t = 0.5 * i as f64;
+                (t, Pose2::new(t, 0.0, 0.01 * t))
+            })
+            .collect()
+    }
+
+    fn between(poses: &[(f64, Pose2)], a: f64, b: f64) -> Pose2 {
+        let at = |t: f64| poses.iter().find(|p| p.0 == t).unwrap().1;
+        at(a).inverse().compose(&at(b))
+    }
+
+    #[test]
+    fn a_loop_is_scored_by_the_relation_nearest_its_ends_carried_by_the_estimate() {
+        let poses = estimate();
+        let truth = |a: f64, b: f64| {
+            // The truth: the estimate, but the robot turned 4° more between 2 s and 15 s.
+            between(&poses, a, b).compose(&Pose2::new(0.0, 0.0, 4f64.to_radians()))
+        };
+        let relations = [
+            // Joins scans 1 s and 0.5 s from the loop's ends, the other way round.
+            Relation {
+                t1_s: 15.5,
+                t2_s: 2.0,
+                first_from_second: truth(2.0, 15.5).inverse(),
+            },
+            // Farther from the loop's ends than the first.
+            Relation {
+                t1_s: 0.0,
+                t2_s: 16.0,
+                first_from_second: Pose2::new(9.0, 9.0, 1.0),
+            },
+        ];
+        let measured = between(&poses, 1.0, 15.0);
+        let loops = [
+            (stamp(1.0), stamp(15.0), measured),
+            // No relation joins ends this far from the loop's.
+            (stamp(8.0), stamp(19.5), measured),
+        ];
+        let errors = relation_loop_errors(&loops, &relations, &poses);
+        let [m, deg] = errors[0].expect("the first relation joins the first loop's ends");
+        // The 4° turn at 15.5 s swings the half metre back to 15 s by 2 · 0.5 m · sin 2°.
+        let swing_m = 2.0 * 0.5 * 2f64.to_radians().sin();
+        assert!(
+            (m - swing_m).abs() < 1e-3 && (deg - 4.0).abs() < 1e-9,
+            "{m} m, {deg}°"
+        );
+        assert_eq!(errors[1], None);
+        let truth = LoopTruth::of_errors(errors.into_iter()).unwrap();
+        assert_eq!((truth.checked, truth.false_loops), (1, 1));
+    }
+
+    #[test]
+    fn a_sparse_truth_is_carried_to_the_loops_scans_by_the_estimate() {
+        let poses = estimate();
+        // The truth every 10 s: the estimate moved 0.2 m as a whole, so every loop is exact.
+        let sparse: Vec<(f64, Pose2)> = (poses.iter())
+            .filter(|p| p.0 % 10.0 == 0.0)
+            .map(|&(t, p)| (t, Pose2::new(0.0, 0.2, 0.0).compose(&p)))
+            .collect();
+        let loops = [
+            (stamp(1.0), stamp(9.0), between(&poses, 1.0, 9.0)),
+            // 5 s from the nearest truth, beyond BRIDGE_S.
+            (stamp(5.0), stamp(9.0), between(&poses, 5.0, 9.0)),
+        ];
+        let errors = bridged_loop_errors(&loops, &sparse, &poses);
+        let [m, deg] = errors[0].unwrap();
+        assert!(m < 1e-9 && deg < 1e-9, "{m} m, {deg}°");
+        assert_eq!(errors[1], None);
     }
 }

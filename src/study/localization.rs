@@ -11,8 +11,9 @@ use rayon::prelude::*;
 
 use crate::io::carmen_read::{CarmenError, LogOptions, PoseSource};
 use crate::localization::{
-    read_poses_txt, Corrector, LocalizationParams, LocalizationSettings, LocalizationTally,
-    LoopDetector, LoopSettings, LoopTruth, Relations, RelationsError,
+    bridged_loop_errors, is_false_loop, read_poses_txt, relation_loop_errors, Corrector,
+    LocalizationParams, LocalizationSettings, LocalizationTally, LoopDetector, LoopSettings,
+    LoopTruth, Relations, RelationsError,
 };
 use crate::mapping::MappingConfig;
 use crate::replay::{default_mapping_settings, replay_log, ReplayError};
@@ -151,6 +152,10 @@ pub struct LocalizationRow {
     /// accepted ones against the truth (scenarios: the simulator's; logs: their `truth`).
     pub loops: Option<[usize; 2]>,
     pub loop_truth: Option<LoopTruth>,
+    /// Logs: the accepted loops against the relations that join their ends
+    /// ([`relation_loop_errors`]), and the loops both truths check: `[checked, false by both]`.
+    pub loop_truth_relations: Option<LoopTruth>,
+    pub loops_false_by_both: Option<[usize; 2]>,
 }
 
 /// Each scan's corners in view, by the paper's extractor: the same frames whatever the
@@ -169,6 +174,8 @@ struct Scored {
     ate: [Option<f64>; 2],
     per_scan_ms_p50: Option<f64>,
     loop_truth: Option<LoopTruth>,
+    loop_truth_relations: Option<LoopTruth>,
+    loops_false_by_both: Option<[usize; 2]>,
 }
 
 fn params_with(variant: &Variant) -> LocalizationParams {
@@ -202,6 +209,8 @@ fn run_case(case: &LocalizationCase, variant: &Variant) -> Result<Scored, Locali
                 ate: [l.ate_m, l.ate_deg],
                 per_scan_ms_p50: l.per_scan_ms_p50,
                 loop_truth: l.loop_truth,
+                loop_truth_relations: None,
+                loops_false_by_both: None,
                 tally: out.localization,
             })
         }
@@ -226,10 +235,23 @@ fn run_case(case: &LocalizationCase, variant: &Variant) -> Result<Scored, Locali
                 .collect();
             let truth = truth.as_deref().map(read_poses_txt).transpose()?;
             let loops = out.localization.loop_relations();
-            let loop_truth = (truth.zip(loops))
-                .and_then(|(truth, loops)| LoopTruth::bridged(loops, &truth, &poses));
+            let bridged =
+                (truth.zip(loops)).map(|(truth, loops)| bridged_loop_errors(loops, &truth, &poses));
+            let by_relations =
+                loops.map(|loops| relation_loop_errors(loops, relations.relations(), &poses));
+            let of = |errors: &Option<Vec<_>>| {
+                (errors.as_ref()).and_then(|e| LoopTruth::of_errors(e.iter().copied()))
+            };
             Ok(Scored {
-                loop_truth,
+                loop_truth: of(&bridged),
+                loop_truth_relations: of(&by_relations),
+                loops_false_by_both: bridged.as_ref().zip(by_relations.as_ref()).map(|(a, b)| {
+                    let both: Vec<_> = (a.iter().zip(b)).filter_map(|(a, b)| a.zip(*b)).collect();
+                    let false_by_both = (both.iter())
+                        .filter(|(a, b)| is_false_loop(a) && is_false_loop(b))
+                        .count();
+                    [both.len(), false_by_both]
+                }),
                 errors,
                 translation: [
                     score.translation_m_mean,
@@ -295,6 +317,8 @@ pub fn run_localization_study(
                 by_corners: sums.map(|(sum, n)| ((n > 0).then(|| sum / n as f64), n)),
                 loops,
                 loop_truth: s.loop_truth,
+                loop_truth_relations: s.loop_truth_relations,
+                loops_false_by_both: s.loops_false_by_both,
             }
         })
         .collect())
@@ -326,7 +350,7 @@ pub fn markdown_table(rows: &[LocalizationRow]) -> String {
     let opt =
         |v: Option<f64>, digits: usize| v.map_or("–".to_owned(), |v| format!("{v:.digits$}"));
     let mut text = String::from(
-        "| case | correctors | relations: translation m (std) | rotation ° | ATE m | ATE ° | estimator ms/scan p50 | error m by corners in view: 0 / 1 / 2+ (count) | loops proposed / accepted | loops checked / false (worst m) |\n|---|---|---|---|---|---|---|---|---|---|\n",
+        "| case | correctors | relations: translation m (std) | rotation ° | ATE m | ATE ° | estimator ms/scan p50 | error m by corners in view: 0 / 1 / 2+ (count) | loops proposed / accepted | loops checked / false (worst m) | by the relations: checked / false (worst °) | by both: checked / false |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for r in rows {
         let by = (r.by_corners.iter())
@@ -343,8 +367,13 @@ pub fn markdown_table(rows: &[LocalizationRow]) -> String {
         let checked = r.loop_truth.map_or("–".to_owned(), |t| {
             format!("{} / {} ({:.2})", t.checked, t.false_loops, t.worst_m)
         });
+        let by_relations = r.loop_truth_relations.map_or("–".to_owned(), |t| {
+            format!("{} / {} ({:.2})", t.checked, t.false_loops, t.worst_deg)
+        });
+        let by_both =
+            (r.loops_false_by_both).map_or("–".to_owned(), |[c, f]| format!("{c} / {f}"));
         text.push_str(&format!(
-            "| {} | {} | {translation} | {} | {} | {} | {} | {by} | {loops} | {checked} |\n",
+            "| {} | {} | {translation} | {} | {} | {} | {} | {by} | {loops} | {checked} | {by_relations} | {by_both} |\n",
             r.case,
             r.variant.name(),
             opt(r.rotation_deg_mean, 2),
