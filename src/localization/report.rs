@@ -111,7 +111,9 @@ impl LoopTruth {
     /// Scores loops `(from, to, measured)` given each end's true pose (`None` unknown).
     pub fn of(loops: impl Iterator<Item = (Option<Pose2>, Option<Pose2>, Pose2)>) -> Option<Self> {
         Self::of_errors(
-            loops.map(|(from, to, measured)| loop_error(from?.inverse().compose(&to?), measured)),
+            loops.map(|(from, to, measured)| {
+                Some(loop_error(from?.inverse().compose(&to?), measured))
+            }),
         )
     }
 
@@ -134,12 +136,12 @@ pub fn is_false_loop(error: &[f64; 2]) -> bool {
 
 /// A loop's error (metres, degrees) against `truth`, the true pose of its second scan in its
 /// first's frame.
-fn loop_error(truth: Pose2, measured: Pose2) -> Option<[f64; 2]> {
+fn loop_error(truth: Pose2, measured: Pose2) -> [f64; 2] {
     let m = (truth.x - measured.x).hypot(truth.y - measured.y);
-    Some([
+    [
         m,
         wrap_angle(truth.theta - measured.theta).to_degrees().abs(),
-    ])
+    ]
 }
 
 /// Each loop's error against a sparse truth (`truth`, e.g. the corrected poses of a few scans
@@ -166,7 +168,7 @@ pub fn bridged_loop_errors(
             let truth = true_at(from.time_s)?
                 .inverse()
                 .compose(&true_at(to.time_s)?);
-            loop_error(truth, *measured)
+            Some(loop_error(truth, *measured))
         })
         .collect()
 }
@@ -195,7 +197,7 @@ pub fn relation_loop_errors(
             let truth = motion(&estimated, from, a)?
                 .compose(&a_to_b)
                 .compose(&motion(&estimated, b, to)?);
-            loop_error(truth, *measured)
+            Some(loop_error(truth, *measured))
         })
         .collect()
 }
