@@ -788,7 +788,7 @@ mod following {
     use super::laws::assert_merge_laws;
     use super::world::{drive, frame, World};
     use thinmap::geom::Pose2;
-    use thinmap::grid::{CellIndex, EvictedCells, OccupancyGrid};
+    use thinmap::grid::{CellIndex, EvictedCells, OccupancyGrid, UNOBSERVED};
     use thinmap::mapping::{map_frames, MapRun, MappingConfig, MappingSettings, Moved, Placed};
 
     fn settings(evicted_cells: EvictedCells) -> MappingConfig {
@@ -899,6 +899,78 @@ mod following {
             .map(|r| (r.scan, r.tolerance_m))
             .collect();
         assert_eq!(rebuilt, vec![(truth.len() - 1, 0.0)]);
+    }
+
+    #[test]
+    fn a_scan_moved_online_takes_its_cells_with_it() {
+        // Where the insertion reads nothing of the map before it (no no-return stopped at a
+        // wall, no wedge kept off a wall) and no cell saturates, taking a scan's updates back
+        // and making them again at its pose now is the map of the poses now, cell for cell.
+        let world = World::default()
+            .rect([0.0, 0.0], [12.0, 8.0])
+            .rect([5.0, 3.0], [6.0, 4.0]);
+        let truth = [
+            Pose2::new(2.0, 2.0, 0.3),
+            Pose2::new(3.0, 5.0, -0.4),
+            Pose2::new(8.0, 6.0, -2.0),
+        ];
+        let mut placed = truth;
+        placed[1] = Pose2::new(3.4, 4.7, -0.35);
+        let mut settings = MappingSettings::default();
+        settings.grid.no_return_stops_at_occupied = false;
+        settings.grid.free_wedge = false;
+        let config = MappingConfig::try_from(settings).expect("valid settings");
+        let frames = (truth.iter().zip(&placed).enumerate()).map(|(i, (&true_pose, &pose))| {
+            Ok::<_, std::convert::Infallible>(Placed {
+                frame: frame(&world, true_pose, i as f64 * 0.1),
+                pose,
+                moved: (i == 2).then(|| Moved {
+                    poses: truth.to_vec(),
+                    tolerance_m: 0.05,
+                }),
+            })
+        });
+        let mut expected = OccupancyGrid::new(config.grid.clone());
+        for (i, pose) in truth.iter().enumerate() {
+            expected.insert_scan(pose, &frame(&world, *pose, i as f64 * 0.1).scan);
+        }
+        let geometry = *expected.geometry();
+        let mut scans = 0;
+        let mut off = None;
+        let Ok(run) = map_frames(frames, config, true, |_, _, mapper, _| {
+            scans += 1;
+            if scans == truth.len() {
+                // After the last scan and the move it came with, before the end's rebuild.
+                let cells = (expected.windows().into_iter()).flat_map(|info| {
+                    let rect = geometry.cells_of(info.key);
+                    (rect.min.y..=rect.max.y).flat_map(move |y| {
+                        (rect.min.x..=rect.max.x).map(move |x| CellIndex::new(x, y))
+                    })
+                });
+                let off_cells: Vec<CellIndex> = cells
+                    .filter(|&c| {
+                        let (got, want) = (mapper.grid().log_odds(c), expected.log_odds(c));
+                        // A cell observed, then taken back, holds 0: the unknown it was.
+                        got != want && !(got == 0 && want == UNOBSERVED)
+                    })
+                    .collect();
+                off = Some(off_cells);
+            }
+            Ok(())
+        });
+        let online = &run.rebuilds[0];
+        assert_eq!(
+            (online.moved_scans, online.scans_reinserted),
+            (1, 1),
+            "{online:?}"
+        );
+        let off = off.expect("the hook saw the last scan");
+        assert!(
+            off.is_empty(),
+            "{} cells off, e.g. {:?}",
+            off.len(),
+            &off[..off.len().min(5)]
+        );
     }
 
     fn world_and_moves() -> impl Strategy<Value = (World, Vec<Pose2>, Vec<Pose2>)> {

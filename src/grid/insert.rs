@@ -53,7 +53,7 @@ impl OccupancyGrid {
     /// with the world, wherever the robot is. With `evict_far_windows` the windows beyond
     /// `keep_radius_m` of the robot drop their cells afterwards.
     pub fn insert_scan(&mut self, world_from_robot: &Pose2, scan: &LaserScan) -> InsertStats {
-        let mut stats = self.insert_within(world_from_robot, scan, None);
+        let mut stats = self.insert_within(world_from_robot, scan, None, Write::Add);
         if self.config.evict_far_windows {
             let keep_radius_m = self.config.keep_radius_m;
             stats.windows_dropped =
@@ -92,8 +92,23 @@ impl OccupancyGrid {
         }
         let within = Within { windows, cells };
         (scans.into_iter())
-            .map(|(pose, scan)| self.insert_within(pose, scan, Some(&within)).touched)
+            .map(|(pose, scan)| (self.insert_within(pose, scan, Some(&within), Write::Add)).touched)
             .collect()
+    }
+
+    /// Moves one scan's cells from where the pose `was` put them to where `is` puts them: its
+    /// updates taken back at `was`, then made at `is`; the rectangle it touches now. Nothing is
+    /// evicted. Not the exact map of the new pose where the cells saturated since (a hit on a
+    /// cell at the clamp added nothing, and taking it back takes one away) or the no-return
+    /// beams stop at other cells now: what a rebuild of every window, at the end, puts right.
+    pub(crate) fn move_scan(
+        &mut self,
+        was: &Pose2,
+        is: &Pose2,
+        scan: &LaserScan,
+    ) -> Option<CellRect> {
+        self.insert_within(was, scan, None, Write::TakeBack);
+        self.insert_within(is, scan, None, Write::Add).touched
     }
 
     /// [`insert_scan`](Self::insert_scan) without the eviction, writing only the cells of
@@ -103,6 +118,7 @@ impl OccupancyGrid {
         world_from_robot: &Pose2,
         scan: &LaserScan,
         within: Option<&Within>,
+        write: Write,
     ) -> InsertStats {
         let mut stats = InsertStats::default();
         let world_from_laser = world_from_robot.compose(&scan.robot_from_laser);
@@ -126,7 +142,7 @@ impl OccupancyGrid {
             // The blocking test below reads the cells before they are written.
             self.restore_over(touched);
             (stats.cells_hit, stats.cells_missed) =
-                self.mark_and_apply(scan, (base, start, local), within);
+                self.mark_and_apply(scan, (base, start, local), within, write);
             stats.touched = Some(touched);
         }
         stats
@@ -154,6 +170,7 @@ impl OccupancyGrid {
         scan: &LaserScan,
         (base, start, local): (CellIndex, [f64; 2], CellRect),
         within: Option<&Within>,
+        write: Write,
     ) -> (usize, usize) {
         let config = &self.config;
         // A wedge is the triangle between two rays, which wider steps do not bound.
@@ -204,8 +221,16 @@ impl OccupancyGrid {
             &self.scratch.flags,
             (base, local),
             within.map(|w| w.windows),
+            write,
         )
     }
+}
+
+/// Whether a scan's updates are made or taken back.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Write {
+    Add,
+    TakeBack,
 }
 
 /// The windows a rebuild writes, and the rectangle of their cells.
@@ -444,9 +469,14 @@ fn apply(
     flags: &[u8],
     (base, local): (CellIndex, CellRect),
     within: Option<&FastSet<WindowKey>>,
+    write: Write,
 ) -> (usize, usize) {
     let geometry = &config.geometry;
     let model = &config.model;
+    let (hit, miss) = match write {
+        Write::Add => (model.hit, model.miss),
+        Write::TakeBack => (-model.hit, -model.miss),
+    };
     let width = local.width() as usize;
     let (mut hits, mut misses) = (0, 0);
     for (row, row_flags) in flags.chunks_exact(width).enumerate() {
@@ -462,10 +492,10 @@ fn apply(
                     .cells_mut(geometry.cells_per_window());
                 for (value, &flag) in cells[offset..offset + span].iter_mut().zip(span_flags) {
                     if flag & HIT != 0 {
-                        *value = model.update(*value, model.hit);
+                        *value = model.update(*value, hit);
                         hits += 1;
                     } else if flag & MISS != 0 {
-                        *value = model.update(*value, model.miss);
+                        *value = model.update(*value, miss);
                         misses += 1;
                     }
                 }

@@ -132,8 +132,8 @@ pub struct LoopSettings {
     pub iterations: usize,
     /// The map follows the poses a solve moves: the windows of a scan are rebuilt once one of
     /// its cells lies farther than this from where its pose now puts it; metres, in [0, 10]
-    /// (default: 0.1, a cell of the default grid: at 0.05 the Intel log's rebuilds took its
-    /// replay below 20× real time). After the last scan the map is rebuilt exactly.
+    /// (default: 0.1, a cell of the default grid: a cell moved less is where thinning sees it).
+    /// After the last scan the map is rebuilt exactly.
     pub rebuild_tolerance_m: f64,
 }
 

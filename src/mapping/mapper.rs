@@ -497,6 +497,32 @@ impl Mapper {
                 self.seeded.insert(key, info.drops);
             }
         }
+        self.redo_windows(windows);
+        touched
+    }
+
+    /// Moves the cells of `moved` scans (each from the pose it was written at to its pose now,
+    /// see [`OccupancyGrid::move_scan`]) and redoes the skeleton and graph over `windows`, the
+    /// windows those cells were and are in; each scan's touched rectangle now. The cheap
+    /// rebuild, for a solve in the middle of a run; `None` where a window of them forgot its
+    /// cells (only [`Mapper::rebuild`] gives it what every scan wrote there).
+    pub(crate) fn rebuild_moved<'a>(
+        &mut self,
+        windows: &FastSet<WindowKey>,
+        moved: impl IntoIterator<Item = (&'a Pose2, &'a Pose2, &'a LaserScan)>,
+    ) -> Option<Vec<Option<CellRect>>> {
+        if windows.iter().any(|key| self.dropped.contains(key)) {
+            return None;
+        }
+        let touched = (moved.into_iter())
+            .map(|(was, is, scan)| self.grid.move_scan(was, is, scan))
+            .collect();
+        self.redo_windows(windows);
+        Some(touched)
+    }
+
+    /// Redoes the skeleton and graph over each group of adjacent `windows`.
+    fn redo_windows(&mut self, windows: &FastSet<WindowKey>) {
         for rect in window_groups(windows, &self.config.grid.geometry) {
             let mut stats = ScanStats::default();
             // Only a region beyond MAX_RASTER_CELLS fails: the windows of a map within the
@@ -505,7 +531,6 @@ impl Mapper {
                 self.merge_patch(&patch, &mut stats);
             }
         }
-        touched
     }
 
     /// Stage 4 (merge): writes a [`LocalPatch`] into the skeleton store and re-traces the global

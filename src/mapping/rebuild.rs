@@ -33,7 +33,9 @@ pub struct Rebuild {
     /// Scans whose cells lay farther than the tolerance from where their pose now puts them.
     pub moved_scans: usize,
     pub windows: usize,
-    /// Scans written again into those windows (the moved ones and every other reaching them).
+    /// Scans written again: in the middle of a run the moved ones, each taken back where it
+    /// was and written where it is; at the end (or where a window forgot its cells) the moved
+    /// ones and every other reaching their windows.
     pub scans_reinserted: usize,
     /// Grid, skeleton and graph together, wall-clock.
     pub wall_ms: f64,
@@ -148,6 +150,26 @@ impl ScanLog {
         plan: &'a RebuildPlan,
     ) -> impl Iterator<Item = (&'a Pose2, &'a LaserScan)> + 'a {
         (plan.scans.iter()).map(|&(j, _)| (&self.now[j], &self.frames[j].scan))
+    }
+
+    /// The moved scans of `plan`: each with the pose its cells were written at, its pose now.
+    pub fn moved_of<'a>(
+        &'a self,
+        plan: &'a RebuildPlan,
+    ) -> impl Iterator<Item = (&'a Pose2, &'a Pose2, &'a LaserScan)> + 'a {
+        (plan.scans.iter())
+            .filter(|&&(_, moved)| moved)
+            .map(|&(j, _)| (&self.placed[j], &self.now[j], &self.frames[j].scan))
+    }
+
+    /// Records that the moved scans of `plan` were moved to their poses now, touching
+    /// `touched` (one per moved scan): the others were not written.
+    pub fn moved(&mut self, plan: &RebuildPlan, touched: &[Option<CellRect>]) {
+        let moved = plan.scans.iter().filter(|&&(_, moved)| moved);
+        for (&(j, _), &rect) in moved.zip(touched) {
+            self.placed[j] = self.now[j];
+            self.touched[j] = rect;
+        }
     }
 
     /// Records that the scans of `plan` were written at their poses now, touching `touched`

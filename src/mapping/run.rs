@@ -133,8 +133,22 @@ fn follow(
     if plan.windows.is_empty() {
         return None;
     }
-    let touched = mapper.rebuild(&plan.windows, log.scans_of(&plan));
-    log.rebuilt(&plan, &touched);
+    // In the middle of a run only the moved scans' cells move; the end writes every scan
+    // that reaches a window again, which is exact.
+    let moved = (poses.is_some())
+        .then(|| mapper.rebuild_moved(&plan.windows, log.moved_of(&plan)))
+        .flatten();
+    let scans_reinserted = match moved {
+        Some(touched) => {
+            log.moved(&plan, &touched);
+            plan.moved
+        }
+        None => {
+            let touched = mapper.rebuild(&plan.windows, log.scans_of(&plan));
+            log.rebuilt(&plan, &touched);
+            plan.scans.len()
+        }
+    };
     Some(Rebuild {
         scan: log.len() - 1,
         tolerance_m,
@@ -143,7 +157,7 @@ fn follow(
         windows: (plan.windows.iter())
             .filter(|&&key| mapper.grid().window_info(key).is_some())
             .count(),
-        scans_reinserted: plan.scans.len(),
+        scans_reinserted,
         wall_ms: started.elapsed().as_secs_f64() * 1e3,
     })
 }
