@@ -831,6 +831,12 @@ mod following {
             assert_merge_laws(mapper);
             Ok(())
         });
+        let cells = side_by_side(&run.grid, &expected);
+        (run, cells)
+    }
+
+    /// The log-odds of every cell of `expected`'s windows in `got` and in `expected`.
+    fn side_by_side(got: &OccupancyGrid, expected: &OccupancyGrid) -> Vec<(CellIndex, i16, i16)> {
         let geometry = *expected.geometry();
         let mut cells = Vec::new();
         for info in expected.windows() {
@@ -838,11 +844,11 @@ mod following {
             for y in rect.min.y..=rect.max.y {
                 for x in rect.min.x..=rect.max.x {
                     let cell = CellIndex::new(x, y);
-                    cells.push((cell, run.grid.log_odds(cell), expected.log_odds(cell)));
+                    cells.push((cell, got.log_odds(cell), expected.log_odds(cell)));
                 }
             }
         }
-        (run, cells)
+        cells
     }
 
     fn ring() -> (World, Vec<Pose2>) {
@@ -934,25 +940,17 @@ mod following {
         for (i, pose) in truth.iter().enumerate() {
             expected.insert_scan(pose, &frame(&world, *pose, i as f64 * 0.1).scan);
         }
-        let geometry = *expected.geometry();
         let mut scans = 0;
         let mut off = None;
         let Ok(run) = map_frames(frames, config, true, |_, _, mapper, _| {
             scans += 1;
             if scans == truth.len() {
                 // After the last scan and the move it came with, before the end's rebuild.
-                let cells = (expected.windows().into_iter()).flat_map(|info| {
-                    let rect = geometry.cells_of(info.key);
-                    (rect.min.y..=rect.max.y).flat_map(move |y| {
-                        (rect.min.x..=rect.max.x).map(move |x| CellIndex::new(x, y))
-                    })
-                });
+                let cells = side_by_side(mapper.grid(), &expected).into_iter();
+                // A cell observed, then taken back, holds 0: the unknown it was.
                 let off_cells: Vec<CellIndex> = cells
-                    .filter(|&c| {
-                        let (got, want) = (mapper.grid().log_odds(c), expected.log_odds(c));
-                        // A cell observed, then taken back, holds 0: the unknown it was.
-                        got != want && !(got == 0 && want == UNOBSERVED)
-                    })
+                    .filter(|&(_, got, want)| got != want && !(got == 0 && want == UNOBSERVED))
+                    .map(|(cell, _, _)| cell)
                     .collect();
                 off = Some(off_cells);
             }

@@ -120,15 +120,13 @@ impl NavMap {
         claims: &ClaimSettings,
         radius_m: f64,
     ) -> Result<Graph, TruthError> {
-        let thinning = || graph_of_free_space(&self.free, &self.occupied, &self.frame).graph;
+        let thinning =
+            |free: &BitGrid| graph_of_free_space(free, &self.occupied, &self.frame).graph;
+        let pruned = |graph: Graph| prune_indent_branches(&graph, claims, Some(&self.unknown()));
         match kind {
-            NavGraph::Thinning => Ok(thinning()),
-            NavGraph::Pruned => prune_indent_branches(&thinning(), claims, Some(&self.unknown())),
-            NavGraph::PrunedGrown => {
-                let free = grow_point_obstacles(&self.free);
-                let grown = graph_of_free_space(&free, &self.occupied, &self.frame).graph;
-                prune_indent_branches(&grown, claims, Some(&self.unknown()))
-            }
+            NavGraph::Thinning => Ok(thinning(&self.free)),
+            NavGraph::Pruned => pruned(thinning(&self.free)),
+            NavGraph::PrunedGrown => pruned(thinning(&grow_point_obstacles(&self.free))),
             NavGraph::Gvg => self.walls.gvg(&self.frame, &self.gvg),
             NavGraph::GridGvd => {
                 // The GVD sees what thinning sees: every cell that is not free is an obstacle.
@@ -138,7 +136,7 @@ impl NavMap {
             }
             NavGraph::ThinningDrivable => {
                 let space = NavSpace::new(self.frame, &self.free, &self.occupied, radius_m);
-                Ok(graph_of_free_space(space.drivable(), &self.occupied, &self.frame).graph)
+                Ok(thinning(space.drivable()))
             }
         }
     }
