@@ -351,6 +351,34 @@ fn a_lone_cell_takes_its_four_neighbours_and_nothing_else_grows() {
 }
 
 #[test]
+fn two_lone_cells_three_apart_in_a_column_join_and_four_apart_keep_their_loops() {
+    // The case proptest found (12-25): (5, 6) and (5, 9) grow into (5, 7) and (5, 8), which
+    // touch, so their two loops become one; (8, 7) keeps its own.
+    let frame = thinmap::geom::RasterFrame {
+        width: 30,
+        height: 20,
+        resolution_m: CELL_M,
+        origin_m: [0.0, 0.0],
+    };
+    let loops = |cells: &[(usize, usize)]| {
+        let free = BitGrid::from_fn(30, 20, |c, r| {
+            c > 0 && r > 0 && c < 29 && r < 19 && !cells.contains(&(c, r))
+        });
+        let rank = |g: &BitGrid| {
+            thinmap::topology::graph_of_free_space(g, &BitGrid::new(30, 20), &frame)
+                .graph
+                .cycle_rank()
+        };
+        (
+            rank(&free),
+            rank(&thinmap::navigation::grow_point_obstacles(&free)),
+        )
+    };
+    assert_eq!(loops(&[(8, 7), (5, 9), (5, 6)]), (3, 2));
+    assert_eq!(loops(&[(8, 7), (5, 10), (5, 6)]), (3, 3));
+}
+
+#[test]
 fn on_real_maps_grown_and_drivable_thinning_route_every_reachable_pair_and_plain_thinning_does_not()
 {
     for (log, plain_below) in [
@@ -592,7 +620,9 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
     /// Growing lone cells changes only their four neighbours, leaves no lone cell, and never
-    /// adds a loop: it keeps each hole, or joins those under two cells apart.
+    /// adds a loop: it keeps each hole, or joins those whose grown cells touch (two lone cells
+    /// at most three cells apart along rows and columns together, e.g. two free cells between
+    /// them in a row).
     #[test]
     fn growing_lone_cells_keeps_every_hole_apart_from_joining_near_ones(
         cells in prop::collection::vec((1usize..29, 1usize..19), 0..25),
@@ -625,7 +655,7 @@ proptest! {
         let (before, after) = (rank(&free), rank(&grown));
         prop_assert!(after <= before, "{before} loops became {after}");
         let far_apart = cells.iter().all(|&(c, r)| {
-            cells.iter().all(|&(x, y)| (x, y) == (c, r) || x.abs_diff(c) > 2 || y.abs_diff(r) > 2)
+            cells.iter().all(|&(x, y)| (x, y) == (c, r) || x.abs_diff(c) + y.abs_diff(r) > 3)
                 && (3..27).contains(&c)
                 && (3..17).contains(&r)
         });

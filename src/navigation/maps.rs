@@ -193,7 +193,8 @@ impl NavGraph {
 /// Zhang-Suen never deletes a cell with seven free neighbours, so round a lone cell the eight
 /// cells beside it stay while everything else is peeled, and the loop round it runs a cell from
 /// it, narrower than any robot. From a plus of five cells it peels as from any wall. Where an
-/// arm reaches another obstacle the gap between them, under two cells, closes.
+/// arm comes to touch another obstacle the gap between them closes: a gap of one free cell, or of
+/// two between two lone cells (0.2 m at 10 cm cells, which no robot passes).
 pub fn grow_point_obstacles(free: &BitGrid) -> BitGrid {
     let (width, height) = (free.width() as isize, free.height() as isize);
     // Beyond the raster is not free, so a cell on its border is never lone.
