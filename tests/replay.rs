@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 use serde_json::Value;
+use thinmap::io::carmen_read::PoseSource;
 
 fn repo(path: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
@@ -443,10 +444,12 @@ enum Law {
     FailsYet,
 }
 
-/// Incremental = batch on a whole shared log with default settings: equal cycle rank and a
-/// junction Hausdorff distance of at most 0.2 m; and no artefact hole left in the free space
-/// thinned (issue 19: the default stages close them), `artefacts` where known to fail.
-fn incremental_equals_batch_on(log: &str, expected: Law, artefacts: Law) {
+/// Incremental = batch on a whole shared log with default settings and the poses of `poses`:
+/// equal cycle rank and a junction Hausdorff distance of at most 0.2 m; and no artefact hole
+/// left in the free space thinned (issue 19: the default stages close them), `artefacts` where
+/// known to fail. With `Slam` the map follows every loop closure's solve, and the law is held at
+/// the end (issue 21).
+fn incremental_equals_batch_on(log: &str, poses: PoseSource, expected: Law, artefacts: Law) {
     use thinmap::io::carmen_read::LogOptions;
     use thinmap::localization::LocalizationParams;
     use thinmap::mapping::MappingConfig;
@@ -454,9 +457,13 @@ fn incremental_equals_batch_on(log: &str, expected: Law, artefacts: Law) {
 
     let path = crate::shared_path(log);
     let mapping = MappingConfig::try_from(default_mapping_settings()).unwrap();
+    let options = LogOptions {
+        poses,
+        ..LogOptions::default()
+    };
     let output = replay_log(
         &path,
-        LogOptions::default(),
+        options,
         mapping,
         &LocalizationParams::default(),
         None,
@@ -493,11 +500,16 @@ fn incremental_equals_batch_on(log: &str, expected: Law, artefacts: Law) {
 
 /// One test per shared log, so CI names each log where the law breaks.
 macro_rules! law_on_shared_logs {
-    ($($name:ident: $log:literal, $expected:ident, $artefacts:ident;)*) => {
+    ($($name:ident: $log:literal, $poses:ident, $expected:ident, $artefacts:ident;)*) => {
         $(
             #[test]
             fn $name() {
-                incremental_equals_batch_on($log, Law::$expected, Law::$artefacts);
+                incremental_equals_batch_on(
+                    $log,
+                    PoseSource::$poses,
+                    Law::$expected,
+                    Law::$artefacts,
+                );
             }
         )*
     };
@@ -507,15 +519,20 @@ mod incremental_equals_batch {
     use super::*;
 
     law_on_shared_logs! {
-        intel_corrected: "data/intel/intel-corrected.log.gz", Holds, Holds;
-        fr079_corrected: "data/fr079/freiburg-079-corrected.log.gz", Holds, Holds;
-        intel_raw: "data/intel/intel.clf.gz", Holds, FailsYet;
-        fr079_raw: "data/fr079/fr079.clf.gz", Holds, Holds;
+        intel_corrected: "data/intel/intel-corrected.log.gz", Logged, Holds, Holds;
+        fr079_corrected: "data/fr079/freiburg-079-corrected.log.gz", Logged, Holds, Holds;
+        // The raw logs' logged poses are their odometry: Intel's smear leaves one unknown
+        // stripe longer than the 3 m the stage closes (docs/findings.md).
+        intel_raw: "data/intel/intel.clf.gz", Logged, Holds, FailsYet;
+        fr079_raw: "data/fr079/fr079.clf.gz", Logged, Holds, Holds;
+        // Mapped as a user maps a raw log: poses estimated online, loops closed.
+        intel_raw_slam: "data/intel/intel.clf.gz", Slam, Holds, Holds;
+        fr079_raw_slam: "data/fr079/fr079.clf.gz", Slam, Holds, Holds;
         // Both fail under forget, which revisits forgotten windows from seeds (2.2 and 2.4 m):
         // the default keeps evicted cells run-length coded.
-        belgioioso_corrected: "data/belgioioso/belgioioso-corrected.log.gz", Holds, Holds;
-        edmonton_corrected: "data/edmonton/edmonton-corrected.log.gz", Holds, Holds;
-        fhw_corrected: "data/fhw-museum/fhw-corrected.log.gz", Holds, Holds;
+        belgioioso_corrected: "data/belgioioso/belgioioso-corrected.log.gz", Logged, Holds, Holds;
+        edmonton_corrected: "data/edmonton/edmonton-corrected.log.gz", Logged, Holds, Holds;
+        fhw_corrected: "data/fhw-museum/fhw-corrected.log.gz", Logged, Holds, Holds;
     }
 }
 
