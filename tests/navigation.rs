@@ -350,29 +350,34 @@ fn a_lone_cell_takes_its_four_neighbours_and_nothing_else_grows() {
     assert_eq!(grown.to_ascii('.', '#'), expected.to_ascii('.', '#'));
 }
 
-#[test]
-fn two_lone_cells_three_apart_in_a_column_join_and_four_apart_keep_their_loops() {
-    // The case proptest found (12-25): (5, 6) and (5, 9) grow into (5, 7) and (5, 8), which
-    // touch, so their two loops become one; (8, 7) keeps its own.
+/// A 30 × 20 room whose one-cell border and `cells` are not free.
+fn room_with_cells(cells: &[(usize, usize)]) -> BitGrid {
+    BitGrid::from_fn(30, 20, |c, r| {
+        c > 0 && r > 0 && c < 29 && r < 19 && !cells.contains(&(c, r))
+    })
+}
+
+/// The loops of the thinning graph of `free`, a 30 × 20 raster of 10 cm cells.
+fn loops_of(free: &BitGrid) -> usize {
     let frame = thinmap::geom::RasterFrame {
         width: 30,
         height: 20,
         resolution_m: CELL_M,
         origin_m: [0.0, 0.0],
     };
+    thinmap::topology::graph_of_free_space(free, &BitGrid::new(30, 20), &frame)
+        .graph
+        .cycle_rank()
+}
+
+#[test]
+fn two_lone_cells_three_apart_in_a_column_join_and_four_apart_keep_their_loops() {
+    // The case proptest found (12-25): (5, 6) and (5, 9) grow into (5, 7) and (5, 8), which
+    // touch, so their two loops become one; (8, 7) keeps its own.
     let loops = |cells: &[(usize, usize)]| {
-        let free = BitGrid::from_fn(30, 20, |c, r| {
-            c > 0 && r > 0 && c < 29 && r < 19 && !cells.contains(&(c, r))
-        });
-        let rank = |g: &BitGrid| {
-            thinmap::topology::graph_of_free_space(g, &BitGrid::new(30, 20), &frame)
-                .graph
-                .cycle_rank()
-        };
-        (
-            rank(&free),
-            rank(&thinmap::navigation::grow_point_obstacles(&free)),
-        )
+        let free = room_with_cells(cells);
+        let grown = thinmap::navigation::grow_point_obstacles(&free);
+        (loops_of(&free), loops_of(&grown))
     };
     assert_eq!(loops(&[(8, 7), (5, 9), (5, 6)]), (3, 2));
     assert_eq!(loops(&[(8, 7), (5, 10), (5, 6)]), (3, 3));
@@ -627,15 +632,7 @@ proptest! {
     fn growing_lone_cells_keeps_every_hole_apart_from_joining_near_ones(
         cells in prop::collection::vec((1usize..29, 1usize..19), 0..25),
     ) {
-        let frame = thinmap::geom::RasterFrame {
-            width: 30,
-            height: 20,
-            resolution_m: CELL_M,
-            origin_m: [0.0, 0.0],
-        };
-        let free = BitGrid::from_fn(30, 20, |c, r| {
-            c > 0 && r > 0 && c < 29 && r < 19 && !cells.contains(&(c, r))
-        });
+        let free = room_with_cells(&cells);
         let grown = thinmap::navigation::grow_point_obstacles(&free);
         let non_free = |g: &BitGrid, c: usize, r: usize| !g.get_signed(c as isize, r as isize);
         let lone = |g: &BitGrid, c: usize, r: usize| {
@@ -651,8 +648,7 @@ proptest! {
                 .any(|&(x, y)| x < 30 && y < 20 && lone(&free, x, y));
             prop_assert_eq!(grown.get(c, r), free.get(c, r) && !next_to_lone, "({}, {})", c, r);
         }
-        let rank = |g: &BitGrid| thinmap::topology::graph_of_free_space(g, &BitGrid::new(30, 20), &frame).graph.cycle_rank();
-        let (before, after) = (rank(&free), rank(&grown));
+        let (before, after) = (loops_of(&free), loops_of(&grown));
         prop_assert!(after <= before, "{before} loops became {after}");
         let far_apart = cells.iter().all(|&(c, r)| {
             cells.iter().all(|&(x, y)| (x, y) == (c, r) || x.abs_diff(c) + y.abs_diff(r) > 3)

@@ -50,6 +50,13 @@ pub(crate) struct RebuildPlan {
     pub scans: Vec<(usize, bool)>,
 }
 
+impl RebuildPlan {
+    /// The scans of the plan that moved, in order.
+    fn moved_scans(&self) -> impl Iterator<Item = usize> + '_ {
+        (self.scans.iter()).filter_map(|&(j, moved)| moved.then_some(j))
+    }
+}
+
 impl ScanLog {
     pub fn push(&mut self, frame: SensorFrame, pose: Pose2, touched: Option<CellRect>) {
         self.frames.push(frame);
@@ -157,16 +164,13 @@ impl ScanLog {
         &'a self,
         plan: &'a RebuildPlan,
     ) -> impl Iterator<Item = (&'a Pose2, &'a Pose2, &'a LaserScan)> + 'a {
-        (plan.scans.iter())
-            .filter(|&&(_, moved)| moved)
-            .map(|&(j, _)| (&self.placed[j], &self.now[j], &self.frames[j].scan))
+        (plan.moved_scans()).map(|j| (&self.placed[j], &self.now[j], &self.frames[j].scan))
     }
 
     /// Records that the moved scans of `plan` were moved to their poses now, touching
     /// `touched` (one per moved scan): the others were not written.
     pub fn moved(&mut self, plan: &RebuildPlan, touched: &[Option<CellRect>]) {
-        let moved = plan.scans.iter().filter(|&&(_, moved)| moved);
-        for (&(j, _), &rect) in moved.zip(touched) {
+        for (j, &rect) in plan.moved_scans().zip(touched) {
             self.placed[j] = self.now[j];
             self.touched[j] = rect;
         }
