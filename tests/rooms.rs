@@ -121,9 +121,8 @@ fn ground_truth_rooms_are_8_connected_white_regions() {
     assert_eq!(at(6, 1), 0);
 }
 
-/// The shared plans: the bars, reported. Known failures (docs/findings.md, rooms):
-/// precision stays under 95 % without furniture and 94 % with, as the thinning graph cuts no
-/// open-fronted cubicle from the corridor before it.
+/// The shared plans: the bars (at or above Voronoi segmentation as Bormann et al.
+/// publish it): recall 95 % and precision 95 % without furniture, 87 % and 94 % with.
 #[test]
 fn the_shared_plans_segment_fast_with_high_recall() {
     let rows =
@@ -136,19 +135,21 @@ fn the_shared_plans_segment_fast_with_high_recall() {
         assert_eq!(of.len(), 10);
         of.iter().map(|r| f(r)).sum::<f64>() / of.len() as f64
     };
-    assert!(mean(false, |r| r.score.recall) >= 0.95);
-    assert!(mean(true, |r| r.score.recall) >= 0.87);
-    let precision = (
+    let plain = (
+        mean(false, |r| r.score.recall),
         mean(false, |r| r.score.precision),
+    );
+    let furnished = (
+        mean(true, |r| r.score.recall),
         mean(true, |r| r.score.precision),
     );
     assert!(
-        precision.0 < 0.95 && precision.1 < 0.94,
-        "fixed? precision {precision:?}"
+        plain.0 >= 0.95 && plain.1 >= 0.95,
+        "without furniture: {plain:?}"
     );
     assert!(
-        precision.0 > 0.90 && precision.1 > 0.88,
-        "worse: precision {precision:?}"
+        furnished.0 >= 0.87 && furnished.1 >= 0.94,
+        "with furniture: {furnished:?}"
     );
 }
 
@@ -243,14 +244,10 @@ fn the_offices_doors_are_its_doorways() {
         missed.is_empty(),
         "doorways without a door within 0.2 m: {missed:?}"
     );
-    // The corridor runs between y = 5 and y = 7: no door in it.
-    assert!(
-        stray.iter().all(|m| !(5.2..6.8).contains(&m[1])),
-        "a door in the corridor: {stray:?}"
-    );
-    // Known (docs/findings.md, rooms): a gap between furniture and a wall is a doorway's width
-    // too, so rooms A (under the desk) and C (under the sofa) get a door each inside them.
-    assert_eq!(stray.len(), 2, "doors at no doorway: {stray:?}");
+    // No door in the corridor (y 5 to 7) or anywhere else: the 0.9 m gaps between desk_a and
+    // room A's wall and between sofa_c and room C's wall are a doorway's width, but the free
+    // space goes round the desk and the sofa, so they join no two rooms.
+    assert!(stray.is_empty(), "doors at no doorway: {stray:?}");
 }
 
 #[test]
@@ -327,4 +324,118 @@ fn a_replay_with_rooms_on_writes_them_beside_its_graph_and_into_it() {
             .collect::<Vec<_>>()
     };
     assert_eq!(skeleton(&graph), skeleton(&plain));
+}
+
+/// A generated floor's segmentation against the generator's truth.
+struct FloorScore {
+    recall: f64,
+    precision: f64,
+    /// Doors of the plan with no door found within 0.2 m of their middle.
+    missed: usize,
+    /// Doors found in a corridor (0.3 m or more inside its walls) at no door of the plan.
+    in_corridors: usize,
+    /// Rooms found that no door of rooms.json leads into.
+    doorless: usize,
+}
+
+/// Floors nobody tuned on: generated offices (rooms off corridors, doors of the generator's
+/// widths), with furniture and without. Truth: each room's free cells a room, the corridors' one
+/// more; the doorways' own cells belong to neither.
+fn generated_floor(seed: u64, furniture: bool, door_width_m: f64) -> FloorScore {
+    use thinmap::gen::{FloorPlan, GenSettings, GenSpec};
+    let spec = GenSpec {
+        size_m: (30.0, 20.0),
+        door_width_m,
+        furniture,
+        ..GenSpec::default()
+    };
+    let plan = FloorPlan::generate(&GenSettings::try_from(&spec).unwrap(), seed).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("floor.ron");
+    std::fs::write(&path, plan.world_ron(&[])).unwrap();
+    let map = NavMap::of_world(&World::load(&path).unwrap(), 0.05);
+    let rooms = segment_rooms(
+        &map.free,
+        &map.occupied,
+        &map.frame,
+        RoomGraph::Thinning,
+        &RoomSettings::default(),
+    )
+    .unwrap();
+    let f = &map.frame;
+    let inside = |r: &[f64; 4], p: [f64; 2], margin: f64| {
+        (r[0] + margin..=r[2] - margin).contains(&p[0])
+            && (r[1] + margin..=r[3] - margin).contains(&p[1])
+    };
+    let truth: Vec<u32> = (0..f.width * f.height)
+        .map(|i| {
+            let (c, r) = (i % f.width, i / f.width);
+            if !map.free.get(c, r) {
+                return 0;
+            }
+            let p = f.cell_center_in_world(c, r);
+            match plan
+                .rooms
+                .iter()
+                .position(|room| inside(&room.rect_m, p, 0.0))
+            {
+                Some(k) => k as u32 + 1,
+                None if plan.corridors.iter().any(|c| inside(&c.rect_m, p, 0.0)) => {
+                    plan.rooms.len() as u32 + 1
+                }
+                None => 0,
+            }
+        })
+        .collect();
+    let score = score_segmentation(&truth, &rooms.labels);
+    let middles: Vec<[f64; 2]> = (rooms.doors.iter())
+        .map(|d| {
+            [
+                (d.ends_m[0][0] + d.ends_m[1][0]) / 2.0,
+                (d.ends_m[0][1] + d.ends_m[1][1]) / 2.0,
+            ]
+        })
+        .collect();
+    let near = |a: &[f64; 2], b: &[f64; 2], within: f64| (a[0] - b[0]).hypot(a[1] - b[1]) <= within;
+    let json = RoomsJson::of(&rooms);
+    FloorScore {
+        doorless: json.rooms.iter().filter(|r| r.doors.is_empty()).count(),
+        recall: score.recall,
+        precision: score.precision,
+        missed: (plan.doors.iter())
+            .filter(|d| !middles.iter().any(|m| near(m, &d.center_m, 0.2)))
+            .count(),
+        in_corridors: (middles.iter())
+            .filter(|m| plan.corridors.iter().any(|c| inside(&c.rect_m, **m, 0.3)))
+            .filter(|m| !plan.doors.iter().any(|d| near(m, &d.center_m, 0.3)))
+            .count(),
+    }
+}
+
+/// The laws on floors the defaults were not chosen on: every door found, none in a corridor,
+/// and every room found entered by one of them; without furniture the rooms are the plan's; with it, no room found spans two
+/// (precision), though furniture may split a room where it leaves a doorway's gap to a wall.
+#[test]
+fn generated_floors_segment_into_their_rooms() {
+    let mut furnished_recall = Vec::new();
+    for seed in 1..=6 {
+        for door_width_m in [0.8, 1.0, 1.4] {
+            for furniture in [false, true] {
+                let s = generated_floor(seed, furniture, door_width_m);
+                let case = format!("seed {seed}, doors {door_width_m} m, furniture {furniture}");
+                assert_eq!(
+                    (s.missed, s.in_corridors, s.doorless),
+                    (0, 0, 0),
+                    "{case}: doors missed, in corridors; rooms without a door"
+                );
+                assert!(s.precision >= 0.99, "{case}: precision {}", s.precision);
+                match furniture {
+                    false => assert!(s.recall >= 0.99, "{case}: recall {}", s.recall),
+                    true => furnished_recall.push(s.recall),
+                }
+            }
+        }
+    }
+    let mean = furnished_recall.iter().sum::<f64>() / furnished_recall.len() as f64;
+    assert!(mean >= 0.9, "furnished floors' recall {mean}");
 }

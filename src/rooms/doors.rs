@@ -31,19 +31,43 @@ pub fn find_doors(
     settings: &RoomSettings,
 ) -> Vec<Door> {
     let degrees = graph.degrees();
+    let clearances: Vec<Vec<f64>> = (graph.edges.iter())
+        .map(|edge| {
+            (edge.cells.iter())
+                .map(|c| clearance.clearance_m(c.col(), c.row()))
+                .collect()
+        })
+        .collect();
+    let widest: Vec<f64> = (clearances.iter())
+        .map(|along| along.iter().copied().fold(0.0, f64::max))
+        .collect();
+    let mut met_by = vec![Vec::new(); graph.nodes.len()];
+    for (e, edge) in graph.edges.iter().enumerate() {
+        met_by[edge.from.0 as usize].push(e);
+        met_by[edge.to.0 as usize].push(e);
+    }
     let mut doors = Vec::new();
-    for edge in &graph.edges {
-        let along: Vec<f64> = (edge.cells.iter())
-            .map(|c| clearance.clearance_m(c.col(), c.row()))
-            .collect();
+    for (e, edge) in graph.edges.iter().enumerate() {
+        let along = &clearances[e];
         let node = |id: crate::topology::NodeId| &graph.nodes[id.0 as usize];
-        // An end point is no space: a branch into a corner narrows to nothing.
+        // An end point is no space: a branch into a corner narrows to nothing. Past a
+        // junction the space goes on along the other edges that meet there: a door right at
+        // a junction (a doorway onto a wall end, or a narrow hall) opens onto their rooms.
         let space_at = |id: crate::topology::NodeId| match degrees[id.0 as usize] {
             1 => 0.0,
-            _ => node(id).clearance_m,
+            _ => (met_by[id.0 as usize].iter())
+                .filter(|&&other| other != e)
+                .map(|&other| widest[other])
+                .fold(node(id).clearance_m, f64::max),
         };
         let reach = (settings.door_max_m / frame.resolution_m).ceil() as usize;
-        for i in narrowest_points(&along, reach) {
+        // Minima within a door's width of each other are one narrowing (a doorway through a
+        // thick wall reads alike at both faces): the first is its door.
+        let mut last_door: Option<usize> = None;
+        for i in narrowest_points(along, reach) {
+            if last_door.is_some_and(|at| i - at <= reach) {
+                continue;
+            }
             let before = along[..i]
                 .iter()
                 .copied()
@@ -63,6 +87,7 @@ pub fn find_doors(
             let ends_m = ends.map(|(c, r)| frame.cell_center_in_world(c, r));
             let width_m = distance(ends_m[0], ends_m[1]) - frame.resolution_m;
             if (settings.door_min_m..=settings.door_max_m).contains(&width_m) {
+                last_door = Some(i);
                 doors.push(Door {
                     ends_m,
                     width_m,

@@ -92,6 +92,13 @@ pub fn segment_rooms(
     let cell_m2 = frame.resolution_m * frame.resolution_m;
     let min_cells = (settings.min_room_m2 / cell_m2).ceil() as usize;
     let (labels, count) = label_rooms(free, &doors, frame, min_cells);
+    // A cut that the free space goes round (between two chairs, or a desk and a wall), or whose
+    // side was too small to be a room, joins no two rooms: it is no door.
+    let mut doors = doors;
+    doors.retain(|door| {
+        let [a, b] = segment::door_sides(&labels, frame, door);
+        a != 0 && b != 0 && a != b
+    });
     Ok(Rooms {
         frame: *frame,
         labels,

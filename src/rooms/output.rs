@@ -3,6 +3,7 @@
 use serde::Serialize;
 
 use super::doors::distance;
+use super::segment::door_sides;
 use super::Rooms;
 use crate::geom::round_m;
 use crate::grid::CellRay;
@@ -61,7 +62,7 @@ impl RoomsJson {
             .map(|d| DoorJson {
                 ends: d.ends_m.map(|p| p.map(round_m)),
                 width_m: round_m(d.width_m),
-                rooms: door_sides(rooms, d),
+                rooms: door_sides(&rooms.labels, &rooms.frame, d),
             })
             .collect();
         let room_list = (1..=rooms.count)
@@ -133,22 +134,6 @@ impl RoomsJson {
             }
         }
     }
-}
-
-/// The labels two cells either side of the door's middle, across it.
-fn door_sides(rooms: &Rooms, door: &super::Door) -> [u32; 2] {
-    let [a, b] = door.ends_m;
-    let length = distance(a, b).max(1e-9);
-    let normal = [-(b[1] - a[1]) / length, (b[0] - a[0]) / length];
-    let step = 2.0 * rooms.frame.resolution_m;
-    let label_at = |sign: f64| {
-        let p = [
-            door.at_m[0] + sign * step * normal[0],
-            door.at_m[1] + sign * step * normal[1],
-        ];
-        (rooms.frame.cell_of_world(p)).map_or(0, |(c, r)| rooms.labels[r * rooms.frame.width + c])
-    };
-    [label_at(-1.0), label_at(1.0)]
 }
 
 /// rooms.png: 16-bit grey, the label of each pixel (0: no room; labels past 65,535 saturate).

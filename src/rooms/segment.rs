@@ -3,6 +3,7 @@
 
 use std::collections::VecDeque;
 
+use super::doors::distance;
 use super::Door;
 use crate::geom::RasterFrame;
 use crate::grid::CellRay;
@@ -44,17 +45,22 @@ pub fn label_rooms(
         }
     }
     grow_into(&mut labels, free, w, h);
-    // Free cells no room reached (a small region with no room beside it) are rooms of their own.
+    // Free cells no room reached are a region with no room beside it: a room of its own if
+    // it is a room's size, else none (a pixel left free inside drawn furniture).
     let mut rest = free.clone();
     for (i, &l) in labels.iter().enumerate() {
         if l != 0 {
             rest.set(i % w, i / w, false);
         }
     }
-    let (extra, _) = components(&rest, w, h);
+    let (extra, extra_count) = components(&rest, w, h);
+    let mut extra_sizes = vec![0usize; extra_count + 1];
+    for &e in &extra {
+        extra_sizes[e as usize] += 1;
+    }
     let base = count as u32;
     for (l, e) in labels.iter_mut().zip(extra) {
-        if e != 0 {
+        if e != 0 && extra_sizes[e as usize] >= min_room_cells {
             *l = base + e;
         }
     }
@@ -118,4 +124,33 @@ fn renumber(labels: &mut [u32]) -> (Vec<u32>, usize) {
         *l = *map.entry(*l).or_insert(next);
     }
     (labels.to_vec(), map.len())
+}
+
+/// The rooms either side of a door: along its normal from its middle, the label of the last
+/// room cell before a wall, at most half the door's width out (and at least two cells), so
+/// that a sliver between two cuts of one doorway reads as the rooms beyond it.
+pub(super) fn door_sides(labels: &[u32], frame: &RasterFrame, door: &Door) -> [u32; 2] {
+    let [a, b] = door.ends_m;
+    let length = distance(a, b).max(1e-9);
+    let normal = [-(b[1] - a[1]) / length, (b[0] - a[0]) / length];
+    let steps = ((door.width_m / 2.0 / frame.resolution_m).round() as usize).max(2);
+    let label_at = |sign: f64| {
+        let mut found = 0;
+        for k in 1..=steps {
+            let out = sign * k as f64 * frame.resolution_m;
+            let p = [
+                door.at_m[0] + out * normal[0],
+                door.at_m[1] + out * normal[1],
+            ];
+            match frame
+                .cell_of_world(p)
+                .map(|(c, r)| labels[r * frame.width + c])
+            {
+                Some(l) if l != 0 => found = l,
+                _ => break,
+            }
+        }
+        found
+    };
+    [label_at(-1.0), label_at(1.0)]
 }
