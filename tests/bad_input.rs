@@ -221,6 +221,15 @@ fn cases() -> Vec<Case> {
             &["margin_m = 0: expected a length in [0.2, 102.4] metres"],
         ),
         case(
+            "room settings out of range",
+            &[
+                ("x.log", good_log.as_bytes()),
+                ("m.ron", b"(rooms: true,\n  room_settings: (door_max_m: 0.5))"),
+            ],
+            REPLAY_SETTINGS,
+            &["m.ron:2:", "room_settings.door_max_m = 0.5: expected a width in [door_min_m, 10] metres"],
+        ),
+        case(
             "scenario missing world",
             &[("s.ron", &s(""))],
             SIM,
@@ -644,6 +653,24 @@ fn cases() -> Vec<Case> {
         files: vec![("m.pgm", black)],
         args: &["rooms", "@/m.pgm", "--out", "@/out"],
         needles: &["m.pgm", "no free pixel"],
+    });
+    rows.push(Case {
+        name: "rooms with a door range upside down",
+        files: vec![("m.pgm", room_pgm())],
+        args: &["rooms", "@/m.pgm", "--door-min", "2", "--out", "@/out"],
+        needles: &[
+            "--door-max",
+            "door_max_m = 1.6: expected a width in [door_min_m, 10] metres",
+        ],
+    });
+    rows.push(Case {
+        name: "rooms study with a ratio out of range",
+        files: vec![],
+        args: &["study", "rooms", "@", "--narrower-ratio", "1.5"],
+        needles: &[
+            "--narrower-ratio",
+            "narrower_ratio = 1.5: expected a ratio in (0, 1]",
+        ],
     });
     rows.push(Case {
         name: "rooms study: a plan the size of no ground truth",

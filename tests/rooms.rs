@@ -257,7 +257,9 @@ fn a_replay_with_rooms_on_writes_them_beside_its_graph_and_into_it() {
     std::fs::write(&settings, "(rooms: true)").unwrap();
     let log = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/fixtures/carmen/intel_first_200.log.gz");
-    let replay = |out: &std::path::Path, with: bool| {
+    let narrow = dir.path().join("narrow.ron");
+    std::fs::write(&narrow, "(rooms: true, room_settings: (door_max_m: 0.75))").unwrap();
+    let replay = |out: &std::path::Path, with: Option<&std::path::Path>| {
         let mut args = vec![
             "replay",
             log.to_str().unwrap(),
@@ -265,7 +267,7 @@ fn a_replay_with_rooms_on_writes_them_beside_its_graph_and_into_it() {
             out.to_str().unwrap(),
             "--no-mcap",
         ];
-        if with {
+        if let Some(settings) = with {
             args.extend(["--settings", settings.to_str().unwrap()]);
         }
         let run = std::process::Command::new(env!("CARGO_BIN_EXE_thinmap"))
@@ -279,8 +281,22 @@ fn a_replay_with_rooms_on_writes_them_beside_its_graph_and_into_it() {
         );
     };
     let (on, off) = (dir.path().join("on"), dir.path().join("off"));
-    replay(&on, true);
-    replay(&off, false);
+    replay(&on, Some(&settings));
+    replay(&off, None);
+    // The room settings reach the stage: doors no wider than 0.75 m, fewer of them.
+    replay(&dir.path().join("narrow"), Some(&narrow));
+    let doors_of = |out: &str| -> Vec<f64> {
+        let text = std::fs::read_to_string(dir.path().join(out).join("rooms.json")).unwrap();
+        let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+        (json["doors"].as_array().unwrap().iter())
+            .map(|d| d["width_m"].as_f64().unwrap())
+            .collect()
+    };
+    let (wide, narrow) = (doors_of("on"), doors_of("narrow"));
+    assert!(
+        narrow.len() < wide.len() && narrow.iter().all(|&w| w <= 0.75),
+        "{narrow:?} against {wide:?}"
+    );
     assert!(!off.join("rooms.json").exists(), "rooms are asked for");
     // rooms.png: 16-bit grey labels, the size of map.pgm.
     let decoder = png::Decoder::new(std::io::BufReader::new(
@@ -438,4 +454,57 @@ fn generated_floors_segment_into_their_rooms() {
     }
     let mean = furnished_recall.iter().sum::<f64>() / furnished_recall.len() as f64;
     assert!(mean >= 0.9, "furnished floors' recall {mean}");
+}
+
+/// `thinmap rooms`'s flags set what a door is: a 1.2 m doorway between two rooms is a door by
+/// default and none with `--door-max 1`.
+#[test]
+fn the_rooms_commands_flags_set_the_door_range() {
+    // Two 4 m × 3 m rooms at 5 cm, a one-pixel wall round them and between them with a 1.2 m
+    // (24 pixel) gap.
+    let (w, h) = (161, 61);
+    let mut text = format!("P2 {w} {h} 255\n");
+    for row in 0..h {
+        let line: Vec<&str> = (0..w)
+            .map(|col| {
+                let border = row == 0 || col == 0 || row == h - 1 || col == w - 1;
+                let divider = col == 80 && !(18..42).contains(&row);
+                match border || divider {
+                    true => "0",
+                    false => "255",
+                }
+            })
+            .collect();
+        text.push_str(&line.join(" "));
+        text.push('\n');
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let map = dir.path().join("two.pgm");
+    std::fs::write(&map, text).unwrap();
+    let rooms_with = |flags: &[&str]| -> (usize, usize) {
+        let out = dir.path().join(format!("out{}", flags.len()));
+        let run = std::process::Command::new(env!("CARGO_BIN_EXE_thinmap"))
+            .args([
+                "rooms",
+                map.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ])
+            .args(flags)
+            .output()
+            .unwrap();
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        let text = std::fs::read_to_string(out.join("rooms.json")).unwrap();
+        let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+        (
+            json["rooms"].as_array().unwrap().len(),
+            json["doors"].as_array().unwrap().len(),
+        )
+    };
+    assert_eq!(rooms_with(&[]), (2, 1));
+    assert_eq!(rooms_with(&["--door-max", "1"]), (1, 0));
 }

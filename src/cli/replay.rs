@@ -177,7 +177,7 @@ fn localization_params(args: &ReplayArgs) -> anyhow::Result<LocalizationParams> 
     })
 }
 
-/// A setting of `--localization` out of range, at its line.
+/// A setting of `--localization` or `--settings` out of range, at its line.
 #[derive(Debug, thiserror::Error)]
 #[error("{at}: {error}")]
 struct BadSetting {
@@ -213,9 +213,22 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<ExitCode> {
     if args.bench {
         return bench((&args.log, &topics), options, mapping, &localization);
     }
-    let rooms = mapping.rooms;
-    let mapping = MappingConfig::try_from(mapping)
-        .context("mapping settings (--settings, --max-range, --cell-size)")?;
+    let rooms = mapping.rooms.then_some(mapping.room_settings);
+    let mapping = MappingConfig::try_from(mapping).map_err(|error| {
+        // A value the file wrote is named at its line; others came from the flags or defaults.
+        let written = (args.settings.as_ref()).and_then(|path| {
+            let line = RonFile::read(path).ok()?.line_of(&error.field)?;
+            Some(Located {
+                path: path.clone(),
+                line: Some(line),
+            })
+        });
+        match written {
+            Some(at) => anyhow::Error::new(BadSetting { at, error }),
+            None => anyhow::Error::new(error)
+                .context("mapping settings (--settings, --max-range, --cell-size)"),
+        }
+    })?;
     let out_path = args.out.unwrap_or_else(|| default_out(&args.log));
     let out = OutDir::prepare(&out_path)?;
 
@@ -238,9 +251,14 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<ExitCode> {
         output.report.localization.relations = Some(score);
     }
     let limits = super::run::figure_limits(args.px_per_cell);
-    let graph_json = match rooms {
-        true => super::rooms::rooms_beside(&out, &output.graph_json, output.map.raster.as_ref())?,
-        false => output.graph_json.clone(),
+    let graph_json = match &rooms {
+        Some(settings) => super::rooms::rooms_beside(
+            &out,
+            &output.graph_json,
+            output.map.raster.as_ref(),
+            settings,
+        )?,
+        None => output.graph_json.clone(),
     };
     super::run::write_outputs(
         &out,

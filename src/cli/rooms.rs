@@ -17,6 +17,46 @@ use thinmap::study::{plan_cells, rooms_markdown, run_rooms_study, PLAN_RESOLUTIO
 
 use super::out_dir::{default_out, OutDir};
 
+/// What makes a door and a room, on the command line.
+#[derive(Debug, clap::Args)]
+pub struct RoomSettingsArgs {
+    /// A door's narrowest free width, metres (default: 0.7).
+    #[arg(long, value_name = "M")]
+    door_min: Option<f64>,
+    /// A door's widest free width, metres (default: 1.6).
+    #[arg(long, value_name = "M")]
+    door_max: Option<f64>,
+    /// A door's clearance is at most this share of the spaces' on both sides (default: 0.8).
+    #[arg(long, value_name = "RATIO")]
+    narrower_ratio: Option<f64>,
+    /// Regions smaller than this are given to the rooms around them, m² (default: 1).
+    #[arg(long, value_name = "M2")]
+    min_room: Option<f64>,
+}
+
+impl RoomSettingsArgs {
+    /// The defaults with the flags given over them, each in its range.
+    fn settings(&self) -> anyhow::Result<RoomSettings> {
+        let d = RoomSettings::default();
+        let settings = RoomSettings {
+            door_min_m: self.door_min.unwrap_or(d.door_min_m),
+            door_max_m: self.door_max.unwrap_or(d.door_max_m),
+            narrower_ratio: self.narrower_ratio.unwrap_or(d.narrower_ratio),
+            min_room_m2: self.min_room.unwrap_or(d.min_room_m2),
+        };
+        settings.check().map_err(|e| {
+            let flag = match e.field.as_str() {
+                "door_min_m" => "--door-min",
+                "door_max_m" => "--door-max",
+                "narrower_ratio" => "--narrower-ratio",
+                _ => "--min-room",
+            };
+            anyhow::anyhow!("{flag}: {e}")
+        })?;
+        Ok(settings)
+    }
+}
+
 #[derive(Debug, clap::Args)]
 pub struct RoomsArgs {
     /// A map_server YAML (its free and occupied cells), or a bare PGM or PNG of any colour type
@@ -31,9 +71,12 @@ pub struct RoomsArgs {
     /// The graph doors are found on: thinning or grid_gvd (default: thinning).
     #[arg(long, default_value = "thinning", value_parser = ["thinning", "grid_gvd"])]
     graph: String,
+    #[command(flatten)]
+    settings: RoomSettingsArgs,
 }
 
 pub fn run(args: RoomsArgs) -> anyhow::Result<ExitCode> {
+    let settings = args.settings.settings()?;
     let (frame, free, occupied) = if is_map_server_yaml(&args.map) {
         if args.resolution.is_some() {
             anyhow::bail!(
@@ -62,8 +105,8 @@ pub fn run(args: RoomsArgs) -> anyhow::Result<ExitCode> {
         "grid_gvd" => RoomGraph::GridGvd,
         _ => RoomGraph::Thinning,
     };
-    let rooms = segment_rooms(&free, &occupied, &frame, graph, &RoomSettings::default())
-        .context("room segmentation")?;
+    let rooms =
+        segment_rooms(&free, &occupied, &frame, graph, &settings).context("room segmentation")?;
     let out = OutDir::prepare(
         &args
             .out
@@ -92,10 +135,12 @@ pub struct RoomsStudyArgs {
     /// Output folder for rooms.md and rooms.csv (default: out/study_rooms).
     #[arg(long)]
     out: Option<PathBuf>,
+    #[command(flatten)]
+    settings: RoomSettingsArgs,
 }
 
 pub fn study(args: RoomsStudyArgs) -> anyhow::Result<ExitCode> {
-    let rows = run_rooms_study(&args.dir, &RoomSettings::default())?;
+    let rows = run_rooms_study(&args.dir, &args.settings.settings()?)?;
     let out = OutDir::prepare(
         &args
             .out
@@ -132,6 +177,7 @@ pub fn rooms_beside(
     out: &OutDir,
     graph: &GraphJson,
     raster: Option<&LocalRaster>,
+    settings: &RoomSettings,
 ) -> anyhow::Result<GraphJson> {
     let Some(raster) = raster else {
         return Ok(graph.clone());
@@ -139,13 +185,12 @@ pub fn rooms_beside(
     let mut map =
         NavMap::of_cells(raster.frame, &raster.states()).context("rooms: the map's walls")?;
     map.close_artefact_holes();
-    let settings = RoomSettings::default();
     let rooms = segment_rooms(
         &map.free,
         &map.occupied,
         &map.frame,
         RoomGraph::Thinning,
-        &settings,
+        settings,
     )
     .context("room segmentation")?;
     let json = RoomsJson::of(&rooms);

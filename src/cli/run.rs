@@ -111,7 +111,12 @@ pub fn run(args: RunArgs) -> anyhow::Result<ExitCode> {
     // and the feature nodes of the confirmed landmarks.
     let limits = figure_limits(args.px_per_cell);
     let graph_json = match scenario.mapping.rooms {
-        true => super::rooms::rooms_beside(&out, &output.graph_json, output.raster.as_ref())?,
+        true => super::rooms::rooms_beside(
+            &out,
+            &output.graph_json,
+            output.raster.as_ref(),
+            &scenario.mapping.room_settings,
+        )?,
         false => output.graph_json.clone(),
     };
     write_outputs(

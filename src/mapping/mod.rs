@@ -71,6 +71,8 @@ pub use report::{
     StageTimes, TopologyParts, TopologyReport,
 };
 pub use run::{map_frames, MapRun, Moved, Placed};
-pub use settings::{HoleSettings, MappingConfig, MappingSettings, MappingSettingsError};
+pub use settings::{
+    HoleSettings, MappingConfig, MappingSettings, MappingSettingsError, RoomSettings,
+};
 pub use skeleton_store::MAX_STORE_WINDOW_CELLS;
 pub use tracer::MergeStats;

@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::grid::{GridConfig, GridSettings, HoleLimits};
+use crate::out_of_range::OutOfRange;
 
 use super::MAX_STORE_WINDOW_CELLS;
 
@@ -40,6 +41,77 @@ pub struct MappingSettings {
     /// graph.json, and room and door nodes in it) (default: false). Left out of reports when off.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub rooms: bool,
+    /// With `rooms`: what makes a door and a room (default: [`RoomSettings`]'s, doors 0.7 to
+    /// 1.6 m). Left out of reports at its defaults.
+    #[serde(skip_serializing_if = "RoomSettings::is_default")]
+    pub room_settings: RoomSettings,
+}
+
+/// What makes a door and a room (the `rooms` stage after a map is made, `crate::rooms`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RoomSettings {
+    /// A door's free width, metres (default: 0.7 to 1.6, doors of buildings).
+    pub door_min_m: f64,
+    pub door_max_m: f64,
+    /// A door's clearance is at most this share of the clearance of the spaces on both sides
+    /// (default: 0.8).
+    pub narrower_ratio: f64,
+    /// Regions smaller than this are given to the rooms around them, m² (default: 1.0).
+    pub min_room_m2: f64,
+}
+
+impl Default for RoomSettings {
+    fn default() -> Self {
+        Self {
+            door_min_m: 0.7,
+            door_max_m: 1.6,
+            narrower_ratio: 0.8,
+            min_room_m2: 1.0,
+        }
+    }
+}
+
+impl RoomSettings {
+    /// Each number in its range: a door 0 to 10 m wide, its narrowest no wider than its widest;
+    /// the ratio in (0, 1]; rooms of 0 to 10⁶ m².
+    pub fn check(&self) -> Result<(), OutOfRange> {
+        let within = |field: &'static str, value: f64, ok: bool, expected: &'static str| match ok
+            && value.is_finite()
+        {
+            true => Ok(()),
+            false => Err(OutOfRange::new(field, value, expected)),
+        };
+        within(
+            "door_min_m",
+            self.door_min_m,
+            self.door_min_m > 0.0 && self.door_min_m <= 10.0,
+            "a width in (0, 10] metres",
+        )?;
+        within(
+            "door_max_m",
+            self.door_max_m,
+            self.door_max_m >= self.door_min_m && self.door_max_m <= 10.0,
+            "a width in [door_min_m, 10] metres",
+        )?;
+        within(
+            "narrower_ratio",
+            self.narrower_ratio,
+            self.narrower_ratio > 0.0 && self.narrower_ratio <= 1.0,
+            "a ratio in (0, 1]",
+        )?;
+        within(
+            "min_room_m2",
+            self.min_room_m2,
+            (0.0..=1e6).contains(&self.min_room_m2),
+            "an area in [0, 1000000] m²",
+        )
+    }
+
+    /// Whether these are the defaults (reports leave them out then).
+    pub fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
 }
 
 /// The hole-closing stages: a hole (a bounded 4-connected patch of cells that are not free) is
@@ -100,6 +172,7 @@ impl Default for MappingSettings {
             id_match_radius_m: 0.15,
             holes: HoleSettings::default(),
             rooms: false,
+            room_settings: RoomSettings::default(),
         }
     }
 }
@@ -152,6 +225,7 @@ pub struct MappingConfig {
     /// The holes closed, in cells.
     pub hole_limits: HoleLimits,
     pub rooms: bool,
+    pub room_settings: RoomSettings,
 }
 
 impl MappingConfig {
@@ -172,6 +246,7 @@ impl MappingConfig {
             id_match_radius_m: self.id_match_radius_m,
             holes: self.holes.clone(),
             rooms: self.rooms,
+            room_settings: self.room_settings,
         }
     }
 }
@@ -286,9 +361,13 @@ impl TryFrom<MappingSettings> for MappingConfig {
                 },
             )?;
         }
+        s.room_settings
+            .check()
+            .map_err(|e| e.within("room_settings"))?;
         Ok(Self {
             hole_limits: s.holes.limits(cell_m),
             rooms: s.rooms,
+            room_settings: s.room_settings,
             grid,
             influence_m: s.influence_m,
             margin_m: s.margin_m,

@@ -13,6 +13,8 @@ pub use doors::{find_doors, Door};
 pub use output::{label_png, overlay_png, RoomsJson};
 pub use score::{score_segmentation, truth_rooms, SegmentationScore, SMALLEST_COUNTED_PX};
 pub use segment::label_rooms;
+// Defined beside the mapping settings that switch this stage on, which sit layers below.
+pub use crate::mapping::RoomSettings;
 
 use serde::Serialize;
 
@@ -20,30 +22,6 @@ use crate::geom::RasterFrame;
 use crate::thinning::BitGrid;
 use crate::topology::{graph_of_free_space, ClearanceMap};
 use crate::truth::{grid_gvd, TruthError};
-
-/// What makes a door and a room.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct RoomSettings {
-    /// A door's free width, metres (default: 0.7 to 1.6, doors of buildings).
-    pub door_min_m: f64,
-    pub door_max_m: f64,
-    /// A door's clearance is at most this share of the clearance of the spaces on both sides
-    /// (default: 0.8).
-    pub narrower_ratio: f64,
-    /// Regions smaller than this are given to the rooms around them, m² (default: 1.0).
-    pub min_room_m2: f64,
-}
-
-impl Default for RoomSettings {
-    fn default() -> Self {
-        Self {
-            door_min_m: 0.7,
-            door_max_m: 1.6,
-            narrower_ratio: 0.8,
-            min_room_m2: 1.0,
-        }
-    }
-}
 
 /// Which graph the doors are found on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
