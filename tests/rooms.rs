@@ -3,12 +3,29 @@
 use thinmap::navigation::NavMap;
 use thinmap::ron_file::RonFile;
 use thinmap::rooms::{
-    score_segmentation, segment_rooms, truth_rooms, RoomGraph, RoomSettings, RoomsJson,
+    score_segmentation, segment_rooms, truth_rooms, Door, RoomGraph, RoomSettings, Rooms, RoomsJson,
 };
 use thinmap::study::{run_rooms_study, RoomsRow};
 use thinmap::world::{World, WorldSpec};
 
 use crate::world_of as world;
+
+/// The rooms of the thinning graph with the default settings.
+fn thinning_rooms(map: &NavMap) -> Rooms {
+    segment_rooms(
+        &map.free,
+        &map.occupied,
+        &map.frame,
+        RoomGraph::Thinning,
+        &RoomSettings::default(),
+    )
+    .unwrap()
+}
+
+fn door_middle(door: &Door) -> [f64; 2] {
+    let [a, b] = door.ends_m;
+    [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0]
+}
 
 #[test]
 fn two_rooms_and_one_door_of_its_width() {
@@ -61,14 +78,7 @@ fn two_rooms_and_one_door_of_its_width() {
 fn an_open_hall_is_one_room_with_no_door() {
     let hall = world("(walls: [(points: [(0, 0), (12, 0), (12, 8), (0, 8)], thickness: 0.2, closed: true)], boxes: [(center: (6, 4), size: (1, 1))])");
     let map = NavMap::of_world(&hall, 0.05);
-    let rooms = segment_rooms(
-        &map.free,
-        &map.occupied,
-        &map.frame,
-        RoomGraph::Thinning,
-        &RoomSettings::default(),
-    )
-    .unwrap();
+    let rooms = thinning_rooms(&map);
     assert_eq!((rooms.count, rooms.doors.len()), (1, 0));
 }
 
@@ -215,22 +225,8 @@ fn the_offices_doors_are_its_doorways() {
         "the office's doorways: {truth:?}, {shut:?}"
     );
     let map = NavMap::of_world(&office, 0.05);
-    let rooms = segment_rooms(
-        &map.free,
-        &map.occupied,
-        &map.frame,
-        RoomGraph::Thinning,
-        &RoomSettings::default(),
-    )
-    .unwrap();
-    let middles: Vec<[f64; 2]> = (rooms.doors.iter())
-        .map(|d| {
-            [
-                (d.ends_m[0][0] + d.ends_m[1][0]) / 2.0,
-                (d.ends_m[0][1] + d.ends_m[1][1]) / 2.0,
-            ]
-        })
-        .collect();
+    let rooms = thinning_rooms(&map);
+    let middles: Vec<[f64; 2]> = rooms.doors.iter().map(door_middle).collect();
     let near = |a: &[f64; 2], b: &[f64; 2]| (a[0] - b[0]).hypot(a[1] - b[1]) <= 0.2;
     let missed: Vec<_> = truth
         .iter()
@@ -370,14 +366,7 @@ fn generated_floor(seed: u64, furniture: bool, door_width_m: f64) -> FloorScore 
     let path = dir.path().join("floor.ron");
     std::fs::write(&path, plan.world_ron(&[])).unwrap();
     let map = NavMap::of_world(&World::load(&path).unwrap(), 0.05);
-    let rooms = segment_rooms(
-        &map.free,
-        &map.occupied,
-        &map.frame,
-        RoomGraph::Thinning,
-        &RoomSettings::default(),
-    )
-    .unwrap();
+    let rooms = thinning_rooms(&map);
     let f = &map.frame;
     let inside = |r: &[f64; 4], p: [f64; 2], margin: f64| {
         (r[0] + margin..=r[2] - margin).contains(&p[0])
@@ -404,14 +393,7 @@ fn generated_floor(seed: u64, furniture: bool, door_width_m: f64) -> FloorScore 
         })
         .collect();
     let score = score_segmentation(&truth, &rooms.labels);
-    let middles: Vec<[f64; 2]> = (rooms.doors.iter())
-        .map(|d| {
-            [
-                (d.ends_m[0][0] + d.ends_m[1][0]) / 2.0,
-                (d.ends_m[0][1] + d.ends_m[1][1]) / 2.0,
-            ]
-        })
-        .collect();
+    let middles: Vec<[f64; 2]> = rooms.doors.iter().map(door_middle).collect();
     let near = |a: &[f64; 2], b: &[f64; 2], within: f64| (a[0] - b[0]).hypot(a[1] - b[1]) <= within;
     let json = RoomsJson::of(&rooms);
     FloorScore {
