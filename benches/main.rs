@@ -9,6 +9,7 @@ mod grid;
 mod mapping;
 mod navigation;
 mod render;
+mod rooms;
 mod sim;
 mod thinning;
 mod topology;
@@ -25,6 +26,7 @@ criterion_group!(
     mapping::benches,
     navigation::benches,
     render::benches,
+    rooms::benches,
     truth::benches
 );
 criterion_main!(benches);
