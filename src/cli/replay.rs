@@ -213,7 +213,6 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<ExitCode> {
     if args.bench {
         return bench((&args.log, &topics), options, mapping, &localization);
     }
-    let rooms = mapping.rooms.then_some(mapping.room_settings);
     let mapping = MappingConfig::try_from(mapping).map_err(|error| {
         // A value the file wrote is named at its line; others came from the flags or defaults.
         let written = (args.settings.as_ref()).and_then(|path| {
@@ -229,6 +228,7 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<ExitCode> {
                 .context("mapping settings (--settings, --max-range, --cell-size)"),
         }
     })?;
+    let rooms = mapping.rooms.then_some(mapping.room_settings);
     let out_path = args.out.unwrap_or_else(|| default_out(&args.log));
     let out = OutDir::prepare(&out_path)?;
 

@@ -76,35 +76,29 @@ impl RoomSettings {
     /// Each number in its range: a door 0 to 10 m wide, its narrowest no wider than its widest;
     /// the ratio in (0, 1]; rooms of 0 to 10⁶ m².
     pub fn check(&self) -> Result<(), OutOfRange> {
-        let within = |field: &'static str, value: f64, ok: bool, expected: &'static str| match ok
-            && value.is_finite()
-        {
-            true => Ok(()),
-            false => Err(OutOfRange::new(field, value, expected)),
-        };
-        within(
+        check(
             "door_min_m",
             self.door_min_m,
             self.door_min_m > 0.0 && self.door_min_m <= 10.0,
-            "a width in (0, 10] metres",
+            || "a width in (0, 10] metres".into(),
         )?;
-        within(
+        check(
             "door_max_m",
             self.door_max_m,
             self.door_max_m >= self.door_min_m && self.door_max_m <= 10.0,
-            "a width in [door_min_m, 10] metres",
+            || "a width in [door_min_m, 10] metres".into(),
         )?;
-        within(
+        check(
             "narrower_ratio",
             self.narrower_ratio,
             self.narrower_ratio > 0.0 && self.narrower_ratio <= 1.0,
-            "a ratio in (0, 1]",
+            || "a ratio in (0, 1]".into(),
         )?;
-        within(
+        check(
             "min_room_m2",
             self.min_room_m2,
             (0.0..=1e6).contains(&self.min_room_m2),
-            "an area in [0, 1000000] m²",
+            || "an area in [0, 1000000] m²".into(),
         )
     }
 

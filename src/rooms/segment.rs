@@ -35,10 +35,7 @@ pub fn label_rooms(
         }
     }
     let (mut labels, count) = components(&open, w, h);
-    let mut sizes = vec![0usize; count + 1];
-    for &l in &labels {
-        sizes[l as usize] += 1;
-    }
+    let sizes = sizes_of(&labels, count);
     for l in labels.iter_mut() {
         if sizes[*l as usize] < min_room_cells {
             *l = 0;
@@ -54,10 +51,7 @@ pub fn label_rooms(
         }
     }
     let (extra, extra_count) = components(&rest, w, h);
-    let mut extra_sizes = vec![0usize; extra_count + 1];
-    for &e in &extra {
-        extra_sizes[e as usize] += 1;
-    }
+    let extra_sizes = sizes_of(&extra, extra_count);
     let base = count as u32;
     for (l, e) in labels.iter_mut().zip(extra) {
         if e != 0 && extra_sizes[e as usize] >= min_room_cells {
@@ -65,6 +59,15 @@ pub fn label_rooms(
         }
     }
     renumber(&mut labels)
+}
+
+/// The cells of each label 0..=count.
+fn sizes_of(labels: &[u32], count: usize) -> Vec<usize> {
+    let mut sizes = vec![0usize; count + 1];
+    for &l in labels {
+        sizes[l as usize] += 1;
+    }
+    sizes
 }
 
 /// 4-connected components of `cells`, labelled from 1 in row-major order.
