@@ -664,6 +664,32 @@ fn cases() -> Vec<Case> {
         ],
     });
     rows.push(Case {
+        name: "thin a PGM image with a map_server stage",
+        files: vec![("m.pgm", room_pgm())],
+        args: &["thin", "@/m.pgm", "@/out.pgm", "--open-free-space", "0.3"],
+        needles: &[
+            "m.pgm",
+            "--open-free-space",
+            "a PGM image is thinned as it is",
+        ],
+    });
+    rows.push(Case {
+        name: "graph with a negative opening",
+        files: vec![],
+        args: &[
+            "graph",
+            "@/m.yaml",
+            "--json",
+            "@/g.json",
+            "--open-free-space=-1",
+        ],
+        needles: &[
+            "--open-free-space",
+            "-1",
+            "expected a width in (0, 10] metres",
+        ],
+    });
+    rows.push(Case {
         name: "rooms study with a ratio out of range",
         files: vec![],
         args: &["study", "rooms", "@", "--narrower-ratio", "1.5"],

@@ -325,10 +325,24 @@ mod random {
     use proptest::prelude::*;
 
     use super::laws::{assert_ids_stable, assert_merge_laws, snapshot};
-    use super::world::{config, frame, World};
+    use super::world::{config, drive, frame, map_drive, World};
     use thinmap::geom::Pose2;
     use thinmap::grid::EvictedCells;
-    use thinmap::mapping::{Mapper, MappingConfig, MappingSettings};
+    use thinmap::mapping::{IncrementalVsBatch, Mapper, MappingConfig, MappingSettings};
+
+    /// Boxes in a 20 × 14 m room and a drive through it.
+    fn world_and_waypoints() -> impl Strategy<Value = (World, Vec<[f64; 2]>)> {
+        let boxes =
+            prop::collection::vec((1.0..18.0f64, 1.0..12.0f64, 0.3..3.0f64, 0.3..3.0f64), 0..6);
+        let waypoints = prop::collection::vec((0.5..19.5f64, 0.5..13.5f64), 2..6);
+        (boxes, waypoints).prop_map(|(boxes, waypoints)| {
+            let mut world = World::default().rect([0.0, 0.0], [20.0, 14.0]);
+            for (x, y, w, h) in boxes {
+                world = world.rect([x, y], [x + w, y + h]);
+            }
+            (world, waypoints.into_iter().map(|(x, y)| [x, y]).collect())
+        })
+    }
 
     fn world_and_poses() -> impl Strategy<Value = (World, Vec<Pose2>)> {
         let boxes =
@@ -391,6 +405,32 @@ mod random {
                 prop_assert_eq!(stats.merge.repairs, 0);
                 assert_merge_laws(&mapper);
                 assert_ids_stable(&before, &mapper, &stats);
+            }
+        }
+
+        /// Along a drive, with the optional `open_free_space` stage on or off, incremental
+        /// equals batch (the law: cycle rank equal, Hausdorff within 0.2 m), eviction off,
+        /// wherever no scan's zone or margin stopped at its cap: the mapper's regions open and
+        /// close holes as the batch does the whole grid.
+        #[test]
+        fn incremental_equals_batch_along_a_drive_unless_growth_was_capped(
+            (world, waypoints) in world_and_waypoints(),
+            opened in any::<bool>(),
+        ) {
+            let mut settings = MappingSettings::default();
+            settings.grid.evict_far_windows = false;
+            settings.holes.open_free_space_m = opened.then_some(0.3);
+            let config = MappingConfig::try_from(settings).expect("valid settings");
+            let mut capped = false;
+            let mapper = map_drive(&world, &drive(&waypoints, 0.2), config, |_, stats| {
+                assert_eq!(stats.merge.repairs, 0);
+                capped |= stats.capped;
+            });
+            assert_merge_laws(&mapper);
+            let versus = IncrementalVsBatch::compare(&mapper.graph(), &mapper.batch_graph());
+            if !capped {
+                prop_assert!(versus.cycle_rank_equal, "{:?}", versus);
+                prop_assert!(versus.hausdorff_m <= 0.2, "{:?}", versus);
             }
         }
 
@@ -1039,4 +1079,40 @@ mod following {
             prop_assert!(run.rebuilds.last().is_some_and(|r| r.tolerance_m == 0.0));
         }
     }
+}
+
+/// A 20 × 14 m room round one box, driven past it once: as the box's far side comes into view
+/// the loop round it closes, and the batch skeleton changes 5 m from the robot. With the zone
+/// capped at `influence_max_m` 4 m the incremental graph misses the loop, and the scans that
+/// stopped at the cap say so (`ScanStats::capped`); with the cap at 6 m no scan is capped and
+/// the law holds. (Found by the property test above.)
+#[test]
+fn a_capped_zone_is_where_incremental_and_batch_part() {
+    let world = World::default()
+        .rect([0.0, 0.0], [20.0, 14.0])
+        .rect([10.08, 8.90], [12.35, 9.59]);
+    let tour = drive(&[[15.90, 6.30], [2.45, 9.39]], 0.2);
+    let run = |influence_max_m: f64| {
+        let mut settings = thinmap::mapping::MappingSettings::default();
+        settings.grid.evict_far_windows = false;
+        settings.influence_max_m = influence_max_m;
+        let config = thinmap::mapping::MappingConfig::try_from(settings).unwrap();
+        let mut capped = 0;
+        let mapper = map_drive(&world, &tour, config, |_, s| {
+            capped += usize::from(s.capped)
+        });
+        let versus = IncrementalVsBatch::compare(&mapper.graph(), &mapper.batch_graph());
+        (capped, versus)
+    };
+    let (capped, versus) = run(4.0);
+    assert!(
+        capped > 0 && !versus.cycle_rank_equal,
+        "{capped} {versus:?}"
+    );
+    let (capped, versus) = run(6.0);
+    assert_eq!(capped, 0);
+    assert!(
+        versus.cycle_rank_equal && versus.hausdorff_m <= 0.2,
+        "{versus:?}"
+    );
 }

@@ -567,6 +567,8 @@ fn every_metric() -> Vec<thinmap::scenario::check::Metric> {
         ArtefactHoles,
         ShiftJunctionsMatched,
         ShiftCountChange,
+        ShiftOpenedJunctionsMatched,
+        ShiftOpenedCountChange,
         Flicker,
         ScansToFollowChange,
         AteM,
@@ -602,6 +604,8 @@ fn every_metric() -> Vec<thinmap::scenario::check::Metric> {
         | ArtefactHoles
         | ShiftJunctionsMatched
         | ShiftCountChange
+        | ShiftOpenedJunctionsMatched
+        | ShiftOpenedCountChange
         | Flicker
         | ScansToFollowChange
         | AteM
@@ -776,7 +780,12 @@ fn the_holes_of_the_thinned_grid_are_the_batch_graphs_cycles() {
         let names: Vec<_> = topology.stages.iter().map(|s| s.stage).collect();
         assert_eq!(
             names,
-            ["free_wedge", "close_unknown_holes", "small_obstacles"]
+            [
+                "free_wedge",
+                "open_free_space",
+                "close_unknown_holes",
+                "small_obstacles"
+            ]
         );
         assert_eq!(topology.stages.last().unwrap().holes_after, holes);
         let removed: i64 = topology.stages.iter().map(|s| s.loops_removed).sum();
@@ -817,8 +826,70 @@ fn the_office_without_stages_keeps_the_loop_where_the_person_stood() {
         .stages
         .iter()
         .all(|s| !s.on && s.loops_removed == 0));
-    let small = &staged.topology.stages[2];
-    assert_eq!((small.stage, small.loops_removed), ("small_obstacles", 1));
+    let stage = |name: &str| {
+        staged
+            .topology
+            .stages
+            .iter()
+            .find(|s| s.stage == name)
+            .unwrap()
+    };
+    assert_eq!(stage("small_obstacles").loops_removed, 1);
+    assert!(
+        !stage("open_free_space").on,
+        "an optional stage, off by default"
+    );
+}
+
+/// The optional `open_free_space` stage on the office: the incremental graph still equals the
+/// batch, the report names the stage on, and `thinmap graph map.yaml --open-free-space 0.3` of
+/// the run's grid gives the run's batch graph, which thinning the grid without it does not.
+#[test]
+fn the_office_with_its_free_space_opened_maps_like_batch_and_thins_again_from_map_yaml() {
+    use thinmap::io::graph_json::GraphJson;
+    use thinmap::io::map_server::{save_map_server, MapServerMap};
+    let path = repo("scenarios/office.ron");
+    let mut spec = Scenario::load(&path).unwrap().spec;
+    spec.mapping.holes.open_free_space_m = Some(0.3);
+    spec.checks.clear();
+    let run = run_scenario(
+        &Scenario::from_spec(spec, &path).unwrap(),
+        &RunOptions::default(),
+    )
+    .unwrap();
+    let report = &run.report;
+    assert!(report.incremental_vs_batch.cycle_rank_equal);
+    assert_eq!(report.incremental_vs_batch.hausdorff_m, 0.0);
+    let opened = (report.topology.stages.iter())
+        .find(|s| s.stage == "open_free_space")
+        .unwrap();
+    assert!(opened.on);
+
+    let dir = tempfile::tempdir().unwrap();
+    let yaml = dir.path().join("map.yaml");
+    let raster = run.raster.as_ref().unwrap();
+    let map = MapServerMap {
+        frame: raster.frame,
+        cells: raster.states(),
+        origin_yaw_rad: 0.0,
+    };
+    save_map_server(&yaml, &map).unwrap();
+    let batch = GraphJson::from_graph(&run.batch).to_json_string();
+    let graph_of = |extra: &[&str]| {
+        let json = dir.path().join("g.json");
+        let mut args = vec![
+            "graph",
+            yaml.to_str().unwrap(),
+            "--json",
+            json.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let out = thinmap(&args);
+        assert!(out.status.success(), "{out:?}");
+        std::fs::read_to_string(&json).unwrap()
+    };
+    assert_eq!(graph_of(&["--open-free-space", "0.3"]), batch);
+    assert_ne!(graph_of(&[]), batch, "the stage changes the office's graph");
 }
 
 /// A run writes the grid its batch graph is thinned from for map_server (trinary, the origin at
@@ -914,22 +985,28 @@ fn a_whole_cell_shift_of_the_office_moves_its_graph_and_nothing_else() {
 
 /// `shift_beside` maps the scenario again in a moved world and reports in `stability.shift` how
 /// the graph moved with it: a whole-cell shift of the T junction moves every junction exactly,
-/// and the two shift metrics read the report.
+/// in the run's graphs and in the batch graphs beside them with and without `open_free_space`,
+/// and the four shift metrics read the report.
 #[test]
 fn a_shift_beside_reports_how_the_graph_moved_with_the_world() {
     use thinmap::scenario::check::{Bound, CheckSpec, Metric};
     let path = repo("scenarios/t_junction.ron");
     let mut spec = Scenario::load(&path).unwrap().spec;
     spec.shift_beside = Some([1.3, -0.7]);
-    spec.checks = [Metric::ShiftJunctionsMatched, Metric::ShiftCountChange]
-        .map(|metric| CheckSpec {
-            metric,
-            graph: None,
-            object: None,
-            reference: None,
-            bound: Bound::AtLeast(0.0),
-        })
-        .to_vec();
+    spec.checks = [
+        Metric::ShiftJunctionsMatched,
+        Metric::ShiftCountChange,
+        Metric::ShiftOpenedJunctionsMatched,
+        Metric::ShiftOpenedCountChange,
+    ]
+    .map(|metric| CheckSpec {
+        metric,
+        graph: None,
+        object: None,
+        reference: None,
+        bound: Bound::AtLeast(0.0),
+    })
+    .to_vec();
     let report = run_scenario(
         &Scenario::from_spec(spec, &path).unwrap(),
         &RunOptions::default(),
@@ -942,6 +1019,16 @@ fn a_shift_beside_reports_how_the_graph_moved_with_the_world() {
     assert_eq!(shift.nodes[0], shift.nodes[1]);
     assert_eq!(shift.junctions_matched, [1.0, 1.0]);
     assert!(shift.farthest_junction_m < 1e-9, "{shift:?}");
+    let batch = report.stability.shift_batch.expect("stability.shift_batch");
+    for beside in [batch.as_run, batch.open_free_space] {
+        assert_eq!(beside.junctions, [1, 1], "{beside:?}");
+        assert_eq!(beside.junctions_matched, [1.0, 1.0]);
+    }
+    assert_eq!(
+        (batch.as_run.nodes, batch.as_run.edges),
+        (shift.nodes, shift.edges),
+        "the T junction's batch graph is its incremental one"
+    );
     let measured: Vec<_> = report.checks.iter().map(|c| c.measured).collect();
-    assert_eq!(measured, [Some(1.0), Some(0.0)]);
+    assert_eq!(measured, [Some(1.0), Some(0.0), Some(1.0), Some(0.0)]);
 }

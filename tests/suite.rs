@@ -96,10 +96,12 @@ scenarios! {
     /// forgetting (the paper's way) splits from the batch from the first revisit (75 cycles
     /// against 78, Hausdorff 0.58 m), and the run-length copies keep a fifth of the full grid.
     /// Furniture shadows grow boundary edges and their meet points, as in the office.
-    large_floor: 6, &[
+    large_floor: 8, &[
         // Not stable under a sub-cell shift yet (issue 19).
         Failure::Check(Metric::ShiftJunctionsMatched, None),
         Failure::Check(Metric::ShiftCountChange, None),
+        // Nor with the optional open_free_space stage: closer (0.966 matched), short of 0.98.
+        Failure::Check(Metric::ShiftOpenedJunctionsMatched, None),
         Beside(EvictedCells::Forget, Metric::CycleRankEqualsBatch),
         Beside(EvictedCells::Forget, Metric::HausdorffToBatchM),
         Beside(EvictedCells::RunLength, Metric::KeptToGridRatio),

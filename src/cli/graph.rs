@@ -3,7 +3,7 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use thinmap::geom::{CellState, RasterFrame};
-use thinmap::grid::close_holes;
+use thinmap::grid::prepare_for_thinning;
 use thinmap::io::graph_geojson::graph_geojson;
 use thinmap::io::graph_json::GraphJson;
 use thinmap::io::map_server::{is_map_server_yaml, load_map_server};
@@ -34,14 +34,27 @@ pub struct GraphArgs {
     /// Cell size of a PGM map in metres (default: 1). A YAML map has its own.
     #[arg(long, value_name = "M")]
     resolution: Option<f64>,
-    /// Thin a map_server map's free space as it is: no hole closed. By default its holes are
+    /// Thin a map_server map's free space as it is: no stage. By default its holes are
     /// closed as a run's are (`mapping.holes` defaults), so a run's map.yaml gives the run's
     /// batch graph. A PGM image is always thinned as it is.
     #[arg(long)]
     raw: bool,
+    /// Also run the optional `open_free_space` stage first: free space narrower than M metres
+    /// is taken out (0.3 takes out gaps of one and two 10 cm cells), as a run with
+    /// `mapping: (holes: (open_free_space_m: Some(M)))` does, whose map.yaml then gives its
+    /// batch graph.
+    #[arg(long, value_name = "M", value_parser = super::thin::opening_m, conflicts_with = "raw")]
+    open_free_space: Option<f64>,
 }
 
 pub fn run(args: GraphArgs) -> anyhow::Result<ExitCode> {
+    if args.open_free_space.is_some() && !is_map_server_yaml(&args.map) {
+        anyhow::bail!(
+            "{}: --open-free-space is a stage of a map_server map's free space; a PGM image is \
+             thinned as it is",
+            args.map.display()
+        );
+    }
     let (frame, cells) = read_map(&args)?;
     let grid = |state: CellState| {
         BitGrid::from_fn(frame.width, frame.height, |c, r| {
@@ -50,8 +63,12 @@ pub fn run(args: GraphArgs) -> anyhow::Result<ExitCode> {
     };
     let (mut free, occupied) = (grid(CellState::Free), grid(CellState::Occupied));
     if is_map_server_yaml(&args.map) && !args.raw {
-        let limits = HoleSettings::default().limits(frame.resolution_m);
-        close_holes(&mut free, &occupied, limits);
+        let limits = HoleSettings {
+            open_free_space_m: args.open_free_space,
+            ..HoleSettings::default()
+        }
+        .limits(frame.resolution_m);
+        prepare_for_thinning(&mut free, &occupied, limits);
     }
     let result = graph_of_free_space(&free, &occupied, &frame);
     let graph = &result.graph;

@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use anyhow::Context;
 use thinmap::geom::{CellState, RasterFrame};
-use thinmap::grid::close_holes;
+use thinmap::grid::prepare_for_thinning;
 use thinmap::io::graph_geojson::graph_geojson;
 use thinmap::io::graph_json::GraphJson;
 use thinmap::io::map_server::{is_map_server_yaml, load_map_server};
@@ -26,11 +26,17 @@ pub struct ThinArgs {
     input: PathBuf,
     /// Output image, P5: 255 for skeleton cells, 0 else.
     output: PathBuf,
-    /// Thin a map_server map's free space as it is: no hole closed. By default its holes are
+    /// Thin a map_server map's free space as it is: no stage. By default its holes are
     /// closed as a run's are (`mapping.holes` defaults), so a run's map.yaml gives the run's
     /// batch skeleton. A PGM image is always thinned as it is.
     #[arg(long)]
     raw: bool,
+    /// Also run the optional `open_free_space` stage first: free space narrower than M metres
+    /// is taken out (0.3 takes out gaps of one and two 10 cm cells), as a run with
+    /// `mapping: (holes: (open_free_space_m: Some(M)))` does, whose map.yaml then gives its
+    /// batch skeleton.
+    #[arg(long, value_name = "M", value_parser = opening_m, conflicts_with = "raw")]
+    open_free_space: Option<f64>,
     /// Also write the skeleton's graph as a nav2 Route Server graph (GeoJSON) here, clearance
     /// measured to the cells that are not free (a map_server map: to its occupied cells).
     #[arg(long, value_name = "FILE")]
@@ -41,14 +47,33 @@ pub struct ThinArgs {
     bench: Option<u32>,
 }
 
+/// `--open-free-space`: a width in (0, 10] metres (an opening wider than a room would take the
+/// room out, and its cost grows with the width).
+pub(super) fn opening_m(text: &str) -> Result<f64, String> {
+    (text.trim().parse::<f64>().ok())
+        .filter(|m| *m > 0.0 && *m <= 10.0)
+        .ok_or_else(|| format!("{text:?}: expected a width in (0, 10] metres"))
+}
+
 pub fn run(args: ThinArgs) -> anyhow::Result<ExitCode> {
+    if args.open_free_space.is_some() && !is_map_server_yaml(&args.input) {
+        anyhow::bail!(
+            "{}: --open-free-space is a stage of a map_server map's free space; a PGM image is \
+             thinned as it is",
+            args.input.display()
+        );
+    }
     let (free, frame, occupied) = if is_map_server_yaml(&args.input) {
         let map = load_map_server(&args.input)?;
         let mut free = map.grid_of(CellState::Free);
         let occupied = map.grid_of(CellState::Occupied);
         if !args.raw {
-            let limits = HoleSettings::default().limits(map.frame.resolution_m);
-            close_holes(&mut free, &occupied, limits);
+            let limits = HoleSettings {
+                open_free_space_m: args.open_free_space,
+                ..HoleSettings::default()
+            }
+            .limits(map.frame.resolution_m);
+            prepare_for_thinning(&mut free, &occupied, limits);
         }
         (free, map.frame, occupied)
     } else {

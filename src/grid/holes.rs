@@ -37,9 +37,13 @@ impl Holes {
     }
 }
 
-/// The largest hole side, cells, each closing stage closes; `None` leaves that kind open.
+/// The free-space stages before thinning, in cells: the opening's radius, and the largest hole
+/// side each closing stage closes; `None` turns a stage off.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct HoleLimits {
+    /// `open_free_space`: free space is opened by a square of `2·radius + 1` cells a side
+    /// ([`super::open`]) before any hole is closed.
+    pub open_radius: Option<usize>,
     /// Artefact holes (unknown cells only) whose bounding box is at most this many cells a side.
     pub unknown_only: Option<usize>,
     /// Holes holding an occupied cell (a chair leg, a stray hit, and the unknown cells behind
@@ -243,6 +247,17 @@ pub fn close_holes(free: &mut BitGrid, occupied: &BitGrid, limits: HoleLimits) -
     Holes::count(components.iter().filter(|c| closes(c)))
 }
 
+/// The free-space stages in pipeline order on `free`, in place: the opening, then the hole
+/// closings. Every path that thins a grid's free space (the mapper's regions, the batch,
+/// `thinmap thin` and `thinmap graph` of a map.yaml) goes through here, so they all thin the
+/// same cells. Returns the holes closed.
+pub fn prepare_for_thinning(free: &mut BitGrid, occupied: &BitGrid, limits: HoleLimits) -> Holes {
+    if let Some(radius) = limits.open_radius {
+        *free = super::open(free, radius);
+    }
+    close_holes(free, occupied, limits)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -373,6 +388,7 @@ mod tests {
         let limits = HoleLimits {
             unknown_only: Some(1),
             with_occupied: Some(2),
+            open_radius: None,
         };
         let closed = close_holes(&mut free, &occupied, limits);
         assert_eq!((closed.with_occupied, closed.unknown_only), (1, 1));
@@ -408,7 +424,7 @@ mod tests {
         ) {
             let free = BitGrid::from_fn(w, h, |c, r| cells[r * 14 + c] == 0);
             let occupied = BitGrid::from_fn(w, h, |c, r| cells[r * 14 + c] == 1);
-            let limits = HoleLimits { unknown_only, with_occupied };
+            let limits = HoleLimits { unknown_only, with_occupied, open_radius: None };
             let mut closed_free = free.clone();
             let closed = close_holes(&mut closed_free, &occupied, limits);
             let (before, after) = (holes(&free, &occupied), holes(&closed_free, &occupied));
@@ -436,7 +452,11 @@ mod tests {
             let (x0, y0, cw, ch) = crop;
             let mut crop_free = BitGrid::from_fn(cw, ch, |c, r| whole_free.get(x0 + c, y0 + r));
             let crop_occupied = BitGrid::from_fn(cw, ch, |c, r| whole_occupied.get(x0 + c, y0 + r));
-            let limits = HoleLimits { unknown_only: Some(side), with_occupied: Some(side) };
+            let limits = HoleLimits {
+                unknown_only: Some(side),
+                with_occupied: Some(side),
+                open_radius: None,
+            };
             let mut whole_closed = whole_free.clone();
             close_holes(&mut whole_closed, &whole_occupied, limits);
             close_holes(&mut crop_free, &crop_occupied, limits);

@@ -1,7 +1,7 @@
 //! The batch baseline: thinning a whole grid once, to compare the incremental map against.
 
 use crate::geom::RasterFrame;
-use crate::grid::{close_holes, CellRect, HoleLimits, LocalRaster, OccupancyGrid};
+use crate::grid::{prepare_for_thinning, CellRect, HoleLimits, LocalRaster, OccupancyGrid};
 use crate::thinning::Thinner;
 use crate::topology::{extract_graph, ClearanceMap, Graph};
 
@@ -20,18 +20,18 @@ pub fn full_raster(grid: &OccupancyGrid) -> Option<LocalRaster> {
     grid.region(bounds?.min, bounds?.max).ok()
 }
 
-/// Closes the holes of a raster's free space within `holes`, thins it at once and extracts its
+/// Runs the free-space stages of `holes` on a raster (opening, closing holes), thins it at once and extracts its
 /// graph.
 pub fn batch_graph_of(raster: &LocalRaster, holes: HoleLimits) -> Graph {
     let mut skeleton = raster.free.clone();
-    close_holes(&mut skeleton, &raster.occupied, holes);
+    prepare_for_thinning(&mut skeleton, &raster.occupied, holes);
     Thinner::new().thin_in_place(&mut skeleton);
     let clearance = ClearanceMap::from_obstacles(&raster.occupied, raster.frame.resolution_m);
     extract_graph(&skeleton, &raster.frame, &clearance)
 }
 
-/// Closes the holes within `holes` of the free space of every window of `grid`, thins it at
-/// once and extracts its graph.
+/// Runs the free-space stages of `holes` on the free space of every window of `grid`, thins it
+/// at once and extracts its graph.
 pub fn batch_graph(grid: &OccupancyGrid, holes: HoleLimits) -> Graph {
     match full_raster(grid) {
         Some(raster) => batch_graph_of(&raster, holes),

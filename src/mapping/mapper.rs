@@ -5,7 +5,7 @@ use std::time::{Duration, Instant};
 use crate::frame::{LaserScan, SensorFrame};
 use crate::geom::Pose2;
 use crate::grid::{
-    close_holes, CellIndex, CellRect, EvictedCells, GridError, InsertStats, OccupancyGrid,
+    prepare_for_thinning, CellIndex, CellRect, EvictedCells, GridError, InsertStats, OccupancyGrid,
     WindowKey,
 };
 use crate::thinning::{BitGrid, Thinner};
@@ -64,6 +64,10 @@ pub struct ScanStats {
     pub margin_growths: u32,
     /// Thinnings past the first (one per step that grew either or both).
     pub rethinnings: u32,
+    /// Whether the zone or the margin had to grow past its cap (`influence_max_m`,
+    /// `margin_max_m`, or the keep radius under `forget`): the checks still failed when growth
+    /// stopped, so the incremental skeleton may differ from the batch one from this scan on.
+    pub capped: bool,
     pub merge: MergeStats,
     pub insert_time: Duration,
     pub thin_time: Duration,
@@ -403,7 +407,7 @@ impl Mapper {
             let mut skeleton = raster.free.clone();
             // The region reaches a cell past the largest hole closed beyond the zone, so it
             // holds whole every hole that reaches into the zone and that the batch closes.
-            close_holes(&mut skeleton, &raster.occupied, self.config.hole_limits);
+            prepare_for_thinning(&mut skeleton, &raster.occupied, self.config.hole_limits);
             let thinned_from = skeleton.clone();
             self.thinner.thin_in_place(&mut skeleton);
             stats.thin_time += started.elapsed();
@@ -422,6 +426,14 @@ impl Mapper {
                 &caps,
             );
             stats.graph_time += started.elapsed();
+            let grown = match grown {
+                Next::Done => None,
+                Next::Capped => {
+                    stats.capped = true;
+                    None
+                }
+                Next::Grow(influence, margins) => Some((influence, margins)),
+            };
             if let Some((next_influence, next_margins)) = grown {
                 stats.zone_growths += u32::from(next_influence > influence);
                 stats.margin_growths += u32::from(next_margins != margins);
@@ -630,10 +642,20 @@ impl Mapper {
     }
 }
 
+/// What the checks of one thinning ask for.
+enum Next {
+    /// Both hold.
+    Done,
+    /// The zone to this many cells past the touched rectangle, the margins to these.
+    Grow(i64, [i64; 4]),
+    /// A check fails, but the zone and the margins are at their caps.
+    Capped,
+}
+
 /// The checks of an adaptive zone and margin, on the free space `thinned_from` of `region`, its
 /// thinned `skeleton` and the stored skeleton `stored` over it: the zone's and the margin's next
-/// growth (cells, the margin per side), or `None` when both checks pass or neither may grow
-/// further.
+/// growth (cells, the margin per side), [`Next::Done`] when both checks pass, or
+/// [`Next::Capped`] when one fails and neither may grow further.
 /// - margin: thinning moves the skeleton up to about the clearance (to the nearest cell not
 ///   free) away, and the region's border is a wall to it; a skeleton cell of the zone (and of
 ///   the ring checked outside it) must be nearer a cell not free than the border, by
@@ -647,7 +669,7 @@ fn grown(
     [zone, region]: [CellRect; 2],
     (influence, margins): (i64, [i64; 4]),
     caps: &Growth,
-) -> Option<(i64, [i64; 4])> {
+) -> Next {
     let mut not_free = thinned_from.clone();
     not_free.invert();
     // Read at the ring's skeleton cells only.
@@ -704,8 +726,13 @@ fn grown(
         influence
     }
     .max(influence);
-    (influence_next > influence || margins_next != margins)
-        .then_some((influence_next, margins_next))
+    if influence_next > influence || margins_next != margins {
+        Next::Grow(influence_next, margins_next)
+    } else if changed || deficits.iter().any(|&d| d > 0) {
+        Next::Capped
+    } else {
+        Next::Done
+    }
 }
 
 /// The distance from a cell to the nearest set cell, rounded up, cells, from its squared

@@ -5,7 +5,9 @@ use std::time::Duration;
 
 use serde::Serialize;
 
-use crate::grid::{close_holes, CellIndex, CellRect, GridConfig, HoleLimits, Holes, LocalRaster};
+use crate::grid::{
+    close_holes, holes, open, CellIndex, CellRect, GridConfig, HoleLimits, Holes, LocalRaster,
+};
 use crate::thinning::BitGrid;
 use crate::topology::{ClearanceMap, Graph, NodeKind};
 
@@ -66,7 +68,8 @@ pub struct TopologyReport {
 /// What one stage did to the holes of the full grid.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]
 pub struct StageEffect {
-    /// `free_wedge` (grid), `close_unknown_holes`, `small_obstacles` (mapping.holes).
+    /// `free_wedge` (grid), `open_free_space`, `close_unknown_holes`, `small_obstacles`
+    /// (mapping.holes).
     pub stage: &'static str,
     pub on: bool,
     /// The holes after this stage and every one before it.
@@ -77,8 +80,8 @@ pub struct StageEffect {
 
 impl TopologyReport {
     /// The holes of the raw grid's raster (`raw`: rays alone) and of the mapped grid's
-    /// (`mapped`: with the free wedge where on), then with the hole-closing stages of `limits`
-    /// one after the other; none while nothing was mapped.
+    /// (`mapped`: with the free wedge where on), then with the free-space stages of `limits`
+    /// one after the other (opening, then closing holes); none while nothing was mapped.
     pub fn of(
         raw: Option<&LocalRaster>,
         mapped: Option<&LocalRaster>,
@@ -97,17 +100,35 @@ impl TopologyReport {
             });
             before = after;
         };
-        let mapped_holes = mapped.map(LocalRaster::holes).unwrap_or_default();
-        push("free_wedge", free_wedge, mapped_holes);
+        push(
+            "free_wedge",
+            free_wedge,
+            mapped.map(LocalRaster::holes).unwrap_or_default(),
+        );
+        let opened = mapped.map(|raster| {
+            let free = match limits.open_radius {
+                Some(radius) => open(&raster.free, radius),
+                None => raster.free.clone(),
+            };
+            (free, &raster.occupied)
+        });
+        let opened_holes = opened
+            .as_ref()
+            .map_or_else(Holes::default, |(free, occupied)| holes(free, occupied));
+        push(
+            "open_free_space",
+            limits.open_radius.is_some(),
+            opened_holes,
+        );
         // The two kinds are closed apart (filling one hole leaves the others as they were), so
         // one closing gives both stages: each removes the holes of its kind it closed.
-        let closed = mapped.map_or_else(Holes::default, |raster| {
-            close_holes(&mut raster.free.clone(), &raster.occupied, limits)
+        let closed = opened.map_or_else(Holes::default, |(mut free, occupied)| {
+            close_holes(&mut free, occupied, limits)
         });
         let unknown_closed = Holes {
-            total: mapped_holes.total - closed.unknown_only,
-            unknown_only: mapped_holes.unknown_only - closed.unknown_only,
-            ..mapped_holes
+            total: opened_holes.total - closed.unknown_only,
+            unknown_only: opened_holes.unknown_only - closed.unknown_only,
+            ..opened_holes
         };
         push(
             "close_unknown_holes",
@@ -249,15 +270,19 @@ pub struct GrowthCounts {
     pub scans_margin_grown: usize,
     /// Thinnings beyond the first, over all scans.
     pub extra_thinnings: usize,
+    /// Scans whose zone or margin stopped at its cap with a check still failing: where the
+    /// law "incremental = batch" may fail by the caps, not by a fault of the mapper.
+    pub scans_capped: usize,
 }
 
 impl GrowthCounts {
     /// Counts a scan whose zone grew `zone` times, margin `margin` times, thinned `rethinnings`
-    /// times more (`ScanStats`' counts).
-    pub fn add(&mut self, [zone, margin, rethinnings]: [u32; 3]) {
+    /// times more and stopped at a cap or not (`ScanStats`' counts).
+    pub fn add(&mut self, [zone, margin, rethinnings]: [u32; 3], capped: bool) {
         self.scans_zone_grown += usize::from(zone > 0);
         self.scans_margin_grown += usize::from(margin > 0);
         self.extra_thinnings += rethinnings as usize;
+        self.scans_capped += usize::from(capped);
     }
 }
 

@@ -192,7 +192,7 @@ pub fn map_frames<E, P: Into<Placed>>(
         } = item?.into();
         let s = mapper.process(&frame, world_from_robot);
         stage_times.push([s.insert_time, s.thin_time, s.graph_time, s.merge_time]);
-        growth.add([s.zone_growths, s.margin_growths, s.rethinnings]);
+        growth.add([s.zone_growths, s.margin_growths, s.rethinnings], s.capped);
         grids.insert(&world_from_robot, &frame);
         if let Some(log) = log.as_mut() {
             log.push(frame.clone(), world_from_robot, s.insert.touched);

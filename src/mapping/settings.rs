@@ -108,13 +108,24 @@ impl RoomSettings {
     }
 }
 
-/// The hole-closing stages: a hole (a bounded 4-connected patch of cells that are not free) is
+/// The free-space stages before thinning, in pipeline order: the opening, then the two
+/// hole-closing stages. A hole (a bounded 4-connected patch of cells that are not free) is
 /// closed, made free for thinning, when its bounding box is at most the size given a side;
 /// `None` turns a stage off. The grid keeps its cells, and clearance still sees the occupied
 /// ones: an edge through a closed obstacle has clearance 0 there.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct HoleSettings {
+    /// `open_free_space`: free space narrower than this, metres, is taken out before thinning
+    /// (a morphological opening by a square whose side is the largest odd number of cells
+    /// within it): the notches of a wall whose face lies on a cell boundary, whose returns fall
+    /// on both sides of it, and slits between returns. `Some(0.3)` ([`Self::OPEN_FREE_SPACE_M`]:
+    /// three 10 cm cells, below any robot's width; a door or a passage between furniture is
+    /// wider) turns it on. Default: off, and reported beside (`stability.shift_batch`): it also
+    /// cuts the tips of acute corners of free space, so it moves the ends of the branches that
+    /// thinning grows into them past the boundary-edge clearance, and the paper's claims are
+    /// judged without it.
+    pub open_free_space_m: Option<f64>,
     /// `close_unknown_holes`: artefact holes, unknown cells only, that the laser never saw into
     /// although it saw free space all round (cells between two rays, a shadow the robot never
     /// looked behind, cells whose evidence is split), metres (default: 3.0, a small room's
@@ -129,6 +140,7 @@ pub struct HoleSettings {
 impl Default for HoleSettings {
     fn default() -> Self {
         Self {
+            open_free_space_m: None,
             unknown_only_max_m: Some(3.0),
             small_obstacle_max_m: Some(0.3),
         }
@@ -136,9 +148,14 @@ impl Default for HoleSettings {
 }
 
 impl HoleSettings {
-    /// No hole closed: the raw thinning.
+    /// The width `open_free_space` takes out where a report measures it beside a run that has
+    /// it off, metres.
+    pub const OPEN_FREE_SPACE_M: f64 = 0.3;
+
+    /// No stage: the raw thinning.
     pub fn none() -> Self {
         Self {
+            open_free_space_m: None,
             unknown_only_max_m: None,
             small_obstacle_max_m: None,
         }
@@ -148,7 +165,10 @@ impl HoleSettings {
     /// is that number).
     pub fn limits(&self, cell_m: f64) -> HoleLimits {
         let cells = |m: Option<f64>| m.map(|m| (m / cell_m + 1e-9).floor().max(0.0) as usize);
+        // The largest odd side within the width, as a radius about the centre cell.
+        let radius = |m: Option<f64>| m.map(|m| cells(Some(m)).unwrap_or(0).saturating_sub(1) / 2);
         HoleLimits {
+            open_radius: radius(self.open_free_space_m),
             unknown_only: cells(self.unknown_only_max_m),
             with_occupied: cells(self.small_obstacle_max_m),
         }
@@ -179,6 +199,7 @@ impl MappingSettings {
     pub fn thinned_margin_m(&self) -> f64 {
         let cell_m = self.grid.cell_m;
         let widest = [
+            self.holes.open_free_space_m,
             self.holes.unknown_only_max_m,
             self.holes.small_obstacle_max_m,
         ]
@@ -329,6 +350,7 @@ impl TryFrom<MappingSettings> for MappingConfig {
             || "a length ≥ 0 metres".into(),
         )?;
         for (field, side) in [
+            ("holes.open_free_space_m", s.holes.open_free_space_m),
             ("holes.unknown_only_max_m", s.holes.unknown_only_max_m),
             ("holes.small_obstacle_max_m", s.holes.small_obstacle_max_m),
         ] {

@@ -59,6 +59,11 @@ pub enum Metric {
     ShiftJunctionsMatched,
     /// With `shift_beside`: the larger relative change of the node and the edge counts.
     ShiftCountChange,
+    /// `shift_junctions_matched` of the two final grids' batch graphs with the
+    /// `open_free_space` stage on (`stability.shift_batch.open_free_space`).
+    ShiftOpenedJunctionsMatched,
+    /// `shift_count_change` of the same graphs.
+    ShiftOpenedCountChange,
     /// Node appearances and disappearances in areas already seen, between snapshots of the
     /// graph (thinning or pruned; the baselines are drawn once, at the end, and are not
     /// measured).

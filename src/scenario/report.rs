@@ -135,6 +135,18 @@ pub struct StabilityReport {
     pub pruned_appearances: usize,
     pub pruned_disappearances: usize,
     pub shift: Option<ShiftStability>,
+    /// The same comparison on the batch graphs of the two runs' final grids, to weigh a
+    /// free-space stage that the run has off.
+    pub shift_batch: Option<BatchShift>,
+}
+
+/// `stability.shift_batch`: the two final grids thinned once each, with the run's own
+/// free-space stages (`as_run`, the peer: the run's `shift` as far as incremental equals batch)
+/// and with `open_free_space` on as well (at the run's width, or 0.3 m where it is off).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct BatchShift {
+    pub as_run: ShiftStability,
+    pub open_free_space: ShiftStability,
 }
 
 /// The run's graph against the same scenario's with the world moved by `shift_m`, moved back:

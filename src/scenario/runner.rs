@@ -101,13 +101,17 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
     let localization = tally.report(pose_source, scenario.localization.correctors());
     let drawn = Drawn::new(scenario, &world, &map)?;
     let mut stability = flicker.report();
-    stability.shift = shift_beside(scenario, options.shift_m, &map.graph, |moved, shift_m| {
+    let this_run = (&map.graph, map.raster.as_ref());
+    let shift = shift_beside(scenario, options.shift_m, this_run, |moved, shift_m| {
         let options = RunOptions {
             shift_m,
             ..RunOptions::default()
         };
-        Ok(run_scenario(moved, &options)?.graph)
+        let run = run_scenario(moved, &options)?;
+        Ok((run.graph, run.raster))
     })?;
+    let (shift, shift_batch) = shift.unzip();
+    (stability.shift, stability.shift_batch) = (shift, shift_batch.flatten());
     let timing = timing_of(&map, stats.sim_time_s, started);
     let hybrid = hybrid_map(&map.graph, &map.node_ids, &features.confirmed_landmarks());
     let measured = Measured {
@@ -496,6 +500,7 @@ impl<'a> FlickerTracker<'a> {
             pruned_appearances: self.counts[1][0],
             pruned_disappearances: self.counts[1][1],
             shift: None,
+            shift_batch: None,
         }
     }
 }
@@ -585,6 +590,11 @@ impl Measured<'_> {
                 (self.stability.shift).map(|s| s.junctions_matched_both_ways())
             }
             Metric::ShiftCountChange => self.stability.shift.map(|s| s.count_change()),
+            Metric::ShiftOpenedJunctionsMatched => (self.stability.shift_batch)
+                .map(|s| s.open_free_space.junctions_matched_both_ways()),
+            Metric::ShiftOpenedCountChange => {
+                (self.stability.shift_batch).map(|s| s.open_free_space.count_change())
+            }
             Metric::AteM => self.localization.ate_m,
             Metric::AteDeg => self.localization.ate_deg,
             Metric::ScansToFollowChange => {
