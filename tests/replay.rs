@@ -251,6 +251,13 @@ fn all_zero_timestamps_give_no_real_time_factor() {
         "{}",
         text(&out)
     );
+    // The law, in a line (no scan of a room this small stops at a growth cap).
+    assert!(
+        text(&out)
+            .contains("incremental = batch: holds (cycle rank equal: true, Hausdorff 0.00 m)\n"),
+        "{}",
+        text(&out)
+    );
     let report = read_json(&out_dir.join("report.json"));
     assert_eq!(report["timing"]["log_duration_s"], Value::Null);
     assert_eq!(report["timing"]["real_time_factor"], Value::Null);

@@ -299,6 +299,17 @@ fn say_summary(log: &Path, r: &ReplayReport) {
         g.edges,
         g.cycles
     );
+    let law = &r.incremental_vs_batch;
+    let capped = match r.growth.scans_capped {
+        0 => String::new(),
+        n => format!("; {n} scans stopped growing their zone or margin at a cap"),
+    };
+    say!(
+        "incremental = batch: {} (cycle rank equal: {}, Hausdorff {:.2} m){capped}",
+        if law.holds() { "holds" } else { "FAILS" },
+        law.cycle_rank_equal,
+        law.hausdorff_m,
+    );
     match &r.log.read {
         LogRead::Carmen(read) if read.malformed_lines > 0 => say!(
             "skipped {} malformed lines (the first on line {})",

@@ -198,6 +198,15 @@ impl IncrementalVsBatch {
         }
     }
 
+    /// The law as issue 19 states it: equal cycle rank, and the graphs within
+    /// [`Self::LAW_HAUSDORFF_M`] of each other.
+    pub fn holds(&self) -> bool {
+        self.cycle_rank_equal && self.hausdorff_m <= Self::LAW_HAUSDORFF_M
+    }
+
+    /// The law's Hausdorff bound, metres: two cells.
+    pub const LAW_HAUSDORFF_M: f64 = 0.2;
+
     /// The comparison of an incremental map built under `grid`'s eviction.
     pub fn under(self, grid: &GridConfig) -> Self {
         Self {
