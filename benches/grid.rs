@@ -7,7 +7,10 @@ use std::hint::black_box;
 use criterion::{BenchmarkId, Criterion};
 use thinmap::frame::LaserScan;
 use thinmap::geom::Pose2;
-use thinmap::grid::{CellIndex, CellRect, EvictedCells, GridConfig, GridSettings, OccupancyGrid};
+use thinmap::grid::{
+    close_holes, open, CellIndex, CellRect, EvictedCells, GridConfig, GridSettings, OccupancyGrid,
+};
+use thinmap::mapping::HoleSettings;
 
 /// An LMS200 scan: `beams` over 180°, every return at `range_m` (the longest walk per beam).
 fn scan(beams: usize, range_m: f64) -> LaserScan {
@@ -59,6 +62,28 @@ pub fn benches(c: &mut Criterion) {
             &(min, max),
             |b, &(min, max)| b.iter(|| black_box(grid.region(min, max))),
         );
+    }
+    group.finish();
+
+    // The optional opening of free space before thinning, beside the hole closing every region
+    // runs (its peer), on the same rasters.
+    let mut group = c.benchmark_group("grid/free_space_stages");
+    for side in [200i64, 400] {
+        let min = CellIndex::new(centre.x - side / 2, centre.y - side / 2);
+        let max = CellIndex::new(min.x + side - 1, min.y + side - 1);
+        let raster = grid.region(min, max).expect("a region within the limit");
+        group.bench_with_input(
+            BenchmarkId::new("open_free_space", side),
+            &raster,
+            |b, r| b.iter(|| black_box(open(&r.free, 1))),
+        );
+        let limits = HoleSettings::default().limits(0.1);
+        group.bench_with_input(BenchmarkId::new("close_holes", side), &raster, |b, r| {
+            b.iter(|| {
+                let mut free = r.free.clone();
+                black_box(close_holes(&mut free, &r.occupied, limits))
+            })
+        });
     }
     group.finish();
 

@@ -230,6 +230,15 @@ fn cases() -> Vec<Case> {
             &["m.ron:2:", "room_settings.door_max_m = 0.5: expected a width in [door_min_m, 10] metres"],
         ),
         case(
+            "an opening of one cell, which opens nothing",
+            &[
+                ("x.log", good_log.as_bytes()),
+                ("m.ron", b"(holes: (\n  open_free_space_m: Some(0.2)))"),
+            ],
+            REPLAY_SETTINGS,
+            &["m.ron:2:", "holes.open_free_space_m = 0.2: expected a width in [0.3, 10] metres"],
+        ),
+        case(
             "scenario missing world",
             &[("s.ron", &s(""))],
             SIM,
@@ -672,6 +681,22 @@ fn cases() -> Vec<Case> {
             "--open-free-space",
             "a PGM image is thinned as it is",
         ],
+    });
+    rows.push(Case {
+        name: "an opening under three cells of the map",
+        files: vec![
+            ("m.pgm", GOOD_PGM.to_vec()),
+            ("m.yaml", YAML_M.as_bytes().to_vec()),
+        ],
+        args: &[
+            "graph",
+            "@/m.yaml",
+            "--json",
+            "@/g.json",
+            "--open-free-space",
+            "0.1",
+        ],
+        needles: &["--open-free-space 0.1", "three cells of this map (0.15 m)"],
     });
     rows.push(Case {
         name: "graph with a negative opening",

@@ -1119,10 +1119,7 @@ fn a_capped_zone_is_where_incremental_and_batch_part() {
     );
     let (capped, versus) = run(6.0);
     assert_eq!(capped, 0);
-    assert!(
-        versus.cycle_rank_equal && versus.hausdorff_m <= 0.2,
-        "{versus:?}"
-    );
+    assert!(versus.holds(), "{versus:?}");
 }
 
 /// A known failure of the law, found by the property test: an empty 20 × 14 m room driven

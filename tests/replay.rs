@@ -479,7 +479,7 @@ fn incremental_equals_batch_on(log: &str, poses: PoseSource, expected: Law, arte
     let versus = output.report.incremental_vs_batch;
     // The default eviction changes memory only, so a difference is the mapper's own.
     assert_eq!(versus.why_not_exact, None, "{log}");
-    let holds = versus.cycle_rank_equal && versus.hausdorff_m <= 0.2;
+    let holds = versus.holds();
     match expected {
         Law::Holds => assert!(holds, "{log}: {versus:?}"),
         Law::FailsYet => assert!(

@@ -8,7 +8,6 @@ use thinmap::io::graph_geojson::graph_geojson;
 use thinmap::io::graph_json::GraphJson;
 use thinmap::io::map_server::{is_map_server_yaml, load_map_server};
 use thinmap::io::{pgm, write_atomically};
-use thinmap::mapping::HoleSettings;
 use thinmap::render::{graph_figure, graph_svg, FigureLimits};
 use thinmap::thinning::BitGrid;
 use thinmap::topology::{graph_of_free_space, NodeKind};
@@ -63,11 +62,7 @@ pub fn run(args: GraphArgs) -> anyhow::Result<ExitCode> {
     };
     let (mut free, occupied) = (grid(CellState::Free), grid(CellState::Occupied));
     if is_map_server_yaml(&args.map) && !args.raw {
-        let limits = HoleSettings {
-            open_free_space_m: args.open_free_space,
-            ..HoleSettings::default()
-        }
-        .limits(frame.resolution_m);
+        let limits = super::thin::stage_limits(args.open_free_space, frame.resolution_m)?;
         prepare_for_thinning(&mut free, &occupied, limits);
     }
     let result = graph_of_free_space(&free, &occupied, &frame);

@@ -275,7 +275,8 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// The replay's timing, graph, skipped lines and relations' score, a line each.
+/// The replay's timing, graph, the law incremental = batch, skipped lines and relations'
+/// score, a line each.
 fn say_summary(log: &Path, r: &ReplayReport) {
     let (t, g) = (&r.timing, &r.graph);
     let factor = t
@@ -300,12 +301,18 @@ fn say_summary(log: &Path, r: &ReplayReport) {
         g.cycles
     );
     let law = &r.incremental_vs_batch;
+    // Why a failed law may fail: the eviction mode by design, or growth stopped at a cap.
+    let why = match (law.holds(), law.why_not_exact) {
+        (false, Some(why)) => format!("; {why}"),
+        _ => String::new(),
+    };
     let capped = match r.growth.scans_capped {
         0 => String::new(),
+        1 => "; 1 scan stopped growing its zone or margin at a cap".to_owned(),
         n => format!("; {n} scans stopped growing their zone or margin at a cap"),
     };
     say!(
-        "incremental = batch: {} (cycle rank equal: {}, Hausdorff {:.2} m){capped}",
+        "incremental = batch: {} (cycle rank equal: {}, Hausdorff {:.2} m){why}{capped}",
         if law.holds() { "holds" } else { "FAILS" },
         law.cycle_rank_equal,
         law.hausdorff_m,

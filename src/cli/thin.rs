@@ -47,12 +47,33 @@ pub struct ThinArgs {
     bench: Option<u32>,
 }
 
-/// `--open-free-space`: a width in (0, 10] metres (an opening wider than a room would take the
-/// room out, and its cost grows with the width).
+/// `--open-free-space`: a width in (0, 10] metres; that it is three cells of the map or more
+/// is checked once the map is read ([`stage_limits`]).
 pub(super) fn opening_m(text: &str) -> Result<f64, String> {
+    let most = HoleSettings::OPEN_FREE_SPACE_MAX_M;
     (text.trim().parse::<f64>().ok())
-        .filter(|m| *m > 0.0 && *m <= 10.0)
-        .ok_or_else(|| format!("{text:?}: expected a width in (0, 10] metres"))
+        .filter(|m| *m > 0.0 && *m <= most)
+        .ok_or_else(|| format!("{text:?}: expected a width in (0, {most}] metres"))
+}
+
+/// The stages a run's defaults give a map of `cell_m` cells, with `--open-free-space` where
+/// given: at least three cells, else the square is one cell and would open nothing.
+pub(super) fn stage_limits(
+    open_free_space: Option<f64>,
+    cell_m: f64,
+) -> anyhow::Result<thinmap::grid::HoleLimits> {
+    if let Some(width) = open_free_space {
+        anyhow::ensure!(
+            HoleSettings::open_free_space_range(cell_m).contains(&width),
+            "--open-free-space {width}: expected at least three cells of this map ({} m)",
+            (3.0 * cell_m * 1e6).round() / 1e6
+        );
+    }
+    let settings = HoleSettings {
+        open_free_space_m: open_free_space,
+        ..HoleSettings::default()
+    };
+    Ok(settings.limits(cell_m))
 }
 
 pub fn run(args: ThinArgs) -> anyhow::Result<ExitCode> {
@@ -68,11 +89,7 @@ pub fn run(args: ThinArgs) -> anyhow::Result<ExitCode> {
         let mut free = map.grid_of(CellState::Free);
         let occupied = map.grid_of(CellState::Occupied);
         if !args.raw {
-            let limits = HoleSettings {
-                open_free_space_m: args.open_free_space,
-                ..HoleSettings::default()
-            }
-            .limits(map.frame.resolution_m);
+            let limits = stage_limits(args.open_free_space, map.frame.resolution_m)?;
             prepare_for_thinning(&mut free, &occupied, limits);
         }
         (free, map.frame, occupied)

@@ -439,30 +439,35 @@ mod tests {
         }
 
         /// A crop decides the holes it holds as the whole raster does: beyond the largest
-        /// closed side from the crop's border, both close the same cells (what lets the mapper
-        /// close holes in the region it thins).
+        /// closed side and the opening's reach (twice its radius) from the crop's border, both
+        /// open and close the same cells (what lets the mapper run the stages in the region it
+        /// thins).
         #[test]
-        fn a_crop_closes_what_the_whole_closes_away_from_its_border(
+        fn a_crop_prepares_what_the_whole_prepares_away_from_its_border(
             cells in proptest::collection::vec(0u8..3, 20 * 20),
             side in 1usize..4,
+            radius in proptest::option::of(1usize..3),
             crop in (0usize..5, 0usize..5, 10usize..15, 10usize..15),
         ) {
-            let whole_free = BitGrid::from_fn(20, 20, |c, r| cells[r * 20 + c] == 0);
-            let whole_occupied = BitGrid::from_fn(20, 20, |c, r| cells[r * 20 + c] == 1);
+            // Mostly free, so that the opening keeps some of it.
+            let state = |c: usize, r: usize| cells[r * 20 + c] % 3;
+            let whole_free = BitGrid::from_fn(20, 20, |c, r| state(c, r) != 1 || (c + r) % 2 == 0);
+            let whole_occupied = BitGrid::from_fn(20, 20, |c, r| !whole_free.get(c, r) && state(c, r) == 1);
             let (x0, y0, cw, ch) = crop;
             let mut crop_free = BitGrid::from_fn(cw, ch, |c, r| whole_free.get(x0 + c, y0 + r));
             let crop_occupied = BitGrid::from_fn(cw, ch, |c, r| whole_occupied.get(x0 + c, y0 + r));
             let limits = HoleLimits {
                 unknown_only: Some(side),
                 with_occupied: Some(side),
-                open_radius: None,
+                open_radius: radius,
             };
-            let mut whole_closed = whole_free.clone();
-            close_holes(&mut whole_closed, &whole_occupied, limits);
-            close_holes(&mut crop_free, &crop_occupied, limits);
-            for r in side..ch.saturating_sub(side) {
-                for c in side..cw.saturating_sub(side) {
-                    prop_assert_eq!(crop_free.get(c, r), whole_closed.get(x0 + c, y0 + r), "({}, {})", c, r);
+            let mut whole_prepared = whole_free.clone();
+            prepare_for_thinning(&mut whole_prepared, &whole_occupied, limits);
+            prepare_for_thinning(&mut crop_free, &crop_occupied, limits);
+            let inset = side + 2 * radius.unwrap_or(0);
+            for r in inset..ch.saturating_sub(inset) {
+                for c in inset..cw.saturating_sub(inset) {
+                    prop_assert_eq!(crop_free.get(c, r), whole_prepared.get(x0 + c, y0 + r), "({}, {})", c, r);
                 }
             }
         }

@@ -17,26 +17,18 @@ pub fn open(free: &BitGrid, radius: usize) -> BitGrid {
     if radius == 0 {
         return free.clone();
     }
+    // Both passes are separable, rows then columns. The dilation needs no clipping to `free`:
+    // every cell it sets lies in the square of a cell the erosion kept, which is all free.
     let eroded = along_columns(
         &along_rows(free, radius, Combine::All),
         radius,
         Combine::All,
     );
-    let mut opened = along_rows(
+    along_rows(
         &along_columns(&eroded, radius, Combine::Any),
         radius,
         Combine::Any,
-    );
-    for row in 0..free.height() {
-        for (o, f) in opened
-            .row_words_mut(row)
-            .iter_mut()
-            .zip(free.row_words(row))
-        {
-            *o &= f;
-        }
-    }
-    opened
+    )
 }
 
 /// Whether a cell of the result needs all cells of its window set (erosion) or any (dilation).
@@ -228,8 +220,8 @@ mod tests {
             let free = BitGrid::from_fn(width, height, |col, row| {
                 let i = row * width + col;
                 let word = bits[(i / 64) % bits.len()].rotate_left((i % 64) as u32);
-                // Mostly free, so that squares fit.
-                (0..=density).all(|k| (word >> k) & 1 == 1) || word & 0b1111 != 0
+                // Free unless `density + 1` bits are all clear: from 1/2 to 15/16 free.
+                word & ((1 << (density + 1)) - 1) != 0
             });
             prop_assert_eq!(open(&free, radius), open_by_definition(&free, radius));
         }

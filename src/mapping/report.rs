@@ -204,7 +204,7 @@ impl IncrementalVsBatch {
         self.cycle_rank_equal && self.hausdorff_m <= Self::LAW_HAUSDORFF_M
     }
 
-    /// The law's Hausdorff bound, metres: two cells.
+    /// The law's Hausdorff bound, metres (two 10 cm cells).
     pub const LAW_HAUSDORFF_M: f64 = 0.2;
 
     /// The comparison of an incremental map built under `grid`'s eviction.

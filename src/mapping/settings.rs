@@ -116,10 +116,11 @@ impl RoomSettings {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct HoleSettings {
-    /// `open_free_space`: free space narrower than this, metres, is taken out before thinning
-    /// (a morphological opening by a square whose side is the largest odd number of cells
-    /// within it): the notches of a wall whose face lies on a cell boundary, whose returns fall
-    /// on both sides of it, and slits between returns. `Some(0.3)` ([`Self::OPEN_FREE_SPACE_M`]:
+    /// `open_free_space`: free space narrower than a square's side is taken out before
+    /// thinning (a morphological opening by that square), the square's side being the largest
+    /// odd number of cells within this width, metres (at least three cells): the notches of a
+    /// wall whose face lies on a cell boundary, whose returns fall on both sides of it, and
+    /// slits between returns. `Some(0.3)` ([`Self::OPEN_FREE_SPACE_M`]:
     /// three 10 cm cells, below any robot's width; a door or a passage between furniture is
     /// wider) turns it on. Default: off, and reported beside (`stability.shift_batch`): it also
     /// cuts the tips of acute corners of free space, so it moves the ends of the branches that
@@ -151,6 +152,16 @@ impl HoleSettings {
     /// The width `open_free_space` takes out where a report measures it beside a run that has
     /// it off, metres.
     pub const OPEN_FREE_SPACE_M: f64 = 0.3;
+
+    /// The widest `open_free_space` a setting or a flag may ask for, metres: wider would take
+    /// whole rooms out, and the opening's cost grows with its width.
+    pub const OPEN_FREE_SPACE_MAX_M: f64 = 10.0;
+
+    /// The widths `open_free_space` takes on cells of `cell_m`: from three cells (under three
+    /// the square is one cell and opens nothing) to [`Self::OPEN_FREE_SPACE_MAX_M`].
+    pub fn open_free_space_range(cell_m: f64) -> std::ops::RangeInclusive<f64> {
+        3.0 * cell_m - 1e-9..=Self::OPEN_FREE_SPACE_MAX_M
+    }
 
     /// No stage: the raw thinning.
     pub fn none() -> Self {
@@ -192,21 +203,23 @@ impl Default for MappingSettings {
 }
 
 impl MappingSettings {
-    /// How far beyond the replaced zone free space is thinned, metres: `margin_m`, or a cell
-    /// more than the largest hole closed, whichever is wider, so that every hole that reaches
-    /// into the zone and is small enough to close lies whole in the region thinned, and the
-    /// region closes it as the whole map would.
+    /// How far beyond the replaced zone free space is thinned, metres: `margin_m`, or the
+    /// largest hole closed and the opening's reach and a cell, whichever is wider. The region
+    /// opens as the whole map does wherever it lies `2 · radius` cells inside its border (cells
+    /// beyond it count as not free), so every hole that reaches into the zone and is small
+    /// enough to close lies whole where the opening is exact, and the region closes it as the
+    /// whole map would.
     pub fn thinned_margin_m(&self) -> f64 {
         let cell_m = self.grid.cell_m;
         let widest = [
-            self.holes.open_free_space_m,
             self.holes.unknown_only_max_m,
             self.holes.small_obstacle_max_m,
         ]
         .into_iter()
         .flatten()
         .fold(0.0, f64::max);
-        self.margin_m.max(widest + cell_m)
+        let reach = self.holes.limits(cell_m).open_radius.unwrap_or(0) as f64 * 2.0 * cell_m;
+        self.margin_m.max(widest + reach + cell_m)
     }
 
     /// Half the side of the largest square region thinned around the laser, metres: the laser's
@@ -341,16 +354,7 @@ impl TryFrom<MappingSettings> for MappingConfig {
                 )
             },
         )?;
-        let thinned_margin_m = s.thinned_margin_m();
-        check_caps(&s, thinned_margin_m, most_m)?;
-        check(
-            "id_match_radius_m",
-            s.id_match_radius_m,
-            s.id_match_radius_m >= 0.0,
-            || "a length ≥ 0 metres".into(),
-        )?;
         for (field, side) in [
-            ("holes.open_free_space_m", s.holes.open_free_space_m),
             ("holes.unknown_only_max_m", s.holes.unknown_only_max_m),
             ("holes.small_obstacle_max_m", s.holes.small_obstacle_max_m),
         ] {
@@ -360,6 +364,29 @@ impl TryFrom<MappingSettings> for MappingConfig {
                 })?;
             }
         }
+        if let Some(width) = s.holes.open_free_space_m {
+            let widths = HoleSettings::open_free_space_range(cell_m);
+            check(
+                "holes.open_free_space_m",
+                width,
+                widths.contains(&width),
+                || {
+                    format!(
+                        "a width in [{}, {}] metres (three cells to a room), or None",
+                        (3.0 * cell_m * 1e6).round() / 1e6, // 3 × 0.1 prints as 0.3
+                        HoleSettings::OPEN_FREE_SPACE_MAX_M
+                    )
+                },
+            )?;
+        }
+        let thinned_margin_m = s.thinned_margin_m();
+        check_caps(&s, thinned_margin_m, most_m)?;
+        check(
+            "id_match_radius_m",
+            s.id_match_radius_m,
+            s.id_match_radius_m >= 0.0,
+            || "a length ≥ 0 metres".into(),
+        )?;
         // The thinned square must lie in windows that still hold their cells: its corners are
         // √2 half-sides from the laser.
         let reach_m =
