@@ -157,6 +157,12 @@ impl HoleSettings {
     /// whole rooms out, and the opening's cost grows with its width.
     pub const OPEN_FREE_SPACE_MAX_M: f64 = 10.0;
 
+    /// The opening's radius for a width of `width_m` on cells of `cell_m`: the largest odd
+    /// side within the width, as a radius about the centre cell.
+    pub fn open_radius(width_m: f64, cell_m: f64) -> usize {
+        ((width_m / cell_m + 1e-9).floor().max(0.0) as usize).saturating_sub(1) / 2
+    }
+
     /// The widths `open_free_space` takes on cells of `cell_m`: from three cells (under three
     /// the square is one cell and opens nothing) to [`Self::OPEN_FREE_SPACE_MAX_M`].
     pub fn open_free_space_range(cell_m: f64) -> std::ops::RangeInclusive<f64> {
@@ -176,10 +182,8 @@ impl HoleSettings {
     /// is that number).
     pub fn limits(&self, cell_m: f64) -> HoleLimits {
         let cells = |m: Option<f64>| m.map(|m| (m / cell_m + 1e-9).floor().max(0.0) as usize);
-        // The largest odd side within the width, as a radius about the centre cell.
-        let radius = |m: Option<f64>| m.map(|m| cells(Some(m)).unwrap_or(0).saturating_sub(1) / 2);
         HoleLimits {
-            open_radius: radius(self.open_free_space_m),
+            open_radius: self.open_free_space_m.map(|m| Self::open_radius(m, cell_m)),
             unknown_only: cells(self.unknown_only_max_m),
             with_occupied: cells(self.small_obstacle_max_m),
         }
@@ -295,6 +299,37 @@ fn check(
 /// The caps of the adaptive zone and margin: no narrower than what they grow from, and at most
 /// `most_m` (the raster bound). The default region must fit the keep radius (checked below); a
 /// grown one is clipped to it as the robot moves (see `Mapper::local_patch`).
+/// The free-space stages' sizes: each hole side in [0, `most_m`], the opening's width from three
+/// cells to [`HoleSettings::OPEN_FREE_SPACE_MAX_M`].
+fn check_holes(holes: &HoleSettings, cell_m: f64, most_m: f64) -> Result<(), MappingSettingsError> {
+    for (field, side) in [
+        ("holes.unknown_only_max_m", holes.unknown_only_max_m),
+        ("holes.small_obstacle_max_m", holes.small_obstacle_max_m),
+    ] {
+        if let Some(side) = side {
+            check(field, side, (0.0..=most_m).contains(&side), || {
+                format!("a side in [0, {most_m}] metres ({MAX_GROWTH_CELLS} cells), or None")
+            })?;
+        }
+    }
+    if let Some(width) = holes.open_free_space_m {
+        let widths = HoleSettings::open_free_space_range(cell_m);
+        check(
+            "holes.open_free_space_m",
+            width,
+            widths.contains(&width),
+            || {
+                format!(
+                    "a width in [{}, {}] metres (three cells to a room), or None",
+                    (3.0 * cell_m * 1e6).round() / 1e6, // 3 × 0.1 prints as 0.3
+                    HoleSettings::OPEN_FREE_SPACE_MAX_M
+                )
+            },
+        )?;
+    }
+    Ok(())
+}
+
 fn check_caps(
     s: &MappingSettings,
     thinned_margin_m: f64,
@@ -354,31 +389,7 @@ impl TryFrom<MappingSettings> for MappingConfig {
                 )
             },
         )?;
-        for (field, side) in [
-            ("holes.unknown_only_max_m", s.holes.unknown_only_max_m),
-            ("holes.small_obstacle_max_m", s.holes.small_obstacle_max_m),
-        ] {
-            if let Some(side) = side {
-                check(field, side, (0.0..=most_m).contains(&side), || {
-                    format!("a side in [0, {most_m}] metres ({MAX_GROWTH_CELLS} cells), or None")
-                })?;
-            }
-        }
-        if let Some(width) = s.holes.open_free_space_m {
-            let widths = HoleSettings::open_free_space_range(cell_m);
-            check(
-                "holes.open_free_space_m",
-                width,
-                widths.contains(&width),
-                || {
-                    format!(
-                        "a width in [{}, {}] metres (three cells to a room), or None",
-                        (3.0 * cell_m * 1e6).round() / 1e6, // 3 × 0.1 prints as 0.3
-                        HoleSettings::OPEN_FREE_SPACE_MAX_M
-                    )
-                },
-            )?;
-        }
+        check_holes(&s.holes, cell_m, most_m)?;
         let thinned_margin_m = s.thinned_margin_m();
         check_caps(&s, thinned_margin_m, most_m)?;
         check(

@@ -6,7 +6,8 @@ use std::time::Instant;
 use super::check::{Check, GraphKind, Metric};
 use super::graphs::{Claims, GraphMeasures, RunGraphs};
 use super::report::{
-    peak_rss_mib, tenths_p50, BesideRun, PaperClaims, Report, RunFacts, StabilityReport, Timing,
+    peak_rss_mib, tenths_p50, BatchShift, BesideRun, PaperClaims, Report, RunFacts, ShiftStability,
+    StabilityReport, Timing,
 };
 use super::shift::shift_beside;
 use super::{PoseSourceSpec, Scenario, ScenarioError};
@@ -101,17 +102,7 @@ pub fn run_scenario(scenario: &Scenario, options: &RunOptions) -> Result<RunOutp
     let localization = tally.report(pose_source, scenario.localization.correctors());
     let drawn = Drawn::new(scenario, &world, &map)?;
     let mut stability = flicker.report();
-    let this_run = (&map.graph, map.raster.as_ref());
-    let shift = shift_beside(scenario, options.shift_m, this_run, |moved, shift_m| {
-        let options = RunOptions {
-            shift_m,
-            ..RunOptions::default()
-        };
-        let run = run_scenario(moved, &options)?;
-        Ok((run.graph, run.raster))
-    })?;
-    let (shift, shift_batch) = shift.unzip();
-    (stability.shift, stability.shift_batch) = (shift, shift_batch.flatten());
+    (stability.shift, stability.shift_batch) = shift_stability(scenario, options, &map)?;
     let timing = timing_of(&map, stats.sim_time_s, started);
     let hybrid = hybrid_map(&map.graph, &map.node_ids, &features.confirmed_landmarks());
     let measured = Measured {
@@ -365,6 +356,24 @@ impl Drawn {
             measures: Some(measures),
         })
     }
+}
+
+/// `stability.shift` and `stability.shift_batch`: with `shift_beside`, the scenario run again in
+/// the moved world and compared with `map`.
+fn shift_stability(
+    scenario: &Scenario,
+    options: &RunOptions,
+    map: &MapRun,
+) -> Result<(Option<ShiftStability>, Option<BatchShift>), ScenarioError> {
+    let shift = shift_beside(scenario, options.shift_m, map, |moved, shift_m| {
+        let options = RunOptions {
+            shift_m,
+            ..RunOptions::default()
+        };
+        run_scenario(moved, &options)
+    })?;
+    let (shift, batch) = shift.unzip();
+    Ok((shift, batch.flatten()))
 }
 
 fn truth_error(scenario: &Scenario, source: TruthError) -> ScenarioError {

@@ -4,9 +4,9 @@
 use std::path::Path;
 
 use super::report::{BatchShift, ShiftStability};
-use super::{Scenario, ScenarioError};
-use crate::grid::{HoleLimits, LocalRaster};
-use crate::mapping::{batch_graph_of, HoleSettings};
+use super::{RunOutput, Scenario, ScenarioError};
+use crate::grid::HoleLimits;
+use crate::mapping::{batch_graph_of, HoleSettings, MapRun};
 use crate::topology::{Graph, NodeKind};
 use crate::truth::match_junctions;
 
@@ -14,19 +14,15 @@ use crate::truth::match_junctions;
 /// 0.3 m: three cells).
 const TOLERANCE_M: f64 = 0.3;
 
-/// A run's graph and its final grid's raster (`None` when nothing was mapped).
-pub type Mapped = (Graph, Option<LocalRaster>);
-
 /// With the scenario's `shift_beside`, maps it again (`run`: a scenario and the world's shift to
-/// its graph and raster) with the world moved by that much more than `shifted_m`, the run's own
-/// shift, and compares that graph, moved back, with `this` run's; then the batch graphs of the
-/// two final grids, with the run's free-space stages and with `open_free_space` on as well.
-/// `None` without.
+/// its run) with the world moved by that much more than `shifted_m`, the run's own shift, and
+/// compares that graph, moved back, with `this` run's; then the two runs' batch graphs, and the
+/// same with `open_free_space` on as well. `None` without.
 pub fn shift_beside(
     scenario: &Scenario,
     shifted_m: [f64; 2],
-    this: (&Graph, Option<&LocalRaster>),
-    run: impl FnOnce(&Scenario, [f64; 2]) -> Result<Mapped, ScenarioError>,
+    this: &MapRun,
+    run: impl FnOnce(&Scenario, [f64; 2]) -> Result<RunOutput, ScenarioError>,
 ) -> Result<Option<(ShiftStability, Option<BatchShift>)>, ScenarioError> {
     let Some(shift_m) = scenario.spec.shift_beside else {
         return Ok(None);
@@ -38,32 +34,23 @@ pub fn shift_beside(
     spec.evicted_cells_beside.clear();
     spec.snapshot_every_scans = 0;
     let shifted = Scenario::with_world(spec, Path::new(&scenario.path), scenario.world.clone())?;
-    let (moved, moved_raster) = run(
+    let moved = run(
         &shifted,
         [shifted_m[0] + shift_m[0], shifted_m[1] + shift_m[1]],
     )?;
-    let incremental = compare(this.0, &moved_back(&moved, shift_m), shift_m);
-    let batch = this.1.zip(moved_raster.as_ref()).map(|(base, moved)| {
-        let limits = scenario.mapping.hole_limits;
-        let cell_m = base.frame.resolution_m;
-        let open = HoleSettings {
-            open_free_space_m: Some(
-                (scenario.mapping.holes.open_free_space_m)
-                    .unwrap_or(HoleSettings::OPEN_FREE_SPACE_M),
-            ),
-            ..HoleSettings::none()
-        };
+    let incremental = compare(&this.graph, &moved_back(&moved.graph, shift_m), shift_m);
+    let batch = (this.raster.as_ref().zip(moved.raster.as_ref())).map(|(base, raster)| {
+        let width =
+            (scenario.mapping.holes.open_free_space_m).unwrap_or(HoleSettings::OPEN_FREE_SPACE_M);
         let opened = HoleLimits {
-            open_radius: open.limits(cell_m).open_radius,
-            ..limits
+            open_radius: Some(HoleSettings::open_radius(width, base.frame.resolution_m)),
+            ..scenario.mapping.hole_limits
         };
-        let both = |limits: HoleLimits| {
-            let moved = moved_back(&batch_graph_of(moved, limits), shift_m);
-            compare(&batch_graph_of(base, limits), &moved, shift_m)
-        };
+        let moved_opened = moved_back(&batch_graph_of(raster, opened), shift_m);
         BatchShift {
-            as_run: both(limits),
-            open_free_space: both(opened),
+            // Each run's batch graph is its final grid thinned with the run's stages already.
+            as_run: compare(&this.batch, &moved_back(&moved.batch, shift_m), shift_m),
+            open_free_space: compare(&batch_graph_of(base, opened), &moved_opened, shift_m),
         }
     });
     Ok(Some((incremental, batch)))
