@@ -9,7 +9,7 @@ use super::report::{
     peak_rss_mib, tenths_p50, BatchShift, BesideRun, PaperClaims, Report, RunFacts, ShiftStability,
     StabilityReport, Timing,
 };
-use super::shift::shift_beside;
+use super::shift::{shift_beside, MovedRun};
 use super::{PoseSourceSpec, Scenario, ScenarioError};
 use crate::features::{FeatureMetrics, FeatureReport, FeatureRun};
 use crate::grid::{known_on, unknown_on, LocalRaster, OccupancyGrid};
@@ -370,7 +370,12 @@ fn shift_stability(
             shift_m,
             ..RunOptions::default()
         };
-        run_scenario(moved, &options)
+        let run = run_scenario(moved, &options)?;
+        Ok(MovedRun {
+            graph: run.graph,
+            batch: run.batch,
+            raster: run.raster,
+        })
     })?;
     let (shift, batch) = shift.unzip();
     Ok((shift, batch.flatten()))

@@ -4,8 +4,8 @@
 use std::path::Path;
 
 use super::report::{BatchShift, ShiftStability};
-use super::{RunOutput, Scenario, ScenarioError};
-use crate::grid::HoleLimits;
+use super::{Scenario, ScenarioError};
+use crate::grid::{HoleLimits, LocalRaster};
 use crate::mapping::{batch_graph_of, HoleSettings, MapRun};
 use crate::topology::{Graph, NodeKind};
 use crate::truth::match_junctions;
@@ -13,6 +13,14 @@ use crate::truth::match_junctions;
 /// Junctions of the two graphs within this distance are the same junction, m (the issue's
 /// 0.3 m: three cells).
 const TOLERANCE_M: f64 = 0.3;
+
+/// What the comparison reads of the run in the moved world: its incremental graph, its batch
+/// graph and its final grid's raster (`None` when nothing was mapped).
+pub struct MovedRun {
+    pub graph: Graph,
+    pub batch: Graph,
+    pub raster: Option<LocalRaster>,
+}
 
 /// With the scenario's `shift_beside`, maps it again (`run`: a scenario and the world's shift to
 /// its run) with the world moved by that much more than `shifted_m`, the run's own shift, and
@@ -22,7 +30,7 @@ pub fn shift_beside(
     scenario: &Scenario,
     shifted_m: [f64; 2],
     this: &MapRun,
-    run: impl FnOnce(&Scenario, [f64; 2]) -> Result<RunOutput, ScenarioError>,
+    run: impl FnOnce(&Scenario, [f64; 2]) -> Result<MovedRun, ScenarioError>,
 ) -> Result<Option<(ShiftStability, Option<BatchShift>)>, ScenarioError> {
     let Some(shift_m) = scenario.spec.shift_beside else {
         return Ok(None);
