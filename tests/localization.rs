@@ -42,7 +42,12 @@ fn rendered_map(world: &World, known: Pose2, params: &MatcherParams) -> LocalMap
         Pose2::new(5.0, 2.0, 3.1),
         Pose2::new(2.5, 4.5, -1.5),
     ] {
-        map.add_if_keyframe(&pose, &robot_points(world, pose, params), params);
+        map.add_if_keyframe(
+            &pose,
+            &robot_points(world, pose, params),
+            [0.0, 0.0],
+            params,
+        );
     }
     map
 }
@@ -324,4 +329,40 @@ fn corners_relocalize_the_scans_that_hold_them() {
         "{corners:?}"
     );
     assert_eq!(search.answered, search.scans, "{search:?}");
+}
+
+/// What a local map counts as seen, from one keyframe in the room at (3, 2.5) facing east
+/// (+x), its pillar spanning x 5 to 5.6 and y 3.5 to 4.1.
+#[test]
+fn a_local_map_keeps_the_returns_its_keyframes_saw_and_those_where_none_looked() {
+    let params = MatcherParams::try_from(&MatcherSettings {
+        overlap_tolerance_m: Some(0.1),
+        ..MatcherSettings::default()
+    })
+    .unwrap();
+    let world = room();
+    let keyframe = Pose2::new(3.0, 2.5, 0.0);
+    let mut map = LocalMap::new(&params);
+    map.add_if_keyframe(
+        &keyframe,
+        &robot_points(&world, keyframe, &params),
+        [0.0, 0.0],
+        &params,
+    );
+    // In the robot frame of the keyframe's own pose.
+    let on_the_east_wall = [5.0, 0.0];
+    let behind_the_pillar = [3.5, 1.5]; // (6.5, 4.0): the pillar's south face hides it
+    let where_the_laser_never_looked = [-2.0, 0.0]; // behind the 180° laser
+    let points = [
+        on_the_east_wall,
+        behind_the_pillar,
+        where_the_laser_never_looked,
+    ];
+    assert_eq!(
+        map.seen(&points, &keyframe, 0.1),
+        vec![on_the_east_wall, where_the_laser_never_looked]
+    );
+    // A return beyond the pillar by less than the tolerance still counts: that way the
+    // keyframe's beam stopped at the pillar 2.5 m away, and the point is 3.8 m away.
+    assert_eq!(map.seen(&points, &keyframe, 3.0).len(), 3);
 }

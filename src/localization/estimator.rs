@@ -117,7 +117,13 @@ impl PoseEstimator {
             let returns = ScanPoints::from_scan(&frame.scan).transformed(&laser);
             let points = thinned_points(&returns.points_m, matcher.point_spacing_m);
             if !map.is_empty() {
-                let found = match_scan(map, &points, &self.pose, matcher);
+                let found = match matcher.overlap_tolerance_m {
+                    Some(tolerance) => {
+                        let seen = map.seen(&points, &self.pose, tolerance);
+                        match_scan(map, &seen, &self.pose, matcher)
+                    }
+                    None => match_scan(map, &points, &self.pose, matcher),
+                };
                 if found.accepted {
                     self.pose = found.pose;
                     let (xy, theta) = (matcher.sigma_xy_m.powi(2), matcher.sigma_rad.powi(2));
@@ -125,7 +131,7 @@ impl PoseEstimator {
                 }
                 matched = Some(found.accepted);
             }
-            if map.add_if_keyframe(&self.pose, &points, matcher) {
+            if map.add_if_keyframe(&self.pose, &points, [laser.x, laser.y], matcher) {
                 self.keyframe_scans.push(self.anchors.len());
                 if let Some(loops) = &mut self.loops {
                     let corners = match loops.wants_corners() {

@@ -7,6 +7,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+use super::fan::Fan;
 use super::field::{bounds_of, LikelihoodField};
 use super::settings::MatcherParams;
 use crate::geom::{wrap_angle, Pose2};
@@ -17,9 +18,17 @@ use crate::geom::{wrap_angle, Pose2};
 pub struct Keyframe {
     pub pose: Pose2,
     pub points: Vec<[f64; 2]>,
+    /// Where the laser sat, in the robot's frame: its beams start there.
+    pub sensor: [f64; 2],
 }
 
 impl Keyframe {
+    /// Its beams, in the world.
+    fn fan(&self) -> Fan {
+        let returns = self.points.iter().map(|&p| self.pose.transform_point(p));
+        Fan::new(self.pose.transform_point(self.sensor), returns)
+    }
+
     /// Its returns in the world, as segments of no length (what a field is drawn from).
     fn world_segments(&self) -> impl Iterator<Item = [[f64; 2]; 2]> + '_ {
         (self.points.iter()).map(|&p| {
@@ -37,6 +46,9 @@ pub struct LocalMap {
     last_keyframe: Option<Pose2>,
     coarse: LikelihoodField,
     fine: LikelihoodField,
+    /// The beams of the keyframes the fields hold, where the overlap rule is on (empty
+    /// otherwise: every return is then matched).
+    fans: Vec<Fan>,
     /// Keyframes drawn into the fields since they were last built afresh.
     drawn_since_built: usize,
 }
@@ -52,6 +64,7 @@ impl LocalMap {
             last_keyframe: None,
             coarse: LikelihoodField::of_points(&[], params.coarse_cell_m, params.coarse_sigma_m),
             fine: LikelihoodField::of_points(&[], params.fine_cell_m, params.fine_sigma_m),
+            fans: Vec::new(),
             drawn_since_built: 0,
         }
     }
@@ -108,8 +121,27 @@ impl LocalMap {
                 params.coarse_sigma_m,
             ),
             fine: LikelihoodField::of_segments(segments, params.fine_cell_m, params.fine_sigma_m),
+            fans: Vec::new(),
             drawn_since_built: 0,
         }
+    }
+
+    /// Of `points` (robot frame) at `pose`, those that the keyframes in the fields saw too: a
+    /// beam of one of them reached the point (to within `tolerance_m`), or none of them
+    /// returned from that way at all. A point beyond every beam that looked its way lies where
+    /// the fields know nothing, which they score as free: moving it onto a mapped wall would
+    /// win, and a robot driving on sees such a strip ahead at every scan.
+    pub fn seen(&self, points: &[[f64; 2]], pose: &Pose2, tolerance_m: f64) -> Vec<[f64; 2]> {
+        (points.iter())
+            .filter(|&&p| {
+                let world = pose.transform_point(p);
+                let mut looked = (self.fans.iter())
+                    .filter_map(|fan| fan.reached(world, tolerance_m))
+                    .peekable();
+                looked.peek().is_none() || looked.any(|reached| reached)
+            })
+            .copied()
+            .collect()
     }
 
     /// The corners of the region the fields cover, metres.
@@ -129,7 +161,7 @@ impl LocalMap {
         sum / points.len().max(1) as f64
     }
 
-    /// Adds the scan at `world_from_robot` as a keyframe when it has moved or turned far enough
+    /// Adds the scan at `world_from_robot`, its laser at `sensor` (robot frame), as a keyframe when it has moved or turned far enough
     /// from the last one (the first always is). Every `rebuild_every` keyframes (or sooner,
     /// when one falls outside the fields) the fields are built afresh from the latest
     /// `keyframes` and the older ones near the new one; in between a keyframe is drawn into
@@ -138,6 +170,7 @@ impl LocalMap {
         &mut self,
         world_from_robot: &Pose2,
         points_robot: &[[f64; 2]],
+        sensor: [f64; 2],
         params: &MatcherParams,
     ) -> bool {
         if let Some(last) = &self.last_keyframe {
@@ -154,6 +187,7 @@ impl LocalMap {
         let keyframe = Keyframe {
             pose: *world_from_robot,
             points: points_robot.to_vec(),
+            sensor,
         };
         let segments: Vec<_> = keyframe.world_segments().collect();
         let fits = bounds_of(&segments)
@@ -164,6 +198,9 @@ impl LocalMap {
         if draw {
             self.coarse.draw(&segments);
             self.fine.draw(&segments);
+            if params.overlap_tolerance_m.is_some() {
+                self.fans.extend(self.keyframes.last().map(Keyframe::fan));
+            }
             self.drawn_since_built += 1;
         } else {
             self.rebuild(world_from_robot, params);
@@ -181,10 +218,17 @@ impl LocalMap {
             .collect();
         near.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         near.truncate(params.revisit_keyframes);
-        let chosen = (near.iter().map(|&(_, i)| i)).chain(recent_from..self.keyframes.len());
-        let all: Vec<_> = chosen
-            .flat_map(|i| self.keyframes[i].world_segments())
+        let chosen: Vec<usize> = (near.iter().map(|&(_, i)| i))
+            .chain(recent_from..self.keyframes.len())
             .collect();
+        let all: Vec<_> = (chosen.iter())
+            .flat_map(|&i| self.keyframes[i].world_segments())
+            .collect();
+        // Only the overlap rule reads them.
+        self.fans = match params.overlap_tolerance_m {
+            Some(_) => chosen.iter().map(|&i| self.keyframes[i].fan()).collect(),
+            None => Vec::new(),
+        };
         let (coarse, fine) = (
             (params.coarse_cell_m, params.coarse_sigma_m),
             (params.fine_cell_m, params.fine_sigma_m),

@@ -11,6 +11,7 @@
 
 mod corners;
 mod estimator;
+mod fan;
 mod field;
 mod loops;
 mod matcher;

@@ -215,6 +215,15 @@ pub struct MatcherSettings {
     pub min_score: f64,
     /// …and at least this many thinned returns (default: 20).
     pub min_points: usize,
+    /// Match only the returns the local map's keyframes saw too: a return lying more than this
+    /// beyond every keyframe beam that returned from its way is left out, since the fields,
+    /// which know only where returns were, score it as one in free space, and a pose that
+    /// moves it onto a mapped wall wins (what a robot driving on sees first pulls it back).
+    /// Metres, in [0, 10], `None` to match every return (default: None; 0.1, a coarse cell,
+    /// takes the office's front end from 0.415 to 0.079 m ATE but lets 5 loops of the raw
+    /// Intel log through that its corrected poses put up to 0.61 m off: docs/findings.md, "The
+    /// strip a moving robot sees first").
+    pub overlap_tolerance_m: Option<f64>,
     /// The pose's standard deviation after an accepted match, metres and degrees (defaults:
     /// 0.03, 1).
     pub sigma_xy_m: f64,
@@ -244,6 +253,7 @@ impl Default for MatcherSettings {
             anchor_weight_theta: 1.0,
             min_score: 0.3,
             min_points: 20,
+            overlap_tolerance_m: None,
             sigma_xy_m: 0.03,
             sigma_deg: 1.0,
         }
@@ -324,6 +334,7 @@ pub struct MatcherParams {
     pub anchor_weight_theta: f64,
     pub min_score: f64,
     pub min_points: usize,
+    pub overlap_tolerance_m: Option<f64>,
     pub sigma_xy_m: f64,
     pub sigma_rad: f64,
 }
@@ -466,6 +477,9 @@ impl TryFrom<&MatcherSettings> for MatcherParams {
             anchor_weight_theta: in_range("anchor_weight_theta", s.anchor_weight_theta, 0.0, 1e6)?,
             min_score: in_range("min_score", s.min_score, 0.0, 1.0)?,
             min_points: count("min_points", s.min_points, 1, 100_000)?,
+            overlap_tolerance_m: (s.overlap_tolerance_m)
+                .map(|m| in_range("overlap_tolerance_m", m, 0.0, 10.0))
+                .transpose()?,
             sigma_xy_m: in_range("sigma_xy_m", s.sigma_xy_m, 1e-6, 10.0)?,
             sigma_rad: in_range("sigma_deg", s.sigma_deg, 1e-6, 180.0)?.to_radians(),
         };
