@@ -6,7 +6,7 @@ use thinmap::features::{FeatureParams, LandmarkParams, LandmarkStore};
 use thinmap::geom::{wrap_angle, Pose2};
 use thinmap::localization::{
     Constraint, LocalizationParams, LocalizationSettings, LoopDetector, LoopSettings, LoopTally,
-    LoopTruth, PoseEstimator, PoseGraph,
+    LoopTruth, MatcherSettings, PoseEstimator, PoseGraph,
 };
 
 use std::path::Path;
@@ -141,7 +141,11 @@ fn twin_rooms() -> World {
 /// reaching 8 m (the other room) and the gate at `gate_chi2`: each loop detector's tally and
 /// the loops accepted, against the truth. `max_ambiguity` at 1 lets a match through however well
 /// a rival place scores.
-fn twin_room_tour(gate_chi2: f64, max_ambiguity: f64) -> (LoopTally, LoopTruth) {
+fn twin_room_tour(
+    gate_chi2: f64,
+    max_ambiguity: f64,
+    overlap_tolerance_m: Option<f64>,
+) -> (LoopTally, LoopTruth) {
     let world = twin_rooms();
     let poses = drive(
         &[
@@ -168,6 +172,10 @@ fn twin_room_tour(gate_chi2: f64, max_ambiguity: f64) -> (LoopTally, LoopTruth) 
             gate_chi2,
             max_ambiguity,
             ..LoopSettings::default()
+        },
+        scan_matching: MatcherSettings {
+            overlap_tolerance_m,
+            ..MatcherSettings::default()
         },
         ..LocalizationSettings::default()
     };
@@ -198,16 +206,24 @@ fn twin_room_tour(gate_chi2: f64, max_ambiguity: f64) -> (LoopTally, LoopTruth) 
 /// The false-loop trap: seen from the second of two identical rooms, the first matches
 /// perfectly 7 m away. The detector proposes it; the verifier refuses it, since the pose
 /// cannot be that far off after 20 m of matched scans, even with the ambiguity check off.
-/// Without the gate and that check it is accepted: the trap is real.
+/// Without the gate and that check it is accepted: the trap is real. It springs with every
+/// return matched; with the overlap rule (the default) the wrong room's candidates do not
+/// agree with one another on this tour, so the ungated tour accepts none of them either.
 #[test]
 fn the_verifier_refuses_the_twin_room() {
     let defaults = LoopSettings::default();
-    for max_ambiguity in [defaults.max_ambiguity, 1.0] {
-        let (tally, truth) = twin_room_tour(defaults.gate_chi2, max_ambiguity);
+    let overlap = MatcherSettings::default().overlap_tolerance_m;
+    for (max_ambiguity, overlap) in [
+        (defaults.max_ambiguity, overlap),
+        (1.0, overlap),
+        (defaults.max_ambiguity, None),
+        (1.0, None),
+    ] {
+        let (tally, truth) = twin_room_tour(defaults.gate_chi2, max_ambiguity, overlap);
         assert!(tally.proposed > 0, "{tally:?}");
         assert_eq!(truth.false_loops, 0, "{max_ambiguity}: {tally:?} {truth:?}");
     }
-    let (ungated, wrong) = twin_room_tour(1e6, 1.0);
+    let (ungated, wrong) = twin_room_tour(1e6, 1.0, None);
     assert!(
         ungated.accepted > 0 && wrong.false_loops > 0,
         "{ungated:?} {wrong:?}"

@@ -96,8 +96,15 @@ impl LocalMap {
         keyframes: impl Iterator<Item = &'a Keyframe>,
         params: &MatcherParams,
     ) -> Self {
-        let all: Vec<_> = keyframes.flat_map(Keyframe::world_segments).collect();
-        Self::fitted_to(&all, params)
+        let keyframes: Vec<&Keyframe> = keyframes.collect();
+        let all: Vec<_> = (keyframes.iter())
+            .flat_map(|k| k.world_segments())
+            .collect();
+        let mut map = Self::fitted_to(&all, params);
+        if params.overlap_tolerance_m.is_some() {
+            map.fans = keyframes.iter().map(|k| k.fan()).collect();
+        }
+        map
     }
 
     /// A map of every scan given, each `(world_from_robot, returns in the robot frame)`: the

@@ -215,14 +215,14 @@ pub struct MatcherSettings {
     pub min_score: f64,
     /// …and at least this many thinned returns (default: 20).
     pub min_points: usize,
-    /// Match only the returns the local map's keyframes saw too: a return lying more than this
-    /// beyond every keyframe beam that returned from its way is left out, since the fields,
-    /// which know only where returns were, score it as one in free space, and a pose that
-    /// moves it onto a mapped wall wins (what a robot driving on sees first pulls it back).
-    /// Metres, in [0, 10], `None` to match every return (default: None; 0.1, a coarse cell,
-    /// takes the office's front end from 0.415 to 0.079 m ATE but lets 5 loops of the raw
-    /// Intel log through that its corrected poses put up to 0.61 m off: docs/findings.md, "The
-    /// strip a moving robot sees first").
+    /// Match only the returns the local map's keyframes saw too (and, closing a loop, those
+    /// the submap's saw): a return lying more than this beyond every keyframe beam that
+    /// returned from its way is left out, since the fields, which know only where returns
+    /// were, score it as one in free space, and a pose that moves it onto a mapped wall wins
+    /// (what a robot driving on sees first pulls it back). Metres, in [0, 10], `None` to match
+    /// every return (default: 0.1, a coarse cell; at 0 the returns kept flicker with the range
+    /// noise, and Freiburg 079 raw loses its pose: docs/findings.md, "The strip a moving robot
+    /// sees first").
     pub overlap_tolerance_m: Option<f64>,
     /// The pose's standard deviation after an accepted match, metres and degrees (defaults:
     /// 0.03, 1).
@@ -253,7 +253,7 @@ impl Default for MatcherSettings {
             anchor_weight_theta: 1.0,
             min_score: 0.3,
             min_points: 20,
-            overlap_tolerance_m: None,
+            overlap_tolerance_m: Some(0.1),
             sigma_xy_m: 0.03,
             sigma_deg: 1.0,
         }
