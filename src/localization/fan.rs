@@ -35,9 +35,13 @@ impl Fan {
     pub fn reached(&self, p: [f64; 2], tolerance_m: f64) -> Option<bool> {
         let (dx, dy) = (p[0] - self.origin[0], p[1] - self.origin[1]);
         let bearing = dy.atan2(dx);
+        let n = self.beams.len();
+        if n < 2 {
+            return None;
+        }
+        // Round the circle: a fan facing −x has its returns either side of ±π.
         let after = self.beams.partition_point(|b| b.0 < bearing);
-        let (before, &right) = (after.checked_sub(1)?, self.beams.get(after)?);
-        let left = self.beams[before];
+        let (left, right) = (self.beams[(after + n - 1) % n], self.beams[after % n]);
         (wrap_angle(right.0 - left.0).abs() <= MAX_GAP_RAD)
             .then(|| dx.hypot(dy) <= left.1.max(right.1) + tolerance_m)
     }
@@ -71,5 +75,13 @@ mod tests {
         // Between two returns 10° apart: beams between them returned nothing.
         let sparse = Fan::new([0.0, 0.0], [[2.0, -0.18], [2.0, 0.18]].into_iter());
         assert_eq!(sparse.reached([1.0, 0.0], 0.0), None);
+    }
+
+    #[test]
+    fn a_fan_facing_back_across_the_bearings_seam_reaches_as_one_facing_forward() {
+        let west = Fan::new([0.0, 0.0], (-10..=10).map(|i| [-2.0, f64::from(i) * 0.1]));
+        assert_eq!(west.reached([-1.0, 0.0], 0.0), Some(true));
+        assert_eq!(west.reached([-2.5, -0.01], 0.1), Some(false));
+        assert_eq!(west.reached([1.0, 0.0], 0.0), None);
     }
 }

@@ -168,11 +168,12 @@ impl LocalMap {
         sum / points.len().max(1) as f64
     }
 
-    /// Adds the scan at `world_from_robot`, its laser at `sensor` (robot frame), as a keyframe when it has moved or turned far enough
-    /// from the last one (the first always is). Every `rebuild_every` keyframes (or sooner,
-    /// when one falls outside the fields) the fields are built afresh from the latest
-    /// `keyframes` and the older ones near the new one; in between a keyframe is drawn into
-    /// them, so they hold up to `rebuild_every − 1` more. Returns whether it was added.
+    /// Adds the scan at `world_from_robot`, its laser at `sensor` (robot frame), as a keyframe
+    /// when it has moved or turned far enough from the last one (the first always is). Every
+    /// `rebuild_every` keyframes (or sooner, when one falls outside the fields) the fields are
+    /// built afresh from the latest `keyframes` and the older ones near the new one; in between
+    /// a keyframe is drawn into them, so they hold up to `rebuild_every − 1` more. Returns
+    /// whether it was added.
     pub fn add_if_keyframe(
         &mut self,
         world_from_robot: &Pose2,
