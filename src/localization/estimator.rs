@@ -117,13 +117,10 @@ impl PoseEstimator {
             let returns = ScanPoints::from_scan(&frame.scan).transformed(&laser);
             let points = thinned_points(&returns.points_m, matcher.point_spacing_m);
             if !map.is_empty() {
-                let found = match matcher.overlap_tolerance_m {
-                    Some(tolerance) => {
-                        let seen = map.seen(&points, &self.pose, tolerance);
-                        match_scan(map, &seen, &self.pose, matcher)
-                    }
-                    None => match_scan(map, &points, &self.pose, matcher),
-                };
+                let seen = (matcher.overlap_tolerance_m)
+                    .map(|tolerance| map.seen(&points, &self.pose, tolerance));
+                let found =
+                    match_scan(map, seen.as_deref().unwrap_or(&points), &self.pose, matcher);
                 if found.accepted {
                     self.pose = found.pose;
                     let (xy, theta) = (matcher.sigma_xy_m.powi(2), matcher.sigma_rad.powi(2));

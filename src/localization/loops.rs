@@ -238,11 +238,10 @@ impl LoopCloser {
         let submap = self.submap(keyframes, other, older);
         // The keyframe's returns the submap never saw would pull the match onto its mapped
         // walls, along a corridor the other way round (the front end's overlap rule).
-        let points = match self.matcher.overlap_tolerance_m {
-            Some(tolerance) => submap.seen(&current.points, &prior, tolerance),
-            None => current.points.clone(),
-        };
-        let (found, unique) = match_scan_unique(&submap, &points, &prior, &search);
+        let seen = (self.matcher.overlap_tolerance_m)
+            .map(|tolerance| submap.seen(&current.points, &prior, tolerance));
+        let points = seen.as_deref().unwrap_or(&current.points);
+        let (found, unique) = match_scan_unique(&submap, points, &prior, &search);
         let tally = self.tallies.entry(detector).or_default();
         tally.proposed += 1;
         let correction = found.pose.compose(&current.pose.inverse());

@@ -296,9 +296,6 @@ fn check(
     }
 }
 
-/// The caps of the adaptive zone and margin: no narrower than what they grow from, and at most
-/// `most_m` (the raster bound). The default region must fit the keep radius (checked below); a
-/// grown one is clipped to it as the robot moves (see `Mapper::local_patch`).
 /// The free-space stages' sizes: each hole side in [0, `most_m`], the opening's width from three
 /// cells to [`HoleSettings::OPEN_FREE_SPACE_MAX_M`].
 fn check_holes(holes: &HoleSettings, cell_m: f64, most_m: f64) -> Result<(), MappingSettingsError> {
@@ -330,6 +327,9 @@ fn check_holes(holes: &HoleSettings, cell_m: f64, most_m: f64) -> Result<(), Map
     Ok(())
 }
 
+/// The caps of the adaptive zone and margin: no narrower than what they grow from, and at most
+/// `most_m` (the raster bound). The default region must fit the keep radius (checked below); a
+/// grown one is clipped to it as the robot moves (see `Mapper::local_patch`).
 fn check_caps(
     s: &MappingSettings,
     thinned_margin_m: f64,
